@@ -4,10 +4,14 @@ add_library(arm_math
   src/joint_limits.cpp
   src/torque_guard.cpp
   src/seed_model.cpp
+  src/rigid_body_model.cpp
+  src/dynamics_config.cpp
   src/velocity_pi.cpp
   src/trapezoidal_profile.cpp
   src/line_trajectory.cpp
-  src/joint_control.cpp)
+  src/joint_control.cpp
+  src/computed_torque_control.cpp
+  src/loop_stability.cpp)
 add_library(arm::math ALIAS arm_math)
 target_include_directories(arm_math PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(arm_math PUBLIC Eigen3::Eigen PRIVATE arm_warnings)

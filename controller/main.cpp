@@ -6,6 +6,7 @@
 #include "arm_runtime/realtime.hpp"
 #include "arm_runtime/signals.hpp"
 #include "controller_node.hpp"
+#include "velocity_loop_check.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"arm-controller: answers each ARM_STATE with one ARM_COMMAND, moving the arm to ARM_TARGET "
@@ -15,6 +16,8 @@ int main(int argc, char** argv) {
   return arm::runProcess(app, argc, argv, [&] {
     const arm::SystemConfig config = arm::resolveConfig(options);
     arm::setupLogging("arm-controller", options.log_level);
+    spdlog::info("arm-controller: law {} on model {}; {}", arm::toString(config.controller.law),
+                 arm::toString(config.dynamics.model), arm::enforceStableVelocityLoops(config));
     arm::StopSignals signals;  // before LCM starts its thread
     spdlog::info("arm-controller: {}", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
     arm::LcmBus bus(config.lcm.url);

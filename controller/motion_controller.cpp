@@ -37,7 +37,7 @@ const char* toString(ControllerMode mode) {
 }
 
 MotionController::MotionController(const SystemConfig& config)
-    : config_(config), joint_control_(config.controller.joint_control) {}
+    : config_(config), law_(config) {}
 
 JointVector MotionController::update(const JointVector& q, const JointVector& w, const JointVector& applied,
                                      bool followed, double t_s) {
@@ -57,28 +57,48 @@ JointVector MotionController::update(const JointVector& q, const JointVector& w,
 
   if (target_kind_ != TargetKind::None && mode_ == ControllerMode::Moving) {
     trajectory_t_s_ += dt;
-    const LineSample sample = trajectory_.sample(trajectory_t_s_);
-    progress_ = sample.progress;
-    if (path_space_ == PathSpace::Joint) {
-      q_ref_ = sample.point;
-    } else {
-      JointVector next;
-      // The line was checked on acceptance; if rounding ever makes a point unsolvable, hold the last one.
-      if (solveNear(Pose2d::fromVector(sample.point), target_elbow_, q_ref_, next)) q_ref_ = next;
-    }
-    if (trajectory_t_s_ >= trajectory_.duration_s()) q_ref_ = target_q_;
+    followPath();
     if (trajectory_t_s_ >= trajectory_.duration_s() && targetReached()) mode_ = ControllerMode::Holding;
   }
 
-  torque_ = joint_control_.update(q_ref_, q_, w_, dt);
+  torque_ = law_.update(reference_, q_, w_, dt);
   return torque_;
+}
+
+JointVector MotionController::pathPoint(double t_s, const JointVector& near) const {
+  const LineSample sample = trajectory_.sample(t_s);
+  if (path_space_ == PathSpace::Joint) return sample.point;
+  JointVector q;
+  // The line was checked on acceptance; if rounding ever makes a point unsolvable, hold the last one.
+  return solveNear(Pose2d::fromVector(sample.point), target_elbow_, near, q) ? q : near;
+}
+
+void MotionController::followPath() {
+  progress_ = trajectory_.sample(trajectory_t_s_).progress;
+  JointReference& ref = reference_;
+  if (trajectory_t_s_ >= trajectory_.duration_s()) {
+    ref = {target_q_, JointVector::Zero(), JointVector::Zero()};
+    return;
+  }
+  const JointVector previous = ref.position_rad;
+  ref.position_rad = pathPoint(trajectory_t_s_, previous);
+  if (!law_.usesFeedForward()) return;
+  // Central differences over one nominal tick: second-order accurate, and the same for both path spaces.
+  const double h = config_.loop.period_s();
+  const JointVector before = pathPoint(trajectory_t_s_ - h, ref.position_rad);
+  const JointVector after = pathPoint(trajectory_t_s_ + h, ref.position_rad);
+  ref.velocity_rad_s = (after - before) / (2.0 * h);
+  ref.acceleration_rad_s2 = (after - 2.0 * ref.position_rad + before) / (h * h);
 }
 
 JointVector MotionController::track(const JointVector& applied) {
   // The hold point that keeps the velocity reference at the measured velocity: the position loop then
   // brings the arm to rest over its time constant (1/kp) instead of asking for w = 0 at once.
-  const JointVector& kp = config_.controller.joint_control.position_kp;
-  for (int i = 0; i < kNumJoints; ++i) q_ref_[i] = kp[i] > 0.0 ? q_[i] + w_[i] / kp[i] : q_[i];
+  const JointVector& kp = law_.positionGain();
+  JointVector& q_ref = reference_.position_rad;
+  for (int i = 0; i < kNumJoints; ++i) q_ref[i] = kp[i] > 0.0 ? q_[i] + w_[i] / kp[i] : q_[i];
+  reference_.velocity_rad_s.setZero();
+  reference_.acceleration_rad_s2.setZero();
   // A move not yet followed starts again from where the arm is when it is.
   if (mode_ == ControllerMode::Moving) {
     if (path_space_ == PathSpace::Pose) {
@@ -89,7 +109,7 @@ JointVector MotionController::track(const JointVector& applied) {
   }
   const JointVector& limit = config_.controller.joint_control.velocity.torque_max_Nm;
   torque_ = applied.cwiseMax(-limit).cwiseMin(limit);
-  joint_control_.initialize(torque_, q_ref_, q_, w_);
+  law_.initialize(torque_, reference_, q_, w_);
   return torque_;
 }
 

@@ -4,11 +4,11 @@
 #include <cstdint>
 #include <string>
 
-#include "arm_math/joint_control.hpp"
 #include "arm_math/joint_limits.hpp"
 #include "arm_math/kinematics.hpp"
 #include "arm_math/line_trajectory.hpp"
 #include "arm_runtime/config.hpp"
+#include "joint_law.hpp"
 
 namespace arm {
 
@@ -49,7 +49,9 @@ class MotionController {
   const Pose2d& targetPose() const { return target_pose_; }
   Elbow targetElbow() const { return target_elbow_; }
   const JointVector& targetJoints() const { return target_q_; }
-  const JointVector& qRef() const { return q_ref_; }
+  const JointVector& qRef() const { return reference_.position_rad; }
+  const JointReference& reference() const { return reference_; }
+  ControlLaw law() const { return law_.law(); }
   const JointVector& q() const { return q_; }
   const JointVector& torque() const { return torque_; }
   Pose2d toolPose() const { return forwardKinematics(config_.geometry, q_); }
@@ -64,17 +66,21 @@ class MotionController {
   bool checkPoseLine(const Pose2d& goal, Elbow elbow, JointVector& q_goal, std::string& reason) const;
   std::string describeLimitViolation(const JointVector& q, int joint) const;
   void startTrajectory(PathSpace space, const Eigen::Vector3d& start, const Eigen::Vector3d& goal);
+  // The path's joint angles at time t of the trajectory, solved next to `near` on a pose path.
+  JointVector pathPoint(double t_s, const JointVector& near) const;
+  // The reference while moving: position, and for a law with feed-forward its rates by central differences.
+  void followPath();
   bool targetReached() const;
   JointVector track(const JointVector& applied);  // holds q, integrators set to give `applied`
 
   SystemConfig config_;
-  JointControl joint_control_;
+  JointLaw law_;
 
   bool has_state_ = false;
   double last_t_s_ = 0.0;
   JointVector q_ = JointVector::Zero();
   JointVector w_ = JointVector::Zero();
-  JointVector q_ref_ = JointVector::Zero();
+  JointReference reference_;  // position q_ref, and the trajectory's velocity and acceleration
   JointVector torque_ = JointVector::Zero();
 
   ControllerMode mode_ = ControllerMode::Idle;

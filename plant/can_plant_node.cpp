@@ -15,18 +15,15 @@
 
 namespace arm {
 
-CanPlantNode::CanPlantNode(const SystemConfig& config, const CanPlantOptions& options, LcmBus& bus, can::CanBus& can,
-                           std::unique_ptr<DynamicsModel> model)
+CanPlantNode::CanPlantNode(const SystemConfig& config, const CanPlantOptions& options, LcmBus& bus, can::CanBus& can)
     : config_(config),
       options_(options),
       channels_(Channels::withPrefix(config.lcm.channel_prefix)),
       bus_(bus),
       can_(can),
-      model_(std::move(model)),
+      arm_(config),
       drives_(config, can),
-      status_publisher_(bus, channels_.plant_status) {
-  state_.position_rad = config.plant.initial_position_rad;
-}
+      status_publisher_(bus, channels_.plant_status) {}
 
 void CanPlantNode::onTick(uint64_t expirations, int64_t now_ns) {
   if (expirations > 1) overruns_ += static_cast<int64_t>(expirations - 1);
@@ -44,7 +41,7 @@ void CanPlantNode::onTick(uint64_t expirations, int64_t now_ns) {
     sendHeartbeatsWhenDue(now_ns);
     if (drives_.armedAxes() == 0 &&
         now_ns - last_estimates_ns_ > static_cast<int64_t>(config_.plant.lockstep_resend_ms * 1e6)) {
-      drives_.sendEncoderEstimates(state_);
+      drives_.sendEncoderEstimates(arm_.measured());
       last_estimates_ns_ = now_ns;
     }
     return;
@@ -54,14 +51,15 @@ void CanPlantNode::onTick(uint64_t expirations, int64_t now_ns) {
 }
 
 void CanPlantNode::step(int64_t now_ns) {
-  const JointVector torque = drives_.update(now_ns);
-  model_->step(state_, torque);
+  // The drives' torques act from this tick on, after the configured actuation delay.
+  arm_.command(drives_.update(now_ns), arm_.tick());
+  arm_.step();
   ++ticks_;
   // Encoder estimates at their own rate (every step in lockstep).
   encoder_credit_ += options_.lockstep ? 1.0 : config_.plant.can.encoder_rate_hz * config_.loop.period_s();
   if (encoder_credit_ >= 1.0) {
     encoder_credit_ -= 1.0;
-    drives_.sendEncoderEstimates(state_);
+    drives_.sendEncoderEstimates(arm_.measured());
     last_estimates_ns_ = now_ns;
   }
 }
@@ -77,7 +75,7 @@ void CanPlantNode::sendHeartbeatsWhenDue(int64_t now_ns) {
 void CanPlantNode::publishStatus(int64_t now_ns) {
   auto& s = status_msg_;
   s.utime = wallUtime();
-  s.model = model_->name();
+  s.model = arm_.modelName();
   s.lockstep = options_.lockstep;
   int armed = 0;
   // Written into a fixed buffer: the status goes out from the loop, which must not allocate.
@@ -109,7 +107,7 @@ int CanPlantNode::run(int stop_fd) {
   PeriodicTimer tick_timer(static_cast<int64_t>(std::llround(config_.loop.period_s() * 1e9)), &tick_jitter_);
   PeriodicTimer status_timer(static_cast<int64_t>(std::llround(1e9 / config_.plant.status_rate_hz)));
   start_ns_ = monotonicNs();
-  spdlog::info("arm-plant: model {}, {} Hz, emulating ODrive axes (nodes {}, {}, {}) on {}", model_->name(),
+  spdlog::info("arm-plant: model {}, {} Hz, emulating ODrive axes (nodes {}, {}, {}) on {}", arm_.modelName(),
                config_.loop.rate_hz, config_.can.node_ids[0], config_.can.node_ids[1], config_.can.node_ids[2],
                config_.can.interface);
   pollfd fds[4] = {{stop_fd, POLLIN, 0}, {can_.fd(), POLLIN, 0}, {tick_timer.fd(), POLLIN, 0},

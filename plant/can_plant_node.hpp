@@ -3,15 +3,13 @@
 // (arm-bridge talks to them as to the real arm). ARM_PLANT_STATUS still goes out on LCM.
 #include <arm/plant_status_t.hpp>
 
-#include <memory>
-
 #include "arm_can/can_bus.hpp"
-#include "arm_math/dynamics_model.hpp"
 #include "arm_runtime/channels.hpp"
 #include "arm_runtime/config.hpp"
 #include "arm_runtime/latency_histogram.hpp"
 #include "arm_runtime/lcm_bus.hpp"
 #include "drive_emulator.hpp"
+#include "simulated_arm.hpp"
 
 namespace arm {
 
@@ -23,8 +21,7 @@ struct CanPlantOptions {
 
 class CanPlantNode {
  public:
-  CanPlantNode(const SystemConfig& config, const CanPlantOptions& options, LcmBus& bus, can::CanBus& can,
-               std::unique_ptr<DynamicsModel> model);
+  CanPlantNode(const SystemConfig& config, const CanPlantOptions& options, LcmBus& bus, can::CanBus& can);
   int run(int stop_fd);
 
  private:
@@ -38,12 +35,11 @@ class CanPlantNode {
   Channels channels_;
   LcmBus& bus_;
   can::CanBus& can_;
-  std::unique_ptr<DynamicsModel> model_;
+  SimulatedArm arm_;
   DriveEmulator drives_;
   Publisher<arm::plant_status_t> status_publisher_;
   arm::plant_status_t status_msg_;
 
-  JointState state_;
   int64_t ticks_ = 0;
   int64_t overruns_ = 0;
   int64_t start_ns_ = 0;

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstring>
 
-#include "arm_math/seed_model.hpp"
 #include "arm_math/torque_guard.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/latency_report.hpp"
@@ -20,23 +19,17 @@ int64_t msToNs(double ms) { return static_cast<int64_t>(std::llround(ms * 1e6));
 
 }  // namespace
 
-std::unique_ptr<DynamicsModel> makeDynamicsModel(const SystemConfig& config) {
-  if (config.plant.model == "seed") return std::make_unique<SeedModel>(config.plant.seed);
-  throw ConfigError("config key 'plant.model': expected \"seed\", got \"" + config.plant.model + "\"");
-}
-
 PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, LcmBus& bus)
     : config_(config),
       options_(options),
       channels_(Channels::withPrefix(config.lcm.channel_prefix)),
       bus_(bus),
-      model_(makeDynamicsModel(config)),
+      arm_(config),
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.plant_status),
       link_(msToNs(config.plant.command_timeout_ms)),
       session_({msToNs(config.plant.command_timeout_ms), msToNs(config.safety.conflict_window_ms), 2}),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
-  state_.position_rad = config.plant.initial_position_rad;
   state_msg_.num_joints = kNumJoints;
   state_msg_.position.assign(kNumJoints, 0.0);
   state_msg_.velocity.assign(kNumJoints, 0.0);
@@ -83,17 +76,19 @@ void PlantNode::onCommand(const uint8_t* data, size_t size) {
   command_seq_ = command_msg_.seq;
   command_state_seq_ = command_msg_.state_seq;
   command_pending_ = true;
+  arm_.command(command_torque_, command_state_seq_);
   if (link_.commandArrived(now)) setMessage("commands arriving on " + channels_.command);
 
   if (options_.lockstep && command_state_seq_ == seq_) {
-    step(command_torque_, command_seq_);
+    step(command_seq_);
     publishState();
   }
 }
 
 bool PlantNode::guard(const JointVector& requested) {
-  const GuardedTorque g = guardTorque(requested, config_.plant.torque_limit_Nm, config_.limits, state_.position_rad,
-                                      state_.velocity_rad_s, config_.safety.on_limit);
+  const JointState& measured = arm_.measured();
+  const GuardedTorque g = guardTorque(requested, config_.plant.torque_limit_Nm, config_.limits, measured.position_rad,
+                                      measured.velocity_rad_s, config_.safety.on_limit);
   command_torque_ = g.torque_Nm;
   if (g.clamped) ++commands_clamped_;
   if (g.limited) ++commands_limited_;
@@ -114,9 +109,8 @@ void PlantNode::enterConflict(int64_t now_ns) {
              " ms of silence the next command starts a fresh session");
 }
 
-void PlantNode::step(const JointVector& torque, int64_t command_seq) {
-  model_->step(state_, torque);
-  applied_torque_ = torque;
+void PlantNode::step(int64_t command_seq) {
+  arm_.step();
   applied_command_seq_ = command_seq;
   command_pending_ = false;
   ++seq_;
@@ -124,8 +118,7 @@ void PlantNode::step(const JointVector& torque, int64_t command_seq) {
 }
 
 void PlantNode::holdStill() {
-  state_.velocity_rad_s.setZero();
-  applied_torque_.setZero();
+  arm_.brake();
   applied_command_seq_ = -1;
   ++seq_;
   ++ticks_;
@@ -158,8 +151,11 @@ void PlantNode::onTick(uint64_t expirations) {
   switch (link_.state()) {
     case LinkState::Waiting:
     case LinkState::Conflict: holdStill(); break;
-    case LinkState::Timeout: step(JointVector::Zero(), -1); break;
-    case LinkState::Active: step(command_torque_, command_seq_); break;
+    case LinkState::Timeout:
+      arm_.release();
+      step(-1);
+      break;
+    case LinkState::Active: step(command_seq_); break;
   }
   publishState();
 }
@@ -169,11 +165,12 @@ void PlantNode::publishState() {
   m.seq = seq_;
   m.utime = start_utime_ + static_cast<int64_t>(std::llround(static_cast<double>(seq_) * config_.loop.period_s() * 1e6));
   m.command_seq = applied_command_seq_;
+  const JointState& measured = arm_.measured();
   for (int i = 0; i < kNumJoints; ++i) {
     const auto j = static_cast<size_t>(i);
-    m.position[j] = state_.position_rad[i];
-    m.velocity[j] = state_.velocity_rad_s[i];
-    m.torque[j] = applied_torque_[i];
+    m.position[j] = measured.position_rad[i];
+    m.velocity[j] = measured.velocity_rad_s[i];
+    m.torque[j] = arm_.appliedTorque()[i];
   }
   round_trip_.statePublished(m.seq, monotonicNs());
   state_publisher_.publish(m);
@@ -185,7 +182,7 @@ void PlantNode::publishStatus() {
   auto& s = status_msg_;
   const int64_t now = monotonicNs();
   s.utime = wallUtime();
-  s.model = model_->name();
+  s.model = arm_.modelName();
   s.lockstep = options_.lockstep;
   s.command_link = toString(link_.state());
   s.message = message_;
@@ -213,7 +210,7 @@ int PlantNode::run(int stop_fd) {
   PeriodicTimer tick_timer(period_ns, &tick_jitter_);
   PeriodicTimer status_timer(static_cast<int64_t>(std::llround(1e9 / config_.plant.status_rate_hz)));
   start_utime_ = wallUtime();
-  spdlog::info("arm-plant: model {}, {} Hz{}, publishing {} and listening on {}", model_->name(), config_.loop.rate_hz,
+  spdlog::info("arm-plant: model {}, {} Hz{}, publishing {} and listening on {}", arm_.modelName(), config_.loop.rate_hz,
                options_.lockstep ? ", lockstep" : "", channels_.state, channels_.command);
   publishState();
   publishStatus();

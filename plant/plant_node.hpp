@@ -6,9 +6,6 @@
 #include <arm/joint_state_t.hpp>
 #include <arm/plant_status_t.hpp>
 
-#include <memory>
-
-#include "arm_math/dynamics_model.hpp"
 #include "arm_runtime/channels.hpp"
 #include "arm_runtime/command_session.hpp"
 #include "arm_runtime/config.hpp"
@@ -16,15 +13,13 @@
 #include "arm_runtime/drop_reporter.hpp"
 #include "arm_runtime/round_trip_meter.hpp"
 #include "command_link.hpp"
+#include "simulated_arm.hpp"
 
 namespace arm {
 
 struct PlantOptions {
   bool lockstep = false;
 };
-
-// Builds the dynamic model the config names. Throws ConfigError for an unknown name.
-std::unique_ptr<DynamicsModel> makeDynamicsModel(const SystemConfig& config);
 
 class PlantNode {
  public:
@@ -39,7 +34,7 @@ class PlantNode {
 
  private:
   void onCommand(const uint8_t* data, size_t size);
-  void step(const JointVector& torque, int64_t command_seq);
+  void step(int64_t command_seq);
   void holdStill();
   void publishState();
   void setMessage(const std::string& message);
@@ -51,15 +46,13 @@ class PlantNode {
   PlantOptions options_;
   Channels channels_;
   LcmBus& bus_;
-  std::unique_ptr<DynamicsModel> model_;
+  SimulatedArm arm_;
   Publisher<arm::joint_state_t> state_publisher_;
   Publisher<arm::plant_status_t> status_publisher_;
   CommandLink link_;
   CommandSession session_;
 
-  JointState state_;
-  JointVector applied_torque_ = JointVector::Zero();
-  int64_t applied_command_seq_ = -1;
+  int64_t applied_command_seq_ = -1;  // the newest command taken into the actuators (it may act later: delay)
   int64_t seq_ = 0;                 // seq of the last published state
   int64_t start_utime_ = 0;         // wall time at simulated t = 0
   int64_t last_publish_ns_ = 0;

@@ -23,4 +23,18 @@ void SeedModel::step(JointState& state, const JointVector& torque_Nm) const {
   }
 }
 
+JointMatrix SeedModel::massMatrix(const JointVector&) const {
+  return lumped_mass_kg_.cwiseProduct(length_m_).asDiagonal();
+}
+
+JointVector SeedModel::bias(const JointVector& q, const JointVector& w) const {
+  JointVector b;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double m = lumped_mass_kg_[i];
+    const double l = length_m_[i];
+    b[i] = m * l * config_.gravity_m_s2 * std::cos(q[i]) + config_.damping * l * l * w[i];
+  }
+  return b;
+}
+
 }  // namespace arm

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <sched.h>
@@ -181,6 +182,66 @@ void mergeInto(toml::table& target, const toml::table& source) {
   }
 }
 
+// [dynamics]: the model and the arm's physical parameters. Lengths come from [arm], the period from [loop].
+void readDynamics(TableReader dynamics, SystemConfig& config) {
+  const std::string positive = "a positive number";
+  const std::string non_negative = "a number >= 0";
+  DynamicsConfig& d = config.dynamics;
+  dynamics.choice<DynamicsModelKind>("model", d.model,
+                                     {{"seed", DynamicsModelKind::Seed}, {"rigid_body", DynamicsModelKind::RigidBody}});
+  double gravity = d.seed.gravity_m_s2;
+  dynamics.number("gravity_m_s2", gravity, kAny, "a finite number");
+
+  TableReader seed = dynamics.section("seed");
+  seed.number("link2_mass_kg", d.seed.link2_mass_kg, kPositive, positive);
+  seed.number("link3_mass_kg", d.seed.link3_mass_kg, kPositive, positive);
+  seed.number("end_mass_kg", d.seed.end_mass_kg, kPositive, positive);
+  seed.number("damping", d.seed.damping, kNonNegative, non_negative);
+  seed.rejectUnknownKeys();
+
+  TableReader rigid = dynamics.section("rigid_body");
+  RigidBodyParams& r = d.rigid_body;
+  const auto& lengths = config.geometry.link_lengths_m;
+  // By default each link's mass sits at its end: the lecture's point masses.
+  JointVector mass(r.links[0].mass_kg, r.links[1].mass_kg, r.links[2].mass_kg);
+  JointVector com(lengths[0], lengths[1], lengths[2]);
+  JointVector inertia(r.links[0].inertia_kg_m2, r.links[1].inertia_kg_m2, r.links[2].inertia_kg_m2);
+  rigid.joints("link_mass_kg", mass, kNonNegative, non_negative);
+  rigid.joints("link_com_m", com, kNonNegative, non_negative);
+  rigid.joints("link_inertia_kg_m2", inertia, kNonNegative, non_negative);
+  rigid.joints("armature_kg_m2", r.armature_kg_m2, kNonNegative, non_negative);
+  rigid.joints("viscous_friction_Nm_s_rad", r.viscous_Nm_s_rad, kNonNegative, non_negative);
+  rigid.joints("coulomb_friction_Nm", r.coulomb_Nm, kNonNegative, non_negative);
+  rigid.number("coulomb_smoothing_rad_s", r.coulomb_smoothing_rad_s, kPositive, positive);
+  rigid.choice<RigidBodyIntegrator>("integrator", d.integrator, {{"rk4", RigidBodyIntegrator::RungeKutta4}});
+  rigid.integer("substeps", d.substeps, 1, 1000);
+  rigid.rejectUnknownKeys();
+  dynamics.rejectUnknownKeys();
+  for (int i = 0; i < kNumJoints; ++i) {
+    r.links[static_cast<size_t>(i)] = {mass[i], com[i], inertia[i]};
+    if (com[i] > lengths[static_cast<size_t>(i)]) {
+      throw ConfigError("config key 'dynamics.rigid_body.link_com_m[" + std::to_string(i) + "]': expected at most the " +
+                        "link's length " + std::to_string(lengths[static_cast<size_t>(i)]) + " m, got " +
+                        std::to_string(com[i]));
+    }
+  }
+  // A joint that moves no inertia at all cannot be simulated: the mass matrix would be singular.
+  const JointMatrix m = RigidBodyDynamics(r).massMatrix(JointVector::Zero());
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (d.model == DynamicsModelKind::RigidBody && !(m(i, i) > 0.0)) {
+      throw ConfigError("config section 'dynamics.rigid_body': joint " + std::to_string(i + 1) +
+                        " moves no inertia (give link " + std::to_string(i + 1) + " a mass, an inertia or armature)");
+    }
+  }
+
+  d.period_s = config.loop.period_s();
+  d.seed.period_s = d.period_s;
+  d.seed.link_lengths_m = lengths;
+  d.seed.gravity_m_s2 = gravity;
+  r.link_lengths_m = lengths;
+  r.gravity_m_s2 = gravity;
+}
+
 void readConfig(const toml::table& root, SystemConfig& config) {
   TableReader top(&root, "");
   const std::string positive = "a positive number";
@@ -211,28 +272,44 @@ void readConfig(const toml::table& root, SystemConfig& config) {
   }
   arm.rejectUnknownKeys();
 
+  readDynamics(top.section("dynamics"), config);
+
   TableReader plant = top.section("plant");
-  plant.choice<std::string>("model", config.plant.model, {{"seed", "seed"}});
-  plant.number("link2_mass_kg", config.plant.seed.link2_mass_kg, kPositive, positive);
-  plant.number("link3_mass_kg", config.plant.seed.link3_mass_kg, kPositive, positive);
-  plant.number("end_mass_kg", config.plant.seed.end_mass_kg, kPositive, positive);
-  plant.number("damping", config.plant.seed.damping, kNonNegative, non_negative);
-  plant.number("gravity_m_s2", config.plant.seed.gravity_m_s2, kAny, finite);
   plant.joints("initial_position_rad", config.plant.initial_position_rad, kAny, finite);
   plant.joints("torque_limit_Nm", config.plant.torque_limit_Nm, kPositive, positive);
   plant.number("command_timeout_ms", config.plant.command_timeout_ms, kPositive, positive);
   plant.number("lockstep_resend_ms", config.plant.lockstep_resend_ms, kPositive, positive);
   plant.number("status_rate_hz", config.plant.status_rate_hz, kPositive, positive);
+  PlantDeviations& deviations = config.plant.deviations;
+  plant.number("payload_kg", deviations.payload_kg, kNonNegative, non_negative);
+  plant.number("actuation_delay_us", deviations.actuation_delay_us, kNonNegative, non_negative);
+  plant.integer("encoder_counts_per_turn", deviations.encoder_counts_per_turn, 0, 1 << 30);
+  plant.number("position_noise_rad", deviations.position_noise_rad, kNonNegative, non_negative);
+  plant.number("velocity_noise_rad_s", deviations.velocity_noise_rad_s, kNonNegative, non_negative);
+  plant.integer("noise_seed", deviations.noise_seed, 0, std::numeric_limits<int>::max());
+  const double max_delay_us = 50.0 * config.loop.period_s() * 1e6;
+  if (deviations.actuation_delay_us > max_delay_us) {
+    throw ConfigError("config key 'plant.actuation_delay_us': expected at most 50 ticks (" +
+                      std::to_string(max_delay_us) + " us), got " + std::to_string(deviations.actuation_delay_us));
+  }
   TableReader emulator = plant.section("can");
   emulator.number("heartbeat_rate_hz", config.plant.can.heartbeat_rate_hz, kPositive, positive);
   emulator.number("encoder_rate_hz", config.plant.can.encoder_rate_hz, kPositive, positive);
   emulator.number("watchdog_timeout_ms", config.plant.can.watchdog_timeout_ms, kPositive, positive);
   emulator.rejectUnknownKeys();
   plant.rejectUnknownKeys();
-  config.plant.seed.period_s = config.loop.period_s();
-  config.plant.seed.link_lengths_m = config.geometry.link_lengths_m;
 
   TableReader controller = top.section("controller");
+  controller.choice<ControlLaw>("law", config.controller.law,
+                                {{"lecture", ControlLaw::Lecture}, {"computed_torque", ControlLaw::ComputedTorque}});
+  controller.integer("worst_case_delay_ticks", config.controller.worst_case_delay_ticks, 0, 50);
+  controller.flag("allow_unstable", config.controller.allow_unstable);
+  TableReader computed_torque = controller.section("computed_torque");
+  ComputedTorqueConfig& ct = config.controller.computed_torque;
+  computed_torque.joints("position_bandwidth_hz", ct.position_bandwidth_hz, kPositive, positive);
+  computed_torque.joints("velocity_bandwidth_hz", ct.velocity_bandwidth_hz, kPositive, positive);
+  computed_torque.joints("integral_bandwidth_hz", ct.integral_bandwidth_hz, kPositive, positive);
+  computed_torque.rejectUnknownKeys();
   JointControlConfig& jc = config.controller.joint_control;
   controller.joints("velocity_kp", jc.velocity.kp, kNonNegative, non_negative);
   controller.joints("velocity_ki", jc.velocity.ki, kNonNegative, non_negative);
@@ -311,6 +388,14 @@ void readConfig(const toml::table& root, SystemConfig& config) {
 }
 
 }  // namespace
+
+const char* toString(ControlLaw law) {
+  switch (law) {
+    case ControlLaw::Lecture: return "lecture";
+    case ControlLaw::ComputedTorque: return "computed_torque";
+  }
+  return "unknown";
+}
 
 SystemConfig parseConfig(const std::string& toml_text, const std::string& source_name,
                          const std::vector<std::string>& overrides) {

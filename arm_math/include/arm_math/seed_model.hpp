@@ -26,8 +26,12 @@ class SeedModel final : public DynamicsModel {
 
   const char* name() const override { return "seed"; }
   void step(JointState& state, const JointVector& torque_Nm) const override;
+  // The same equation read as torque = M a + bias: M = diag(M_i L_i), bias = M_i L_i g cos q_i + b L_i^2 w_i.
+  JointMatrix massMatrix(const JointVector& q) const override;
+  JointVector bias(const JointVector& q, const JointVector& w) const override;
 
   const JointVector& lumpedMass_kg() const { return lumped_mass_kg_; }
+  const SeedModelConfig& config() const { return config_; }
 
  private:
   SeedModelConfig config_;

@@ -4,10 +4,11 @@
 #include <string>
 #include <vector>
 
+#include "arm_math/computed_torque_control.hpp"
+#include "arm_math/dynamics_config.hpp"
 #include "arm_math/joint_control.hpp"
 #include "arm_math/joint_limits.hpp"
 #include "arm_math/kinematics.hpp"
-#include "arm_math/seed_model.hpp"
 #include "arm_math/torque_guard.hpp"
 #include "arm_math/trapezoidal_profile.hpp"
 #include "arm_runtime/realtime.hpp"
@@ -58,9 +59,19 @@ struct DriveEmulatorConfig {
   double watchdog_timeout_ms = 100.0;  // ODrive's axis watchdog: disarm when the host goes silent
 };
 
+// How the simulated arm differs from its model ([dynamics]), as a real arm differs from the controller's
+// model of it. All off by default: the plant is then the model exactly.
+struct PlantDeviations {
+  double payload_kg = 0.0;          // an extra mass at the end of link 3 that [dynamics] does not know about
+  double actuation_delay_us = 0.0;  // a command acts this long after the state it answers (a fraction of a tick too)
+  int encoder_counts_per_turn = 0;  // positions are measured in these steps; 0: exact
+  double position_noise_rad = 0.0;  // standard deviation of the noise on each measured position
+  double velocity_noise_rad_s = 0.0;
+  int noise_seed = 1;               // the noise is pseudo-random, the same for the same seed
+};
+
 struct PlantConfig {
-  std::string model = "seed";
-  SeedModelConfig seed;  // period_s and link lengths are filled from [loop] and [arm]
+  PlantDeviations deviations;
   JointVector initial_position_rad = JointVector::Zero();
   JointVector torque_limit_Nm = JointVector::Constant(20.0);  // the actuators' limit: larger commands are clamped
   double command_timeout_ms = 50.0;   // no command for this long: zero torque
@@ -75,8 +86,16 @@ struct ReachedTolerance {
   double velocity_rad_s = 0.01;     // every joint must be this still
 };
 
+enum class ControlLaw { Lecture, ComputedTorque };
+const char* toString(ControlLaw law);
+
 struct ControllerConfig {
-  JointControlConfig joint_control;
+  ControlLaw law = ControlLaw::Lecture;
+  JointControlConfig joint_control;          // the lecture's cascade (law "lecture")
+  ComputedTorqueConfig computed_torque;      // law "computed_torque"; its limits are those of joint_control
+  // The velocity loop must be stable with this many ticks of delay, or the controller refuses to start.
+  int worst_case_delay_ticks = 0;
+  bool allow_unstable = false;               // start anyway (experiments)
   ProfileLimits pose_trajectory{1.0, 0.5, 0.5};   // along the (x, y, alpha) line
   ProfileLimits joint_trajectory{1.0, 0.5, 0.5};  // along a joint-space line
   ElbowChoice default_elbow = ElbowChoice::Up;
@@ -98,6 +117,7 @@ struct SystemConfig {
   LoopConfig loop;
   ArmGeometry geometry;
   JointLimits limits;
+  DynamicsConfig dynamics;  // the arm's physical parameters: the plant simulates them, the controller models them
   PlantConfig plant;
   ControllerConfig controller;
   CanConfig can;

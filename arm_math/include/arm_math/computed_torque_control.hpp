@@ -1,0 +1,58 @@
+#pragma once
+// Computed-torque control per tick (law "computed_torque"): the lecture's position loop with velocity
+// feed-forward, a velocity PI in acceleration units with the trajectory's acceleration fed forward, and
+// the torque from the controller's model of the arm:
+//   w_ref = sat(w_ff + kp (q_ref - q), +-w_max)
+//   a     = a_ff + kv (w_ref - w) + ki integral(w_ref - w)
+//   tau   = sat(M^(q) a + bias^(q, w), +-T_max)
+// The model cancels inertia, coupling, gravity and friction, so each joint's velocity loop is an
+// integrator whatever its inertia: the gains are bandwidths, the same for a heavy joint and a light one.
+#include <memory>
+
+#include "arm_math/dynamics_model.hpp"
+
+namespace arm {
+
+struct JointReference {
+  JointVector position_rad = JointVector::Zero();
+  JointVector velocity_rad_s = JointVector::Zero();      // feed-forward
+  JointVector acceleration_rad_s2 = JointVector::Zero(); // feed-forward
+};
+
+struct ComputedTorqueConfig {
+  JointVector position_bandwidth_hz = JointVector::Constant(4.0);   // kp = 2 pi f
+  JointVector velocity_bandwidth_hz = JointVector::Constant(20.0);  // kv = 2 pi f
+  JointVector integral_bandwidth_hz = JointVector::Constant(2.0);   // ki = kv 2 pi f: the PI's zero
+
+  JointVector positionGain() const { return kTwoPi * position_bandwidth_hz; }  // 1/s
+  JointVector velocityGain() const { return kTwoPi * velocity_bandwidth_hz; }  // 1/s
+  JointVector integralGain() const { return velocityGain().cwiseProduct(kTwoPi * integral_bandwidth_hz); }  // 1/s^2
+
+  static constexpr double kTwoPi = 6.283185307179586;
+};
+
+class ComputedTorqueControl {
+ public:
+  ComputedTorqueControl(const ComputedTorqueConfig& config, const JointVector& velocity_max_rad_s,
+                        const JointVector& torque_max_Nm, std::shared_ptr<const DynamicsModel> model);
+
+  JointVector velocityReference(const JointReference& ref, const JointVector& q) const;
+  // One tick: the torque for the reference and the measured state. Where a joint's torque is on its limit
+  // and the error pushes further, its integrator stops (anti-windup on the torque limit).
+  JointVector update(const JointReference& ref, const JointVector& q, const JointVector& w, double dt_s);
+  // Bumpless start: the integrators are set so that this state, at zero error, gives `torque_Nm`.
+  void initialize(const JointVector& torque_Nm, const JointReference& ref, const JointVector& q, const JointVector& w);
+  void reset() { integral_.setZero(); }
+
+  const JointVector& integral() const { return integral_; }
+  const DynamicsModel& model() const { return *model_; }
+
+ private:
+  JointVector kp_, kv_, ki_;
+  JointVector velocity_max_rad_s_;
+  JointVector torque_max_Nm_;
+  std::shared_ptr<const DynamicsModel> model_;
+  JointVector integral_ = JointVector::Zero();  // integral of the velocity error [rad]
+};
+
+}  // namespace arm

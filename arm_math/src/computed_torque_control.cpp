@@ -1,0 +1,50 @@
+#include "arm_math/computed_torque_control.hpp"
+
+#include <Eigen/Cholesky>
+
+namespace arm {
+
+ComputedTorqueControl::ComputedTorqueControl(const ComputedTorqueConfig& config, const JointVector& velocity_max_rad_s,
+                                             const JointVector& torque_max_Nm,
+                                             std::shared_ptr<const DynamicsModel> model)
+    : kp_(config.positionGain()),
+      kv_(config.velocityGain()),
+      ki_(config.integralGain()),
+      velocity_max_rad_s_(velocity_max_rad_s),
+      torque_max_Nm_(torque_max_Nm),
+      model_(std::move(model)) {}
+
+JointVector ComputedTorqueControl::velocityReference(const JointReference& ref, const JointVector& q) const {
+  const JointVector w_ref = ref.velocity_rad_s + kp_.cwiseProduct(ref.position_rad - q);
+  return w_ref.cwiseMax(-velocity_max_rad_s_).cwiseMin(velocity_max_rad_s_);
+}
+
+JointVector ComputedTorqueControl::update(const JointReference& ref, const JointVector& q, const JointVector& w,
+                                          double dt_s) {
+  const JointVector e = velocityReference(ref, q) - w;
+  const JointMatrix mass = model_->massMatrix(q);
+  const JointVector bias = model_->bias(q, w);
+  const JointVector candidate = integral_ + e * dt_s;
+  const JointVector wanted =
+      mass * (ref.acceleration_rad_s2 + kv_.cwiseProduct(e) + ki_.cwiseProduct(candidate)) + bias;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const bool pushing_past_limit = (wanted[i] > torque_max_Nm_[i] && e[i] > 0.0) ||
+                                    (wanted[i] < -torque_max_Nm_[i] && e[i] < 0.0);
+    if (!pushing_past_limit) integral_[i] = candidate[i];
+  }
+  const JointVector torque =
+      mass * (ref.acceleration_rad_s2 + kv_.cwiseProduct(e) + ki_.cwiseProduct(integral_)) + bias;
+  return torque.cwiseMax(-torque_max_Nm_).cwiseMin(torque_max_Nm_);
+}
+
+void ComputedTorqueControl::initialize(const JointVector& torque_Nm, const JointReference& ref, const JointVector& q,
+                                       const JointVector& w) {
+  const JointVector target = torque_Nm.cwiseMax(-torque_max_Nm_).cwiseMin(torque_max_Nm_);
+  const JointVector acceleration = model_->massMatrix(q).llt().solve(target - model_->bias(q, w));
+  const JointVector e = velocityReference(ref, q) - w;
+  for (int i = 0; i < kNumJoints; ++i) {
+    integral_[i] = ki_[i] != 0.0 ? (acceleration[i] - ref.acceleration_rad_s2[i] - kv_[i] * e[i]) / ki_[i] : 0.0;
+  }
+}
+
+}  // namespace arm

@@ -1,0 +1,171 @@
+#include "arm_math/rigid_body_model.hpp"
+
+#include <cmath>
+#include <Eigen/Cholesky>
+
+namespace arm {
+
+RigidBodyParams RigidBodyParams::lectureArm(const std::array<double, kNumJoints>& link_lengths_m, double m2_kg,
+                                            double m3_kg, double m_end_kg, double gravity_m_s2) {
+  RigidBodyParams p;
+  p.link_lengths_m = link_lengths_m;
+  p.links = {RigidLink{m2_kg, link_lengths_m[0], 0.0}, RigidLink{m3_kg, link_lengths_m[1], 0.0},
+             RigidLink{m_end_kg, link_lengths_m[2], 0.0}};
+  p.gravity_m_s2 = gravity_m_s2;
+  return p;
+}
+
+RigidBodyParams RigidBodyParams::withPayload(double payload_kg) const {
+  RigidBodyParams p = *this;
+  RigidLink& last = p.links[2];
+  const double mass = last.mass_kg + payload_kg;
+  if (payload_kg == 0.0 || mass <= 0.0) return p;
+  const double tip = link_lengths_m[2];
+  // The combined body's centre of mass, and its inertia about it (parallel axis theorem).
+  const double com = (last.mass_kg * last.com_m + payload_kg * tip) / mass;
+  last.inertia_kg_m2 += last.mass_kg * (last.com_m - com) * (last.com_m - com) + payload_kg * (tip - com) * (tip - com);
+  last.mass_kg = mass;
+  last.com_m = com;
+  return p;
+}
+
+RigidBodyDynamics::RigidBodyDynamics(const RigidBodyParams& params) : params_(params) {
+  const auto& [l1, l2, l3] = params.link_lengths_m;
+  (void)l3;
+  const RigidLink& b1 = params.links[0];
+  const RigidLink& b2 = params.links[1];
+  const RigidLink& b3 = params.links[2];
+  const double m1 = b1.mass_kg, m2 = b2.mass_kg, m3 = b3.mass_kg;
+  const double r1 = b1.com_m, r2 = b2.com_m, r3 = b3.com_m;
+  a3_ = b3.inertia_kg_m2 + m3 * r3 * r3;
+  a2_ = b2.inertia_kg_m2 + m2 * r2 * r2 + m3 * l2 * l2 + a3_;
+  a1_ = b1.inertia_kg_m2 + m1 * r1 * r1 + (m2 + m3) * l1 * l1 + a2_;
+  b12_ = l1 * (m2 * r2 + m3 * l2);
+  b13_ = l1 * m3 * r3;
+  b23_ = l2 * m3 * r3;
+  k1_ = m1 * r1 + (m2 + m3) * l1;
+  k2_ = m2 * r2 + m3 * l2;
+  k3_ = m3 * r3;
+}
+
+JointMatrix RigidBodyDynamics::massMatrix(const JointVector& q) const {
+  const double c2 = std::cos(q[1]), c3 = std::cos(q[2]), c23 = std::cos(q[1] + q[2]);
+  const JointVector& armature = params_.armature_kg_m2;
+  JointMatrix m;
+  m(0, 0) = a1_ + armature[0] + 2.0 * (b12_ * c2 + b13_ * c23 + b23_ * c3);
+  m(0, 1) = a2_ + b12_ * c2 + b13_ * c23 + 2.0 * b23_ * c3;
+  m(0, 2) = a3_ + b13_ * c23 + b23_ * c3;
+  m(1, 1) = a2_ + armature[1] + 2.0 * b23_ * c3;
+  m(1, 2) = a3_ + b23_ * c3;
+  m(2, 2) = a3_ + armature[2];
+  m(1, 0) = m(0, 1);
+  m(2, 0) = m(0, 2);
+  m(2, 1) = m(1, 2);
+  return m;
+}
+
+JointMatrix RigidBodyDynamics::massMatrixDerivative(const JointVector& q, int k) const {
+  const double s2 = std::sin(q[1]), s3 = std::sin(q[2]), s23 = std::sin(q[1] + q[2]);
+  JointMatrix d = JointMatrix::Zero();
+  if (k == 1) {
+    d(0, 0) = -2.0 * (b12_ * s2 + b13_ * s23);
+    d(0, 1) = -(b12_ * s2 + b13_ * s23);
+    d(0, 2) = -b13_ * s23;
+  } else if (k == 2) {
+    d(0, 0) = -2.0 * (b13_ * s23 + b23_ * s3);
+    d(0, 1) = -(b13_ * s23 + 2.0 * b23_ * s3);
+    d(0, 2) = -(b13_ * s23 + b23_ * s3);
+    d(1, 1) = -2.0 * b23_ * s3;
+    d(1, 2) = -b23_ * s3;
+  }
+  d(1, 0) = d(0, 1);
+  d(2, 0) = d(0, 2);
+  d(2, 1) = d(1, 2);
+  return d;
+}
+
+JointMatrix RigidBodyDynamics::coriolisMatrix(const JointVector& q, const JointVector& w) const {
+  // C_ij = sum_k 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) w_k, with dM/dq1 = 0.
+  const JointMatrix d[kNumJoints] = {JointMatrix::Zero(), massMatrixDerivative(q, 1), massMatrixDerivative(q, 2)};
+  JointMatrix c = JointMatrix::Zero();
+  for (int i = 0; i < kNumJoints; ++i) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      for (int k = 0; k < kNumJoints; ++k) c(i, j) += 0.5 * (d[k](i, j) + d[j](i, k) - d[i](j, k)) * w[k];
+    }
+  }
+  return c;
+}
+
+JointVector RigidBodyDynamics::coriolis(const JointVector& q, const JointVector& w) const {
+  // The closed form of C(q, w) w for this chain: only products of speeds with the sines of q2, q3, q2 + q3.
+  const double s2 = std::sin(q[1]), s3 = std::sin(q[2]), s23 = std::sin(q[1] + q[2]);
+  const double w1 = w[0], w12 = w[0] + w[1], w123 = w[0] + w[1] + w[2];
+  const double h12 = b12_ * s2, h13 = b13_ * s23, h23 = b23_ * s3;
+  // Each term is a centripetal force of an outer body felt at an inner joint, or the reverse.
+  return {-h12 * (w12 * w12 - w1 * w1) - h13 * (w123 * w123 - w1 * w1) - h23 * (w123 * w123 - w12 * w12),
+          h12 * w1 * w1 + h13 * w1 * w1 - h23 * (w123 * w123 - w12 * w12),
+          h13 * w1 * w1 + h23 * w12 * w12};
+}
+
+JointVector RigidBodyDynamics::gravity(const JointVector& q) const {
+  const double c1 = std::cos(q[0]), c12 = std::cos(q[0] + q[1]), c123 = std::cos(q[0] + q[1] + q[2]);
+  const double g = params_.gravity_m_s2;
+  return {g * (k1_ * c1 + k2_ * c12 + k3_ * c123), g * (k2_ * c12 + k3_ * c123), g * k3_ * c123};
+}
+
+JointVector RigidBodyDynamics::friction(const JointVector& w) const {
+  JointVector f;
+  const double smoothing = params_.coulomb_smoothing_rad_s;
+  for (int i = 0; i < kNumJoints; ++i) {
+    f[i] = params_.viscous_Nm_s_rad[i] * w[i] + params_.coulomb_Nm[i] * std::tanh(w[i] / smoothing);
+  }
+  return f;
+}
+
+JointVector RigidBodyDynamics::forwardDynamics(const JointVector& q, const JointVector& w,
+                                               const JointVector& torque_Nm) const {
+  return massMatrix(q).llt().solve(torque_Nm - coriolis(q, w) - gravity(q) - friction(w));
+}
+
+JointVector RigidBodyDynamics::inverseDynamics(const JointVector& q, const JointVector& w,
+                                               const JointVector& acceleration) const {
+  return massMatrix(q) * acceleration + coriolis(q, w) + gravity(q) + friction(w);
+}
+
+double RigidBodyDynamics::kineticEnergy(const JointVector& q, const JointVector& w) const {
+  return 0.5 * w.dot(massMatrix(q) * w);
+}
+
+double RigidBodyDynamics::potentialEnergy(const JointVector& q) const {
+  const double s1 = std::sin(q[0]), s12 = std::sin(q[0] + q[1]), s123 = std::sin(q[0] + q[1] + q[2]);
+  return params_.gravity_m_s2 * (k1_ * s1 + k2_ * s12 + k3_ * s123);
+}
+
+RigidBodyModel::RigidBodyModel(const RigidBodyParams& params, double period_s, int substeps)
+    : dynamics_(params), substep_s_(period_s / substeps), substeps_(substeps) {}
+
+void RigidBodyModel::step(JointState& state, const JointVector& torque_Nm) const {
+  for (int i = 0; i < substeps_; ++i) substep(state, torque_Nm);
+}
+
+void RigidBodyModel::substep(JointState& state, const JointVector& torque_Nm) const {
+  // Classical RK4 on x = (q, w), x' = (w, forwardDynamics(q, w, tau)), tau constant over the substep.
+  const double h = substep_s_;
+  const JointVector& q = state.position_rad;
+  const JointVector& w = state.velocity_rad_s;
+  const JointVector a1 = dynamics_.forwardDynamics(q, w, torque_Nm);
+  const JointVector q2 = q + 0.5 * h * w, w2 = w + 0.5 * h * a1;
+  const JointVector a2 = dynamics_.forwardDynamics(q2, w2, torque_Nm);
+  const JointVector q3 = q + 0.5 * h * w2, w3 = w + 0.5 * h * a2;
+  const JointVector a3 = dynamics_.forwardDynamics(q3, w3, torque_Nm);
+  const JointVector q4 = q + h * w3, w4 = w + h * a3;
+  const JointVector a4 = dynamics_.forwardDynamics(q4, w4, torque_Nm);
+  state.position_rad = q + (h / 6.0) * (w + 2.0 * w2 + 2.0 * w3 + w4);
+  state.velocity_rad_s = w + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+}
+
+JointVector RigidBodyModel::bias(const JointVector& q, const JointVector& w) const {
+  return dynamics_.coriolis(q, w) + dynamics_.gravity(q) + dynamics_.friction(w);
+}
+
+}  // namespace arm

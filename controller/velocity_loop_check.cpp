@@ -1,0 +1,96 @@
+#include "velocity_loop_check.hpp"
+
+#include <Eigen/Cholesky>
+#include <cstdio>
+
+namespace arm {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+constexpr int kGridPerJoint = 73;  // every 5 degrees of q2 and q3, ends included; M does not depend on q1
+
+// The largest (M^-1)_ii over the configurations: the lightest the joint ever is, the others free.
+JointVector largestInverseInertia(const DynamicsModel& model) {
+  JointVector most = JointVector::Zero();
+  for (int a = 0; a < kGridPerJoint; ++a) {
+    for (int b = 0; b < kGridPerJoint; ++b) {
+      const JointVector q(0.0, -kPi + 2.0 * kPi * a / (kGridPerJoint - 1), -kPi + 2.0 * kPi * b / (kGridPerJoint - 1));
+      const JointMatrix inverse = model.massMatrix(q).llt().solve(JointMatrix::Identity());
+      most = most.cwiseMax(inverse.diagonal());
+    }
+  }
+  return most;
+}
+
+}  // namespace
+
+std::string VelocityLoopCheck::describe() const {
+  char text[320];
+  std::snprintf(text, sizeof text, "joint %d: velocity loop gain %.4g, limit %.4g with %d tick%s of delay%s", joint + 1,
+                loop_gain, limit, loop.delay_ticks, loop.delay_ticks == 1 ? "" : "s",
+                stable ? "" : ": UNSTABLE");
+  return text;
+}
+
+std::array<VelocityLoopCheck, kNumJoints> checkVelocityLoops(const SystemConfig& config) {
+  const double dt = config.loop.period_s();
+  const auto model = makeDynamicsModel(config.dynamics);
+  const ControllerConfig& c = config.controller;
+  const JointVector inverse_inertia = largestInverseInertia(*model);
+  std::array<VelocityLoopCheck, kNumJoints> checks;
+  for (int i = 0; i < kNumJoints; ++i) {
+    VelocityLoopCheck& check = checks[static_cast<size_t>(i)];
+    check.joint = i;
+    VelocityLoop& loop = check.loop;
+    loop.period_s = dt;
+    loop.delay_ticks = c.worst_case_delay_ticks;
+    if (c.law == ControlLaw::ComputedTorque) {
+      loop.plant_gain = dt;  // w(k+1) = w(k) + dT a(k - d)
+      loop.kp = c.computed_torque.velocityGain()[i];
+      loop.ki = c.computed_torque.integralGain()[i];
+    } else {
+      check.inertia_kg_m2 = 1.0 / inverse_inertia[i];
+      loop.plant_gain = dt * inverse_inertia[i];
+      if (config.dynamics.model == DynamicsModelKind::Seed) {
+        const SeedModelConfig& seed = config.dynamics.seed;
+        // The seed model's own damping: w(k+1) = (1 - b L dT / M) w(k) + dT T / (M L).
+        const double mass = check.inertia_kg_m2 / seed.link_lengths_m[static_cast<size_t>(i)];
+        loop.plant_pole = 1.0 - seed.damping * seed.link_lengths_m[static_cast<size_t>(i)] * dt / mass;
+      }
+      loop.kp = c.joint_control.velocity.kp[i];
+      loop.ki = c.joint_control.velocity.ki[i];
+    }
+    check.loop_gain = loop.loopGain();
+    check.limit = loopGainLimit(loop);
+    check.stable = isStable(loop);
+  }
+  return checks;
+}
+
+std::string enforceStableVelocityLoops(const SystemConfig& config) {
+  const auto checks = checkVelocityLoops(config);
+  std::string summary;
+  std::string failures;
+  for (const VelocityLoopCheck& check : checks) {
+    summary += (summary.empty() ? "" : "; ") + check.describe();
+    if (check.stable) continue;
+    char text[400];
+    const char* gains = config.controller.law == ControlLaw::ComputedTorque
+                            ? "controller.computed_torque.velocity_bandwidth_hz"
+                            : "controller.velocity_kp";
+    std::snprintf(text, sizeof text,
+                  "joint %d's velocity loop is unstable with %d tick%s of delay at %.6g Hz: loop gain %.4g, limit %.4g "
+                  "(lower %s[%d] by %.3gx or more)",
+                  check.joint + 1, check.loop.delay_ticks, check.loop.delay_ticks == 1 ? "" : "s",
+                  config.loop.rate_hz, check.loop_gain, check.limit, gains, check.joint,
+                  check.loop_gain / check.limit);
+    failures += (failures.empty() ? "" : "; ") + std::string(text);
+  }
+  if (failures.empty()) return "velocity loops stable: " + summary;
+  if (config.controller.allow_unstable) return "controller.allow_unstable = true, starting anyway: " + failures;
+  throw ConfigError("controller law \"" + std::string(toString(config.controller.law)) + "\" on model \"" +
+                    toString(config.dynamics.model) + "\": " + failures +
+                    "; or set controller.allow_unstable = true to start anyway");
+}
+
+}  // namespace arm

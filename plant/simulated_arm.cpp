@@ -1,0 +1,115 @@
+#include "simulated_arm.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace arm {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+
+}  // namespace
+
+SimulatedArm::SimulatedArm(const SystemConfig& config)
+    : model_(makeDynamicsModel(config.dynamics.withPayload(config.plant.deviations.payload_kg))),
+      deviations_(config.plant.deviations),
+      period_ns_(std::llround(config.loop.period_s() * 1e9)),
+      delay_ns_(std::llround(config.plant.deviations.actuation_delay_us * 1e3)),
+      rng_(static_cast<uint64_t>(config.plant.deviations.noise_seed)) {
+  // One pending command per tick of delay, and one for the tick in progress.
+  if (delay_ns_ > static_cast<int64_t>(kQueueCapacity - 2) * period_ns_) {
+    throw ConfigError("config key 'plant.actuation_delay_us': " + std::to_string(deviations_.actuation_delay_us) +
+                      " us is more than " + std::to_string(kQueueCapacity - 2) + " ticks of the loop");
+  }
+  if (deviations_.encoder_counts_per_turn > 0) encoder_step_rad_ = kTwoPi / deviations_.encoder_counts_per_turn;
+  truth_.position_rad = config.plant.initial_position_rad;
+  measure();
+}
+
+void SimulatedArm::command(const JointVector& torque_Nm, int64_t answered_tick) {
+  const int64_t effective = std::max(answered_tick * period_ns_ + delay_ns_, tick_ * period_ns_);
+  if (queue_size_ == kQueueCapacity) {  // cannot happen within the checked delay; keep the newest anyway
+    active_ = queue_[queue_head_].torque_Nm;
+    queue_head_ = (queue_head_ + 1) % kQueueCapacity;
+    --queue_size_;
+  }
+  // Commands come in order, so effective times never decrease; a repeat for the same time replaces it.
+  if (queue_size_ > 0) {
+    Pending& last = queue_[(queue_head_ + queue_size_ - 1) % kQueueCapacity];
+    if (last.effective_ns >= effective) {
+      last.torque_Nm = torque_Nm;
+      return;
+    }
+  }
+  queue_[(queue_head_ + queue_size_) % kQueueCapacity] = {effective, torque_Nm};
+  ++queue_size_;
+  promoteUpTo(tick_ * period_ns_);
+}
+
+void SimulatedArm::release() {
+  queue_size_ = 0;
+  active_.setZero();
+}
+
+void SimulatedArm::promoteUpTo(int64_t now_ns) {
+  while (queue_size_ > 0 && queue_[queue_head_].effective_ns <= now_ns) {
+    active_ = queue_[queue_head_].torque_Nm;
+    queue_head_ = (queue_head_ + 1) % kQueueCapacity;
+    --queue_size_;
+  }
+}
+
+JointVector SimulatedArm::torqueOver(int64_t from_ns, int64_t to_ns) {
+  promoteUpTo(from_ns);
+  if (queue_size_ == 0 || queue_[queue_head_].effective_ns >= to_ns) return active_;  // exact: no arithmetic
+  JointVector sum = JointVector::Zero();
+  int64_t t = from_ns;
+  while (queue_size_ > 0 && queue_[queue_head_].effective_ns < to_ns) {
+    const Pending& next = queue_[queue_head_];
+    sum += active_ * static_cast<double>(next.effective_ns - t);
+    t = next.effective_ns;
+    active_ = next.torque_Nm;
+    queue_head_ = (queue_head_ + 1) % kQueueCapacity;
+    --queue_size_;
+  }
+  sum += active_ * static_cast<double>(to_ns - t);
+  return sum / static_cast<double>(to_ns - from_ns);
+}
+
+void SimulatedArm::step() {
+  const int substeps = model_->substeps();
+  const int64_t start = tick_ * period_ns_;
+  if (substeps == 1) {
+    model_->step(truth_, torqueOver(start, start + period_ns_));
+  } else {
+    for (int j = 0; j < substeps; ++j) {
+      const int64_t from = start + period_ns_ * j / substeps;
+      const int64_t to = start + period_ns_ * (j + 1) / substeps;
+      model_->substep(truth_, torqueOver(from, to));
+    }
+  }
+  ++tick_;
+  promoteUpTo(tick_ * period_ns_);
+  measure();
+}
+
+void SimulatedArm::brake() {
+  release();
+  truth_.velocity_rad_s.setZero();
+  ++tick_;
+  measure();
+}
+
+void SimulatedArm::measure() {
+  measured_ = truth_;
+  for (int i = 0; i < kNumJoints; ++i) {
+    double& q = measured_.position_rad[i];
+    if (encoder_step_rad_ > 0.0) q = std::round(q / encoder_step_rad_) * encoder_step_rad_;
+    if (deviations_.position_noise_rad > 0.0) q += deviations_.position_noise_rad * normal_(rng_);
+    if (deviations_.velocity_noise_rad_s > 0.0) {
+      measured_.velocity_rad_s[i] += deviations_.velocity_noise_rad_s * normal_(rng_);
+    }
+  }
+}
+
+}  // namespace arm

@@ -1,0 +1,67 @@
+#pragma once
+// The arm the plant simulates: the [dynamics] model, and what makes a real arm differ from its model
+// ([plant] deviations): a payload, actuation delay, encoder resolution and measurement noise.
+// Time is counted in ticks; tick k spans [k T, (k + 1) T]. Pure logic: no I/O, no allocation after construction.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <random>
+
+#include "arm_math/dynamics_model.hpp"
+#include "arm_runtime/config.hpp"
+
+namespace arm {
+
+class SimulatedArm {
+ public:
+  // Throws ConfigError when the deviations do not fit the loop (a delay longer than the queue holds).
+  explicit SimulatedArm(const SystemConfig& config);
+
+  const char* modelName() const { return model_->name(); }
+  const DynamicsModel& model() const { return *model_; }
+
+  // A torque command answering the state of tick `answered_tick`. It acts from answered_tick T + delay,
+  // but never before the tick now being simulated (a command that came late acts late).
+  void command(const JointVector& torque_Nm, int64_t answered_tick);
+  // No command in force from now on (a timeout, a conflict): zero torque, nothing pending.
+  void release();
+  // One tick under the torques in force; a command that takes effect inside the tick acts for its part of it.
+  void step();
+  // One tick held by the brakes: the arm does not move and gets no torque; pending commands are dropped.
+  void brake();
+
+  int64_t tick() const { return tick_; }
+  const JointState& truth() const { return truth_; }
+  const JointState& measured() const { return measured_; }   // what the encoders and the drives report
+  const JointVector& appliedTorque() const { return active_; } // in force now, at the end of the last tick
+
+ private:
+  struct Pending {
+    int64_t effective_ns = 0;
+    JointVector torque_Nm = JointVector::Zero();
+  };
+  // The torque over [from_ns, to_ns], averaged over the commands that take effect inside it.
+  JointVector torqueOver(int64_t from_ns, int64_t to_ns);
+  void promoteUpTo(int64_t now_ns);
+  void measure();
+
+  static constexpr size_t kQueueCapacity = 64;
+
+  std::unique_ptr<DynamicsModel> model_;
+  PlantDeviations deviations_;
+  int64_t period_ns_;
+  int64_t delay_ns_;
+  double encoder_step_rad_ = 0.0;  // 0: exact
+
+  int64_t tick_ = 0;
+  JointState truth_;
+  JointState measured_;
+  JointVector active_ = JointVector::Zero();
+  std::array<Pending, kQueueCapacity> queue_{};
+  size_t queue_head_ = 0;
+  size_t queue_size_ = 0;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+}  // namespace arm
