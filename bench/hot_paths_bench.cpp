@@ -20,6 +20,14 @@ const arm::SystemConfig& config() {
   return c;
 }
 
+// The physical arm: the rigid-body model and the computed-torque law (config/physical-arm.toml's choices).
+const arm::SystemConfig& physicalConfig() {
+  static const arm::SystemConfig c = arm::parseConfig("", "physical",
+                                                      {"dynamics.model = \"rigid_body\"",
+                                                       "controller.law = \"computed_torque\""});
+  return c;
+}
+
 void BM_InverseKinematics(benchmark::State& state) {
   arm::Pose2d pose{0.3, 0.1, 0.5236};
   for (auto _ : state) {
@@ -40,8 +48,8 @@ void BM_ForwardKinematics(benchmark::State& state) {
 BENCHMARK(BM_ForwardKinematics);
 
 // One controller tick while moving along a pose line: trajectory sample, IK, position loop and velocity PI.
-void BM_ControllerTickMoving(benchmark::State& state) {
-  arm::MotionController controller(config());
+void controllerTickMoving(benchmark::State& state, const arm::SystemConfig& config) {
+  arm::MotionController controller(config);
   arm::JointVector q = arm::JointVector::Zero();
   const arm::JointVector w = arm::JointVector::Zero();
   const arm::JointVector applied = arm::JointVector::Zero();
@@ -54,10 +62,26 @@ void BM_ControllerTickMoving(benchmark::State& state) {
   }
   if (controller.mode() != arm::ControllerMode::Moving) state.SkipWithError("the controller stopped moving");
 }
+void BM_ControllerTickMoving(benchmark::State& state) { controllerTickMoving(state, config()); }
 BENCHMARK(BM_ControllerTickMoving);
+// Computed torque: three IK solutions a tick (the reference and its rates), M(q), c, g and friction.
+void BM_ControllerTickMovingComputedTorque(benchmark::State& state) { controllerTickMoving(state, physicalConfig()); }
+BENCHMARK(BM_ControllerTickMovingComputedTorque);
+
+void BM_PlantStepRigidBody(benchmark::State& state) {
+  const auto model = arm::makeDynamicsModel(physicalConfig().dynamics);
+  arm::JointState s;
+  s.position_rad = {0.3, -0.6, 0.4};
+  const arm::JointVector torque(1.0, 0.5, 0.05);
+  for (auto _ : state) {
+    model->step(s, torque);
+    benchmark::DoNotOptimize(s);
+  }
+}
+BENCHMARK(BM_PlantStepRigidBody);
 
 void BM_PlantStepSeed(benchmark::State& state) {
-  arm::SeedModel model(config().plant.seed);
+  arm::SeedModel model(config().dynamics.seed);
   arm::JointState s;
   const arm::JointVector torque(1.0, 0.5, 0.05);
   for (auto _ : state) {

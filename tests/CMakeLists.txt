@@ -17,6 +17,7 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(runtime)
+add_subdirectory(plant)
 add_subdirectory(controller)
 add_subdirectory(can)
 add_subdirectory(integration)

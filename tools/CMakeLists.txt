@@ -7,6 +7,7 @@ target_link_libraries(armctl_doctor PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohm
 add_executable(armctl
   armctl/main.cpp
   armctl/kinematics_commands.cpp
+  armctl/dynamics_command.cpp
   armctl/motion_commands.cpp
   armctl/watch_command.cpp
   armctl/bridge_commands.cpp

@@ -21,9 +21,10 @@ JointVector ComputedTorqueControl::velocityReference(const JointReference& ref, 
 
 JointVector ComputedTorqueControl::update(const JointReference& ref, const JointVector& q, const JointVector& w,
                                           double dt_s) {
-  const JointVector e = velocityReference(ref, q) - w;
+  const JointVector w_ref = velocityReference(ref, q);
+  const JointVector e = w_ref - w;
   const JointMatrix mass = model_->massMatrix(q);
-  const JointVector bias = model_->bias(q, w);
+  const JointVector bias = model_->motionBias(q, w) + model_->friction(w_ref);
   const JointVector candidate = integral_ + e * dt_s;
   const JointVector wanted =
       mass * (ref.acceleration_rad_s2 + kv_.cwiseProduct(e) + ki_.cwiseProduct(candidate)) + bias;
@@ -40,8 +41,10 @@ JointVector ComputedTorqueControl::update(const JointReference& ref, const Joint
 void ComputedTorqueControl::initialize(const JointVector& torque_Nm, const JointReference& ref, const JointVector& q,
                                        const JointVector& w) {
   const JointVector target = torque_Nm.cwiseMax(-torque_max_Nm_).cwiseMin(torque_max_Nm_);
-  const JointVector acceleration = model_->massMatrix(q).llt().solve(target - model_->bias(q, w));
-  const JointVector e = velocityReference(ref, q) - w;
+  const JointVector w_ref = velocityReference(ref, q);
+  const JointVector e = w_ref - w;
+  const JointVector bias = model_->motionBias(q, w) + model_->friction(w_ref);
+  const JointVector acceleration = model_->massMatrix(q).llt().solve(target - bias);
   for (int i = 0; i < kNumJoints; ++i) {
     integral_[i] = ki_[i] != 0.0 ? (acceleration[i] - ref.acceleration_rad_s2[i] - kv_[i] * e[i]) / ki_[i] : 0.0;
   }

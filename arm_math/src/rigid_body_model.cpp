@@ -164,8 +164,8 @@ void RigidBodyModel::substep(JointState& state, const JointVector& torque_Nm) co
   state.velocity_rad_s = w + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
 }
 
-JointVector RigidBodyModel::bias(const JointVector& q, const JointVector& w) const {
-  return dynamics_.coriolis(q, w) + dynamics_.gravity(q) + dynamics_.friction(w);
+JointVector RigidBodyModel::motionBias(const JointVector& q, const JointVector& w) const {
+  return dynamics_.coriolis(q, w) + dynamics_.gravity(q);
 }
 
 }  // namespace arm

@@ -27,14 +27,14 @@ JointMatrix SeedModel::massMatrix(const JointVector&) const {
   return lumped_mass_kg_.cwiseProduct(length_m_).asDiagonal();
 }
 
-JointVector SeedModel::bias(const JointVector& q, const JointVector& w) const {
+JointVector SeedModel::motionBias(const JointVector& q, const JointVector&) const {
   JointVector b;
-  for (int i = 0; i < kNumJoints; ++i) {
-    const double m = lumped_mass_kg_[i];
-    const double l = length_m_[i];
-    b[i] = m * l * config_.gravity_m_s2 * std::cos(q[i]) + config_.damping * l * l * w[i];
-  }
+  for (int i = 0; i < kNumJoints; ++i) b[i] = lumped_mass_kg_[i] * length_m_[i] * config_.gravity_m_s2 * std::cos(q[i]);
   return b;
+}
+
+JointVector SeedModel::friction(const JointVector& w) const {
+  return config_.damping * length_m_.cwiseProduct(length_m_).cwiseProduct(w);
 }
 
 }  // namespace arm

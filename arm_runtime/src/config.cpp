@@ -104,6 +104,14 @@ class TableReader {
     out = {v[0], v[1], v[2]};
   }
 
+  // A key that an older version read here: say where it went instead of only "not a known setting".
+  void moved(const std::string& key, const std::string& new_key) {
+    const toml::node* node = find(key);
+    if (node == nullptr) return;
+    throw ConfigError("config key '" + name(key) + "' (value " + show(*node) + ") has moved: it is now '" + new_key +
+                      "'");
+  }
+
   void flag(const std::string& key, bool& out) {
     const toml::node* node = find(key);
     if (node == nullptr) return;
@@ -229,8 +237,10 @@ void readDynamics(TableReader dynamics, SystemConfig& config) {
   const JointMatrix m = RigidBodyDynamics(r).massMatrix(JointVector::Zero());
   for (int i = 0; i < kNumJoints; ++i) {
     if (d.model == DynamicsModelKind::RigidBody && !(m(i, i) > 0.0)) {
-      throw ConfigError("config section 'dynamics.rigid_body': joint " + std::to_string(i + 1) +
-                        " moves no inertia (give link " + std::to_string(i + 1) + " a mass, an inertia or armature)");
+      throw ConfigError("config keys 'dynamics.rigid_body.link_mass_kg', 'link_inertia_kg_m2' and 'armature_kg_m2': "
+                        "joint " + std::to_string(i + 1) + " moves no inertia (mass matrix diagonal " +
+                        std::to_string(m(i, i)) + " kg m^2); give joint " + std::to_string(i + 1) +
+                        " armature, or a link beyond it a mass or an inertia");
     }
   }
 
@@ -275,6 +285,11 @@ void readConfig(const toml::table& root, SystemConfig& config) {
   readDynamics(top.section("dynamics"), config);
 
   TableReader plant = top.section("plant");
+  plant.moved("model", "dynamics.model");
+  plant.moved("gravity_m_s2", "dynamics.gravity_m_s2");
+  for (const char* key : {"link2_mass_kg", "link3_mass_kg", "end_mass_kg", "damping"}) {
+    plant.moved(key, std::string("dynamics.seed.") + key);
+  }
   plant.joints("initial_position_rad", config.plant.initial_position_rad, kAny, finite);
   plant.joints("torque_limit_Nm", config.plant.torque_limit_Nm, kPositive, positive);
   plant.number("command_timeout_ms", config.plant.command_timeout_ms, kPositive, positive);

@@ -75,7 +75,7 @@ class BridgeTest : public ::testing::Test {
         other_host_(network_.addEndpoint("another host")),
         bridge_(config_, lcm_, bridge_can_, can::makeMotorProtocol("odrive"), nullptr),
         drives_(config_, drive_can_),
-        model_(config_.plant.seed),
+        model_(config_.dynamics.seed),
         command_publisher_(lcm_, channels_.command),
         bridge_command_publisher_(lcm_, channels_.bridge_command),
         emulate_(emulate) {

@@ -1,2 +1,5 @@
-# Tests of the controller's logic without I/O (motion_controller), closed over the seed model in-process.
-arm_add_gtest(arm_controller_tests SOURCES motion_controller_test.cpp bumpless_test.cpp LIBRARIES arm_controller_core)
+# Tests of the controller's logic without I/O (motion_controller), closed in-process over the plant's
+# simulated arm: the lecture's model and the physical one.
+arm_add_gtest(arm_controller_tests SOURCES motion_controller_test.cpp bumpless_test.cpp physical_arm_test.cpp
+  LIBRARIES arm_controller_core arm_plant_core)
+target_compile_definitions(arm_controller_tests PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")

@@ -91,7 +91,7 @@ TEST(Bumpless, WhileNotFollowedTheControllerTracksAndDoesNotWindUp) {
   const auto& jc = config.controller.joint_control;
   for (int i = 0; i < kNumJoints; ++i) {
     const double bound = jc.velocity.kp[i] * config.loop.period_s() *
-                         (jc.position_kp[i] * std::abs(w[i]) + config.plant.seed.gravity_m_s2);
+                         (jc.position_kp[i] * std::abs(w[i]) + config.dynamics.seed.gravity_m_s2);
     EXPECT_LT(std::abs(sim.lastCommand()[i]), bound) << "joint " << i + 1 << " at " << w[i] << " rad/s";
     EXPECT_LT(std::abs(sim.lastCommand()[i]), jc.velocity.torque_max_Nm[i]) << "not saturated: no wind-up";
   }

@@ -1,11 +1,12 @@
 #pragma once
-// MotionController closed over the seed model in-process, one tick per millisecond of simulated time.
+// MotionController closed over the simulated arm in-process (the plant's own SimulatedArm: the configured
+// model, with the plant's delay, encoder, noise and payload), one tick per period of simulated time.
 #include <gtest/gtest.h>
 
 #include <functional>
 
-#include "arm_math/seed_model.hpp"
 #include "motion_controller.hpp"
+#include "simulated_arm.hpp"
 
 namespace arm {
 
@@ -13,9 +14,10 @@ namespace arm {
 class Sim {
  public:
   explicit Sim(const SystemConfig& config, const JointVector& q0 = JointVector::Zero())
-      : config_(config), model_(config.plant.seed), controller_(config) {
-    state_.position_rad = q0;
-  }
+      : Sim(config, config, q0) {}
+  // The arm as `plant` describes it, driven by a controller whose config (and model of the arm) is `controller`.
+  Sim(const SystemConfig& plant, const SystemConfig& controller, const JointVector& q0)
+      : config_(controller), arm_(withStart(plant, q0)), controller_(controller) {}
 
   // A new controller process takes over the running arm (a restart): it starts from this state.
   void restartController() { controller_ = MotionController(config_); }
@@ -24,20 +26,19 @@ class Sim {
   const JointVector& applied() const { return applied_; }
 
   void step() {
+    const JointState& measured = arm_.measured();
     const JointVector torque =
-        controller_.update(state_.position_rad, state_.velocity_rad_s, applied_, followed_, time());
+        controller_.update(measured.position_rad, measured.velocity_rad_s, applied_, followed_, time());
     last_command_ = torque;
     if (!followed_) {
-      model_.step(state_, JointVector::Zero());  // nothing applies the command: the arm gets no torque
-      applied_.setZero();
-      ++ticks_;
-      if (observer_) observer_();
-      return;
+      arm_.release();  // nothing applies the command: the arm gets no torque
+    } else {
+      EXPECT_EQ(torque, controller_.torque());
+      max_abs_torque_ = max_abs_torque_.cwiseMax(torque.cwiseAbs());
+      arm_.command(torque, arm_.tick());
     }
-    applied_ = torque;
-    EXPECT_EQ(torque, controller_.torque());
-    max_abs_torque_ = max_abs_torque_.cwiseMax(torque.cwiseAbs());
-    model_.step(state_, torque);
+    arm_.step();
+    applied_ = arm_.appliedTorque();
     ++ticks_;
     if (observer_) observer_();
   }
@@ -58,9 +59,9 @@ class Sim {
   }
 
   double time() const { return static_cast<double>(ticks_) * config_.loop.period_s(); }
-  const JointVector& q() const { return state_.position_rad; }
-  const JointVector& w() const { return state_.velocity_rad_s; }
-  Pose2d pose() const { return forwardKinematics(config_.geometry, state_.position_rad); }
+  const JointVector& q() const { return arm_.truth().position_rad; }
+  const JointVector& w() const { return arm_.truth().velocity_rad_s; }
+  Pose2d pose() const { return forwardKinematics(config_.geometry, q()); }
   MotionController& controller() { return controller_; }
   const JointVector& maxAbsTorque() const { return max_abs_torque_; }
   const JointVector& lastCommand() const { return last_command_; }
@@ -68,10 +69,14 @@ class Sim {
   void observe(std::function<void()> observer) { observer_ = std::move(observer); }
 
  private:
+  static SystemConfig withStart(SystemConfig config, const JointVector& q0) {
+    config.plant.initial_position_rad = q0;
+    return config;
+  }
+
   SystemConfig config_;
-  SeedModel model_;
+  SimulatedArm arm_;
   MotionController controller_;
-  JointState state_;
   long ticks_ = 0;
   JointVector max_abs_torque_ = JointVector::Zero();
   JointVector applied_ = JointVector::Zero();  // what the model got last tick: the state's torque field

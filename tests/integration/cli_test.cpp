@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
@@ -65,6 +68,114 @@ TEST(Cli, IkOfAnUnreachablePoseSaysWhyAndExitsNonZero) {
   EXPECT_NE(j["error"].get<std::string>().find("0.5000 m"), std::string::npos) << j.dump();
 }
 
+// The physical arm's config sits beside the default one in the source tree's config/.
+std::string physicalArmConfig() {
+  return (std::filesystem::path(ARM_DEFAULT_CONFIG).parent_path() / "physical-arm.toml").string();
+}
+
+// A double on a command line, to the last bit.
+std::string exact(double value) {
+  std::ostringstream out;
+  out << std::setprecision(17) << value;
+  return out.str();
+}
+
+TEST(Cli, DynamicsJsonOfThePhysicalArmStretchedOut) {
+  const RunResult r =
+      run({ARM_ARMCTL_BIN, "--config", physicalArmConfig(), "dynamics", "--json", "0", "0", "0"}, "dynamics-physical");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const auto j = jsonOf(r);
+  EXPECT_EQ(j["model"], "rigid_body");
+  ASSERT_EQ(j["mass_matrix"].size(), 3u);
+  // Point masses of 0.5 kg at the ends of links of (0.2, 0.2, 0.02) m: M33 = 0.5 * 0.02^2,
+  // M11 = 0.5 * (0.2^2 + 0.4^2 + 0.42^2), g3 = 0.5 * 9.81 * 0.02 * cos(0).
+  EXPECT_NEAR(j["mass_matrix"][2][2].get<double>(), 0.0002, 1e-15);
+  EXPECT_NEAR(j["mass_matrix"][0][0].get<double>(), 0.1882, 1e-14);
+  EXPECT_NEAR(j["gravity"][2].get<double>(), 0.0981, 1e-14);
+  EXPECT_NEAR(j["gravity"][0].get<double>(), 9.81 * 0.5 * (0.2 + 0.4 + 0.42), 1e-13);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(j["q"][i].get<double>(), 0.0);
+    EXPECT_EQ(j["coriolis"][i].get<double>(), 0.0);
+    EXPECT_EQ(j["friction"][i].get<double>(), 0.0);  // at rest, even the Coulomb friction is 0
+    // No torque: M a = -g. (Only joint 1 must turn downwards; the coupled outer joints may turn up relative to it.)
+    double m_a = 0.0;
+    for (int k = 0; k < 3; ++k) m_a += j["mass_matrix"][i][k].get<double>() * j["acceleration"][k].get<double>();
+    EXPECT_NEAR(m_a, -j["gravity"][i].get<double>(), 1e-12) << "joint " << i + 1;
+  }
+  EXPECT_LT(j["acceleration"][0].get<double>(), 0.0);
+
+  // The gravity torques, fed back as --torque, hold the arm still.
+  const auto g = j["gravity"].get<std::vector<double>>();
+  const RunResult held = run({ARM_ARMCTL_BIN, "--config", physicalArmConfig(), "dynamics", "--json", "0", "0", "0",
+                              "--torque", exact(g[0]), exact(g[1]), exact(g[2])},
+                             "dynamics-held");
+  ASSERT_EQ(held.exit_status, 0) << held.output;
+  const auto h = jsonOf(held);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(h["torque"][i].get<double>(), g[static_cast<size_t>(i)]);
+    EXPECT_NEAR(h["acceleration"][i].get<double>(), 0.0, 1e-9) << "joint " << i + 1;
+  }
+}
+
+TEST(Cli, DynamicsOfTheDefaultSeedModel) {
+  const RunResult r = run({ARM_ARMCTL_BIN, "--config", ARM_DEFAULT_CONFIG, "dynamics", "--json", "0", "0", "0"},
+                          "dynamics-seed");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const auto j = jsonOf(r);
+  EXPECT_EQ(j["model"], "seed");
+  // The lecture's M L per joint: lumped masses (1.5, 1.0, 0.5) kg times L = (0.2, 0.2, 0.02) m, no coupling.
+  const double diagonal[] = {0.3, 0.2, 0.01};
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(j["mass_matrix"][i][k].get<double>(), i == k ? diagonal[i] : 0.0, 1e-15) << i << ", " << k;
+    }
+    EXPECT_EQ(j["coriolis"][i].get<double>(), 0.0);
+    // Gravity M L g cos(q): the seed's acceleration under no torque is -g on every joint.
+    EXPECT_NEAR(j["gravity"][i].get<double>(), diagonal[i] * 9.81, 1e-14);
+    EXPECT_NEAR(j["acceleration"][i].get<double>(), -9.81, 1e-12);
+  }
+}
+
+TEST(Cli, DynamicsReadsDegreesOrRadians) {
+  const std::vector<std::string> degrees{ARM_ARMCTL_BIN, "--config", physicalArmConfig(), "dynamics", "--json",
+                                         "30", "-45", "10", "--velocity", "10", "-20", "30", "--torque", "1", "2",
+                                         "0.1"};
+  const double rad = M_PI / 180.0;
+  const std::vector<std::string> radians{
+      ARM_ARMCTL_BIN, "--config", physicalArmConfig(), "dynamics", "--json", "--rad", exact(30 * rad),
+      exact(-45 * rad), exact(10 * rad), "--velocity", exact(10 * rad), exact(-20 * rad), exact(30 * rad),
+      "--torque", "1", "2", "0.1"};
+  const RunResult d = run(degrees, "dynamics-degrees");
+  const RunResult r = run(radians, "dynamics-radians");
+  ASSERT_EQ(d.exit_status, 0) << d.output;
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const auto a = jsonOf(d);
+  const auto b = jsonOf(r);
+  EXPECT_NEAR(a["q"][1].get<double>(), -M_PI / 4, 1e-15);
+  EXPECT_NEAR(a["velocity"][2].get<double>(), M_PI / 6, 1e-15);
+  EXPECT_EQ(a["torque"], b["torque"]);  // N m either way
+  for (const char* key : {"q", "velocity", "coriolis", "gravity", "friction", "acceleration"}) {
+    for (int i = 0; i < 3; ++i) {
+      const double x = a[key][i].get<double>();
+      EXPECT_NEAR(b[key][i].get<double>(), x, 1e-12 * (1.0 + std::abs(x))) << key << "[" << i << "]";
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(b["mass_matrix"][i][k].get<double>(), a["mass_matrix"][i][k].get<double>(), 1e-15);
+    }
+  }
+  // The motion is real: the arm moves and every term is present.
+  EXPECT_NE(a["coriolis"][0].get<double>(), 0.0);
+  EXPECT_NE(a["friction"][2].get<double>(), 0.0);
+}
+
+TEST(Cli, DynamicsWantsThreeVelocities) {
+  const RunResult r = run({ARM_ARMCTL_BIN, "dynamics", "0", "0", "0", "--velocity", "1", "2"}, "dynamics-two");
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_NE(r.output.find("--velocity"), std::string::npos) << r.output;
+}
+
 TEST(Cli, EveryProcessRejectsABrokenConfigWithStatus2NamingTheKey) {
   const std::string dir = testDirectory("cli-config");
   const std::string broken = dir + "/broken.toml";
@@ -106,7 +217,7 @@ TEST(Cli, HelpSaysAnglesAreDegreesUnlessRad) {
   const RunResult r = run({ARM_ARMCTL_BIN, "--help"}, "help");
   EXPECT_EQ(r.exit_status, 0);
   EXPECT_NE(r.output.find("DEGREES unless --rad"), std::string::npos) << r.output;
-  for (const char* sub : {"move", "move-joints", "ik", "fk", "watch"}) {
+  for (const char* sub : {"move", "move-joints", "ik", "fk", "dynamics", "watch"}) {
     EXPECT_NE(r.output.find(sub), std::string::npos) << sub;
   }
 }

@@ -89,13 +89,13 @@ StepBound stepBound(const arm::joint_state_t& s0) {
   const SystemConfig config = loadConfigFile(ARM_DEFAULT_CONFIG);
   const auto& gains = config.controller.joint_control;
   const double dt = config.loop.period_s();
-  const SeedModel model(config.plant.seed);
+  const SeedModel model(config.dynamics.seed);
   JointState next{toJointVector(s0.position), toJointVector(s0.velocity)};
   model.step(next, toJointVector(s0.torque));
   StepBound out;
   for (int j = 0; j < 3; ++j) {
     const auto i = static_cast<size_t>(j);
-    const double pole = 1.0 - gains.velocity.kp[j] * dt / (model.lumpedMass_kg()[j] * config.plant.seed.link_lengths_m[i]);
+    const double pole = 1.0 - gains.velocity.kp[j] * dt / (model.lumpedMass_kg()[j] * config.dynamics.seed.link_lengths_m[i]);
     const double decay = 1.0 - std::abs(pole) - gains.position_kp[j] * dt;
     EXPECT_GT(decay, 0.3) << "the bound assumes a fast, stable velocity loop, joint " << j + 1;
     const double w0 = s0.velocity[i];

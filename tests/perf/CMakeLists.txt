@@ -9,3 +9,4 @@ arm_add_gtest(arm_perf_integration_tests
   LIBRARIES arm_integration_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 300)
 add_dependencies(arm_perf_integration_tests arm-plant arm-controller armctl)
+target_compile_definitions(arm_zero_allocation_tests PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")

@@ -72,8 +72,8 @@ void sendPoseTarget(LcmBus& bus, const Channels& channels, double x, double y, d
   Publisher<arm::pose_target_t>(bus, channels.pose_target).publish(target);
 }
 
-SystemConfig configOn(int port) {
-  SystemConfig config = parseConfig("", "defaults");
+SystemConfig configOn(int port, const std::string& file = "") {
+  SystemConfig config = file.empty() ? parseConfig("", "defaults") : loadConfigFile(file);
   config.lcm.url = test::privateLcmUrl(port);
   return config;
 }
@@ -83,8 +83,8 @@ SystemConfig configOn(int port) {
 // handler, and both status publications.
 class PlantAndController {
  public:
-  explicit PlantAndController(int port)
-      : config_(configOn(port)),
+  explicit PlantAndController(int port, const std::string& config_file = "")
+      : config_(configOn(port, config_file)),
         channels_(Channels::withPrefix("")),
         bus_(config_.lcm.url),
         plant_(config_, PlantOptions{}, bus_),
@@ -118,8 +118,7 @@ class PlantAndController {
   int64_t ticks_ = 0;
 };
 
-TEST(ZeroAllocation, PlantAndControllerLoopsAllocateNothingOnceWarm) {
-  PlantAndController loop(7890);
+void expectNoAllocationInTheLoops(PlantAndController& loop) {
   for (int i = 0; i < kWarmupTicks; ++i) {
     ASSERT_TRUE(loop.tick()) << "no command answered tick " << i << " of the warm-up";
     // A pose target before the counted ticks: they cover the move (IK every tick), its end and the holding.
@@ -146,6 +145,18 @@ TEST(ZeroAllocation, PlantAndControllerLoopsAllocateNothingOnceWarm) {
   EXPECT_GE(listener.status().handler_count, kWarmupTicks + kCountedTicks);
 }
 
+TEST(ZeroAllocation, PlantAndControllerLoopsAllocateNothingOnceWarm) {
+  PlantAndController loop(7890);
+  expectNoAllocationInTheLoops(loop);
+}
+
+// The physical arm: the rigid-body plant with its delay line, and the computed-torque controller.
+TEST(ZeroAllocation, PhysicalArmLoopsAllocateNothingOnceWarm) {
+  PlantAndController loop(7892, ARM_PHYSICAL_CONFIG);
+  expectNoAllocationInTheLoops(loop);
+}
+
+
 // arm-bridge between the controller (LCM) and the plant's emulated ODrive axes (CAN, through fixed rings), on a
 // clock the test advances by 1 ms a tick: CAN receive and ARM_STATE, the controller's answer, the torque
 // frames, the watchdog tick and the status.
@@ -156,7 +167,7 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
   can::testing::RingCanPair can;
   BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol("odrive"), nullptr);
   DriveEmulator drives(config, can.b);
-  SeedModel model(config.plant.seed);
+  SeedModel model(config.dynamics.seed);
   JointState plant;
   ControllerNode controller(config, bus);
   CommandWatch commands(bus, channels);

@@ -10,4 +10,6 @@ arm_add_gtest(arm_math_tests
     joint_limits_test.cpp
     joint_control_test.cpp
     torque_guard_test.cpp
+    rigid_body_model_test.cpp
+    loop_stability_test.cpp
   LIBRARIES arm::math)

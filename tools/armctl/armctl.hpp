@@ -2,6 +2,7 @@
 // armctl's subcommands. Each returns the process exit status.
 #include <array>
 #include <string>
+#include <vector>
 
 #include "arm_runtime/process_cli.hpp"
 
@@ -17,6 +18,8 @@ struct Options {
   bool rad = false;          // command-line angles in radians instead of degrees
   bool can = false;          // doctor: also check the CAN interface
   std::array<double, 3> values{};
+  std::vector<double> velocity;  // dynamics: joint velocities (deg/s, rad/s with --rad); empty: zero
+  std::vector<double> torque;    // dynamics: joint torques [N m]; empty: zero
   std::string elbow = "default";
   double timeout_s = 30.0;
   int count = 0;             // watch: lines to print, 0 = until Ctrl-C
@@ -29,6 +32,7 @@ struct Options {
 
 int ik(const Options& options);
 int fk(const Options& options);
+int dynamics(const Options& options);  // the config's dynamic model at one state
 int move(const Options& options);
 int moveJoints(const Options& options);
 int watch(const Options& options);

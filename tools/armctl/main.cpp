@@ -41,6 +41,12 @@ int main(int argc, char** argv) {
   auto* fk = addTriple(app, "fk", "Direct kinematics of joint angles (q1 q2 q3): the tool pose and joint positions",
                        o, "Q1", "Q2", "Q3");
   fk->add_flag("--json", o.json, "JSON output (radians)");
+  auto* dynamics = addTriple(app, "dynamics", "The config's dynamic model at joint angles (q1 q2 q3): M(q), "
+                             "C(q, w) w, g(q), friction and the acceleration under --torque", o, "Q1", "Q2", "Q3");
+  dynamics->add_option("--velocity", o.velocity, "Joint velocities W1 W2 W3 (deg/s, rad/s with --rad; default 0)")
+      ->expected(3);
+  dynamics->add_option("--torque", o.torque, "Joint torques T1 T2 T3 in N m (default 0)")->expected(3);
+  dynamics->add_flag("--json", o.json, "JSON output (SI: rad, rad/s, N m)");
 
   auto* watch = app.add_subcommand("watch", "Print live state and status, a line at a time");
   watch->add_option("--count", o.count, "Stop after this many lines (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
@@ -76,6 +82,7 @@ int main(int argc, char** argv) {
     if (*move_joints) return arm::armctl::moveJoints(o);
     if (*ik) return arm::armctl::ik(o);
     if (*fk) return arm::armctl::fk(o);
+    if (*dynamics) return arm::armctl::dynamics(o);
     if (*doctor) return arm::armctl::doctor(o);
     if (*bridge) return arm::armctl::bridge(o);
     if (*log2csv) return arm::armctl::log2csv(o);

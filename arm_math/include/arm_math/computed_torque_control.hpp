@@ -4,9 +4,12 @@
 // the torque from the controller's model of the arm:
 //   w_ref = sat(w_ff + kp (q_ref - q), +-w_max)
 //   a     = a_ff + kv (w_ref - w) + ki integral(w_ref - w)
-//   tau   = sat(M^(q) a + bias^(q, w), +-T_max)
+//   tau   = sat(M^(q) a + c^(q, w) + g^(q) + f^(w_ref), +-T_max)
 // The model cancels inertia, coupling, gravity and friction, so each joint's velocity loop is an
 // integrator whatever its inertia: the gains are bandwidths, the same for a heavy joint and a light one.
+// Friction is compensated at the velocity the loop asks for, not the measured one: a Coulomb term on a
+// noisy measured speed near zero, if the model overestimates it, pushes the joint away from rest and makes
+// it hunt round its hold point.
 #include <memory>
 
 #include "arm_math/dynamics_model.hpp"

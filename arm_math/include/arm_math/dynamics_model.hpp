@@ -26,9 +26,11 @@ class DynamicsModel {
   virtual void substep(JointState& state, const JointVector& torque_Nm) const { step(state, torque_Nm); }
 
   // The model as a controller sees it: torque = massMatrix(q) * acceleration + bias(q, w).
-  // bias holds everything but inertia: Coriolis and centrifugal terms, gravity and friction.
+  // bias holds everything but inertia: Coriolis and centrifugal terms and gravity (motionBias), and friction.
   virtual JointMatrix massMatrix(const JointVector& q) const = 0;
-  virtual JointVector bias(const JointVector& q, const JointVector& w) const = 0;
+  virtual JointVector motionBias(const JointVector& q, const JointVector& w) const = 0;
+  virtual JointVector friction(const JointVector& w) const = 0;
+  JointVector bias(const JointVector& q, const JointVector& w) const { return motionBias(q, w) + friction(w); }
 };
 
 }  // namespace arm

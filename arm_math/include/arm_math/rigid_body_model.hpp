@@ -79,7 +79,8 @@ class RigidBodyModel final : public DynamicsModel {
   int substeps() const override { return substeps_; }
   void substep(JointState& state, const JointVector& torque_Nm) const override;
   JointMatrix massMatrix(const JointVector& q) const override { return dynamics_.massMatrix(q); }
-  JointVector bias(const JointVector& q, const JointVector& w) const override;
+  JointVector motionBias(const JointVector& q, const JointVector& w) const override;
+  JointVector friction(const JointVector& w) const override { return dynamics_.friction(w); }
 
   const RigidBodyDynamics& dynamics() const { return dynamics_; }
 

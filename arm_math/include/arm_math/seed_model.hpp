@@ -26,9 +26,11 @@ class SeedModel final : public DynamicsModel {
 
   const char* name() const override { return "seed"; }
   void step(JointState& state, const JointVector& torque_Nm) const override;
-  // The same equation read as torque = M a + bias: M = diag(M_i L_i), bias = M_i L_i g cos q_i + b L_i^2 w_i.
+  // The same equation read as torque = M a + bias: M = diag(M_i L_i), gravity M_i L_i g cos q_i and the
+  // damping b L_i^2 w_i as friction.
   JointMatrix massMatrix(const JointVector& q) const override;
-  JointVector bias(const JointVector& q, const JointVector& w) const override;
+  JointVector motionBias(const JointVector& q, const JointVector& w) const override;
+  JointVector friction(const JointVector& w) const override;
 
   const JointVector& lumpedMass_kg() const { return lumped_mass_kg_; }
   const SeedModelConfig& config() const { return config_; }
