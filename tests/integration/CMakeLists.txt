@@ -14,6 +14,15 @@ arm_add_gtest(arm_integration_tests
   LABELS integration TIMEOUT 300)
 add_dependencies(arm_integration_tests arm-plant arm-controller armctl)
 
+# The physical arm (config/physical-arm.toml) free-running in real time, and the controller's stability check.
+arm_add_gtest(arm_physical_arm_integration_tests
+  SOURCES physical_arm_test.cpp
+  LIBRARIES arm_integration_support
+  LABELS integration TIMEOUT 600)
+target_compile_definitions(arm_physical_arm_integration_tests PRIVATE
+  ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
+add_dependencies(arm_physical_arm_integration_tests arm-plant arm-controller armctl)
+
 # Fault injection (README, "Safety"): kill, stop and resume, two controllers, garbage floods, a lossy link.
 add_executable(lossy_lcm_proxy lossy_lcm_proxy.cpp)
 target_link_libraries(lossy_lcm_proxy PRIVATE arm::runtime arm_warnings)

@@ -24,21 +24,20 @@ ArmSystem::ArmSystem(const std::string& name, int port)
 }
 
 void ArmSystem::startPlant(bool lockstep, const std::vector<std::string>& extra) {
-  std::vector<std::string> argv{ARM_PLANT_BIN, "--lcm-url", plant_url_.empty() ? url_ : plant_url_, "--config",
-                                ARM_DEFAULT_CONFIG};
+  std::vector<std::string> argv{ARM_PLANT_BIN, "--lcm-url", plant_url_.empty() ? url_ : plant_url_, "--config", config_};
   if (lockstep) argv.emplace_back("--lockstep");
   argv.insert(argv.end(), extra.begin(), extra.end());
   plant_ = std::make_unique<ChildProcess>(argv, dir_ + "/plant.log");
 }
 
 void ArmSystem::startController(const std::vector<std::string>& extra) {
-  std::vector<std::string> argv{ARM_CONTROLLER_BIN, "--lcm-url", url_, "--config", ARM_DEFAULT_CONFIG};
+  std::vector<std::string> argv{ARM_CONTROLLER_BIN, "--lcm-url", url_, "--config", config_};
   argv.insert(argv.end(), extra.begin(), extra.end());
   controller_ = std::make_unique<ChildProcess>(argv, dir_ + "/controller" + std::to_string(++controller_starts_) + ".log");
 }
 
 std::unique_ptr<ChildProcess> ArmSystem::startExtraController(const std::string& log_name) {
-  const std::vector<std::string> argv{ARM_CONTROLLER_BIN, "--lcm-url", url_, "--config", ARM_DEFAULT_CONFIG};
+  const std::vector<std::string> argv{ARM_CONTROLLER_BIN, "--lcm-url", url_, "--config", config_};
   return std::make_unique<ChildProcess>(argv, dir_ + "/" + log_name + ".log");
 }
 

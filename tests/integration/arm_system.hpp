@@ -26,6 +26,9 @@ class ArmSystem {
 
   // The plant joins this URL instead of the test's (a proxy between them, for instance).
   void usePlantUrl(const std::string& url) { plant_url_ = url; }
+  // The processes read this config file instead of config/arm.toml.
+  void useConfig(const std::string& path) { config_ = path; }
+  const std::string& config() const { return config_; }
   void startPlant(bool lockstep, const std::vector<std::string>& extra = {});
   void startController(const std::vector<std::string>& extra = {});
   // One more controller beside controller(), which the test owns: two controllers at once.
@@ -58,6 +61,7 @@ class ArmSystem {
   std::string name_;
   std::string url_;
   std::string plant_url_;
+  std::string config_ = ARM_DEFAULT_CONFIG;
   std::string dir_;
   Channels channels_;
   std::unique_ptr<LcmBus> bus_;

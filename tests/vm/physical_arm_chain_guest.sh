@@ -1,0 +1,99 @@
+#!/bin/sh
+# Runs inside the VM (tools/vm/run-in-vm.sh), where vcan0 is a real SocketCAN bus: the physical arm
+# (config/physical-arm.toml: rigid-body model, computed-torque control, one tick of actuation delay) over
+# arm-controller <-LCM-> arm-bridge --can vcan0 <-CAN-> arm-plant --can vcan0, the emulated drives
+# FREE-RUNNING on their own 1 kHz clock (no --lockstep). Writes its evidence to /out; the host checks it
+# (physical_arm_chain_test.sh).
+set -u
+# On a machine whose kernel has vcan (tools/vcan.sh up), it runs directly: set ARM_CONFIG and ARM_OUT
+# and put the four binaries on PATH (physical_arm_chain_test.sh --direct does that).
+cfg=${ARM_CONFIG:-/etc/arm/physical-arm.toml}
+out=${ARM_OUT:-/out}
+mkdir -p "$out"
+# Free-running: the plant steps on its own timer, whether or not the torques answering its last
+# estimates have come back, as real drives do. Software emulation (no KVM) cannot hold 1 kHz: a late
+# wake-up is counted as an overrun and the plant steps once, so simulated time runs slower than wall
+# time, and a round trip over LCM and CAN spans a varying number of plant ticks. Computed torque is
+# stable with two ticks of delay (controller.worst_case_delay_ticks = 2), which is what this checks;
+# the rate the emulator actually held is measured and written to /out/rate.txt.
+# Slow-emulation watchdogs: software emulation also stalls a process for tens of milliseconds now and
+# then, so the watchdogs get ten times their defaults (which are meant for real hardware), as in
+# can_chain_guest.sh; the controller's state timeout gets 500 ms (ten times its 50 ms), since states
+# come every tick here, not every 20-200 ms as in lockstep.
+slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=500 \
+--set bridge.heartbeat_timeout_ms=1500 --set bridge.command_timeout_ms=200 --set bridge.idle_timeout_ms=1000"
+slow_controller="--set controller.state_timeout_ms=500"
+pids=""
+log() { echo "[guest $(date +%H:%M:%S)] $*"; }
+fail() { log "FAIL: $*"; for f in "$out"/*.log; do echo "--- $f"; tail -n 20 "$f"; done; exit 1; }
+stop_all() { for p in $pids; do kill "$p" 2>/dev/null; done; for p in $pids; do wait "$p" 2>/dev/null; done; pids=""; }
+start() {  # start NAME COMMAND...
+  name=$1; shift
+  "$@" > "$out/$name.log" 2>&1 &
+  pids="$pids $!"
+  eval "pid_$name=$!"
+}
+uptime_s() { cut -d' ' -f1 /proc/uptime; }  # wall time in the guest, 10 ms resolution
+json_int() { sed -n "s/^  \"$1\": \([0-9-]*\),\{0,1\}$/\1/p" "$2"; }  # json_int KEY FILE (top-level keys)
+bridge_state() { armctl --config "$cfg" bridge status --json > "$out/bridge-status.json" 2>/dev/null; \
+                 sed -n 's/^  "state": "\(.*\)",$/\1/p' "$out/bridge-status.json"; }
+wait_bridge() {  # wait_bridge STATE SECONDS
+  i=0
+  while [ "$(bridge_state)" != "$1" ]; do
+    i=$((i + 1)); [ "$i" -gt $(($2 * 2)) ] && fail "bridge not '$1' after $2 s: $(cat "$out/bridge-status.json")"
+    sleep 0.5
+  done
+  cp "$out/bridge-status.json" "$out/bridge-status-$1.json"
+}
+
+log "physical arm, emulated drives free-running: two targets through the whole chain"
+plant_t0=$(uptime_s)
+start plant arm-plant --config "$cfg" $slow --can vcan0
+start bridge arm-bridge --config "$cfg" $slow --can vcan0 --arm
+start controller arm-controller --config "$cfg" $slow_controller
+wait_bridge armed 60
+grep -q "rigid_body" "$out/plant.log" || fail "the plant does not run the rigid-body model: $(cat "$out/plant.log")"
+grep -q "computed_torque" "$out/controller.log" || fail "the controller does not run computed torque"
+armctl --config "$cfg" bridge status --json > "$out/bridge-status-before.json"
+t0=$(uptime_s)
+armctl --config "$cfg" move 0.30 0.10 30 --timeout 300 > "$out/move.log" 2>&1 || fail "move 1: $(cat "$out/move.log")"
+armctl --config "$cfg" watch --count 1 > "$out/watch-1.log" 2>&1
+log "move 1: $(grep '^reached' "$out/move.log" | tail -1)"
+armctl --config "$cfg" move-joints 45 -60 30 --timeout 300 >> "$out/move.log" 2>&1 || \
+  fail "move 2: $(cat "$out/move.log")"
+t1=$(uptime_s)
+armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
+armctl --config "$cfg" watch --count 1 > "$out/watch-2.log" 2>&1
+log "move 2: $(grep '^reached' "$out/move.log" | tail -1)"
+# It holds the target: a few seconds on, the controller still says holding.
+sleep 3
+armctl --config "$cfg" watch --count 1 > "$out/watch-hold.log" 2>&1
+log "3 s later: $(cat "$out/watch-hold.log")"
+
+# Stop the plant first (its exit log has its ticks and overruns), then the rest.
+kill "$pid_plant"; wait "$pid_plant" 2>/dev/null
+plant_t1=$(uptime_s)
+stop_all
+
+# The rate the emulator held: plant ticks (simulation steps) per second of guest wall time over its whole
+# run, its overrun count (1 kHz deadlines it missed), and the ARM_STATE rate the bridge published while
+# the arm moved (one per round of encoder estimates, i.e. per plant tick).
+ticks=$(sed -n 's/.*stopping after \([0-9]*\) ticks, \([0-9]*\) overruns.*/\1/p' "$out/plant.log")
+overruns=$(sed -n 's/.*stopping after \([0-9]*\) ticks, \([0-9]*\) overruns.*/\2/p' "$out/plant.log")
+[ -n "$ticks" ] || fail "no tick count in the plant's log"
+s0=$(json_int states_published "$out/bridge-status-before.json")
+s1=$(json_int states_published "$out/bridge-status-after.json")
+awk -v ticks="$ticks" -v overruns="$overruns" -v pt0="$plant_t0" -v pt1="$plant_t1" \
+    -v s0="$s0" -v s1="$s1" -v t0="$t0" -v t1="$t1" 'BEGIN {
+  pw = pt1 - pt0; mw = t1 - t0
+  printf "plant_ticks %d\nplant_overruns %d\nplant_wall_s %.2f\n", ticks, overruns, pw
+  printf "plant_rate_hz %.0f\n", ticks / pw
+  printf "plant_deadlines_kept %.3f\n", ticks / (ticks + overruns)
+  printf "moving_wall_s %.2f\nbridge_states_while_moving %d\n", mw, s1 - s0
+  printf "bridge_state_rate_hz %.0f\n", (s1 - s0) / mw
+}' > "$out/rate.txt"
+grep "round trip\|jitter\|state to command" "$out/plant.log" "$out/bridge.log" "$out/controller.log" \
+  > "$out/latency.txt" 2>/dev/null
+log "rate: $(tr '\n' ' ' < "$out/rate.txt")"
+log "done"
+exit 0
