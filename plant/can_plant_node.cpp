@@ -107,7 +107,7 @@ int CanPlantNode::run(int stop_fd) {
   PeriodicTimer tick_timer(static_cast<int64_t>(std::llround(config_.loop.period_s() * 1e9)), &tick_jitter_);
   PeriodicTimer status_timer(static_cast<int64_t>(std::llround(1e9 / config_.plant.status_rate_hz)));
   start_ns_ = monotonicNs();
-  spdlog::info("arm-plant: model {}, {} Hz, emulating ODrive axes (nodes {}, {}, {}) on {}", arm_.modelName(),
+  spdlog::info("arm-plant: {}, {} Hz, emulating ODrive axes (nodes {}, {}, {}) on {}", arm_.describe(),
                config_.loop.rate_hz, config_.can.node_ids[0], config_.can.node_ids[1], config_.can.node_ids[2],
                config_.can.interface);
   pollfd fds[4] = {{stop_fd, POLLIN, 0}, {can_.fd(), POLLIN, 0}, {tick_timer.fd(), POLLIN, 0},

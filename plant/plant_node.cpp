@@ -210,7 +210,7 @@ int PlantNode::run(int stop_fd) {
   PeriodicTimer tick_timer(period_ns, &tick_jitter_);
   PeriodicTimer status_timer(static_cast<int64_t>(std::llround(1e9 / config_.plant.status_rate_hz)));
   start_utime_ = wallUtime();
-  spdlog::info("arm-plant: model {}, {} Hz{}, publishing {} and listening on {}", arm_.modelName(), config_.loop.rate_hz,
+  spdlog::info("arm-plant: {}, {} Hz{}, publishing {} and listening on {}", arm_.describe(), config_.loop.rate_hz,
                options_.lockstep ? ", lockstep" : "", channels_.state, channels_.command);
   publishState();
   publishStatus();

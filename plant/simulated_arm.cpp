@@ -1,6 +1,7 @@
 #include "simulated_arm.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace arm {
@@ -24,6 +25,19 @@ SimulatedArm::SimulatedArm(const SystemConfig& config)
   if (deviations_.encoder_counts_per_turn > 0) encoder_step_rad_ = kTwoPi / deviations_.encoder_counts_per_turn;
   truth_.position_rad = config.plant.initial_position_rad;
   measure();
+}
+
+std::string SimulatedArm::describe() const {
+  std::string text = std::string("model ") + model_->name();
+  if (model_->substeps() > 1) text += " (" + std::to_string(model_->substeps()) + " RK4 substeps a tick)";
+  const PlantDeviations& d = deviations_;
+  char part[160];
+  std::snprintf(part, sizeof part, ", payload %g kg, actuation delay %g us, encoder %s, noise %g rad / %g rad/s",
+                d.payload_kg, d.actuation_delay_us,
+                d.encoder_counts_per_turn > 0 ? (std::to_string(d.encoder_counts_per_turn) + " counts/turn").c_str()
+                                              : "exact",
+                d.position_noise_rad, d.velocity_noise_rad_s);
+  return text + part;
 }
 
 void SimulatedArm::command(const JointVector& torque_Nm, int64_t answered_tick) {

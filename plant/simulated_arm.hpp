@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <string>
 
 #include "arm_math/dynamics_model.hpp"
 #include "arm_runtime/config.hpp"
@@ -18,6 +19,8 @@ class SimulatedArm {
   explicit SimulatedArm(const SystemConfig& config);
 
   const char* modelName() const { return model_->name(); }
+  // The model and its deviations in words, for the start-up log: "rigid_body, actuation delay 1000 us, ...".
+  std::string describe() const;
   const DynamicsModel& model() const { return *model_; }
 
   // A torque command answering the state of tick `answered_tick`. It acts from answered_tick T + delay,

@@ -48,8 +48,25 @@ RigidBodyDynamics::RigidBodyDynamics(const RigidBodyParams& params) : params_(pa
   k3_ = m3 * r3;
 }
 
-JointMatrix RigidBodyDynamics::massMatrix(const JointVector& q) const {
-  const double c2 = std::cos(q[1]), c3 = std::cos(q[2]), c23 = std::cos(q[1] + q[2]);
+RigidBodyDynamics::Trig::Trig(const JointVector& q) {
+  s1 = std::sin(q[0]);
+  c1 = std::cos(q[0]);
+  s2 = std::sin(q[1]);
+  c2 = std::cos(q[1]);
+  s3 = std::sin(q[2]);
+  c3 = std::cos(q[2]);
+  c23 = c2 * c3 - s2 * s3;
+  s23 = s2 * c3 + c2 * s3;
+  c12 = c1 * c2 - s1 * s2;
+  s12 = s1 * c2 + c1 * s2;
+  c123 = c12 * c3 - s12 * s3;
+  s123 = s12 * c3 + c12 * s3;
+}
+
+JointMatrix RigidBodyDynamics::massMatrix(const JointVector& q) const { return massMatrix(Trig(q)); }
+
+JointMatrix RigidBodyDynamics::massMatrix(const Trig& t) const {
+  const double c2 = t.c2, c3 = t.c3, c23 = t.c23;
   const JointVector& armature = params_.armature_kg_m2;
   JointMatrix m;
   m(0, 0) = a1_ + armature[0] + 2.0 * (b12_ * c2 + b13_ * c23 + b23_ * c3);
@@ -97,8 +114,12 @@ JointMatrix RigidBodyDynamics::coriolisMatrix(const JointVector& q, const JointV
 }
 
 JointVector RigidBodyDynamics::coriolis(const JointVector& q, const JointVector& w) const {
+  return coriolis(Trig(q), w);
+}
+
+JointVector RigidBodyDynamics::coriolis(const Trig& t, const JointVector& w) const {
   // The closed form of C(q, w) w for this chain: only products of speeds with the sines of q2, q3, q2 + q3.
-  const double s2 = std::sin(q[1]), s3 = std::sin(q[2]), s23 = std::sin(q[1] + q[2]);
+  const double s2 = t.s2, s3 = t.s3, s23 = t.s23;
   const double w1 = w[0], w12 = w[0] + w[1], w123 = w[0] + w[1] + w[2];
   const double h12 = b12_ * s2, h13 = b13_ * s23, h23 = b23_ * s3;
   // Each term is a centripetal force of an outer body felt at an inner joint, or the reverse.
@@ -107,10 +128,11 @@ JointVector RigidBodyDynamics::coriolis(const JointVector& q, const JointVector&
           h13 * w1 * w1 + h23 * w12 * w12};
 }
 
-JointVector RigidBodyDynamics::gravity(const JointVector& q) const {
-  const double c1 = std::cos(q[0]), c12 = std::cos(q[0] + q[1]), c123 = std::cos(q[0] + q[1] + q[2]);
+JointVector RigidBodyDynamics::gravity(const JointVector& q) const { return gravity(Trig(q)); }
+
+JointVector RigidBodyDynamics::gravity(const Trig& t) const {
   const double g = params_.gravity_m_s2;
-  return {g * (k1_ * c1 + k2_ * c12 + k3_ * c123), g * (k2_ * c12 + k3_ * c123), g * k3_ * c123};
+  return {g * (k1_ * t.c1 + k2_ * t.c12 + k3_ * t.c123), g * (k2_ * t.c12 + k3_ * t.c123), g * k3_ * t.c123};
 }
 
 JointVector RigidBodyDynamics::friction(const JointVector& w) const {
@@ -124,12 +146,14 @@ JointVector RigidBodyDynamics::friction(const JointVector& w) const {
 
 JointVector RigidBodyDynamics::forwardDynamics(const JointVector& q, const JointVector& w,
                                                const JointVector& torque_Nm) const {
-  return massMatrix(q).llt().solve(torque_Nm - coriolis(q, w) - gravity(q) - friction(w));
+  const Trig t(q);
+  return massMatrix(t).llt().solve(torque_Nm - coriolis(t, w) - gravity(t) - friction(w));
 }
 
 JointVector RigidBodyDynamics::inverseDynamics(const JointVector& q, const JointVector& w,
                                                const JointVector& acceleration) const {
-  return massMatrix(q) * acceleration + coriolis(q, w) + gravity(q) + friction(w);
+  const Trig t(q);
+  return massMatrix(t) * acceleration + coriolis(t, w) + gravity(t) + friction(w);
 }
 
 double RigidBodyDynamics::kineticEnergy(const JointVector& q, const JointVector& w) const {

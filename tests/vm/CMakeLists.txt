@@ -49,3 +49,10 @@ set_tests_properties(vm.can_chain PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
 add_test(NAME vm.can_faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_faults_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(vm.can_faults PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
   ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
+
+# The physical arm (config/physical-arm.toml: rigid-body model, computed torque, one tick of actuation delay)
+# over a real vcan0 with the emulated drives free-running, not in lockstep: two moves reach and hold, and the
+# loop rate the emulator held is printed (physical_arm_chain_test.sh). About 2 to 4 minutes under emulation.
+add_test(NAME vm.physical_arm_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/physical_arm_chain_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(vm.physical_arm_chain PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
+  ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")

@@ -25,7 +25,7 @@ slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=5
 slow_controller="--set controller.state_timeout_ms=500"
 pids=""
 log() { echo "[guest $(date +%H:%M:%S)] $*"; }
-fail() { log "FAIL: $*"; for f in "$out"/*.log; do echo "--- $f"; tail -n 20 "$f"; done; exit 1; }
+fail() { log "FAIL: $*"; measure; for f in "$out"/*.log; do echo "--- $f"; tail -n 20 "$f"; done; exit 1; }
 stop_all() { for p in $pids; do kill "$p" 2>/dev/null; done; for p in $pids; do wait "$p" 2>/dev/null; done; pids=""; }
 start() {  # start NAME COMMAND...
   name=$1; shift
@@ -35,6 +35,37 @@ start() {  # start NAME COMMAND...
 }
 uptime_s() { cut -d' ' -f1 /proc/uptime; }  # wall time in the guest, 10 ms resolution
 json_int() { sed -n "s/^  \"$1\": \([0-9-]*\),\{0,1\}$/\1/p" "$2"; }  # json_int KEY FILE (top-level keys)
+measured=0
+measure() {  # stops every process and writes the rate the emulator held to $out/rate.txt (also on failure)
+  [ "$measured" = 0 ] || return 0
+  measured=1
+  [ -n "${t1:-}" ] || { t1=$(uptime_s); armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"; }
+  # Stop the plant first (its exit log has its ticks and overruns), then the rest.
+  kill "$pid_plant"; wait "$pid_plant" 2>/dev/null
+  plant_t1=$(uptime_s)
+  stop_all
+
+  # The rate the emulator held: plant ticks (simulation steps) per second of guest wall time over its whole
+  # run, its overrun count (1 kHz deadlines it missed), and the ARM_STATE rate the bridge published while
+  # the arm moved (one per round of encoder estimates, i.e. per plant tick).
+  ticks=$(sed -n 's/.*stopping after \([0-9]*\) ticks, \([0-9]*\) overruns.*/\1/p' "$out/plant.log")
+  overruns=$(sed -n 's/.*stopping after \([0-9]*\) ticks, \([0-9]*\) overruns.*/\2/p' "$out/plant.log")
+  [ -n "$ticks" ] || fail "no tick count in the plant's log"
+  s0=$(json_int states_published "$out/bridge-status-before.json")
+  s1=$(json_int states_published "$out/bridge-status-after.json")
+  awk -v ticks="$ticks" -v overruns="$overruns" -v pt0="$plant_t0" -v pt1="$plant_t1" \
+      -v s0="$s0" -v s1="$s1" -v t0="$t0" -v t1="$t1" 'BEGIN {
+    pw = pt1 - pt0; mw = t1 - t0
+    printf "plant_ticks %d\nplant_overruns %d\nplant_wall_s %.2f\n", ticks, overruns, pw
+    printf "plant_rate_hz %.0f\n", ticks / pw
+    printf "plant_deadlines_kept %.3f\n", ticks / (ticks + overruns)
+    printf "moving_wall_s %.2f\nbridge_states_while_moving %d\n", mw, s1 - s0
+    printf "bridge_state_rate_hz %.0f\n", (s1 - s0) / mw
+  }' > "$out/rate.txt"
+  grep "stopping\|round trip\|jitter\|state to command" "$out/plant.log" "$out/bridge.log" "$out/controller.log" \
+    > "$out/latency.txt" 2>/dev/null
+  log "rate: $(tr '\n' ' ' < "$out/rate.txt")"
+}
 bridge_state() { armctl --config "$cfg" bridge status --json > "$out/bridge-status.json" 2>/dev/null; \
                  sed -n 's/^  "state": "\(.*\)",$/\1/p' "$out/bridge-status.json"; }
 wait_bridge() {  # wait_bridge STATE SECONDS
@@ -56,10 +87,10 @@ grep -q "rigid_body" "$out/plant.log" || fail "the plant does not run the rigid-
 grep -q "computed_torque" "$out/controller.log" || fail "the controller does not run computed torque"
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-before.json"
 t0=$(uptime_s)
-armctl --config "$cfg" move 0.30 0.10 30 --timeout 300 > "$out/move.log" 2>&1 || fail "move 1: $(cat "$out/move.log")"
+armctl --config "$cfg" move 0.30 0.10 30 --timeout 150 > "$out/move.log" 2>&1 || fail "move 1: $(cat "$out/move.log")"
 armctl --config "$cfg" watch --count 1 > "$out/watch-1.log" 2>&1
 log "move 1: $(grep '^reached' "$out/move.log" | tail -1)"
-armctl --config "$cfg" move-joints 45 -60 30 --timeout 300 >> "$out/move.log" 2>&1 || \
+armctl --config "$cfg" move-joints 45 -60 30 --timeout 150 >> "$out/move.log" 2>&1 || \
   fail "move 2: $(cat "$out/move.log")"
 t1=$(uptime_s)
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
@@ -70,30 +101,6 @@ sleep 3
 armctl --config "$cfg" watch --count 1 > "$out/watch-hold.log" 2>&1
 log "3 s later: $(cat "$out/watch-hold.log")"
 
-# Stop the plant first (its exit log has its ticks and overruns), then the rest.
-kill "$pid_plant"; wait "$pid_plant" 2>/dev/null
-plant_t1=$(uptime_s)
-stop_all
-
-# The rate the emulator held: plant ticks (simulation steps) per second of guest wall time over its whole
-# run, its overrun count (1 kHz deadlines it missed), and the ARM_STATE rate the bridge published while
-# the arm moved (one per round of encoder estimates, i.e. per plant tick).
-ticks=$(sed -n 's/.*stopping after \([0-9]*\) ticks, \([0-9]*\) overruns.*/\1/p' "$out/plant.log")
-overruns=$(sed -n 's/.*stopping after \([0-9]*\) ticks, \([0-9]*\) overruns.*/\2/p' "$out/plant.log")
-[ -n "$ticks" ] || fail "no tick count in the plant's log"
-s0=$(json_int states_published "$out/bridge-status-before.json")
-s1=$(json_int states_published "$out/bridge-status-after.json")
-awk -v ticks="$ticks" -v overruns="$overruns" -v pt0="$plant_t0" -v pt1="$plant_t1" \
-    -v s0="$s0" -v s1="$s1" -v t0="$t0" -v t1="$t1" 'BEGIN {
-  pw = pt1 - pt0; mw = t1 - t0
-  printf "plant_ticks %d\nplant_overruns %d\nplant_wall_s %.2f\n", ticks, overruns, pw
-  printf "plant_rate_hz %.0f\n", ticks / pw
-  printf "plant_deadlines_kept %.3f\n", ticks / (ticks + overruns)
-  printf "moving_wall_s %.2f\nbridge_states_while_moving %d\n", mw, s1 - s0
-  printf "bridge_state_rate_hz %.0f\n", (s1 - s0) / mw
-}' > "$out/rate.txt"
-grep "round trip\|jitter\|state to command" "$out/plant.log" "$out/bridge.log" "$out/controller.log" \
-  > "$out/latency.txt" 2>/dev/null
-log "rate: $(tr '\n' ' ' < "$out/rate.txt")"
+measure
 log "done"
 exit 0

@@ -58,6 +58,17 @@ class RigidBodyDynamics {
   const RigidBodyParams& params() const { return params_; }
 
  private:
+  // The sines and cosines every term needs, from three sincos and the angle-sum identities: computed once
+  // per evaluation, they are most of what forward dynamics costs.
+  struct Trig {
+    double c1, s1, c12, s12, c123, s123;  // absolute link angles
+    double c2, s2, c3, s3, c23, s23;      // relative ones
+    explicit Trig(const JointVector& q);
+  };
+  JointMatrix massMatrix(const Trig& t) const;
+  JointVector coriolis(const Trig& t, const JointVector& w) const;
+  JointVector gravity(const Trig& t) const;
+
   RigidBodyParams params_;
   // M11 = a1 + 2 b12 c2 + 2 b13 c23 + 2 b23 c3, M12 = a2 + b12 c2 + b13 c23 + 2 b23 c3, and so on.
   double a1_ = 0.0, a2_ = 0.0, a3_ = 0.0;
