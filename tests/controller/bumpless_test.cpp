@@ -133,5 +133,57 @@ TEST(Bumpless, AFaultKeepsTheTargetAndResumesItFromTheMeasuredPose) {
   EXPECT_NEAR(sim.pose().y, kTarget.y, 1e-3);
 }
 
+// Computed torque on the rigid body, with a tick of actuation delay (config/physical-arm.toml's arm): the
+// restart is as bumpless, the integrators taking the share of the torque that the model does not explain.
+SystemConfig physicalArm() {
+  return parseConfig("", "physical", {"dynamics.model = \"rigid_body\"", "controller.law = \"computed_torque\"",
+                                      "plant.actuation_delay_us = 1000.0"});
+}
+
+TEST(Bumpless, ComputedTorqueRestartedMidMoveStartsWithTheAppliedTorqueAndBrakesSmoothly) {
+  const SystemConfig config = physicalArm();
+  Sim sim(config);
+  sim.run(0.05);
+  ASSERT_TRUE(sim.controller().setPoseTarget(kTarget, ElbowChoice::Default, 3).accepted);
+  sim.run(0.8);
+  ASSERT_EQ(sim.controller().mode(), ControllerMode::Moving);
+  const JointVector w_at_restart = sim.w();
+  ASSERT_GT(w_at_restart.cwiseAbs().maxCoeff(), 0.2);
+  const JointVector before = sim.applied();
+  const JointVector q_at_restart = sim.q();
+
+  sim.restartController();
+  sim.step();
+  EXPECT_LT((sim.lastCommand() - before).cwiseAbs().maxCoeff(), 1e-12) << "first torque = the torque applied";
+  // The velocity reference starts at the measured velocity; the position loop then changes the wanted
+  // acceleration by kv kp |w| dT a tick, and the torque by at most the mass matrix's row sum times that.
+  const auto model = makeDynamicsModel(config.dynamics);
+  const JointMatrix mass = model->massMatrix(sim.q());
+  const ComputedTorqueConfig& ct = config.controller.computed_torque;
+  const double bound = 2.0 * mass.cwiseAbs().rowwise().sum().maxCoeff() * ct.velocityGain().maxCoeff() *
+                       ct.positionGain().maxCoeff() * w_at_restart.cwiseAbs().maxCoeff() * config.loop.period_s();
+  const double step = largestStep(sim, sim.lastCommand(), 50);
+  EXPECT_LT(step, bound) << "N m per tick";
+  sim.run(1.5);
+  EXPECT_LT(sim.w().cwiseAbs().maxCoeff(), 0.01) << "the arm comes to rest";
+  EXPECT_LT((sim.q() - q_at_restart).cwiseAbs().maxCoeff(), 0.2) << "near where it was";
+  EXPECT_EQ(sim.controller().targetKind(), TargetKind::None);
+}
+
+TEST(Bumpless, ComputedTorqueNotFollowedTracksAndCatchesTheFallingArm) {
+  const SystemConfig config = physicalArm();
+  Sim sim(config);
+  sim.run(1.0);
+  sim.setFollowed(false);
+  sim.run(0.2);
+  EXPECT_EQ(sim.lastCommand(), JointVector::Zero()) << "the command tracks the applied torque";
+  sim.setFollowed(true);
+  sim.step();
+  EXPECT_LT(sim.lastCommand().cwiseAbs().maxCoeff(), config.controller.joint_control.velocity.torque_max_Nm.minCoeff())
+      << "no wind-up: not on the limit";
+  sim.run(3.0);
+  EXPECT_LT(sim.w().cwiseAbs().maxCoeff(), 0.01) << "it catches the arm and holds it";
+}
+
 }  // namespace
 }  // namespace arm
