@@ -5,7 +5,8 @@
 # pose), prints progress and a summary, and stops everything it started, also on Ctrl-C. lcm-logger
 # records the whole run; at the end armctl draws it (run.png) and exports it (run.csv).
 #
-#   tools/demo.sh [--lcm-url URL] [--config FILE]
+#   tools/demo.sh [--lcm-url URL] [--config FILE] [--bin BUILD_DIR]
+# --bin runs the binaries of an existing build (tests do) instead of installing and building first.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 # shellcheck source=tools/deps.sh
@@ -13,21 +14,25 @@ source "$root/tools/deps.sh"
 
 config="$root/config/arm.toml"
 lcm_args=()
+bin=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --lcm-url) lcm_args=(--lcm-url "$2"); shift 2 ;;
     --config) config=$2; shift 2 ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    --bin) bin=$(cd "$2" && pwd); shift 2 ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     *) echo "demo.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
 
-arm_install_deps
-echo "== building into build/"
-arm_build "$root" arm-plant arm-controller armctl >/dev/null
-
-bin="$root/build"
-run_dir="$root/build/demo-$(date +%Y%m%d-%H%M%S)"
+start=$SECONDS
+if [ -z "$bin" ]; then
+  arm_install_deps
+  echo "== building arm-plant, arm-controller and armctl into build/"
+  arm_build "$root" arm-plant arm-controller armctl
+  bin="$root/build"
+fi
+run_dir="$bin/demo-$(date +%Y%m%d-%H%M%S)"
 mkdir -p "$run_dir"
 common=(--config "$config" "${lcm_args[@]}")
 pids=()
@@ -36,6 +41,7 @@ cleanup() {
   for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
   for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
   echo "== stopped arm-plant, arm-controller and lcm-logger; their logs are in ${run_dir#"$root"/}/"
+  echo "== the demo took $((SECONDS - start)) s"
 }
 trap cleanup EXIT
 trap 'echo; echo "== interrupted"; exit 130' INT TERM
@@ -64,9 +70,11 @@ step() {  # step "description" expected(reached|rejected) armctl-args...
   shift 2
   echo
   echo "== $what"
-  local start end status=0 out
+  local start end status=0 out log="$run_dir/step-$((${#summary[@]} + 1)).log"
   start=$(date +%s.%N)
-  out=$("${armctl[@]}" "$@" --timeout 60 | tee /dev/stderr) || status=$?
+  # tee writes to the inherited stdout: a copy to /dev/stderr would reopen (and truncate) a log file.
+  "${armctl[@]}" "$@" --timeout 60 | tee "$log" || status=$?
+  out=$(cat "$log")
   end=$(date +%s.%N)
   local result
   case $status in 0) result=reached ;; 1) result=rejected ;; *) result="timeout/error ($status)" ;; esac

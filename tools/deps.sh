@@ -17,6 +17,7 @@ ARM_PACKAGES=(
   iproute2                                            # ip: armctl doctor's CAN check, the network-namespace tests
   systemd                                             # systemd-analyze verify checks deploy/systemd
   clang libclang-rt-14-dev                            # tools/fuzz.sh: libFuzzer with ASan and UBSan
+  ccache                                              # rebuilds, and the same sources in test/demo/CI, from cache
 )
 
 arm_missing_packages() {
@@ -28,7 +29,7 @@ arm_missing_packages() {
 }
 
 arm_install_deps() {
-  local missing
+  local missing start=$SECONDS
   missing=$(arm_missing_packages)
   [ -z "$missing" ] && return 0
   echo "lcm-arm: installing Debian packages: $missing"
@@ -42,15 +43,60 @@ arm_install_deps() {
   $sudo apt-get update -qq
   # shellcheck disable=SC2086
   $sudo apt-get install -y -qq --no-install-recommends $missing
+  echo "lcm-arm: packages installed in $((SECONDS - start)) s"
+}
+
+# cmake arguments every build shares: ccache as the compiler launcher when it is installed.
+arm_cmake_launcher() {
+  if command -v ccache >/dev/null; then echo "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"; fi
+}
+
+# arm_progress LOG: reads a build's output, keeps all of it in LOG, and prints a line per target built
+# ("[ 42%] arm-plant"), so that a long first build shows where it is; an up-to-date build prints nothing.
+arm_progress() {
+  local log=$1
+  tee -a "$log" | awk '
+    /^\[ *[0-9]+%\] Built target / { pct = $0; sub(/\].*/, "]", pct); if (work) print "  " pct " " $NF; work = 0; fflush() }
+    /^\[ *[0-9]+%\] (Building|Linking|Generating)/ { work = 1 }'
+}
+
+# arm_cmake_build BUILD_DIR LABEL CMAKE_ARGS... -- [TARGET...]: configure and build, each phase with its time,
+# the build's progress by target, and on a failure the end of the log with its path. Quiet when up to date.
+arm_cmake_build() {
+  local build=$1 label=$2
+  shift 2
+  local args=()
+  while [ $# -gt 0 ] && [ "$1" != "--" ]; do args+=("$1"); shift; done
+  [ $# -gt 0 ] && shift
+  local targets=()
+  [ $# -gt 0 ] && targets=(--target "$@")
+  mkdir -p "$build"
+  local log="$build/build.log" start=$SECONDS status=0
+  : >"$log"
+  # shellcheck disable=SC2046
+  cmake "${args[@]}" -B "$build" $(arm_cmake_launcher) >>"$log" 2>&1 || status=$?
+  if [ "$status" -ne 0 ]; then
+    echo "lcm-arm: configuring $label failed; the end of $log:" >&2
+    tail -n 30 "$log" >&2
+    return "$status"
+  fi
+  local configured=$((SECONDS - start))
+  # pipefail: the pipeline fails with cmake's status, the filter's being 0.
+  if cmake --build "$build" -j "$(nproc)" "${targets[@]}" 2>&1 | arm_progress "$log"; then status=0; else status=$?; fi
+  if [ "$status" -ne 0 ]; then
+    echo "lcm-arm: building $label failed; the end of $log:" >&2
+    grep -E -m 20 'error|Error' "$log" >&2 || true
+    tail -n 30 "$log" >&2
+    return "$status"
+  fi
+  local built=$((SECONDS - start - configured))
+  if [ "$built" -gt 2 ]; then echo "lcm-arm: $label configured in $configured s, built in $built s (log: $log)"; fi
 }
 
 arm_build() {  # arm_build ROOT [TARGET...]: configure and build into ROOT/build
   local root=$1
   shift
-  local targets=()
-  [ $# -gt 0 ] && targets=(--target "$@")
-  cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-  cmake --build "$root/build" -j "$(nproc)" "${targets[@]}"
+  arm_cmake_build "$root/build" "build/" -S "$root" -DCMAKE_BUILD_TYPE=RelWithDebInfo -- "$@"
 }
 
 if [ "${BASH_SOURCE[0]}" = "$0" ]; then

@@ -15,8 +15,8 @@ seconds=${ARM_FUZZ_SECONDS:-60}
 jobs=${ARM_FUZZ_JOBS:-2}
 build="$root/build-fuzz"
 corpus="$root/tests/fuzz/corpus"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DARM_FUZZ=ON >/dev/null
-cmake --build "$build" -j "$(nproc)" --target fuzz_targets
+arm_cmake_build "$build" "build-fuzz/" -S "$root" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  -DARM_FUZZ=ON -- fuzz_targets
 
 if [ $# -gt 0 ]; then
   targets=("$@")

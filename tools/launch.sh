@@ -129,7 +129,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   # shellcheck source=tools/deps.sh
   source "$root/tools/deps.sh"
   arm_install_deps
-  arm_build "$root" "${missing[@]}" >/dev/null
+  arm_build "$root" "${missing[@]}"
 fi
 
 width=6  # "launch"

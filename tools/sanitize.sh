@@ -11,9 +11,8 @@ arm_install_deps
 
 build="$root/build-asan"
 # -O1 without debug info: the sanitizers need no more, and the build is most of this script's time.
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DARM_SANITIZE=ON \
-  -DBUILD_BENCHMARKS=OFF >/dev/null
-cmake --build "$build" -j "$(nproc)"
+arm_cmake_build "$build" "build-asan/" -S "$root" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DARM_SANITIZE=ON \
+  -DBUILD_BENCHMARKS=OFF
 export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 cd "$build"

@@ -19,3 +19,7 @@ set_tests_properties(ops.multihost PROPERTIES LABELS ops TIMEOUT 300 SKIP_RETURN
 add_test(NAME ops.systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh
   ${PROJECT_SOURCE_DIR}/deploy/systemd ${CMAKE_BINARY_DIR})
 set_tests_properties(ops.systemd_units PROPERTIES LABELS ops TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# tools/demo.sh redirected to a file keeps the whole run (README, "Quick start").
+add_test(NAME ops.demo_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_output_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(ops.demo_output PROPERTIES LABELS ops TIMEOUT 300)

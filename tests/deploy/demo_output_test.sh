@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# tools/demo.sh with its output redirected to a file, as people run it in CI or under nohup: the file holds
+# the whole run (every step's progress, its outcome and the summary), not only what was written last.
+#   demo_output_test.sh BUILD_DIR
+set -euo pipefail
+build=$(cd "$1" && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
+fail() { echo "FAIL: $*"; [ -f "${log:-}" ] && { echo "--- $log:"; cat "$log"; }; exit 1; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+log="$work/demo.log"
+port=$((7887 + ${ARM_TEST_PORT_OFFSET:-0}))
+
+bash "$root/tools/demo.sh" --bin "$build" --lcm-url "udpm://239.255.76.67:$port?ttl=0" >"$log" 2>&1 </dev/null ||
+  fail "the demo exited with $?"
+
+# Every step's header, its progress and how it ended, in the order the demo runs them.
+for header in "pose (0.30, 0.10) m, 30 deg, through IK" "pose (0.15, 0.25) m, 90 deg, through IK" \
+              "pose (0.45, 0.00) m: beyond the reach" "joints (45, -60, 30) deg" \
+              "pose (0.25, -0.15) m, -45 deg, elbow down" "pose (0.35, 0.05) m, 0 deg, nearest elbow"; do
+  grep -qxF "== $header" "$log" || fail "no header '== $header'"
+done
+[ "$(grep -c '^accepted: ' "$log")" -eq 5 ] || fail "expected 5 'accepted:' lines, one per reachable step"
+[ "$(grep -c '^reached: ' "$log")" -eq 5 ] || fail "expected 5 'reached:' lines"
+[ "$(grep -c '^rejected: ' "$log")" -eq 1 ] || fail "expected 1 'rejected:' line"
+[ "$(grep -c '^moving: ' "$log")" -ge 5 ] || fail "the progress lines are missing"
+grep -q '^== summary$' "$log" || fail "no summary"
+[ "$(grep -cE '  ok  ' "$log")" -eq 6 ] || fail "expected six steps 'ok' in the summary"
+# The order survives too: the first step's outcome comes before the second step's header.
+first=$(grep -n '^reached: ' "$log" | head -1 | cut -d: -f1)
+second=$(grep -nxF '== pose (0.15, 0.25) m, 90 deg, through IK' "$log" | cut -d: -f1)
+[ "$first" -lt "$second" ] || fail "the first step's outcome is not before the second step"
+grep -q '^== the demo took [0-9]* s$' "$log" || fail "no closing line"
+echo "PASS: $(wc -l <"$log") lines, every step with its progress and outcome"
