@@ -90,7 +90,7 @@ arm_cmake_build() {
     return "$status"
   fi
   local built=$((SECONDS - start - configured))
-  if [ "$built" -gt 2 ]; then echo "lcm-arm: $label configured in $configured s, built in $built s (log: $log)"; fi
+  if [ "$built" -gt 10 ]; then echo "lcm-arm: $label configured in $configured s, built in $built s (log: $log)"; fi
 }
 
 arm_build() {  # arm_build ROOT [TARGET...]: configure and build into ROOT/build

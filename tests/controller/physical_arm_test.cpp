@@ -57,6 +57,13 @@ SystemConfig physicalConfig(DynamicsModelKind model, double delay_us) {
   SystemConfig c = loadConfigFile(ARM_PHYSICAL_CONFIG);
   c.dynamics.model = model;
   c.plant.deviations.actuation_delay_us = delay_us;
+  if (model == DynamicsModelKind::Seed) {
+    // The lecture's model gets the lecture's 20 N m actuators: physical-arm.toml sizes them to the rigid
+    // body, whose joint 3 moves 50 times less inertia than the seed model's M L.
+    const SystemConfig lecture = parseConfig("", "defaults");
+    c.plant.torque_limit_Nm = lecture.plant.torque_limit_Nm;
+    c.controller.joint_control.velocity.torque_max_Nm = lecture.controller.joint_control.velocity.torque_max_Nm;
+  }
   return c;
 }
 

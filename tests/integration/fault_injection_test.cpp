@@ -359,7 +359,9 @@ void runTwoControllers(bool lockstep, int port) {
   // Meanwhile the brakes held the arm: every state the plant published in conflict is still, with no
   // torque and no command applied. The plant publishes its status at once when the link changes, on the
   // socket it publishes its states on, so the recorder sees both in the order they were sent.
-  std::string link = "conflict";
+  // Only states after the first plant status in the recording count: the recorder may still take in states
+  // that were on their way before the conflict began.
+  std::string link = "unknown";
   std::optional<arm::joint_state_t> reference;
   int braked = 0;
   for (const auto& e : recorder.entries()) {

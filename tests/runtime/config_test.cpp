@@ -289,11 +289,16 @@ TEST(ConfigDefaults, PhysicalArmFileParses) {
     EXPECT_DOUBLE_EQ(d.rigid_body.viscous_Nm_s_rad[i], d.seed.damping * length * length) << "joint " << i + 1;
   }
   EXPECT_EQ(d.rigid_body.coulomb_Nm, JointVector(0.02, 0.02, 0.0005));
+  // Actuators sized to the arm, the same in the plant, the bridge and the controller.
+  EXPECT_EQ(c.plant.torque_limit_Nm, JointVector(10.0, 5.0, 0.5));
+  EXPECT_EQ(c.can.torque_limits_Nm, c.plant.torque_limit_Nm);
+  EXPECT_EQ(c.controller.joint_control.velocity.torque_max_Nm, c.plant.torque_limit_Nm);
   // Everything else is the default: the file says only what makes it the physical arm.
   EXPECT_EQ(differences(c, defaults()),
             (std::set<std::string>{"dynamics.model", "dynamics.rigid_body.viscous_Nm_s_rad",
                                    "dynamics.rigid_body.coulomb_Nm", "plant.deviations.actuation_delay_us",
-                                   "controller.law", "controller.worst_case_delay_ticks"}))
+                                   "controller.law", "controller.worst_case_delay_ticks", "plant.torque_limit_Nm",
+                                   "can.torque_limits_Nm", "controller.joint_control.velocity.torque_max_Nm"}))
       << joined(differences(c, defaults()));
 }
 

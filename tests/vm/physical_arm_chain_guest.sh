@@ -80,9 +80,20 @@ wait_bridge() {  # wait_bridge STATE SECONDS
 log "physical arm, emulated drives free-running: two targets through the whole chain"
 plant_t0=$(uptime_s)
 start plant arm-plant --config "$cfg" $slow --can vcan0
-start bridge arm-bridge --config "$cfg" $slow --can vcan0 --arm
+# The controller first, the drives armed after: the controller answers states from the start, so torque
+# (gravity compensation) follows the arming at once. Armed on start (--arm) before the controller runs, the
+# bridge gives the arm zero torque until the first command and it falls under gravity first, a transient
+# that with the delays of emulation sometimes went unstable (joint 3 spinning) before the first move.
+start bridge arm-bridge --config "$cfg" $slow --can vcan0
 start controller arm-controller --config "$cfg" $slow_controller
+wait_bridge idle 60
+sleep 2
+armctl --config "$cfg" watch --count 1 > "$out/watch-before-arming.log" 2>&1
+armctl --config "$cfg" bridge arm > "$out/arm.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm.log")"
 wait_bridge armed 60
+sleep 2
+armctl --config "$cfg" watch --count 1 > "$out/watch-armed.log" 2>&1
+log "armed: $(cat "$out/watch-armed.log")"
 grep -q "rigid_body" "$out/plant.log" || fail "the plant does not run the rigid-body model: $(cat "$out/plant.log")"
 grep -q "computed_torque" "$out/controller.log" || fail "the controller does not run computed torque"
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-before.json"
