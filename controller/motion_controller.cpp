@@ -65,12 +65,16 @@ JointVector MotionController::update(const JointVector& q, const JointVector& w,
   return torque_;
 }
 
-JointVector MotionController::pathPoint(double t_s, const JointVector& near) const {
+bool MotionController::pathPoint(double t_s, const JointVector& near, JointVector& q) const {
   const LineSample sample = trajectory_.sample(t_s);
-  if (path_space_ == PathSpace::Joint) return sample.point;
-  JointVector q;
+  if (path_space_ == PathSpace::Joint) {
+    q = sample.point;
+    return true;
+  }
   // The line was checked on acceptance; if rounding ever makes a point unsolvable, hold the last one.
-  return solveNear(Pose2d::fromVector(sample.point), target_elbow_, near, q) ? q : near;
+  if (solveNear(Pose2d::fromVector(sample.point), target_elbow_, near, q)) return true;
+  q = near;
+  return false;
 }
 
 void MotionController::followPath() {
@@ -81,14 +85,21 @@ void MotionController::followPath() {
     return;
   }
   const JointVector previous = ref.position_rad;
-  ref.position_rad = pathPoint(trajectory_t_s_, previous);
+  const bool solved = pathPoint(trajectory_t_s_, previous, ref.position_rad);
   if (!law_.usesFeedForward()) return;
   // Central differences over one nominal tick: second-order accurate, and the same for both path spaces.
+  // A point that did not solve would read as a jump: no feed-forward from it.
   const double h = config_.loop.period_s();
-  const JointVector before = pathPoint(trajectory_t_s_ - h, ref.position_rad);
-  const JointVector after = pathPoint(trajectory_t_s_ + h, ref.position_rad);
-  ref.velocity_rad_s = (after - before) / (2.0 * h);
-  ref.acceleration_rad_s2 = (after - 2.0 * ref.position_rad + before) / (h * h);
+  JointVector before;
+  JointVector after;
+  if (solved && pathPoint(trajectory_t_s_ - h, ref.position_rad, before) &&
+      pathPoint(trajectory_t_s_ + h, ref.position_rad, after)) {
+    ref.velocity_rad_s = (after - before) / (2.0 * h);
+    ref.acceleration_rad_s2 = (after - 2.0 * ref.position_rad + before) / (h * h);
+  } else {
+    ref.velocity_rad_s.setZero();
+    ref.acceleration_rad_s2.setZero();
+  }
 }
 
 JointVector MotionController::track(const JointVector& applied) {

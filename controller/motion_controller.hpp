@@ -66,8 +66,9 @@ class MotionController {
   bool checkPoseLine(const Pose2d& goal, Elbow elbow, JointVector& q_goal, std::string& reason) const;
   std::string describeLimitViolation(const JointVector& q, int joint) const;
   void startTrajectory(PathSpace space, const Eigen::Vector3d& start, const Eigen::Vector3d& goal);
-  // The path's joint angles at time t of the trajectory, solved next to `near` on a pose path.
-  JointVector pathPoint(double t_s, const JointVector& near) const;
+  // The path's joint angles at time t of the trajectory, solved next to `near` on a pose path; false (and
+  // `near`) if that point does not solve.
+  bool pathPoint(double t_s, const JointVector& near, JointVector& q) const;
   // The reference while moving: position, and for a law with feed-forward its rates by central differences.
   void followPath();
   bool targetReached() const;

@@ -1,26 +1,11 @@
 #include "velocity_loop_check.hpp"
 
-#include <Eigen/Cholesky>
 #include <cstdio>
+
+#include "arm_math/inertia_survey.hpp"
 
 namespace arm {
 namespace {
-
-constexpr double kPi = 3.141592653589793;
-constexpr int kGridPerJoint = 73;  // every 5 degrees of q2 and q3, ends included; M does not depend on q1
-
-// The largest (M^-1)_ii over the configurations: the lightest the joint ever is, the others free.
-JointVector largestInverseInertia(const DynamicsModel& model) {
-  JointVector most = JointVector::Zero();
-  for (int a = 0; a < kGridPerJoint; ++a) {
-    for (int b = 0; b < kGridPerJoint; ++b) {
-      const JointVector q(0.0, -kPi + 2.0 * kPi * a / (kGridPerJoint - 1), -kPi + 2.0 * kPi * b / (kGridPerJoint - 1));
-      const JointMatrix inverse = model.massMatrix(q).llt().solve(JointMatrix::Identity());
-      most = most.cwiseMax(inverse.diagonal());
-    }
-  }
-  return most;
-}
 
 }  // namespace
 
@@ -36,7 +21,7 @@ std::array<VelocityLoopCheck, kNumJoints> checkVelocityLoops(const SystemConfig&
   const double dt = config.loop.period_s();
   const auto model = makeDynamicsModel(config.dynamics);
   const ControllerConfig& c = config.controller;
-  const JointVector inverse_inertia = largestInverseInertia(*model);
+  const JointVector inverse_inertia = surveyInertia(*model).largest_inverse_inertia;
   std::array<VelocityLoopCheck, kNumJoints> checks;
   for (int i = 0; i < kNumJoints; ++i) {
     VelocityLoopCheck& check = checks[static_cast<size_t>(i)];

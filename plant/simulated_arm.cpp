@@ -4,12 +4,9 @@
 #include <cstdio>
 #include <string>
 
+#include "arm_math/angles.hpp"
+
 namespace arm {
-namespace {
-
-constexpr double kTwoPi = 6.283185307179586;
-
-}  // namespace
 
 SimulatedArm::SimulatedArm(const SystemConfig& config)
     : model_(makeDynamicsModel(config.dynamics.withPayload(config.plant.deviations.payload_kg))),
@@ -17,7 +14,9 @@ SimulatedArm::SimulatedArm(const SystemConfig& config)
       period_ns_(std::llround(config.loop.period_s() * 1e9)),
       delay_ns_(std::llround(config.plant.deviations.actuation_delay_us * 1e3)),
       rng_(static_cast<uint64_t>(config.plant.deviations.noise_seed)) {
-  // One pending command per tick of delay, and one for the tick in progress.
+  // One pending command per tick of delay, and one for the tick in progress. The config allows at most
+  // kMaxActuationDelayTicks; this guards hand-built configs.
+  static_assert(kQueueCapacity >= kMaxActuationDelayTicks + 2);
   if (delay_ns_ > static_cast<int64_t>(kQueueCapacity - 2) * period_ns_) {
     throw ConfigError("config key 'plant.actuation_delay_us': " + std::to_string(deviations_.actuation_delay_us) +
                       " us is more than " + std::to_string(kQueueCapacity - 2) + " ticks of the loop");

@@ -5,8 +5,9 @@
 # pose), prints progress and a summary, and stops everything it started, also on Ctrl-C. lcm-logger
 # records the whole run; at the end armctl draws it (run.png) and exports it (run.csv).
 #
-#   tools/demo.sh [--lcm-url URL] [--config FILE] [--bin BUILD_DIR]
-# --bin runs the binaries of an existing build (tests do) instead of installing and building first.
+#   tools/demo.sh [--lcm-url URL] [--config FILE] [--bin BUILD_DIR] [--run-dir DIR]
+# --bin runs the binaries of an existing build (tests do) instead of installing and building first;
+# --run-dir puts the run's logs, recording, CSV and plot there instead of BUILD_DIR/demo-DATE.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 # shellcheck source=tools/deps.sh
@@ -15,12 +16,14 @@ source "$root/tools/deps.sh"
 config="$root/config/arm.toml"
 lcm_args=()
 bin=""
+run_dir=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --lcm-url) lcm_args=(--lcm-url "$2"); shift 2 ;;
     --config) config=$2; shift 2 ;;
     --bin) bin=$(cd "$2" && pwd); shift 2 ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    --run-dir) run_dir=$2; shift 2 ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     *) echo "demo.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -32,7 +35,7 @@ if [ -z "$bin" ]; then
   arm_build "$root" arm-plant arm-controller armctl
   bin="$root/build"
 fi
-run_dir="$bin/demo-$(date +%Y%m%d-%H%M%S)"
+[ -n "$run_dir" ] || run_dir="$bin/demo-$(date +%Y%m%d-%H%M%S)"
 mkdir -p "$run_dir"
 common=(--config "$config" "${lcm_args[@]}")
 pids=()
@@ -104,7 +107,8 @@ kill -INT "$logger_pid" 2>/dev/null || true
 wait "$logger_pid" 2>/dev/null || true
 echo "== the recorded run"
 "${armctl[@]}" log2csv "$run_dir/run.lcm" -o "$run_dir/run.csv"
-"${armctl[@]}" plot "$run_dir/run.lcm" -o "$run_dir/run.png" --title "tools/demo.sh: arm-plant at 1 kHz in real time, six targets"
+"${armctl[@]}" plot "$run_dir/run.lcm" -o "$run_dir/run.png" \
+  --title "tools/demo.sh: arm-plant at 1 kHz in real time, six targets ($(basename "$config"))"
 echo "   log:  ${run_dir#"$root"/}/run.lcm   (replay: lcm-logplayer ${run_dir#"$root"/}/run.lcm)"
 echo "   plot: ${run_dir#"$root"/}/run.png"
 echo "   csv:  ${run_dir#"$root"/}/run.csv"

@@ -46,13 +46,10 @@ arm_install_deps() {
   echo "lcm-arm: packages installed in $((SECONDS - start)) s"
 }
 
-# cmake arguments every build shares: ccache as the compiler launcher when it is installed. Paths are hashed
-# relative to the checkout, so another clone on the same machine (CI's) compiles from the same cache.
+# cmake arguments every build shares: ccache as the compiler launcher when it is installed.
 arm_cmake_launcher() {
   if command -v ccache >/dev/null; then echo "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"; fi
 }
-export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)}
-export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
 
 # arm_progress LOG: reads a build's output, keeps all of it in LOG, and prints a line per target built
 # ("[ 42%] arm-plant"), so that a long first build shows where it is; an up-to-date build prints nothing.
@@ -76,6 +73,10 @@ arm_cmake_build() {
   mkdir -p "$build"
   local log="$build/build.log" start=$SECONDS status=0
   : >"$log"
+  # ccache hashes paths relative to the checkout, so another clone on this machine (CI's) hits the same cache.
+  local source_root
+  source_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$source_root} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
   # shellcheck disable=SC2046
   cmake "${args[@]}" -B "$build" $(arm_cmake_launcher) >>"$log" 2>&1 || status=$?
   if [ "$status" -ne 0 ]; then

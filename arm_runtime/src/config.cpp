@@ -1,6 +1,7 @@
 #include "arm_runtime/config.hpp"
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -9,6 +10,9 @@
 #include <sstream>
 #include <sched.h>
 #include <toml++/toml.h>
+
+#include "arm_math/angles.hpp"
+#include "arm_math/inertia_survey.hpp"
 
 namespace arm {
 namespace {
@@ -190,6 +194,54 @@ void mergeInto(toml::table& target, const toml::table& source) {
   }
 }
 
+std::string text(double value) {
+  char out[32];
+  std::snprintf(out, sizeof out, "%.6g", value);
+  return out;
+}
+
+// The rigid body must be simulable: M(q) invertible in every configuration, and the friction no stiffer than
+// RK4 takes at the substep (it is stable on the real axis for h lambda < 2.78).
+void checkRigidBody(const DynamicsConfig& d) {
+  const auto model = makeDynamicsModel(d);
+  const InertiaSurvey survey = surveyInertia(*model);
+  const std::string where = "q2 " + text(survey.worst_q[1] * 180.0 / kPi) + " deg, q3 " +
+                            text(survey.worst_q[2] * 180.0 / kPi) + " deg";
+  if (!survey.positiveDefinite()) {
+    throw ConfigError("config section 'dynamics.rigid_body' (link_mass_kg, link_com_m, link_inertia_kg_m2, "
+                      "armature_kg_m2): the mass matrix is singular at " + where + " (smallest eigenvalue " +
+                      text(survey.smallest_eigenvalue) + " kg m^2): some joint moves no inertia there; give it "
+                      "armature, or the links beyond it an inertia or a mass off the joint's axis");
+  }
+  const RigidBodyParams& r = d.rigid_body;
+  const double h = d.period_s / d.substeps;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double stiffness = (r.viscous_Nm_s_rad[i] + r.coulomb_Nm[i] / r.coulomb_smoothing_rad_s) *
+                             survey.largest_inverse_inertia[i];
+    if (h * stiffness > 2.0) {
+      throw ConfigError("config keys 'dynamics.rigid_body.coulomb_smoothing_rad_s' (" +
+                        text(r.coulomb_smoothing_rad_s) + ") and 'substeps' (" + std::to_string(d.substeps) +
+                        "): joint " + std::to_string(i + 1) + "'s friction changes its speed at " + text(stiffness) +
+                        " /s, too stiff for RK4 at a substep of " + text(h * 1e6) +
+                        " us (needs h * rate < 2); raise the smoothing or the substeps");
+    }
+  }
+}
+
+// Explicit Euler on the seed model's damping term is stable for b L dT / M < 2.
+void checkSeed(const SeedModelConfig& seed) {
+  const SeedModel model(seed);
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double factor = seed.damping * seed.link_lengths_m[static_cast<size_t>(i)] * seed.period_s /
+                          model.lumpedMass_kg()[i];
+    if (factor >= 2.0) {
+      throw ConfigError("config key 'dynamics.seed.damping': " + text(seed.damping) + " makes joint " +
+                        std::to_string(i + 1) + "'s explicit Euler step unstable (b L dT / M = " + text(factor) +
+                        ", must be below 2)");
+    }
+  }
+}
+
 // [dynamics]: the model and the arm's physical parameters. Lengths come from [arm], the period from [loop].
 void readDynamics(TableReader dynamics, SystemConfig& config) {
   const std::string positive = "a positive number";
@@ -233,23 +285,14 @@ void readDynamics(TableReader dynamics, SystemConfig& config) {
                         std::to_string(com[i]));
     }
   }
-  // A joint that moves no inertia at all cannot be simulated: the mass matrix would be singular.
-  const JointMatrix m = RigidBodyDynamics(r).massMatrix(JointVector::Zero());
-  for (int i = 0; i < kNumJoints; ++i) {
-    if (d.model == DynamicsModelKind::RigidBody && !(m(i, i) > 0.0)) {
-      throw ConfigError("config keys 'dynamics.rigid_body.link_mass_kg', 'link_inertia_kg_m2' and 'armature_kg_m2': "
-                        "joint " + std::to_string(i + 1) + " moves no inertia (mass matrix diagonal " +
-                        std::to_string(m(i, i)) + " kg m^2); give joint " + std::to_string(i + 1) +
-                        " armature, or a link beyond it a mass or an inertia");
-    }
-  }
-
   d.period_s = config.loop.period_s();
   d.seed.period_s = d.period_s;
   d.seed.link_lengths_m = lengths;
   d.seed.gravity_m_s2 = gravity;
   r.link_lengths_m = lengths;
   r.gravity_m_s2 = gravity;
+  if (d.model == DynamicsModelKind::RigidBody) checkRigidBody(d);
+  if (d.model == DynamicsModelKind::Seed) checkSeed(d.seed);
 }
 
 void readConfig(const toml::table& root, SystemConfig& config) {
@@ -302,9 +345,10 @@ void readConfig(const toml::table& root, SystemConfig& config) {
   plant.number("position_noise_rad", deviations.position_noise_rad, kNonNegative, non_negative);
   plant.number("velocity_noise_rad_s", deviations.velocity_noise_rad_s, kNonNegative, non_negative);
   plant.integer("noise_seed", deviations.noise_seed, 0, std::numeric_limits<int>::max());
-  const double max_delay_us = 50.0 * config.loop.period_s() * 1e6;
+  const double max_delay_us = kMaxActuationDelayTicks * config.loop.period_s() * 1e6;
   if (deviations.actuation_delay_us > max_delay_us) {
-    throw ConfigError("config key 'plant.actuation_delay_us': expected at most 50 ticks (" +
+    throw ConfigError("config key 'plant.actuation_delay_us': expected at most " +
+                      std::to_string(kMaxActuationDelayTicks) + " ticks (" +
                       std::to_string(max_delay_us) + " us), got " + std::to_string(deviations.actuation_delay_us));
   }
   TableReader emulator = plant.section("can");

@@ -20,6 +20,10 @@ add_test(NAME ops.systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_unit
   ${PROJECT_SOURCE_DIR}/deploy/systemd ${CMAKE_BINARY_DIR})
 set_tests_properties(ops.systemd_units PROPERTIES LABELS ops TIMEOUT 120 SKIP_RETURN_CODE 77)
 
-# tools/demo.sh redirected to a file keeps the whole run (README, "Quick start").
+# tools/demo.sh redirected to a file keeps the whole run; and the demo of the physical arm (rigid body,
+# computed torque, a tick of actuation delay) reaches every target.
 add_test(NAME ops.demo_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_output_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(ops.demo_output PROPERTIES LABELS ops TIMEOUT 300)
+add_test(NAME ops.demo_physical_arm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_output_test.sh ${CMAKE_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR}/config/physical-arm.toml 7888)
+set_tests_properties(ops.demo_physical_arm PROPERTIES LABELS ops TIMEOUT 300)

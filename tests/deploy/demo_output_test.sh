@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tools/demo.sh with its output redirected to a file, as people run it in CI or under nohup: the file holds
 # the whole run (every step's progress, its outcome and the summary), not only what was written last.
-#   demo_output_test.sh BUILD_DIR
+#   demo_output_test.sh BUILD_DIR [CONFIG_FILE] [PORT]
 set -euo pipefail
 build=$(cd "$1" && pwd)
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -9,10 +9,11 @@ fail() { echo "FAIL: $*"; [ -f "${log:-}" ] && { echo "--- $log:"; cat "$log"; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 log="$work/demo.log"
-port=$((7887 + ${ARM_TEST_PORT_OFFSET:-0}))
+config=${2:-$root/config/arm.toml}
+port=$((${3:-7887} + ${ARM_TEST_PORT_OFFSET:-0}))
 
-bash "$root/tools/demo.sh" --bin "$build" --lcm-url "udpm://239.255.76.67:$port?ttl=0" >"$log" 2>&1 </dev/null ||
-  fail "the demo exited with $?"
+bash "$root/tools/demo.sh" --bin "$build" --config "$config" --run-dir "$work/run" \
+  --lcm-url "udpm://239.255.76.67:$port?ttl=0" >"$log" 2>&1 </dev/null || fail "the demo exited with $?"
 
 # Every step's header, its progress and how it ended, in the order the demo runs them.
 for header in "pose (0.30, 0.10) m, 30 deg, through IK" "pose (0.15, 0.25) m, 90 deg, through IK" \
@@ -31,4 +32,5 @@ first=$(grep -n '^reached: ' "$log" | head -1 | cut -d: -f1)
 second=$(grep -nxF '== pose (0.15, 0.25) m, 90 deg, through IK' "$log" | cut -d: -f1)
 [ "$first" -lt "$second" ] || fail "the first step's outcome is not before the second step"
 grep -q '^== the demo took [0-9]* s$' "$log" || fail "no closing line"
+[ -s "$work/run/run.png" ] && [ -s "$work/run/run.csv" ] || fail "no plot or CSV of the run"
 echo "PASS: $(wc -l <"$log") lines, every step with its progress and outcome"

@@ -18,7 +18,7 @@ struct DemoStep {
 };
 
 TEST(PhysicalArm, FreeRunningProcessesReachTheDemosTargets) {
-  ArmSystem arm("physical-arm", 7841);
+  ArmSystem arm("physical-arm", 7851);
   arm.useConfig(ARM_PHYSICAL_CONFIG);
   arm.startPlant(/*lockstep=*/false);
   arm.startController();
@@ -55,7 +55,7 @@ TEST(PhysicalArm, FreeRunningProcessesReachTheDemosTargets) {
 // The lecture's gains on the rigid body, with the two ticks of delay a real bus has: the controller does
 // not start, and says which joint, its loop gain and the limit.
 TEST(PhysicalArm, TheControllerRefusesGainsItsStabilityCheckFindsUnstable) {
-  ArmSystem arm("physical-arm-refused", 7842);
+  ArmSystem arm("physical-arm-refused", 7852);
   const RunResult refused = runCommand({ARM_CONTROLLER_BIN, "--lcm-url", arm.url(), "--config", ARM_PHYSICAL_CONFIG,
                                         "--set", "controller.law = \"lecture\""},
                                        std::chrono::seconds(30), arm.dir() + "/refused.log");

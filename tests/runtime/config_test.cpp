@@ -727,10 +727,17 @@ armature_kg_m2 = [1e-4, 1e-4, 1e-4]
 )",
                                      "armature.toml");
   EXPECT_EQ(c.dynamics.rigid_body.armature_kg_m2, JointVector::Constant(1e-4));
+  // Link 3's inertia alone is not enough: every joint then turns the same body the same way, and M(q) has
+  // rank 1 (joint 1 and joint 3 cannot be told apart).
+  EXPECT_THROW(parseConfig("[dynamics]\nmodel = \"rigid_body\"\n[dynamics.rigid_body]\nlink_mass_kg = [0.0, 0.0, 0.0]\n"
+                           "link_inertia_kg_m2 = [0.0, 0.0, 1e-5]\n",
+                           "inertia.toml"),
+               ConfigError);
+  // An inertia on every link is.
   const SystemConfig inertia_only = parseConfig(
       "[dynamics]\nmodel = \"rigid_body\"\n[dynamics.rigid_body]\nlink_mass_kg = [0.0, 0.0, 0.0]\n"
-      "link_inertia_kg_m2 = [0.0, 0.0, 1e-5]\n",
-      "inertia.toml");  // joints 1 and 2 move link 3's inertia too
+      "link_inertia_kg_m2 = [1e-4, 1e-4, 1e-5]\n",
+      "inertia.toml");
   EXPECT_EQ(inertia_only.dynamics.rigid_body.links[2].inertia_kg_m2, 1e-5);
   // The seed model does not read [dynamics.rigid_body], so there massless links are not checked.
   EXPECT_NO_THROW(parseConfig("[dynamics.rigid_body]\nlink_mass_kg = [0.0, 0.0, 0.0]", "seed.toml"));
@@ -865,11 +872,23 @@ TEST(ConfigErrors, NameTheKeyAndTheValue) {
       {"[dynamics.rigid_body]\ndamping = 0.8", {"'dynamics.rigid_body.damping'", "not a known setting", "0.8"}},
       // A rigid body joint that moves no inertia cannot be simulated (its mass matrix is singular).
       {"[dynamics]\nmodel = \"rigid_body\"\n[dynamics.rigid_body]\nlink_mass_kg = [0.0, 0.0, 0.0]",
-       {"dynamics.rigid_body", "joint 1", "no inertia"}},
+       {"dynamics.rigid_body", "singular", "no inertia"}},
       {"[dynamics]\nmodel = \"rigid_body\"\n[dynamics.rigid_body]\nlink_mass_kg = [0.5, 0.5, 0.0]",
-       {"dynamics.rigid_body", "joint 3", "no inertia"}},
+       {"dynamics.rigid_body", "singular", "no inertia"}},
       {"[dynamics]\nmodel = \"rigid_body\"\n[dynamics.rigid_body]\nlink_com_m = [0.2, 0.2, 0.0]",
-       {"dynamics.rigid_body", "joint 3", "no inertia"}},
+       {"dynamics.rigid_body", "singular", "no inertia"}},
+      // Every diagonal entry is positive, yet two point masses on one line leave a joint without inertia
+      // wherever the arm is stretched: singular somewhere is refused too.
+      {"[dynamics]\nmodel = \"rigid_body\"\n[dynamics.rigid_body]\nlink_mass_kg = [0.0, 0.5, 0.5]",
+       {"dynamics.rigid_body", "singular at q2 ", "deg, q3 "}},
+      {"[dynamics]\nmodel = \"rigid_body\"\n[dynamics.rigid_body]\nlink_com_m = [0.0, 0.2, 0.02]",
+       {"dynamics.rigid_body", "singular"}},
+      // Coulomb friction smoothed so sharply that RK4 at the substep would diverge near rest.
+      {"[dynamics]\nmodel = \"rigid_body\"\n[dynamics.rigid_body]\ncoulomb_friction_Nm = [0.02, 0.02, 0.0005]\n"
+       "coulomb_smoothing_rad_s = 0.0001",
+       {"'dynamics.rigid_body.coulomb_smoothing_rad_s' (0.0001)", "'substeps' (4)", "joint 1", "too stiff"}},
+      // The seed model's explicit Euler with a damping it cannot step.
+      {"[dynamics.seed]\ndamping = 200000.0", {"'dynamics.seed.damping'", "200000", "joint 1", "below 2"}},
       // The keys that moved from [plant] to [dynamics] and [dynamics.seed] are unknown where they were.
       {"[plant]\nmodel = \"seed\"", {"'plant.model'", "has moved", "'dynamics.model'", "\"seed\""}},
       {"[plant]\nlink2_mass_kg = 0.5", {"'plant.link2_mass_kg'", "has moved", "'dynamics.seed.link2_mass_kg'"}},

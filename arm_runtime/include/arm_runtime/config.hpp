@@ -59,6 +59,8 @@ struct DriveEmulatorConfig {
   double watchdog_timeout_ms = 100.0;  // ODrive's axis watchdog: disarm when the host goes silent
 };
 
+inline constexpr int kMaxActuationDelayTicks = 50;  // plant.actuation_delay_us, in ticks of the loop
+
 // How the simulated arm differs from its model ([dynamics]), as a real arm differs from the controller's
 // model of it. All off by default: the plant is then the model exactly.
 struct PlantDeviations {
