@@ -71,6 +71,23 @@ std::string enforceStableVelocityLoops(const SystemConfig& config) {
                   check.loop_gain / check.limit);
     failures += (failures.empty() ? "" : "; ") + std::string(text);
   }
+  if (config.controller.law == ControlLaw::ComputedTorque) {
+    // A cascade works when each inner loop is faster than the one around it; the check above sees only the
+    // velocity loop, so the position loop and the PI's zero are held to that rule.
+    const ComputedTorqueConfig& ct = config.controller.computed_torque;
+    for (const auto& [name, bandwidth] : {std::pair{"position", &ct.position_bandwidth_hz},
+                                          std::pair{"integral", &ct.integral_bandwidth_hz}}) {
+      for (int i = 0; i < kNumJoints; ++i) {
+        if ((*bandwidth)[i] <= 0.5 * ct.velocity_bandwidth_hz[i]) continue;
+        char text[300];
+        std::snprintf(text, sizeof text,
+                      "joint %d's %s bandwidth %.4g Hz is above half its velocity bandwidth %.4g Hz "
+                      "(controller.computed_torque.%s_bandwidth_hz[%d]): the cascade would ring",
+                      i + 1, name, (*bandwidth)[i], ct.velocity_bandwidth_hz[i], name, i);
+        failures += (failures.empty() ? "" : "; ") + std::string(text);
+      }
+    }
+  }
   if (failures.empty()) return "velocity loops stable: " + summary;
   if (config.controller.allow_unstable) return "controller.allow_unstable = true, starting anyway: " + failures;
   throw ConfigError("controller law \"" + std::string(toString(config.controller.law)) + "\" on model \"" +

@@ -291,6 +291,17 @@ TEST(PhysicalArm, TheControllerRefusesUnstableGainsAtStartUpUnlessAllowed) {
   config.controller.allow_unstable = true;
   EXPECT_NE(enforceStableVelocityLoops(config).find("starting anyway"), std::string::npos);
 
+  // A cascade whose outer loop is as fast as its inner one is refused too, naming the key.
+  SystemConfig fast_outer = physicalConfig(DynamicsModelKind::RigidBody, 1000.0);
+  fast_outer.controller.computed_torque.position_bandwidth_hz[1] = 15.0;
+  try {
+    enforceStableVelocityLoops(fast_outer);
+    FAIL() << "a position bandwidth of 15 Hz inside a 20 Hz velocity loop was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.computed_torque.position_bandwidth_hz[1]"), std::string::npos)
+        << e.what();
+  }
+
   // The shipped configs both pass.
   EXPECT_NO_THROW(enforceStableVelocityLoops(loadConfigFile(ARM_PHYSICAL_CONFIG)));
   EXPECT_NO_THROW(enforceStableVelocityLoops(parseConfig("", "defaults")));

@@ -7,7 +7,6 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,32 +25,16 @@ struct DynamicsTerms {
   JointVector friction = JointVector::Zero();  // f(w)
 };
 
+// Through the model's own interface, so that every model answers the same way: gravity is the bias at rest,
+// the velocity terms are what the speed adds to it (C(q, w) w), friction apart.
 DynamicsTerms termsOf(const DynamicsModel& model, const JointVector& q, const JointVector& w) {
   DynamicsTerms t;
   t.model = model.name();
-  if (const auto* rigid = dynamic_cast<const RigidBodyModel*>(&model)) {
-    const RigidBodyDynamics& d = rigid->dynamics();
-    t.mass_matrix = d.massMatrix(q);
-    t.coriolis = d.coriolis(q, w);
-    t.gravity = d.gravity(q);
-    t.friction = d.friction(w);
-    return t;
-  }
-  if (const auto* seed = dynamic_cast<const SeedModel*>(&model)) {
-    // The lecture's model read as torque = M a + bias (seed_model.hpp): M = diag(M_i L_i), no coupling,
-    // gravity M_i L_i g cos q_i on each joint's own angle, damping b L_i^2 w_i.
-    const SeedModelConfig& c = seed->config();
-    t.mass_matrix = seed->massMatrix(q);
-    for (int i = 0; i < kNumJoints; ++i) {
-      const double mass = seed->lumpedMass_kg()[i];
-      const double length = c.link_lengths_m[static_cast<size_t>(i)];
-      t.gravity[i] = mass * length * c.gravity_m_s2 * std::cos(q[i]);
-      t.friction[i] = c.damping * length * length * w[i];
-    }
-    return t;
-  }
-  throw std::runtime_error(std::string("armctl dynamics: expected the model 'seed' or 'rigid_body', got '") +
-                           model.name() + "'");
+  t.mass_matrix = model.massMatrix(q);
+  t.gravity = model.motionBias(q, JointVector::Zero());
+  t.coriolis = model.motionBias(q, w) - t.gravity;
+  t.friction = model.friction(w);
+  return t;
 }
 
 JointVector tripleArg(const std::vector<double>& values, double scale) {
