@@ -79,7 +79,10 @@ wait_bridge() {  # wait_bridge STATE SECONDS
 
 log "physical arm, emulated drives free-running: two targets through the whole chain"
 plant_t0=$(uptime_s)
-start plant arm-plant --config "$cfg" $slow --can vcan0
+# The arm powers up hanging straight down, at rest: free-running, idle drives give no torque, and an arm
+# started anywhere else swings under gravity until it is armed, so the pose it is held at (and whether the
+# first straight line from there stays inside the joint limits) would be chance.
+start plant arm-plant --config "$cfg" $slow --can vcan0 --set 'plant.initial_position_rad=[-1.5707963267948966, 0.0, 0.0]'
 # The controller first, the drives armed after: the controller answers states from the start, so torque
 # (gravity compensation) follows the arming at once. Armed on start (--arm) before the controller runs, the
 # bridge gives the arm zero torque until the first command and it falls under gravity first, a transient
@@ -87,22 +90,27 @@ start plant arm-plant --config "$cfg" $slow --can vcan0
 start bridge arm-bridge --config "$cfg" $slow --can vcan0
 start controller arm-controller --config "$cfg" $slow_controller
 wait_bridge idle 60
-sleep 2
-armctl --config "$cfg" watch --count 1 > "$out/watch-before-arming.log" 2>&1
+# Arm once the controller has taken states (its status no longer waits for ARM_STATE), not after a fixed time.
+i=0
+until armctl --config "$cfg" watch --count 1 > "$out/watch-before-arming.log" 2>&1 &&
+      grep -q '| idle ' "$out/watch-before-arming.log" && ! grep -q 'waiting for' "$out/watch-before-arming.log"; do
+  i=$((i + 1))
+  [ "$i" -gt 60 ] && fail "the controller never took a state: $(cat "$out/watch-before-arming.log")"
+done
 armctl --config "$cfg" bridge arm > "$out/arm.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm.log")"
 wait_bridge armed 60
-sleep 2
 armctl --config "$cfg" watch --count 1 > "$out/watch-armed.log" 2>&1
 log "armed: $(cat "$out/watch-armed.log")"
 grep -q "rigid_body" "$out/plant.log" || fail "the plant does not run the rigid-body model: $(cat "$out/plant.log")"
 grep -q "computed_torque" "$out/controller.log" || fail "the controller does not run computed torque"
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-before.json"
 t0=$(uptime_s)
-armctl --config "$cfg" move 0.30 0.10 30 --timeout 150 > "$out/move.log" 2>&1 || fail "move 1: $(cat "$out/move.log")"
+# From hanging down, a joint move first (a straight tool line from the stretched arm starts on a singularity),
+# then the pose target from there.
+armctl --config "$cfg" move-joints 45 -60 30 --timeout 150 > "$out/move.log" 2>&1 || fail "move 1: $(cat "$out/move.log")"
 armctl --config "$cfg" watch --count 1 > "$out/watch-1.log" 2>&1
 log "move 1: $(grep '^reached' "$out/move.log" | tail -1)"
-armctl --config "$cfg" move-joints 45 -60 30 --timeout 150 >> "$out/move.log" 2>&1 || \
-  fail "move 2: $(cat "$out/move.log")"
+armctl --config "$cfg" move 0.30 0.10 30 --timeout 150 >> "$out/move.log" 2>&1 || fail "move 2: $(cat "$out/move.log")"
 t1=$(uptime_s)
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
 armctl --config "$cfg" watch --count 1 > "$out/watch-2.log" 2>&1
