@@ -68,11 +68,11 @@ measure() {  # stops every process and writes the rate the emulator held to $out
 }
 bridge_state() { armctl --config "$cfg" bridge status --json > "$out/bridge-status.json" 2>/dev/null; \
                  sed -n 's/^  "state": "\(.*\)",$/\1/p' "$out/bridge-status.json"; }
-wait_bridge() {  # wait_bridge STATE SECONDS
-  i=0
+later_than() { awk -v t="$(uptime_s)" -v d="$1" 'BEGIN { exit !(t > d) }'; }  # later_than UPTIME
+wait_bridge() {  # wait_bridge STATE SECONDS: each look waits for the bridge's next status (10 Hz)
+  deadline=$(awk -v t="$(uptime_s)" -v s="$2" 'BEGIN { print t + s }')
   while [ "$(bridge_state)" != "$1" ]; do
-    i=$((i + 1)); [ "$i" -gt $(($2 * 2)) ] && fail "bridge not '$1' after $2 s: $(cat "$out/bridge-status.json")"
-    sleep 0.5
+    later_than "$deadline" && fail "bridge not '$1' after $2 s: $(cat "$out/bridge-status.json")"
   done
   cp "$out/bridge-status.json" "$out/bridge-status-$1.json"
 }
@@ -115,10 +115,15 @@ t1=$(uptime_s)
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
 armctl --config "$cfg" watch --count 1 > "$out/watch-2.log" 2>&1
 log "move 2: $(grep '^reached' "$out/move.log" | tail -1)"
-# It holds the target: a few seconds on, the controller still says holding.
-sleep 3
-armctl --config "$cfg" watch --count 1 > "$out/watch-hold.log" 2>&1
-log "3 s later: $(cat "$out/watch-hold.log")"
+# It holds the target: 2000 states later (2 s of the arm's own clock at 1 kHz), the controller still says holding.
+seq_of() { sed -n 's/^state seq *\([0-9]*\).*/\1/p' "$1"; }
+seq_done=$(seq_of "$out/watch-2.log")
+deadline=$(awk -v t="$(uptime_s)" 'BEGIN { print t + 60 }')
+until armctl --config "$cfg" watch --count 1 > "$out/watch-hold.log" 2>&1 &&
+      [ "$(seq_of "$out/watch-hold.log")" -ge $((seq_done + 2000)) ]; do
+  later_than "$deadline" && fail "the arm's states stopped: $(cat "$out/watch-hold.log")"
+done
+log "2000 states later: $(cat "$out/watch-hold.log")"
 
 measure
 log "done"

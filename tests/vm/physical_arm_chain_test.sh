@@ -30,7 +30,7 @@ sed 's/^/  /' "$out/latency.txt" 2>/dev/null || true
 [ "$(grep -c '^reached:' "$out/move.log")" -eq 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
 grep -q '^move joints to (45.000, -60.000, 30.000) deg' "$out/move.log" || fail "move 1 was not the joint target"
 grep -q '^move to x 0.3000 m, y 0.1000 m, alpha 30.000 deg' "$out/move.log" || fail "move 2 was not the pose target"
-# The controller's own figures, a move after the other and 3 s after the last: holding, within tolerance.
+# The controller's own figures, a move after the other and 2000 states after the last: holding, within tolerance.
 for f in watch-1 watch-2 watch-hold; do
   grep -q '| holding ' "$out/$f.log" || fail "not holding ($f): $(cat "$out/$f.log")"
   echo "$f: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/$f.log")"
