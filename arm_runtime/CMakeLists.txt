@@ -4,7 +4,7 @@ add_library(arm_runtime
   src/config.cpp
   src/lcm_bus.cpp
   src/message_checks.cpp
-  src/command_session.cpp
+  src/command_gate.cpp
   src/status_checks.cpp
   src/periodic_timer.cpp
   src/signals.cpp
@@ -12,7 +12,9 @@ add_library(arm_runtime
   src/process_cli.cpp
   src/arm_listener.cpp
   src/latency_report.cpp
-  src/realtime.cpp)
+  src/realtime.cpp
+  src/loop_clock.cpp
+  src/event_loop.cpp)
 add_library(arm::runtime ALIAS arm_runtime)
 target_include_directories(arm_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(arm_runtime

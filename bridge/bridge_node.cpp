@@ -1,17 +1,12 @@
 #include "bridge_node.hpp"
 
-#include <poll.h>
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <exception>
 
 #include "arm_can/can_errors.hpp"
-#include "arm_math/torque_guard.hpp"
-#include "arm_runtime/clock.hpp"
+#include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/periodic_timer.hpp"
 #include "arm_runtime/status_checks.hpp"
@@ -26,6 +21,20 @@ constexpr int kMaxFramesPerWake = 256;
 
 int64_t msToNs(double ms) { return static_cast<int64_t>(std::llround(ms * 1e6)); }
 
+CommandGateConfig gateConfig(const SystemConfig& config) {
+  CommandGateConfig gate;
+  gate.silence_ns = msToNs(config.bridge.command_timeout_ms);
+  gate.conflict_window_ns = msToNs(config.safety.conflict_window_ms);
+  // Only the answer to the newest state goes to the drives: an older one is a tick late, and sending it as
+  // well would put a second round of torques on the bus for the same state.
+  gate.newest_state_only = true;
+  gate.guard_foreign_sessions = true;
+  for (int i = 0; i < kNumJoints; ++i) gate.torque_limit_Nm[i] = can::axisMapping(config.can, i).torque_limit_Nm;
+  gate.joint_limits = config.limits;
+  gate.on_limit = config.safety.on_limit;
+  return gate;
+}
+
 }  // namespace
 
 const char* toString(BridgeState state) {
@@ -39,33 +48,31 @@ const char* toString(BridgeState state) {
 }
 
 BridgeNode::BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can,
-                       std::unique_ptr<can::MotorProtocol> protocol, can::CandumpLog* can_log)
+                       std::unique_ptr<can::MotorProtocol> protocol, can::CandumpLog* can_log, const ClockSource& clock)
     : config_(config),
       channels_(Channels::withPrefix(config.lcm.channel_prefix)),
       bus_(bus),
       can_(can),
       protocol_(std::move(protocol)),
       can_log_(can_log),
+      clock_(clock),
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.bridge_status),
-      session_({msToNs(config.bridge.command_timeout_ms), msToNs(config.safety.conflict_window_ms), 2}),
+      axes_(config, *protocol_),
+      gate_(gateConfig(config)),
       load_(config.can.bitrate_bps, kLoadWindow_ns),
       log_limiter_(kLogInterval_ns),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
-  for (int i = 0; i < kNumJoints; ++i) axes_[static_cast<size_t>(i)].mapping = can::axisMapping(config.can, i);
   state_msg_.num_joints = kNumJoints;
   state_msg_.position.assign(kNumJoints, 0.0);
   state_msg_.velocity.assign(kNumJoints, 0.0);
   state_msg_.torque.assign(kNumJoints, 0.0);
   command_msg_.torque.reserve(kNumJoints);
+  reserveStatus();
   // Every command is checked in order: a flood of bad ones cannot hide the controller's answer.
   bus_.subscribe(channels_.command, [this](const uint8_t* d, size_t n, int64_t) { onCommand(d, n); },
                  LcmBus::Delivery::Each);
   bus_.subscribe(channels_.bridge_command, [this](const uint8_t* d, size_t n, int64_t) { onBridgeCommand(d, n); });
-}
-
-std::string BridgeNode::axisName(int i) const {
-  return "node " + std::to_string(axes_[static_cast<size_t>(i)].mapping.node_id) + " (joint " + std::to_string(i + 1) + ")";
 }
 
 void BridgeNode::setState(BridgeState state, const std::string& message, int64_t now_ns) {
@@ -84,34 +91,39 @@ void BridgeNode::setState(BridgeState state, const std::string& message, int64_t
 
 void BridgeNode::send(const can::CanFrame& frame, int64_t now_ns) {
   if (!can_.send(frame)) {
-    ++send_failures_;
+    ++can_counters_.send_failures;
     return;
   }
-  ++frames_sent_;
+  ++can_counters_.frames_sent;
   load_.count(frame, now_ns);
-  if (can_log_ != nullptr) can_log_->write(frame, wallUtime());
+  if (can_log_ != nullptr) can_log_->write(frame, clock_.utimeAt(now_ns));
+}
+
+void BridgeNode::sendArmFrames(int64_t now_ns, bool only_open_loop) {
+  can::CanFrame frames[4];
+  for (int i = 0; i < kNumJoints; ++i) {
+    const AxisStatus& axis = axes_.axis(i);
+    if (only_open_loop && axis.closed_loop) continue;
+    const int n = protocol_->armFrames(axis.mapping.node_id, frames);
+    for (int k = 0; k < n; ++k) send(frames[k], now_ns);
+  }
 }
 
 void BridgeNode::start(int64_t now_ns) {
   arming_started_ns_ = now_ns;
   last_arm_request_ns_ = now_ns;
-  have_command_ = false;
-  can::CanFrame frames[4];
-  for (AxisStatus& axis : axes_) {
-    axis.closed_loop = false;  // only a heartbeat after this request counts
-  }
-  for (const AxisStatus& axis : axes_) {
-    const int n = protocol_->armFrames(axis.mapping.node_id, frames);
-    for (int k = 0; k < n; ++k) send(frames[k], now_ns);
-  }
+  axes_.restartArming();
+  sendArmFrames(now_ns, /*only_open_loop=*/false);
   setState(BridgeState::Arming, "putting every axis into closed-loop torque control", now_ns);
 }
 
 void BridgeNode::arm(int64_t now_ns) {
-  if (guarded_ || session_.state() == SessionState::Conflict) {
+  const LinkState link = gate_.state();
+  if (link == LinkState::Guarded || link == LinkState::Conflict) {
     arm_deferred_ = true;
-    const std::string why = guarded_ ? "commands from a controller session that started before the bridge are arriving"
-                                     : "two controllers are publishing " + channels_.command;
+    const std::string why = link == LinkState::Guarded
+                                ? "commands from a controller session that started before the bridge are arriving"
+                                : "two controllers are publishing " + channels_.command;
     const BridgeState keep = state_ == BridgeState::Fault ? BridgeState::Fault : BridgeState::Idle;
     return setState(keep, "arming deferred: " + why + " on " + channels_.command +
                               "; the bridge arms once they stop (silent for " +
@@ -123,15 +135,14 @@ void BridgeNode::arm(int64_t now_ns) {
 
 void BridgeNode::clearErrorsAndStart(int64_t now_ns) {
   arm_deferred_ = false;
-  for (AxisStatus& axis : axes_) {
-    send(protocol_->clearErrorsFrame(axis.mapping.node_id), now_ns);
-    axis.errors = 0;
-  }
+  for (int i = 0; i < kNumJoints; ++i) send(protocol_->clearErrorsFrame(axes_.axis(i).mapping.node_id), now_ns);
+  axes_.clearErrors();
   start(now_ns);
 }
 
 void BridgeNode::sendEveryAxisIdle(int64_t now_ns) {
-  for (AxisStatus& axis : axes_) {
+  for (int i = 0; i < kNumJoints; ++i) {
+    AxisStatus& axis = axes_.axis(i);
     send(protocol_->torqueFrame(axis.mapping.node_id, 0.0), now_ns);
     send(protocol_->disarmFrame(axis.mapping.node_id), now_ns);
     axis.commanded_torque_Nm = 0.0;
@@ -150,15 +161,9 @@ void BridgeNode::fault(int64_t now_ns, const std::string& why) {
   setState(BridgeState::Fault, why + "; every axis sent to IDLE. Recover with: armctl bridge arm", now_ns);
 }
 
-bool BridgeNode::feedbackFresh(const AxisStatus& axis, int64_t now_ns) const {
-  return axis.last_heartbeat_ns >= 0 && axis.last_motion_ns >= 0 &&
-         now_ns - axis.last_heartbeat_ns <= msToNs(config_.bridge.heartbeat_timeout_ms) &&
-         now_ns - axis.last_motion_ns <= msToNs(config_.bridge.encoder_timeout_ms);
-}
-
 void BridgeNode::sendTorques(int64_t now_ns, bool zero) {
   for (int i = 0; i < kNumJoints; ++i) {
-    AxisStatus& axis = axes_[static_cast<size_t>(i)];
+    AxisStatus& axis = axes_.axis(i);
     axis.commanded_torque_Nm = zero ? 0.0 : command_torque_[i];
     send(protocol_->torqueFrame(axis.mapping.node_id, can::motorTorque(axis.mapping, axis.commanded_torque_Nm)), now_ns);
   }
@@ -167,47 +172,16 @@ void BridgeNode::sendTorques(int64_t now_ns, bool zero) {
 
 void BridgeNode::checkAxes(int64_t now_ns) {
   if (state_ != BridgeState::Armed && state_ != BridgeState::Arming) return;
-  for (int i = 0; i < kNumJoints; ++i) {
-    const AxisStatus& axis = axes_[static_cast<size_t>(i)];
-    if (axis.errors != 0) {
-      return fault(now_ns, axisName(i) + " reports axis error " + protocol_->describeErrors(axis.errors));
-    }
-    if (state_ == BridgeState::Armed && !feedbackFresh(axis, now_ns)) {
-      const bool no_heartbeat = now_ns - axis.last_heartbeat_ns > msToNs(config_.bridge.heartbeat_timeout_ms);
-      return fault(now_ns, axisName(i) + " went silent: no " + (no_heartbeat ? "heartbeat" : "encoder estimate") +
-                               " for more than " +
-                               std::to_string(static_cast<int>(no_heartbeat ? config_.bridge.heartbeat_timeout_ms
-                                                                            : config_.bridge.encoder_timeout_ms)) +
-                               " ms");
-    }
-    if (state_ == BridgeState::Armed && !axis.closed_loop) {
-      return fault(now_ns, axisName(i) + " left closed-loop control: it reports " + axis.state_name);
-    }
-  }
+  if (const auto why = axes_.fault(state_ == BridgeState::Armed, now_ns)) return fault(now_ns, *why);
   if (state_ != BridgeState::Arming) return;
-  bool all_armed = true;
-  for (const AxisStatus& axis : axes_) all_armed = all_armed && axis.closed_loop && feedbackFresh(axis, now_ns);
-  if (all_armed) return setState(BridgeState::Armed, "every axis in closed-loop torque control", now_ns);
+  if (axes_.allArmed(now_ns)) return setState(BridgeState::Armed, "every axis in closed-loop torque control", now_ns);
   if (now_ns - arming_started_ns_ > msToNs(config_.bridge.startup_timeout_ms)) {
-    std::string missing;
-    for (int i = 0; i < kNumJoints; ++i) {
-      const AxisStatus& axis = axes_[static_cast<size_t>(i)];
-      if (axis.closed_loop && feedbackFresh(axis, now_ns)) continue;
-      if (!missing.empty()) missing += "; ";
-      missing += axisName(i) + (axis.last_heartbeat_ns < 0 ? " did not answer"
-                                                            : std::string(" is in ") + axis.state_name);
-    }
     return fault(now_ns, "arming failed within " + std::to_string(static_cast<int>(config_.bridge.startup_timeout_ms)) +
-                             " ms: " + missing);
+                             " ms: " + axes_.notArmed(now_ns));
   }
   if (now_ns - last_arm_request_ns_ > kRearmInterval_ns) {
     last_arm_request_ns_ = now_ns;
-    can::CanFrame frames[4];
-    for (const AxisStatus& axis : axes_) {
-      if (axis.closed_loop) continue;
-      const int n = protocol_->armFrames(axis.mapping.node_id, frames);
-      for (int k = 0; k < n; ++k) send(frames[k], now_ns);
-    }
+    sendArmFrames(now_ns, /*only_open_loop=*/true);
   }
 }
 
@@ -241,18 +215,19 @@ void BridgeNode::checkCanLink(int64_t now_ns) {
 
 void BridgeNode::onTick(int64_t now_ns) {
   checkCanLink(now_ns);
-  updateSession(now_ns);
+  updateGate(now_ns);
   checkAxes(now_ns);
   if (state_ == BridgeState::Arming) {
     // Zero torque to every axis while arming: it feeds the watchdogs of the axes already in closed loop, which
     // would otherwise expire (WATCHDOG_TIMER_EXPIRED) while another node is still arming or not answering.
     sendTorques(now_ns, /*zero=*/true);
   } else if (state_ == BridgeState::Armed) {
-    const bool stale = !have_command_ || now_ns - last_command_ns_ > msToNs(config_.bridge.command_timeout_ms);
-    if (have_command_ && now_ns - last_command_ns_ > msToNs(config_.bridge.idle_timeout_ms)) {
+    // Silence since this arming counts; a controller heard before it does not disarm the bridge at once.
+    const int64_t heard = gate_.lastHeardNs();
+    if (heard >= arming_started_ns_ && now_ns - heard > msToNs(config_.bridge.idle_timeout_ms)) {
       disarm(now_ns, "no ARM_COMMAND for more than " + std::to_string(static_cast<int>(config_.bridge.idle_timeout_ms)) +
                          " ms: every axis sent to IDLE. Re-arm with: armctl bridge arm");
-    } else if (stale) {
+    } else if (gate_.tickAction() != GateAction::Apply || heard < arming_started_ns_) {
       sendTorques(now_ns, /*zero=*/true);  // also feeds the drives' watchdogs
     }
   }
@@ -262,78 +237,50 @@ void BridgeNode::publishStateIfComplete(int64_t now_ns) {
   // One state per round of encoder estimates, sent as soon as the last axis has reported, so that the
   // controller's answer reaches the drives before their next control tick (a fixed timer out of phase
   // with the drives would add up to a period of delay, which the lecture's gains do not tolerate).
-  for (const AxisStatus& axis : axes_) {
-    if (!axis.new_motion) return;
-  }
-  for (AxisStatus& axis : axes_) axis.new_motion = false;
+  if (!axes_.takeMotionRound()) return;
   auto& m = state_msg_;
-  m.utime = wallUtime();
+  m.utime = clock_.utimeAt(now_ns);  // monotonic underneath: a wall-clock step does not reach the controller's dt
   m.seq = seq_++;
   m.command_seq = applied_command_seq_;
+  const JointVector q = axes_.positions_rad();
+  const JointVector w = axes_.velocities_rad_s();
   for (int i = 0; i < kNumJoints; ++i) {
     const auto j = static_cast<size_t>(i);
-    const AxisStatus& axis = axes_[j];
-    m.position[j] = can::jointAngle(axis.mapping, axis.position_turns);
-    m.velocity[j] = can::jointVelocity(axis.mapping, axis.velocity_turns_s);
-    m.torque[j] = axis.commanded_torque_Nm;
+    m.position[j] = q[i];
+    m.velocity[j] = w[i];
+    m.torque[j] = axes_.axis(i).commanded_torque_Nm;
   }
   round_trip_.statePublished(m.seq, now_ns);
   if (state_publisher_.publish(m)) ++states_published_;
-  session_.statePublished(m.seq);
+  gate_.statePublished(m.seq);
 }
 
-void BridgeNode::updateSession(int64_t now_ns) {
-  if (!session_.update(now_ns)) return;
-  if (guarded_) spdlog::info("{} silent: the session that started before the bridge is over", channels_.command);
-  guarded_ = false;
-  if (arm_deferred_) clearErrorsAndStart(now_ns);
+void BridgeNode::updateGate(int64_t now_ns) {
+  if (!gate_.update(now_ns)) return;
+  if (gate_.previousState() == LinkState::Guarded) {
+    spdlog::info("{} silent: the session that started before the bridge is over", channels_.command);
+  }
+  if (arm_deferred_ && gate_.state() == LinkState::Waiting) clearErrorsAndStart(now_ns);
 }
 
 void BridgeNode::onCommand(const uint8_t* data, size_t size) {
   const int64_t now = lcm_now_ns_;
   if (const auto reason = decodeAndCheck(command_msg_, data, size)) return drops_.drop(channels_.command, *reason, now);
   round_trip_.commandArrived(command_msg_.state_seq, now);
-  ++commands_received_;
-  updateSession(now);
-  // Start-up guard: a session whose commands answer states this bridge never published began before it.
-  const bool foreign = command_msg_.state_seq >= seq_;
-  if (session_.state() == SessionState::None && foreign) {
-    guarded_ = true;
+  const GateDecision d = gate_.onCommand(command_msg_.seq, command_msg_.state_seq, toJointVector(command_msg_.torque),
+                                         axes_.positions_rad(), axes_.velocities_rad_s(), now);
+  if (d.link_changed && gate_.state() == LinkState::Guarded) {
     spdlog::warn("{} already carries commands from a controller session that started before the bridge (they answer "
                  "state {} of {} published): not following it", channels_.command, command_msg_.state_seq, seq_);
     publishStatus(now);
   }
-  const CommandSession::Verdict verdict = session_.onCommand(command_msg_.seq, command_msg_.state_seq, now);
-  if (verdict == CommandSession::Verdict::Conflict) {
+  if (d.reason == GateReason::Conflict) {
     return fault(now, "two controllers are publishing " + channels_.command +
                           " (seq going back, or two answers to one state); following neither. Stop every controller "
                           "but one");
   }
-  if (verdict == CommandSession::Verdict::Refuse || guarded_) return;
-  last_command_ns_ = now;  // the controller is alive, whichever state it answered
-  have_command_ = true;
-  // Only an answer to the newest state goes to the drives: an older one is a tick late, and sending it
-  // as well would put a second round of torques on the bus for the same state.
-  if (command_msg_.state_seq != seq_ - 1) {
-    ++commands_stale_;
-    return;
-  }
-  JointVector requested;
-  JointVector limit;
-  JointVector q;
-  JointVector w;
-  for (int i = 0; i < kNumJoints; ++i) {
-    const AxisStatus& axis = axes_[static_cast<size_t>(i)];
-    requested[i] = command_msg_.torque[static_cast<size_t>(i)];
-    limit[i] = axis.mapping.torque_limit_Nm;
-    q[i] = can::jointAngle(axis.mapping, axis.position_turns);
-    w[i] = can::jointVelocity(axis.mapping, axis.velocity_turns_s);
-  }
-  const GuardedTorque g = guardTorque(requested, limit, config_.limits, q, w, config_.safety.on_limit);
-  command_torque_ = g.torque_Nm;
-  if (g.clamped) ++commands_clamped_;
-  if (g.limited) ++commands_limited_;
-  if (g.refused) ++commands_refused_;
+  if (d.action != GateAction::Apply) return;
+  command_torque_ = d.torque_Nm;
   command_seq_ = command_msg_.seq;
   if (state_ == BridgeState::Armed) sendTorques(now, /*zero=*/false);
 }
@@ -358,11 +305,11 @@ void BridgeNode::onBridgeCommand(const uint8_t* data, size_t size) {
 }
 
 void BridgeNode::onFrame(const can::CanFrame& frame, int64_t now_ns) {
-  ++frames_received_;
+  ++can_counters_.frames_received;
   load_.count(frame, now_ns);
-  if (can_log_ != nullptr) can_log_->write(frame, wallUtime());
+  if (can_log_ != nullptr) can_log_->write(frame, clock_.utimeAt(now_ns));
   if (frame.error) {
-    ++error_frames_;
+    ++can_counters_.error_frames;
     last_error_frame_ = can::describeErrorFrame(frame);
     if (can::isBusOff(frame)) return fault(now_ns, "CAN " + last_error_frame_);
     int64_t suppressed = 0;
@@ -372,38 +319,18 @@ void BridgeNode::onFrame(const can::CanFrame& frame, int64_t now_ns) {
   can::DriveFeedback feedback;
   const can::DecodeResult result = protocol_->decode(frame, feedback);
   if (result == can::DecodeResult::NotOurs) return;
-  AxisStatus* axis = nullptr;
-  for (AxisStatus& a : axes_) {
-    if (a.mapping.node_id == feedback.node_id) axis = &a;
-  }
-  if (axis == nullptr) return;
   if (result == can::DecodeResult::Malformed) {
-    ++malformed_frames_;
+    bool ours = false;
+    for (int i = 0; i < kNumJoints; ++i) ours = ours || axes_.axis(i).mapping.node_id == feedback.node_id;
+    if (!ours) return;
+    ++can_counters_.malformed_frames;
     int64_t suppressed = 0;
     if (log_limiter_.allow(now_ns, suppressed)) {
       spdlog::warn("malformed frame 0x{:03X} (len {}) from node {}", frame.id, frame.len, feedback.node_id);
     }
     return;
   }
-  switch (feedback.kind) {
-    case can::DriveFeedback::Kind::Status:
-      axis->last_heartbeat_ns = now_ns;
-      axis->closed_loop = feedback.closed_loop;
-      axis->errors = feedback.errors;
-      axis->state_name = feedback.state_name;
-      break;
-    case can::DriveFeedback::Kind::Motion:
-      axis->last_motion_ns = now_ns;
-      axis->new_motion = true;
-      axis->position_turns = feedback.position_turns;
-      axis->velocity_turns_s = feedback.velocity_turns_s;
-      break;
-    case can::DriveFeedback::Kind::Errors:
-      axis->errors |= feedback.errors;
-      break;
-    case can::DriveFeedback::Kind::None:
-      break;
-  }
+  axes_.onFeedback(feedback, now_ns);
 }
 
 void BridgeNode::receiveFrames(int64_t now_ns) {
@@ -420,86 +347,35 @@ void BridgeNode::handleLcm(int64_t now_ns) {
   bus_.handleReady();
 }
 
-void BridgeNode::publishStatus(int64_t now_ns) {
-  auto& s = status_msg_;
-  s.utime = wallUtime();
-  s.state = toString(state_);
-  s.message = message_;
-  s.operator_command_utime = operator_command_utime_;
-  s.protocol = protocol_->name();
-  s.can_interface = config_.can.interface;
-  s.num_axes = kNumJoints;
-  s.node_id.resize(kNumJoints);
-  s.axis_state.resize(kNumJoints);
-  s.axis_error.resize(kNumJoints);
-  s.axis_error_text.resize(kNumJoints);
-  s.feedback_age_us.resize(kNumJoints);
-  for (int i = 0; i < kNumJoints; ++i) {
-    const auto j = static_cast<size_t>(i);
-    const AxisStatus& axis = axes_[j];
-    s.node_id[j] = axis.mapping.node_id;
-    s.axis_state[j] = axis.state_name;
-    s.axis_error[j] = axis.errors;
-    s.axis_error_text[j] = protocol_->describeErrors(axis.errors);
-    const int64_t newest = std::max(axis.last_heartbeat_ns, axis.last_motion_ns);
-    s.feedback_age_us[j] = newest < 0 ? -1 : (now_ns - newest) / 1000;
-  }
-  s.frames_sent = frames_sent_;
-  s.frames_received = frames_received_;
-  s.send_failures = send_failures_;
-  s.error_frames = error_frames_;
-  s.last_error_frame = last_error_frame_;
-  s.malformed_frames = malformed_frames_;
-  s.bus_load = load_.load(now_ns);
-  s.bitrate_bps = config_.can.bitrate_bps;
-  s.states_published = states_published_;
-  s.commands_received = commands_received_;
-  s.commands_clamped = commands_clamped_;
-  s.commands_stale = commands_stale_;
-  s.command_session = guarded_ ? "guarded" : toString(session_.state());
-  s.commands_lost = session_.lost();
-  s.command_conflicts = session_.conflicts();
-  s.commands_limited = commands_limited_;
-  s.commands_refused = commands_refused_;
-  drops_.report(s);
-  reportRoundTrip(s, round_trip_);
-  reportWakeupJitter(s, tick_jitter_);
-  status_publisher_.publish(s);
-}
-
 int BridgeNode::run(int stop_fd, bool arm_on_start) {
   PeriodicTimer tick_timer(static_cast<int64_t>(std::llround(config_.loop.period_s() * 1e9)), &tick_jitter_);
   PeriodicTimer status_timer(static_cast<int64_t>(std::llround(1e9 / config_.bridge.status_rate_hz)));
   spdlog::info("arm-bridge: {} on {} at {:.0f} bit/s, nodes {}, {}, {}; {} Hz on {} / {}", protocol_->name(),
-               config_.can.interface, config_.can.bitrate_bps, axes_[0].mapping.node_id, axes_[1].mapping.node_id,
-               axes_[2].mapping.node_id, config_.loop.rate_hz, channels_.state, channels_.command);
+               config_.can.interface, config_.can.bitrate_bps, axes_.axis(0).mapping.node_id,
+               axes_.axis(1).mapping.node_id, axes_.axis(2).mapping.node_id, config_.loop.rate_hz, channels_.state,
+               channels_.command);
   if (arm_on_start) {
-    arm(monotonicNs());
+    arm(clock_.nowNs());
   } else {
-    setState(BridgeState::Idle, "disarmed at start: arm every axis with: armctl bridge arm", monotonicNs());
+    setState(BridgeState::Idle, "disarmed at start: arm every axis with: armctl bridge arm", clock_.nowNs());
   }
-  pollfd fds[5] = {{stop_fd, POLLIN, 0}, {bus_.fileno(), POLLIN, 0}, {can_.fd(), POLLIN, 0},
-                   {tick_timer.fd(), POLLIN, 0}, {status_timer.fd(), POLLIN, 0}};
-  while (true) {
-    if (poll(fds, 5, -1) < 0) {
-      if (errno == EINTR) continue;
-      spdlog::error("poll failed: {}", std::strerror(errno));
-      return 1;
-    }
-    if (fds[0].revents != 0) break;
-    const int64_t now = monotonicNs();
-    if (fds[2].revents != 0) receiveFrames(now);
-    if (fds[1].revents != 0) handleLcm(now);
-    if (fds[3].revents != 0 && tick_timer.consumeExpirations(now) > 0) onTick(now);
-    if (fds[4].revents != 0 && status_timer.consumeExpirations() > 0) publishStatus(now);
-  }
-  disarm(monotonicNs(), "arm-bridge stopped");
+  EventLoop loop(clock_);
+  loop.watch(can_.fd(), [this](int64_t now) { receiveFrames(now); });
+  loop.watch(bus_.fileno(), [this](int64_t now) { handleLcm(now); });
+  loop.watch(tick_timer.fd(), [&](int64_t now) {
+    if (tick_timer.consumeExpirations(now) > 0) onTick(now);
+  });
+  loop.watch(status_timer.fd(), [&](int64_t now) {
+    if (status_timer.consumeExpirations(now) > 0) publishStatus(now);
+  });
+  const int status = loop.run(stop_fd);
+  disarm(clock_.nowNs(), "arm-bridge stopped");
   if (can_log_ != nullptr) can_log_->flush();
   spdlog::info("arm-bridge: stopping; {} frames sent, {} received, {} send failures, {} error frames, {} states, "
-               "{} commands", frames_sent_, frames_received_, send_failures_, error_frames_, states_published_,
-               commands_received_);
+               "{} commands", can_counters_.frames_sent, can_counters_.frames_received, can_counters_.send_failures,
+               can_counters_.error_frames, states_published_, gate_.counters().received);
   spdlog::info("arm-bridge: {}; tick wake-up jitter {}", describeRoundTrip(round_trip_), describeLatency(tick_jitter_));
-  return 0;
+  return status;
 }
 
 }  // namespace arm

@@ -1,53 +1,48 @@
 #pragma once
 // arm-bridge: LCM on one side, motor drivers on CAN on the other. Publishes ARM_STATE at the drives'
-// fixed rate, once per round of encoder estimates, turns each ARM_COMMAND into limited torque frames, and
-// guards the path: stale commands (zero torque, then IDLE), silent or failing drivers (fault, the
-// other axes to a safe state), error frames and bus-off. Recovery is explicit (ARM_BRIDGE_COMMAND).
+// fixed rate, once per round of encoder estimates, turns each ARM_COMMAND that the command gate lets through
+// into limited torque frames, and guards the path: stale commands (zero torque, then IDLE), silent or failing
+// drivers (fault, the other axes to a safe state), error frames and bus-off. Recovery is explicit
+// (ARM_BRIDGE_COMMAND).
 #include <arm/bridge_command_t.hpp>
 #include <arm/bridge_status_t.hpp>
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 
-#include <array>
 #include <memory>
-#include <optional>
 #include <string>
 
 #include "arm_can/bus_load.hpp"
 #include "arm_can/can_bus.hpp"
 #include "arm_can/candump_log.hpp"
-#include "arm_can/joint_mapping.hpp"
 #include "arm_can/motor_protocol.hpp"
 #include "arm_runtime/channels.hpp"
-#include "arm_runtime/command_session.hpp"
+#include "arm_runtime/command_gate.hpp"
 #include "arm_runtime/config.hpp"
-#include "arm_runtime/lcm_bus.hpp"
 #include "arm_runtime/drop_reporter.hpp"
+#include "arm_runtime/lcm_bus.hpp"
+#include "arm_runtime/loop_clock.hpp"
 #include "arm_runtime/round_trip_meter.hpp"
+#include "axis_supervisor.hpp"
 
 namespace arm {
 
 enum class BridgeState { Arming, Armed, Idle, Fault };
 const char* toString(BridgeState state);
 
-// What the bridge knows of one axis.
-struct AxisStatus {
-  can::AxisMapping mapping;
-  int64_t last_heartbeat_ns = -1;
-  int64_t last_motion_ns = -1;
-  bool closed_loop = false;
-  uint32_t errors = 0;
-  const char* state_name = "UNKNOWN";
-  double position_turns = 0.0;
-  double velocity_turns_s = 0.0;
-  double commanded_torque_Nm = 0.0;  // joint side, last sent
-  bool new_motion = false;           // an estimate arrived since the last ARM_STATE
+// What went over the bus, for the status.
+struct CanCounters {
+  int64_t frames_sent = 0;
+  int64_t frames_received = 0;
+  int64_t send_failures = 0;
+  int64_t error_frames = 0;
+  int64_t malformed_frames = 0;
 };
 
 class BridgeNode {
  public:
   BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can, std::unique_ptr<can::MotorProtocol> protocol,
-             can::CandumpLog* can_log);
+             can::CandumpLog* can_log, const ClockSource& clock);
 
   // Starts disarmed unless arm_on_start: a bridge restarted by a supervisor must not re-arm by itself.
   int run(int stop_fd, bool arm_on_start);
@@ -61,15 +56,15 @@ class BridgeNode {
   void publishStatus(int64_t now_ns);
   BridgeState state() const { return state_; }
   const std::string& message() const { return message_; }
-  const AxisStatus& axis(int i) const { return axes_[static_cast<size_t>(i)]; }
+  const AxisStatus& axis(int i) const { return axes_.axis(i); }
   double busLoad(int64_t now_ns) { return load_.load(now_ns); }
 
   // Operator requests, as ARM_BRIDGE_COMMAND carries them. While commands from a session that started
   // before the bridge are arriving (start-up guard) or two controllers conflict, arming waits: it happens
   // once ARM_COMMAND has been silent for bridge.command_timeout_ms.
   void arm(int64_t now_ns);
-  const CommandSession& session() const { return session_; }
-  bool guarded() const { return guarded_; }
+  const CommandGate& gate() const { return gate_; }
+  bool guarded() const { return gate_.state() == LinkState::Guarded; }
   void disarm(int64_t now_ns, const std::string& why);
 
  private:
@@ -77,17 +72,18 @@ class BridgeNode {
   void onBridgeCommand(const uint8_t* data, size_t size);
   void onFrame(const can::CanFrame& frame, int64_t now_ns);
   void send(const can::CanFrame& frame, int64_t now_ns);
+  void sendArmFrames(int64_t now_ns, bool only_open_loop);
   void sendTorques(int64_t now_ns, bool zero);
   void fault(int64_t now_ns, const std::string& why);
   void sendEveryAxisIdle(int64_t now_ns);  // zero torque, then IDLE, to every axis
   void setState(BridgeState state, const std::string& message, int64_t now_ns);
-  bool feedbackFresh(const AxisStatus& axis, int64_t now_ns) const;
   void checkAxes(int64_t now_ns);
   void checkCanLink(int64_t now_ns);  // the interface down (fault) or back up (still fault, says to re-arm)
   void publishStateIfComplete(int64_t now_ns);
-  void updateSession(int64_t now_ns);
+  void updateGate(int64_t now_ns);
   void clearErrorsAndStart(int64_t now_ns);
-  std::string axisName(int i) const;
+  const char* sessionName() const;  // the status's command_session
+  void reserveStatus();             // sizes the status's arrays once, so that publishing it does not allocate
 
   SystemConfig config_;
   Channels channels_;
@@ -95,45 +91,33 @@ class BridgeNode {
   can::CanBus& can_;
   std::unique_ptr<can::MotorProtocol> protocol_;
   can::CandumpLog* can_log_;
+  LoopClock clock_;
   Publisher<arm::joint_state_t> state_publisher_;
   Publisher<arm::bridge_status_t> status_publisher_;
 
-  std::array<AxisStatus, kNumJoints> axes_;
+  AxisSupervisor axes_;
   BridgeState state_ = BridgeState::Arming;
   std::string message_;
   int64_t arming_started_ns_ = 0;
   int64_t last_arm_request_ns_ = 0;
   int64_t lcm_now_ns_ = 0;  // the loop's clock while handleLcm() runs the LCM handlers
 
-  // The newest valid command.
-  JointVector command_torque_ = JointVector::Zero();
+  CommandGate gate_;
+  JointVector command_torque_ = JointVector::Zero();  // the newest command let through, limited
   int64_t command_seq_ = -1;
-  int64_t last_command_ns_ = -1;
-  bool have_command_ = false;
-  CommandSession session_;
-  bool guarded_ = false;        // the current session started before this bridge: never followed
-  bool arm_deferred_ = false;   // an arm request waits for ARM_COMMAND to fall silent
+  bool arm_deferred_ = false;  // an arm request waits for ARM_COMMAND to fall silent
 
   arm::joint_state_t state_msg_;
   arm::joint_command_t command_msg_;
   arm::bridge_command_t bridge_command_msg_;
   arm::bridge_status_t status_msg_;
-  int64_t seq_ = 0;
+  int64_t seq_ = 0;  // the next state's
   int64_t applied_command_seq_ = -1;
 
   can::BusLoadMeter load_;
-  int64_t frames_sent_ = 0;
-  int64_t frames_received_ = 0;
-  int64_t send_failures_ = 0;
-  int64_t error_frames_ = 0;
-  int64_t malformed_frames_ = 0;
+  CanCounters can_counters_;
   std::string last_error_frame_;
   int64_t states_published_ = 0;
-  int64_t commands_received_ = 0;
-  int64_t commands_clamped_ = 0;
-  int64_t commands_stale_ = 0;
-  int64_t commands_limited_ = 0;
-  int64_t commands_refused_ = 0;
   DropReporter drops_;
   RateLimiter log_limiter_;
   int64_t operator_command_utime_ = 0;

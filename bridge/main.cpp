@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<arm::can::CandumpLog> can_log;
     if (!can_log_path.empty()) can_log = std::make_unique<arm::can::CandumpLog>(can_log_path, config.can.interface);
     arm::LcmBus bus(config.lcm.url);
-    arm::BridgeNode node(config, bus, can, std::move(protocol), can_log.get());
+    arm::BridgeNode node(config, bus, can, std::move(protocol), can_log.get(), arm::systemClock());
     const int status = node.run(signals.fd(), arm_on_start);
     arm::flushLogging();
     return status;

@@ -1,13 +1,11 @@
 #include "controller_node.hpp"
 
-#include <poll.h>
 #include <spdlog/spdlog.h>
 
-#include <cerrno>
-#include <cstring>
+#include <cmath>
 
 #include "arm_math/angles.hpp"
-#include "arm_runtime/clock.hpp"
+#include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/periodic_timer.hpp"
 
@@ -27,10 +25,11 @@ void assign(std::vector<double>& out, const JointVector& v) { out.assign(v.data(
 
 }  // namespace
 
-ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus)
+ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const ClockSource& clock)
     : config_(config),
       channels_(Channels::withPrefix(config.lcm.channel_prefix)),
       bus_(bus),
+      clock_(clock),
       controller_(config),
       command_publisher_(bus, channels_.command),
       status_publisher_(bus, channels_.controller_status) {
@@ -39,15 +38,20 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus)
   state_msg_.position.reserve(kNumJoints);
   // Every state is checked, so that a flood of bad ones cannot hide a good one; the newest good one is
   // answered once the waiting messages are taken in.
-  bus_.subscribe(channels_.state, [this](const uint8_t* d, size_t n, int64_t t) { onState(d, n, t); },
+  bus_.subscribe(channels_.state, [this](const uint8_t* d, size_t n, int64_t) { onState(d, n); },
                  LcmBus::Delivery::Each);
   bus_.onDrained([this] { answerNewestState(); });
   bus_.subscribe(channels_.pose_target, [this](const uint8_t* d, size_t n, int64_t) { onPoseTarget(d, n); });
   bus_.subscribe(channels_.joint_target, [this](const uint8_t* d, size_t n, int64_t) { onJointTarget(d, n); });
 }
 
-void ControllerNode::onState(const uint8_t* data, size_t size, int64_t recv_utime) {
-  const int64_t now = monotonicNs();
+void ControllerNode::handleLcm(int64_t now_ns) {
+  lcm_now_ns_ = now_ns;
+  bus_.handleReady();
+}
+
+void ControllerNode::onState(const uint8_t* data, size_t size) {
+  const int64_t now = lcm_now_ns_;
   if (const auto reason = decodeAndCheck(incoming_state_, data, size)) return drops_.drop(channels_.state, *reason, now);
   const int64_t previous_seq = state_order_.lastSeq();
   const StreamOrder::Verdict order = state_order_.next(incoming_state_.seq, incoming_state_.utime);
@@ -56,7 +60,6 @@ void ControllerNode::onState(const uint8_t* data, size_t size, int64_t recv_utim
   std::swap(state_msg_, incoming_state_);  // swaps the arrays: nothing allocates
   state_pending_ = true;
   state_is_new_ = state_is_new_ || order == StreamOrder::Verdict::New;
-  state_recv_utime_ = recv_utime;
   ++states_received_;
   last_state_ns_ = now;
   if (state_stale_) {
@@ -78,14 +81,14 @@ void ControllerNode::answerNewestState() {
         controller_.update(toJointVector(state_msg_.position), toJointVector(state_msg_.velocity),
                            toJointVector(state_msg_.torque), state_msg_.command_seq >= 0,
                            static_cast<double>(state_msg_.utime) * 1e-6);
-    command_msg_.utime = wallUtime();
+    command_msg_.utime = clock_.utimeAt(lcm_now_ns_);
     command_msg_.seq = command_seq_++;
     command_msg_.state_seq = state_msg_.seq;
     for (int i = 0; i < kNumJoints; ++i) command_msg_.torque[static_cast<size_t>(i)] = torque[i];
     last_state_seq_ = state_msg_.seq;
   }
   if (command_publisher_.publish(command_msg_)) ++commands_sent_;
-  handler_latency_.record((wallUtime() - state_recv_utime_) * 1000);  // LCM stamps receipt on the wall clock
+  handler_latency_.record(clock_.nowNs() - lcm_now_ns_);  // from the wake-up that took the state in
   if (pending_ != PendingTarget::None) replayPendingTarget();
   publishStatusIfModeChanged();
 }
@@ -105,7 +108,7 @@ int ControllerNode::checkStateFresh(int64_t now_ns) {
              " ms (controller.state_timeout_ms = " + std::to_string(static_cast<int>(config_.controller.state_timeout_ms)) +
              "); no commands until states come again";
   spdlog::error("{}", message_);
-  publishStatus();
+  publishStatus(now_ns);
   return -1;
 }
 
@@ -134,10 +137,10 @@ void ControllerNode::decide(const TargetDecision& decision, int64_t id, const ch
     ++targets_rejected_;
     last_rejected_id_ = id;
     last_rejection_ = decision.message;
-    last_rejection_ns_ = monotonicNs();
+    last_rejection_ns_ = lcm_now_ns_;
     spdlog::warn("{} target {} rejected: {}", what, id, decision.message);
   }
-  publishStatus();
+  publishStatus(lcm_now_ns_);
 }
 
 std::optional<std::string> ControllerNode::refusal(std::optional<DropReason> reason, int64_t utime, const char* what) {
@@ -172,12 +175,12 @@ std::optional<std::string> ControllerNode::refusal(std::optional<DropReason> rea
 void ControllerNode::onPoseTarget(const uint8_t* data, size_t size) {
   if (deferUntilFirstState(PendingTarget::Pose, data, size)) return;
   if (!decodeChecked(pose_target_msg_, data, size)) {
-    return drops_.drop(channels_.pose_target, DropReason::Undecodable, monotonicNs());
+    return drops_.drop(channels_.pose_target, DropReason::Undecodable, lcm_now_ns_);
   }
   const auto& t = pose_target_msg_;
   const auto reason = check(t);
   if (reason) drops_.count(*reason);  // every copy is counted; a repeat is not decided again
-  if (isRepeat(t.utime)) return publishStatus();
+  if (isRepeat(t.utime)) return publishStatus(lcm_now_ns_);
   if (const auto why = refusal(reason, t.utime, "pose")) return decide({false, *why}, t.utime, "pose");
   decide(controller_.setPoseTarget({t.x, t.y, t.alpha}, elbowChoiceOf(t.elbow), t.utime), t.utime, "pose");
 }
@@ -185,12 +188,12 @@ void ControllerNode::onPoseTarget(const uint8_t* data, size_t size) {
 void ControllerNode::onJointTarget(const uint8_t* data, size_t size) {
   if (deferUntilFirstState(PendingTarget::Joint, data, size)) return;
   if (!decodeChecked(joint_target_msg_, data, size)) {
-    return drops_.drop(channels_.joint_target, DropReason::Undecodable, monotonicNs());
+    return drops_.drop(channels_.joint_target, DropReason::Undecodable, lcm_now_ns_);
   }
   const auto& t = joint_target_msg_;
   const auto reason = check(t);
   if (reason) drops_.count(*reason);
-  if (isRepeat(t.utime)) return publishStatus();
+  if (isRepeat(t.utime)) return publishStatus(lcm_now_ns_);
   if (const auto why = refusal(reason, t.utime, "joint")) return decide({false, *why}, t.utime, "joint");
   decide(controller_.setJointTarget(toJointVector(t.position), t.utime), t.utime, "joint");
 }
@@ -201,21 +204,21 @@ bool ControllerNode::isRepeat(int64_t id) const {
          (targets_rejected_ > 0 && id == last_rejected_id_);
 }
 
-ControllerMode ControllerNode::displayedMode() const {
+ControllerMode ControllerNode::displayedMode(int64_t now_ns) const {
   const int64_t display_ns = static_cast<int64_t>(config_.controller.rejected_display_s * 1e9);
   if (controller_.mode() == ControllerMode::Fault) return ControllerMode::Fault;
-  if (targets_rejected_ > 0 && monotonicNs() - last_rejection_ns_ < display_ns) return ControllerMode::Rejected;
+  if (targets_rejected_ > 0 && now_ns - last_rejection_ns_ < display_ns) return ControllerMode::Rejected;
   return controller_.mode();
 }
 
 void ControllerNode::publishStatusIfModeChanged() {
-  if (!status_published_ || displayedMode() != last_published_mode_) publishStatus();
+  if (!status_published_ || displayedMode(lcm_now_ns_) != last_published_mode_) publishStatus(lcm_now_ns_);
 }
 
-void ControllerNode::publishStatus() {
-  const ControllerMode mode = displayedMode();
+void ControllerNode::publishStatus(int64_t now_ns) {
+  const ControllerMode mode = displayedMode(now_ns);
   auto& s = status_msg_;
-  s.utime = wallUtime();
+  s.utime = clock_.utimeAt(now_ns);
   s.mode = toString(mode);
   s.message = mode == ControllerMode::Rejected ? last_rejection_ : message_;
   // Before the very first state only: in a stale fault the message says why.
@@ -271,24 +274,19 @@ void ControllerNode::publishStatus() {
 int ControllerNode::run(int stop_fd) {
   PeriodicTimer status_timer(static_cast<int64_t>(1e9 / config_.controller.status_rate_hz));
   spdlog::info("arm-controller: listening on {}, commanding on {}", channels_.state, channels_.command);
-  pollfd fds[3] = {{stop_fd, POLLIN, 0}, {bus_.fileno(), POLLIN, 0}, {status_timer.fd(), POLLIN, 0}};
-  while (true) {
-    const int stale_in_ms = checkStateFresh(monotonicNs());
-    if (poll(fds, 3, stale_in_ms) < 0) {
-      if (errno == EINTR) continue;
-      spdlog::error("poll failed: {}", std::strerror(errno));
-      return 1;
-    }
-    if (fds[0].revents != 0) break;
-    checkStateFresh(monotonicNs());  // before the states that woke us: a stopped controller sees its silence first
-    if (fds[1].revents != 0) bus_.handleReady();
-    if (fds[2].revents != 0 && status_timer.consumeExpirations() > 0) publishStatus();
-  }
+  EventLoop loop(clock_);
+  // Before the states that woke it: a stopped controller sees its own silence first.
+  loop.onWake([this](int64_t now) { return checkStateFresh(now); });
+  loop.watch(bus_.fileno(), [this](int64_t now) { handleLcm(now); });
+  loop.watch(status_timer.fd(), [&](int64_t now) {
+    if (status_timer.consumeExpirations(now) > 0) publishStatus(now);
+  });
+  const int status = loop.run(stop_fd);
   spdlog::info("arm-controller: stopping; {} states received, {} commands sent, {} targets accepted, {} rejected, "
                "{} messages dropped, {} states lost, {} state timeouts", states_received_, commands_sent_,
                targets_accepted_, targets_rejected_, drops_.counters().total(), states_lost_, state_timeouts_);
   spdlog::info("arm-controller: state to command {}", describeLatency(handler_latency_));
-  return 0;
+  return status;
 }
 
 }  // namespace arm

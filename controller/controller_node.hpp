@@ -11,24 +11,28 @@
 #include "arm_runtime/lcm_bus.hpp"
 #include "arm_runtime/drop_reporter.hpp"
 #include "arm_runtime/latency_histogram.hpp"
+#include "arm_runtime/loop_clock.hpp"
 #include "motion_controller.hpp"
 
 namespace arm {
 
 class ControllerNode {
  public:
-  ControllerNode(const SystemConfig& config, LcmBus& bus);
+  ControllerNode(const SystemConfig& config, LcmBus& bus, const ClockSource& clock);
 
   // Runs until SIGINT or SIGTERM arrives on stop_fd. Returns the exit status.
   int run(int stop_fd);
 
-  // Exposed for tests that drive the node over memq:// without its loop.
-  void publishStatus();
+  // The loop's steps, public so that tests drive them with their own clock.
+  void handleLcm(int64_t now_ns);  // the states and targets waiting, as of now_ns
+  // Faults when ARM_STATE has been silent past controller.state_timeout_ms. Returns the ms until it would.
+  int checkStateFresh(int64_t now_ns);
+  void publishStatus(int64_t now_ns);
   const DropCounters& drops() const { return drops_.counters(); }
 
  private:
   void answerNewestState();  // the newest good state taken in by this wake-up gets its one command
-  void onState(const uint8_t* data, size_t size, int64_t recv_utime);
+  void onState(const uint8_t* data, size_t size);
   void onPoseTarget(const uint8_t* data, size_t size);
   void onJointTarget(const uint8_t* data, size_t size);
   void decide(const TargetDecision& decision, int64_t id, const char* what);
@@ -36,14 +40,14 @@ class ControllerNode {
   // Why a target may not be used (its check, its order, a fault); nothing when it may.
   std::optional<std::string> refusal(std::optional<DropReason> reason, int64_t utime, const char* what);
   int64_t newest_target_utime_ = 0;
-  ControllerMode displayedMode() const;
+  ControllerMode displayedMode(int64_t now_ns) const;
   void publishStatusIfModeChanged();
-  // Faults when ARM_STATE has been silent past controller.state_timeout_ms. Returns the ms until it would.
-  int checkStateFresh(int64_t now_ns);
 
   SystemConfig config_;
   Channels channels_;
   LcmBus& bus_;
+  LoopClock clock_;
+  int64_t lcm_now_ns_ = 0;  // the loop's time while handleLcm() runs the handlers
   MotionController controller_;
   Publisher<arm::joint_command_t> command_publisher_;
   Publisher<arm::controller_status_t> status_publisher_;

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
     arm::StopSignals signals;  // before LCM starts its thread
     spdlog::info("arm-controller: {}", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
     arm::LcmBus bus(config.lcm.url);
-    arm::ControllerNode node(config, bus);
+    arm::ControllerNode node(config, bus, arm::systemClock());
     const int status = node.run(signals.fd());
     arm::flushLogging();
     return status;

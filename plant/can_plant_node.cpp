@@ -1,26 +1,25 @@
 #include "can_plant_node.hpp"
 
-#include <poll.h>
 #include <spdlog/spdlog.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 
 #include "arm_can/odrive_cansimple.hpp"
-#include "arm_runtime/clock.hpp"
+#include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/periodic_timer.hpp"
 
 namespace arm {
 
-CanPlantNode::CanPlantNode(const SystemConfig& config, const CanPlantOptions& options, LcmBus& bus, can::CanBus& can)
+CanPlantNode::CanPlantNode(const SystemConfig& config, const CanPlantOptions& options, LcmBus& bus, can::CanBus& can,
+                           const ClockSource& clock)
     : config_(config),
       options_(options),
       channels_(Channels::withPrefix(config.lcm.channel_prefix)),
       bus_(bus),
       can_(can),
+      clock_(clock),
       arm_(config),
       drives_(config, can),
       status_publisher_(bus, channels_.plant_status) {}
@@ -74,7 +73,7 @@ void CanPlantNode::sendHeartbeatsWhenDue(int64_t now_ns) {
 
 void CanPlantNode::publishStatus(int64_t now_ns) {
   auto& s = status_msg_;
-  s.utime = wallUtime();
+  s.utime = clock_.utimeAt(now_ns);
   s.model = arm_.modelName();
   s.lockstep = options_.lockstep;
   int armed = 0;
@@ -98,45 +97,40 @@ void CanPlantNode::publishStatus(int64_t now_ns) {
   s.sim_time_s = static_cast<double>(ticks_) * config_.loop.period_s();
   s.commands_received = drives_.framesReceived();
   s.last_command_age_us = -1;
-  (void)now_ns;
   reportWakeupJitter(s, tick_jitter_);
   status_publisher_.publish(s);
+}
+
+void CanPlantNode::start(int64_t now_ns) { start_ns_ = now_ns; }
+
+void CanPlantNode::receiveFrames(int64_t now_ns) {
+  can::CanFrame frame;
+  for (int n = 0; n < 256 && can_.receive(frame); ++n) {
+    drives_.onFrame(frame, now_ns);
+    if (options_.lockstep && drives_.torqueRoundComplete()) step(now_ns);
+  }
 }
 
 int CanPlantNode::run(int stop_fd) {
   PeriodicTimer tick_timer(static_cast<int64_t>(std::llround(config_.loop.period_s() * 1e9)), &tick_jitter_);
   PeriodicTimer status_timer(static_cast<int64_t>(std::llround(1e9 / config_.plant.status_rate_hz)));
-  start_ns_ = monotonicNs();
+  start(clock_.nowNs());
   spdlog::info("arm-plant: {}, {} Hz, emulating ODrive axes (nodes {}, {}, {}) on {}", arm_.describe(),
                config_.loop.rate_hz, config_.can.node_ids[0], config_.can.node_ids[1], config_.can.node_ids[2],
                config_.can.interface);
-  pollfd fds[4] = {{stop_fd, POLLIN, 0}, {can_.fd(), POLLIN, 0}, {tick_timer.fd(), POLLIN, 0},
-                   {status_timer.fd(), POLLIN, 0}};
-  can::CanFrame frame;
-  while (true) {
-    if (poll(fds, 4, -1) < 0) {
-      if (errno == EINTR) continue;
-      spdlog::error("poll failed: {}", std::strerror(errno));
-      return 1;
-    }
-    if (fds[0].revents != 0) break;
-    const int64_t now = monotonicNs();
-    if (fds[1].revents != 0) {
-      for (int n = 0; n < 256 && can_.receive(frame); ++n) {
-        drives_.onFrame(frame, now);
-        if (options_.lockstep && drives_.torqueRoundComplete()) step(now);
-      }
-    }
-    if (fds[2].revents != 0) {
-      const uint64_t expirations = tick_timer.consumeExpirations(now);
-      if (expirations > 0) onTick(expirations, now);
-    }
-    if (fds[3].revents != 0 && status_timer.consumeExpirations() > 0) publishStatus(now);
-  }
+  EventLoop loop(clock_);
+  loop.watch(can_.fd(), [this](int64_t now) { receiveFrames(now); });
+  loop.watch(tick_timer.fd(), [&](int64_t now) {
+    if (const uint64_t expirations = tick_timer.consumeExpirations(now); expirations > 0) onTick(expirations, now);
+  });
+  loop.watch(status_timer.fd(), [&](int64_t now) {
+    if (status_timer.consumeExpirations(now) > 0) publishStatus(now);
+  });
+  const int status = loop.run(stop_fd);
   spdlog::info("arm-plant: stopping after {} ticks, {} overruns; CAN {} frames sent, {} received, {} send failures",
                ticks_, overruns_, drives_.framesSent(), drives_.framesReceived(), drives_.sendFailures());
   spdlog::info("arm-plant: tick wake-up jitter {}", describeLatency(tick_jitter_));
-  return 0;
+  return status;
 }
 
 }  // namespace arm

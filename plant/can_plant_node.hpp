@@ -8,6 +8,7 @@
 #include "arm_runtime/config.hpp"
 #include "arm_runtime/latency_histogram.hpp"
 #include "arm_runtime/lcm_bus.hpp"
+#include "arm_runtime/loop_clock.hpp"
 #include "drive_emulator.hpp"
 #include "simulated_arm.hpp"
 
@@ -21,20 +22,27 @@ struct CanPlantOptions {
 
 class CanPlantNode {
  public:
-  CanPlantNode(const SystemConfig& config, const CanPlantOptions& options, LcmBus& bus, can::CanBus& can);
+  CanPlantNode(const SystemConfig& config, const CanPlantOptions& options, LcmBus& bus, can::CanBus& can,
+               const ClockSource& clock);
   int run(int stop_fd);
 
- private:
+  // The loop's steps, public so that tests drive them with their own clock and a fake bus.
+  void start(int64_t now_ns);
+  void receiveFrames(int64_t now_ns);
   void onTick(uint64_t expirations, int64_t now_ns);
+  void publishStatus(int64_t now_ns);
+  const SimulatedArm& arm() const { return arm_; }
+
+ private:
   void step(int64_t now_ns);
   void sendHeartbeatsWhenDue(int64_t now_ns);
-  void publishStatus(int64_t now_ns);
 
   SystemConfig config_;
   CanPlantOptions options_;
   Channels channels_;
   LcmBus& bus_;
   can::CanBus& can_;
+  LoopClock clock_;
   SimulatedArm arm_;
   DriveEmulator drives_;
   Publisher<arm::plant_status_t> status_publisher_;

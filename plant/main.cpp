@@ -44,10 +44,10 @@ int main(int argc, char** argv) {
       std::vector<arm::can::CanFilter> filters;
       for (const int node : config.can.node_ids) filters.push_back({static_cast<uint32_t>(node) << 5, 0x7E0});
       arm::can::SocketCanBus can(config.can.interface, filters);
-      arm::CanPlantNode node(config, can_options, bus, can);
+      arm::CanPlantNode node(config, can_options, bus, can, arm::systemClock());
       status = node.run(signals.fd());
     } else {
-      arm::PlantNode node(config, plant_options, bus);
+      arm::PlantNode node(config, plant_options, bus, arm::systemClock());
       status = node.run(signals.fd());
     }
     arm::flushLogging();

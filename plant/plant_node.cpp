@@ -1,14 +1,10 @@
 #include "plant_node.hpp"
 
-#include <poll.h>
 #include <spdlog/spdlog.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 
-#include "arm_math/torque_guard.hpp"
-#include "arm_runtime/clock.hpp"
+#include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/periodic_timer.hpp"
 
@@ -17,18 +13,28 @@ namespace {
 
 int64_t msToNs(double ms) { return static_cast<int64_t>(std::llround(ms * 1e6)); }
 
+CommandGateConfig gateConfig(const SystemConfig& config) {
+  CommandGateConfig gate;
+  gate.silence_ns = msToNs(config.plant.command_timeout_ms);
+  gate.conflict_window_ns = msToNs(config.safety.conflict_window_ms);
+  gate.torque_limit_Nm = config.plant.torque_limit_Nm;
+  gate.joint_limits = config.limits;
+  gate.on_limit = config.safety.on_limit;
+  return gate;
+}
+
 }  // namespace
 
-PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, LcmBus& bus)
+PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, LcmBus& bus, const ClockSource& clock)
     : config_(config),
       options_(options),
       channels_(Channels::withPrefix(config.lcm.channel_prefix)),
       bus_(bus),
+      clock_(clock),
       arm_(config),
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.plant_status),
-      link_(msToNs(config.plant.command_timeout_ms)),
-      session_({msToNs(config.plant.command_timeout_ms), msToNs(config.safety.conflict_window_ms), 2}),
+      gate_(gateConfig(config)),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
   state_msg_.num_joints = kNumJoints;
   state_msg_.position.assign(kNumJoints, 0.0);
@@ -41,78 +47,59 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
                  LcmBus::Delivery::Each);
 }
 
-void PlantNode::setMessage(const std::string& message) {
+void PlantNode::setMessage(const std::string& message, int64_t now_ns) {
   message_ = message;
-  publishStatus();
+  publishStatus(now_ns);
+}
+
+void PlantNode::handleLcm(int64_t now_ns) {
+  lcm_now_ns_ = now_ns;
+  bus_.handleReady();
 }
 
 void PlantNode::onCommand(const uint8_t* data, size_t size) {
-  const int64_t now = monotonicNs();
+  const int64_t now = lcm_now_ns_;
   if (const auto reason = decodeAndCheck(command_msg_, data, size)) return drops_.drop(channels_.command, *reason, now);
   round_trip_.commandArrived(command_msg_.state_seq, now);
-  // An answer to a state never sent is not a command of ours at all.
-  if (command_msg_.state_seq > seq_) {
-    ++commands_stale_;
-    return;
-  }
-  // A silence that ended a session counts before this command; a conflict ends only on the tick's own check,
-  // so that commands queued while the plant was descheduled are not taken for silence.
-  if (link_.state() != LinkState::Conflict) updateLink(now);
-  link_.heard(now);
-  switch (session_.onCommand(command_msg_.seq, command_msg_.state_seq, now)) {
-    case CommandSession::Verdict::Refuse: return;
-    case CommandSession::Verdict::Conflict: return enterConflict(now);
-    case CommandSession::Verdict::Follow:
-    case CommandSession::Verdict::Repeat: break;
-  }
-  if (link_.state() == LinkState::Conflict) return;  // the session ended but the link's silence did not yet
-  // Only an answer to the newest state counts; older answers are stale.
-  if (command_msg_.state_seq < command_state_seq_) {
-    ++commands_stale_;
-    return;
-  }
-  ++commands_received_;
-  guard(toJointVector(command_msg_.torque));
-  command_seq_ = command_msg_.seq;
-  command_state_seq_ = command_msg_.state_seq;
-  command_pending_ = true;
-  arm_.command(command_torque_, command_state_seq_);
-  if (link_.commandArrived(now)) setMessage("commands arriving on " + channels_.command);
-
-  if (options_.lockstep && command_state_seq_ == seq_) {
-    step(command_seq_);
-    publishState();
-  }
-}
-
-bool PlantNode::guard(const JointVector& requested) {
   const JointState& measured = arm_.measured();
-  const GuardedTorque g = guardTorque(requested, config_.plant.torque_limit_Nm, config_.limits, measured.position_rad,
-                                      measured.velocity_rad_s, config_.safety.on_limit);
-  command_torque_ = g.torque_Nm;
-  if (g.clamped) ++commands_clamped_;
-  if (g.limited) ++commands_limited_;
-  if (g.refused) ++commands_refused_;
-  return !g.refused;
+  const GateDecision d = gate_.onCommand(command_msg_.seq, command_msg_.state_seq, toJointVector(command_msg_.torque),
+                                         measured.position_rad, measured.velocity_rad_s, now);
+  if (d.link_changed) onLinkChanged(now);
+  if (d.action != GateAction::Apply) return;
+  command_seq_ = command_msg_.seq;
+  arm_.command(d.torque_Nm, command_msg_.state_seq);
+  if (options_.lockstep && command_msg_.state_seq == seq_) {
+    step(command_seq_);
+    publishState(now);
+  }
 }
 
-void PlantNode::enterConflict(int64_t now_ns) {
-  link_.conflict(now_ns);
-  command_pending_ = false;
-  command_torque_.setZero();
-  holdStill();  // brakes
-  publishState();
-  spdlog::error("two controllers are publishing {}: following neither, brakes hold the arm", channels_.command);
-  setMessage("conflict: two controllers are publishing " + channels_.command +
-             " (seq going back, or two answers to one state); brakes hold the arm. Stop every controller but one: "
-             "after " + std::to_string(static_cast<int>(config_.plant.command_timeout_ms)) +
-             " ms of silence the next command starts a fresh session");
+void PlantNode::onLinkChanged(int64_t now_ns) {
+  const std::string timeout = std::to_string(static_cast<int>(config_.plant.command_timeout_ms)) + " ms";
+  switch (gate_.state()) {
+    case LinkState::Active: return setMessage("commands arriving on " + channels_.command, now_ns);
+    case LinkState::Timeout:
+      spdlog::warn("no command for more than {}: applying zero torque", timeout);
+      return setMessage("command timeout: no command for more than " + timeout + ", zero torque applied", now_ns);
+    case LinkState::Conflict:
+      holdStill();
+      publishState(now_ns);
+      spdlog::error("two controllers are publishing {}: following neither, brakes hold the arm", channels_.command);
+      return setMessage("conflict: two controllers are publishing " + channels_.command +
+                            " (seq going back, or two answers to one state); brakes hold the arm. Stop every "
+                            "controller but one: after " + timeout + " of silence the next command starts a fresh session",
+                        now_ns);
+    case LinkState::Waiting:
+      spdlog::info("{} silent after the conflict: waiting for a fresh controller session", channels_.command);
+      return setMessage("conflict over: " + channels_.command +
+                            " silent; waiting for the first command of a fresh session, brakes hold the arm", now_ns);
+    case LinkState::Guarded: return;  // the plant does not guard sessions
+  }
 }
 
 void PlantNode::step(int64_t command_seq) {
   arm_.step();
   applied_command_seq_ = command_seq;
-  command_pending_ = false;
   ++seq_;
   ++ticks_;
 }
@@ -124,45 +111,30 @@ void PlantNode::holdStill() {
   ++ticks_;
 }
 
-void PlantNode::updateLink(int64_t now_ns) {
-  session_.update(now_ns);
-  const bool was_conflict = link_.state() == LinkState::Conflict;
-  if (!link_.update(now_ns)) return;
-  if (was_conflict) {
-    spdlog::info("{} silent after the conflict: waiting for a fresh controller session", channels_.command);
-    setMessage("conflict over: " + channels_.command + " silent; waiting for the first command of a fresh session, "
-               "brakes hold the arm");
-  } else {
-    spdlog::warn("no command for more than {} ms: applying zero torque", config_.plant.command_timeout_ms);
-    setMessage("command timeout: no command for more than " + std::to_string(config_.plant.command_timeout_ms) +
-               " ms, zero torque applied");
-  }
-}
-
-void PlantNode::onTick(uint64_t expirations) {
+void PlantNode::onTick(uint64_t expirations, int64_t now_ns) {
   if (expirations > 1) overruns_ += static_cast<int64_t>(expirations - 1);
-  const int64_t now = monotonicNs();
-  updateLink(now);
+  if (gate_.update(now_ns)) onLinkChanged(now_ns);
   if (options_.lockstep) {
     // Simulated time waits for the controller; a silent link only gets the same state again.
-    if (now - last_publish_ns_ > msToNs(config_.plant.lockstep_resend_ms)) publishState();
+    if (now_ns - last_publish_ns_ > msToNs(config_.plant.lockstep_resend_ms)) publishState(now_ns);
     return;
   }
-  switch (link_.state()) {
-    case LinkState::Waiting:
-    case LinkState::Conflict: holdStill(); break;
-    case LinkState::Timeout:
+  switch (gate_.tickAction()) {
+    case GateAction::Brake: holdStill(); break;
+    case GateAction::Zero:
       arm_.release();
       step(-1);
       break;
-    case LinkState::Active: step(command_seq_); break;
+    case GateAction::Apply:
+    case GateAction::Refuse: step(command_seq_); break;
   }
-  publishState();
+  publishState(now_ns);
 }
 
-void PlantNode::publishState() {
+void PlantNode::publishState(int64_t now_ns) {
   auto& m = state_msg_;
   m.seq = seq_;
+  // Simulated time: one period per tick from the start, whatever the loop's own timing.
   m.utime = start_utime_ + static_cast<int64_t>(std::llround(static_cast<double>(seq_) * config_.loop.period_s() * 1e6));
   m.command_seq = applied_command_seq_;
   const JointState& measured = arm_.measured();
@@ -172,32 +144,25 @@ void PlantNode::publishState() {
     m.velocity[j] = measured.velocity_rad_s[i];
     m.torque[j] = arm_.appliedTorque()[i];
   }
-  round_trip_.statePublished(m.seq, monotonicNs());
+  round_trip_.statePublished(m.seq, now_ns);
   state_publisher_.publish(m);
-  session_.statePublished(seq_);
-  last_publish_ns_ = monotonicNs();
+  gate_.statePublished(seq_);
+  last_publish_ns_ = now_ns;
 }
 
-void PlantNode::publishStatus() {
+void PlantNode::publishStatus(int64_t now_ns) {
   auto& s = status_msg_;
-  const int64_t now = monotonicNs();
-  s.utime = wallUtime();
+  s.utime = clock_.utimeAt(now_ns);
   s.model = arm_.modelName();
   s.lockstep = options_.lockstep;
-  s.command_link = toString(link_.state());
+  s.command_link = toString(gate_.state());
   s.message = message_;
   s.ticks = ticks_;
   s.overruns = overruns_;
   s.sim_time_s = static_cast<double>(seq_) * config_.loop.period_s();
-  s.commands_received = commands_received_;
-  s.commands_stale = commands_stale_;
-  s.commands_clamped = commands_clamped_;
-  s.command_timeouts = link_.timeouts();
-  s.commands_lost = session_.lost();
-  s.command_conflicts = session_.conflicts();
-  s.commands_limited = commands_limited_;
-  s.commands_refused = commands_refused_;
-  const int64_t age = link_.ageNs(now);
+  gate_.report(s);
+  s.command_timeouts = gate_.counters().timeouts;
+  const int64_t age = gate_.ageNs(now_ns);
   s.last_command_age_us = age < 0 ? -1 : age / 1000;
   drops_.report(s);
   reportRoundTrip(s, round_trip_);
@@ -205,38 +170,35 @@ void PlantNode::publishStatus() {
   status_publisher_.publish(s);
 }
 
+void PlantNode::start(int64_t now_ns) {
+  start_utime_ = clock_.utimeAt(now_ns);
+  publishState(now_ns);
+  publishStatus(now_ns);
+}
+
 int PlantNode::run(int stop_fd) {
   const auto period_ns = static_cast<int64_t>(std::llround(config_.loop.period_s() * 1e9));
   PeriodicTimer tick_timer(period_ns, &tick_jitter_);
   PeriodicTimer status_timer(static_cast<int64_t>(std::llround(1e9 / config_.plant.status_rate_hz)));
-  start_utime_ = wallUtime();
   spdlog::info("arm-plant: {}, {} Hz{}, publishing {} and listening on {}", arm_.describe(), config_.loop.rate_hz,
                options_.lockstep ? ", lockstep" : "", channels_.state, channels_.command);
-  publishState();
-  publishStatus();
-  pollfd fds[4] = {{stop_fd, POLLIN, 0}, {bus_.fileno(), POLLIN, 0}, {tick_timer.fd(), POLLIN, 0},
-                   {status_timer.fd(), POLLIN, 0}};
-  while (true) {
-    if (poll(fds, 4, -1) < 0) {
-      if (errno == EINTR) continue;
-      spdlog::error("poll failed: {}", std::strerror(errno));
-      return 1;
-    }
-    if (fds[0].revents != 0) break;
-    if (fds[1].revents != 0) bus_.handleReady();
-    if (fds[2].revents != 0) {
-      const uint64_t expirations = tick_timer.consumeExpirations();
-      if (expirations > 0) onTick(expirations);
-    }
-    if (fds[3].revents != 0 && status_timer.consumeExpirations() > 0) publishStatus();
-  }
+  start(clock_.nowNs());
+  EventLoop loop(clock_);
+  loop.watch(bus_.fileno(), [this](int64_t now) { handleLcm(now); });
+  loop.watch(tick_timer.fd(), [&](int64_t now) {
+    if (const uint64_t expirations = tick_timer.consumeExpirations(now); expirations > 0) onTick(expirations, now);
+  });
+  loop.watch(status_timer.fd(), [&](int64_t now) {
+    if (status_timer.consumeExpirations(now) > 0) publishStatus(now);
+  });
+  const int status = loop.run(stop_fd);
+  const CommandCounters& c = gate_.counters();
   spdlog::info("arm-plant: stopping after {} ticks ({:.3f} s simulated), {} overruns, {} commands, {} stale, "
                "{} timeouts, {} lost, {} conflicts, {} limited, {} refused, {} messages dropped", ticks_,
-               static_cast<double>(seq_) * config_.loop.period_s(), overruns_, commands_received_, commands_stale_,
-               link_.timeouts(), session_.lost(), session_.conflicts(), commands_limited_, commands_refused_,
-               drops_.counters().total());
+               static_cast<double>(seq_) * config_.loop.period_s(), overruns_, c.received, c.stale, c.timeouts, c.lost,
+               c.conflicts, c.limited, c.refused, drops_.counters().total());
   spdlog::info("arm-plant: {}; tick wake-up jitter {}", describeRoundTrip(round_trip_), describeLatency(tick_jitter_));
-  return 0;
+  return status;
 }
 
 }  // namespace arm

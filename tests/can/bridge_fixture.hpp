@@ -73,7 +73,7 @@ class BridgeTest : public ::testing::Test {
         bridge_can_(network_.addEndpoint("bridge")),
         drive_can_(network_.addEndpoint("drives")),
         other_host_(network_.addEndpoint("another host")),
-        bridge_(config_, lcm_, bridge_can_, can::makeMotorProtocol("odrive"), nullptr),
+        bridge_(config_, lcm_, bridge_can_, can::makeMotorProtocol("odrive"), nullptr, clock_),
         drives_(config_, drive_can_),
         model_(config_.dynamics.seed),
         command_publisher_(lcm_, channels_.command),
@@ -202,6 +202,7 @@ class BridgeTest : public ::testing::Test {
   FakeCanEndpoint& bridge_can_;
   FakeCanEndpoint& drive_can_;
   FakeCanEndpoint& other_host_;
+  ManualClock clock_;  // the bridge's utime stamps; its steps take now_ (the same origin)
   BridgeNode bridge_;
   DriveEmulator drives_;
   SeedModel model_;

@@ -67,7 +67,7 @@ struct Harness {
   arm::can::testing::FakeCanNetwork network;
   arm::can::testing::FakeCanEndpoint& bridge_can = network.addEndpoint("bridge");
   arm::can::testing::FakeCanEndpoint& drives = network.addEndpoint("drives");
-  arm::BridgeNode bridge{config, lcm, bridge_can, arm::can::makeMotorProtocol("odrive"), nullptr};
+  arm::BridgeNode bridge{config, lcm, bridge_can, arm::can::makeMotorProtocol("odrive"), nullptr, arm::systemClock()};
   arm::Publisher<arm::joint_command_t> commands{lcm, channels.command};
   arm::joint_state_t state;
   arm::bridge_status_t status;

@@ -9,14 +9,17 @@
 #include <gtest/gtest.h>
 #include <poll.h>
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "arm_can/odrive_cansimple.hpp"
 #include "arm_math/seed_model.hpp"
 #include "arm_runtime/arm_listener.hpp"
 #include "arm_runtime/clock.hpp"
+#include "arm_runtime/loop_clock.hpp"
 #include "arm_runtime/logging.hpp"
 #include "arm_system.hpp"
 #include "bridge_node.hpp"
@@ -51,12 +54,16 @@ struct CommandWatch {
   }
 };
 
-// Handles LCM until `done`; false if it never happens.
-bool pumpUntil(LcmBus& bus, const std::function<void()>& handle, const std::function<bool()>& done) {
+// Handles LCM until `done`; false if it never happens (a bound on a lost message, not a timing assertion).
+// A template, not std::function: wrapping the callables would itself allocate inside the counted ticks.
+template <class Handle, class Done>
+bool pumpUntil(std::initializer_list<LcmBus*> buses, Handle&& handle, Done&& done) {
   const int64_t deadline = monotonicNs() + int64_t{kPumpTimeout_ms} * 1'000'000;
   while (!done()) {
-    pollfd p{bus.fileno(), POLLIN, 0};
-    if (poll(&p, 1, 10) > 0) handle();
+    std::array<pollfd, 4> fds{};
+    nfds_t n = 0;
+    for (LcmBus* bus : buses) fds[n++] = {bus->fileno(), POLLIN, 0};
+    if (poll(fds.data(), n, 10) > 0) handle();
     if (monotonicNs() > deadline) return false;
   }
   return true;
@@ -64,7 +71,7 @@ bool pumpUntil(LcmBus& bus, const std::function<void()>& handle, const std::func
 
 void sendPoseTarget(LcmBus& bus, const Channels& channels, double x, double y, double alpha) {
   arm::pose_target_t target{};
-  target.utime = wallUtime();
+  target.utime = 1;
   target.x = x;
   target.y = y;
   target.alpha = alpha;
@@ -78,29 +85,36 @@ SystemConfig configOn(int port, const std::string& file = "") {
   return config;
 }
 
-// The free-running plant and the controller on one bus, driven one tick at a time: the plant's tick (step and
-// publish), the controller's state handler (trajectory, IK, the joint cascade, publish), the plant's command
-// handler, and both status publications.
+// The free-running plant and the controller, each on its own LCM instance as in their processes, driven one
+// tick at a time on a clock the test advances: the plant's tick (step and publish), the controller's state
+// handler (trajectory, IK, the joint cascade, publish), the plant's command handler, and both statuses.
 class PlantAndController {
  public:
   explicit PlantAndController(int port, const std::string& config_file = "")
       : config_(configOn(port, config_file)),
         channels_(Channels::withPrefix("")),
+        plant_bus_(config_.lcm.url),
         bus_(config_.lcm.url),
-        plant_(config_, PlantOptions{}, bus_),
-        controller_(config_, bus_),
-        commands_(bus_, channels_) {}
+        plant_(config_, PlantOptions{}, plant_bus_, clock_),
+        controller_(config_, bus_, clock_),
+        commands_(plant_bus_, channels_) {}
 
   // One loop tick of both; false if the controller's answer never came.
   bool tick() {
     const int64_t expected = commands_.seen + 1;
-    plant_.onTick(1);
-    const bool answered = pumpUntil(bus_, [this] { bus_.handleReady(); }, [&] { return commands_.seen >= expected; });
-    if (++ticks_ % kStatusEveryTicks == 0) {
-      plant_.publishStatus();
-      controller_.publishStatus();
-    }
+    clock_.advance(1'000'000);
+    const int64_t now = clock_.monotonicNs();
+    plant_.onTick(1, now);
+    const bool answered = pumpUntil({&plant_bus_, &bus_}, [&] {
+      controller_.handleLcm(now);
+      plant_.handleLcm(now);
+    }, [&] { return commands_.seen >= expected; });
+    if (++ticks_ % kStatusEveryTicks == 0) publishStatuses();
     return answered;
+  }
+  void publishStatuses() {
+    plant_.publishStatus(clock_.monotonicNs());
+    controller_.publishStatus(clock_.monotonicNs());
   }
 
   LcmBus& bus() { return bus_; }
@@ -111,6 +125,8 @@ class PlantAndController {
  private:
   SystemConfig config_;
   Channels channels_;
+  ManualClock clock_;
+  LcmBus plant_bus_;
   LcmBus bus_;
   PlantNode plant_;
   ControllerNode controller_;
@@ -136,9 +152,8 @@ void expectNoAllocationInTheLoops(PlantAndController& loop) {
 
   // The ticks did what a loop does: the controller moved the arm to the target and holds it.
   ArmListener listener(loop.bus(), loop.channels());
-  loop.plant().publishStatus();
-  loop.controller().publishStatus();
-  ASSERT_TRUE(pumpUntil(loop.bus(), [&] { listener.spinOnce(0); },
+  loop.publishStatuses();
+  ASSERT_TRUE(pumpUntil({&loop.bus()}, [&] { listener.spinOnce(0); },
                         [&] { return listener.hasStatus() && listener.hasPlantStatus(); }));
   EXPECT_EQ(listener.status().mode, "holding") << listener.status().message;
   EXPECT_GE(listener.plantStatus().round_trips, kWarmupTicks + kCountedTicks - 2);
@@ -165,18 +180,20 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
   const Channels channels = Channels::withPrefix("");
   LcmBus bus(config.lcm.url);
   can::testing::RingCanPair can;
-  BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol("odrive"), nullptr);
+  ManualClock clock;
+  BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol("odrive"), nullptr, clock);
   DriveEmulator drives(config, can.b);
   SeedModel model(config.dynamics.seed);
   JointState plant;
-  ControllerNode controller(config, bus);
+  ControllerNode controller(config, bus, clock);
   CommandWatch commands(bus, channels);
 
-  int64_t now = monotonicNs();
+  int64_t now = clock.monotonicNs();
   int64_t next_heartbeat = now;
   int64_t ticks = 0;
   auto tick = [&]() -> bool {
-    now += 1'000'000;
+    clock.advance(1'000'000);
+    now = clock.monotonicNs();
     can::CanFrame frame;
     while (can.b.receive(frame)) drives.onFrame(frame, now);
     model.step(plant, drives.update(now));
@@ -187,12 +204,15 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
     }
     const int64_t expected = commands.seen + 1;
     bridge.receiveFrames(now);
-    const bool answered = pumpUntil(bus, [&] { bridge.handleLcm(now); }, [&] { return commands.seen >= expected; });
+    const bool answered = pumpUntil({&bus}, [&] {
+      bridge.handleLcm(now);
+      controller.handleLcm(now);
+    }, [&] { return commands.seen >= expected; });
     bridge.handleLcm(now);
     bridge.onTick(now);
     if (++ticks % kStatusEveryTicks == 0) {
       bridge.publishStatus(now);
-      controller.publishStatus();
+      controller.publishStatus(now);
     }
     return answered;
   };
@@ -213,11 +233,30 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
   }
   EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of the bridge and emulator loops";
   EXPECT_EQ(bridge.state(), BridgeState::Armed) << bridge.message();
+
+  // The error path: a drive reports an axis error (an e-stop), the bridge faults once, and from then on the
+  // loop and its status (with the error's text) allocate nothing either.
+  ASSERT_TRUE(can.a.send(can::odrive::encodeEstop(static_cast<uint8_t>(config.can.node_ids[1]))));
+  for (int i = 0; i < 200; ++i) ASSERT_TRUE(tick()) << "no command answered tick " << i << " after the e-stop";
+  ASSERT_EQ(bridge.state(), BridgeState::Fault) << bridge.message();
+  ASSERT_NE(bridge.axis(1).errors, 0u);
+  int64_t fault_allocations = 0;
+  {
+    CountAllocations counter;
+    for (int i = 0; i < kCountedTicks; ++i) {
+      if (!tick()) break;
+    }
+    fault_allocations = counter.count();
+  }
+  EXPECT_EQ(fault_allocations, 0) << "heap allocations in " << kCountedTicks << " ticks with an axis in error";
   ArmListener listener(bus, channels);
   bridge.publishStatus(now);
-  ASSERT_TRUE(pumpUntil(bus, [&] { listener.spinOnce(0); }, [&] { return listener.hasBridgeStatus(); }));
-  EXPECT_GE(listener.bridgeStatus().round_trips, kWarmupTicks + kCountedTicks - 2);
+  ASSERT_TRUE(pumpUntil({&bus}, [&] { listener.spinOnce(0); }, [&] { return listener.hasBridgeStatus(); }));
+  EXPECT_GE(listener.bridgeStatus().round_trips, kWarmupTicks + 2 * kCountedTicks);
   EXPECT_EQ(listener.bridgeStatus().commands_received, listener.bridgeStatus().states_published);
+  EXPECT_EQ(listener.bridgeStatus().state, "fault");
+  EXPECT_NE(listener.bridgeStatus().axis_error_text[1].find("ESTOP_REQUESTED"), std::string::npos)
+      << listener.bridgeStatus().axis_error_text[1];
 }
 
 // The counter itself: an allocation in the counted region is seen, whichever allocator it goes through.

@@ -1,7 +1,7 @@
 # Tests of arm_runtime: the config file, the message checks against lcm-gen's wire format, and the
 # LCM bus over the in-process "memq://" provider (no network).
 arm_add_gtest(arm_runtime_tests
-  SOURCES config_test.cpp message_checks_test.cpp lcm_bus_test.cpp command_session_test.cpp latency_test.cpp
+  SOURCES config_test.cpp message_checks_test.cpp lcm_bus_test.cpp command_gate_test.cpp loop_clock_test.cpp latency_test.cpp
   LIBRARIES arm::runtime)
 target_compile_definitions(arm_runtime_tests PRIVATE ARM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/arm.toml"
   ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")

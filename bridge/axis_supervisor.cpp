@@ -1,0 +1,125 @@
+#include "axis_supervisor.hpp"
+
+#include <cmath>
+
+namespace arm {
+namespace {
+
+int64_t msToNs(double ms) { return static_cast<int64_t>(std::llround(ms * 1e6)); }
+
+}  // namespace
+
+AxisSupervisor::AxisSupervisor(const SystemConfig& config, const can::MotorProtocol& protocol)
+    : protocol_(protocol),
+      heartbeat_timeout_ns_(msToNs(config.bridge.heartbeat_timeout_ms)),
+      encoder_timeout_ns_(msToNs(config.bridge.encoder_timeout_ms)) {
+  for (int i = 0; i < kNumJoints; ++i) {
+    AxisStatus& a = axis(i);
+    a.mapping = can::axisMapping(config.can, i);
+    a.error_text.reserve(256);
+  }
+}
+
+std::string AxisSupervisor::name(int i) const {
+  return "node " + std::to_string(axis(i).mapping.node_id) + " (joint " + std::to_string(i + 1) + ")";
+}
+
+void AxisSupervisor::setErrors(AxisStatus& axis, uint32_t errors) {
+  if (errors == axis.errors) return;
+  axis.errors = errors;
+  axis.error_text = protocol_.describeErrors(errors);
+}
+
+bool AxisSupervisor::onFeedback(const can::DriveFeedback& feedback, int64_t now_ns) {
+  AxisStatus* axis = nullptr;
+  for (AxisStatus& a : axes_) {
+    if (a.mapping.node_id == feedback.node_id) axis = &a;
+  }
+  if (axis == nullptr) return false;
+  switch (feedback.kind) {
+    case can::DriveFeedback::Kind::Status:
+      axis->last_heartbeat_ns = now_ns;
+      axis->closed_loop = feedback.closed_loop;
+      setErrors(*axis, feedback.errors);
+      axis->state_name = feedback.state_name;
+      break;
+    case can::DriveFeedback::Kind::Motion:
+      axis->last_motion_ns = now_ns;
+      axis->new_motion = true;
+      axis->position_turns = feedback.position_turns;
+      axis->velocity_turns_s = feedback.velocity_turns_s;
+      break;
+    case can::DriveFeedback::Kind::Errors: setErrors(*axis, axis->errors | feedback.errors); break;
+    case can::DriveFeedback::Kind::None: break;
+  }
+  return true;
+}
+
+void AxisSupervisor::restartArming() {
+  for (AxisStatus& a : axes_) a.closed_loop = false;
+}
+
+void AxisSupervisor::clearErrors() {
+  for (AxisStatus& a : axes_) setErrors(a, 0);
+}
+
+bool AxisSupervisor::feedbackFresh(const AxisStatus& axis, int64_t now_ns) const {
+  return axis.last_heartbeat_ns >= 0 && axis.last_motion_ns >= 0 &&
+         now_ns - axis.last_heartbeat_ns <= heartbeat_timeout_ns_ && now_ns - axis.last_motion_ns <= encoder_timeout_ns_;
+}
+
+std::optional<std::string> AxisSupervisor::fault(bool armed, int64_t now_ns) const {
+  for (int i = 0; i < kNumJoints; ++i) {
+    const AxisStatus& a = axis(i);
+    if (a.errors != 0) return name(i) + " reports axis error " + a.error_text;
+    if (!armed) continue;
+    if (!feedbackFresh(a, now_ns)) {
+      const bool no_heartbeat = now_ns - a.last_heartbeat_ns > heartbeat_timeout_ns_;
+      const int64_t timeout_ns = no_heartbeat ? heartbeat_timeout_ns_ : encoder_timeout_ns_;
+      return name(i) + " went silent: no " + (no_heartbeat ? "heartbeat" : "encoder estimate") + " for more than " +
+             std::to_string(timeout_ns / 1'000'000) + " ms";
+    }
+    if (!a.closed_loop) return name(i) + " left closed-loop control: it reports " + a.state_name;
+  }
+  return std::nullopt;
+}
+
+bool AxisSupervisor::allArmed(int64_t now_ns) const {
+  for (const AxisStatus& a : axes_) {
+    if (!a.closed_loop || !feedbackFresh(a, now_ns)) return false;
+  }
+  return true;
+}
+
+std::string AxisSupervisor::notArmed(int64_t now_ns) const {
+  std::string missing;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const AxisStatus& a = axis(i);
+    if (a.closed_loop && feedbackFresh(a, now_ns)) continue;
+    if (!missing.empty()) missing += "; ";
+    missing += name(i) + (a.last_heartbeat_ns < 0 ? " did not answer" : std::string(" is in ") + a.state_name);
+  }
+  return missing;
+}
+
+bool AxisSupervisor::takeMotionRound() {
+  for (const AxisStatus& a : axes_) {
+    if (!a.new_motion) return false;
+  }
+  for (AxisStatus& a : axes_) a.new_motion = false;
+  return true;
+}
+
+JointVector AxisSupervisor::positions_rad() const {
+  JointVector q;
+  for (int i = 0; i < kNumJoints; ++i) q[i] = can::jointAngle(axis(i).mapping, axis(i).position_turns);
+  return q;
+}
+
+JointVector AxisSupervisor::velocities_rad_s() const {
+  JointVector w;
+  for (int i = 0; i < kNumJoints; ++i) w[i] = can::jointVelocity(axis(i).mapping, axis(i).velocity_turns_s);
+  return w;
+}
+
+}  // namespace arm

@@ -1,0 +1,64 @@
+#pragma once
+// What the bridge knows of each motor driver, from its feedback frames, and the checks on it: an axis error,
+// a driver gone silent (no heartbeat, no encoder estimate), an axis that left closed-loop control, and
+// whether every axis has armed. Pure: the caller passes the time in and acts on the verdicts.
+#include <array>
+#include <optional>
+#include <string>
+
+#include "arm_can/joint_mapping.hpp"
+#include "arm_can/motor_protocol.hpp"
+#include "arm_math/types.hpp"
+#include "arm_runtime/config.hpp"
+
+namespace arm {
+
+struct AxisStatus {
+  can::AxisMapping mapping;
+  int64_t last_heartbeat_ns = -1;
+  int64_t last_motion_ns = -1;
+  bool closed_loop = false;
+  uint32_t errors = 0;
+  std::string error_text = "none";  // the protocol's words for `errors`, made when they change, not per status
+  const char* state_name = "UNKNOWN";
+  double position_turns = 0.0;
+  double velocity_turns_s = 0.0;
+  double commanded_torque_Nm = 0.0;  // joint side, last sent
+  bool new_motion = false;           // an estimate arrived since the last ARM_STATE
+};
+
+class AxisSupervisor {
+ public:
+  AxisSupervisor(const SystemConfig& config, const can::MotorProtocol& protocol);
+
+  // Feedback decoded from a driver. Returns false when it is from no axis of ours.
+  bool onFeedback(const can::DriveFeedback& feedback, int64_t now_ns);
+  // Arming starts over: only a heartbeat after this counts as closed loop.
+  void restartArming();
+  void clearErrors();
+
+  // Why the axes are not fit to be driven, or nothing. An armed bridge also needs fresh feedback and
+  // closed-loop control on every axis; an arming one only the absence of errors.
+  std::optional<std::string> fault(bool armed, int64_t now_ns) const;
+  bool allArmed(int64_t now_ns) const;
+  std::string notArmed(int64_t now_ns) const;  // which axes keep arming from completing, in words
+  // True once per round: every axis has sent an estimate since the last call that returned true.
+  bool takeMotionRound();
+
+  JointVector positions_rad() const;
+  JointVector velocities_rad_s() const;
+  AxisStatus& axis(int i) { return axes_[static_cast<size_t>(i)]; }
+  const AxisStatus& axis(int i) const { return axes_[static_cast<size_t>(i)]; }
+  std::string name(int i) const;
+
+ private:
+  bool feedbackFresh(const AxisStatus& axis, int64_t now_ns) const;
+  void setErrors(AxisStatus& axis, uint32_t errors);
+
+  const can::MotorProtocol& protocol_;
+  int64_t heartbeat_timeout_ns_;
+  int64_t encoder_timeout_ns_;
+  std::array<AxisStatus, kNumJoints> axes_;
+};
+
+}  // namespace arm

@@ -1,0 +1,77 @@
+// ARM_BRIDGE_STATUS: what the bridge, its axes, its bus and its command gate are doing. Published from the
+// loop, so it is written into arrays and strings sized once: an axis error changes their contents only.
+#include <algorithm>
+
+#include "arm_runtime/latency_report.hpp"
+#include "bridge_node.hpp"
+
+namespace arm {
+namespace {
+
+constexpr size_t kTextCapacity = 256;
+
+}  // namespace
+
+void BridgeNode::reserveStatus() {
+  auto& s = status_msg_;
+  s.num_axes = kNumJoints;
+  s.node_id.assign(kNumJoints, 0);
+  s.axis_state.assign(kNumJoints, std::string());
+  s.axis_error.assign(kNumJoints, 0);
+  s.axis_error_text.assign(kNumJoints, std::string());
+  s.feedback_age_us.assign(kNumJoints, 0);
+  for (int i = 0; i < kNumJoints; ++i) {
+    s.axis_state[static_cast<size_t>(i)].reserve(kTextCapacity);
+    s.axis_error_text[static_cast<size_t>(i)].reserve(kTextCapacity);
+  }
+  s.message.reserve(kTextCapacity);
+  s.last_error_frame.reserve(kTextCapacity);
+}
+
+const char* BridgeNode::sessionName() const {
+  switch (gate_.state()) {
+    case LinkState::Active: return "active";
+    case LinkState::Conflict: return "conflict";
+    case LinkState::Guarded: return "guarded";
+    case LinkState::Waiting:
+    case LinkState::Timeout: break;
+  }
+  return "none";
+}
+
+void BridgeNode::publishStatus(int64_t now_ns) {
+  auto& s = status_msg_;
+  s.utime = clock_.utimeAt(now_ns);
+  s.state = toString(state_);
+  s.message = message_;
+  s.operator_command_utime = operator_command_utime_;
+  s.protocol = protocol_->name();
+  s.can_interface = config_.can.interface;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const auto j = static_cast<size_t>(i);
+    const AxisStatus& axis = axes_.axis(i);
+    s.node_id[j] = axis.mapping.node_id;
+    s.axis_state[j] = axis.state_name;
+    s.axis_error[j] = static_cast<int64_t>(axis.errors);
+    s.axis_error_text[j] = axis.error_text;
+    const int64_t newest = std::max(axis.last_heartbeat_ns, axis.last_motion_ns);
+    s.feedback_age_us[j] = newest < 0 ? -1 : (now_ns - newest) / 1000;
+  }
+  s.frames_sent = can_counters_.frames_sent;
+  s.frames_received = can_counters_.frames_received;
+  s.send_failures = can_counters_.send_failures;
+  s.error_frames = can_counters_.error_frames;
+  s.last_error_frame = last_error_frame_;
+  s.malformed_frames = can_counters_.malformed_frames;
+  s.bus_load = load_.load(now_ns);
+  s.bitrate_bps = config_.can.bitrate_bps;
+  s.states_published = states_published_;
+  gate_.report(s);
+  s.command_session = sessionName();
+  drops_.report(s);
+  reportRoundTrip(s, round_trip_);
+  reportWakeupJitter(s, tick_jitter_);
+  status_publisher_.publish(s);
+}
+
+}  // namespace arm
