@@ -58,70 +58,16 @@ class GarbageFlood {
     if (decodeChecked(s, data, size) && !check(s) && s.seq > newest_.seq) newest_ = s;
   }
 
-  std::vector<std::pair<std::string, Bytes>> fixedGarbage(std::mt19937& rng) const {
-    std::vector<std::pair<std::string, Bytes>> out;
-    const auto add = [&](const std::string& channel, const Bytes& bytes) { out.emplace_back(channel, bytes); };
-    const auto addMalformed = [&](const std::string& channel, const Bytes& valid, const std::vector<size_t>& offsets) {
-      for (auto& b : malformedVariants(valid, offsets, rng)) add(channel, b);
-    };
-    const Bytes out_of_range = encode(outOfRangeCommand());
-    add(channels_.command, out_of_range);
-    add(channels_.command, encode(nanCommand()));
-    add(channels_.command, encode(wrongSizeCommand()));
-    addMalformed(channels_.command, out_of_range, commandCorruptibleOffsets());
-
-    // Targets no controller may accept, however one byte of them is changed: every field NaN.
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    arm::pose_target_t pose;
-    pose.utime = 1;
-    pose.x = pose.y = pose.alpha = nan;
-    pose.elbow = 9;
-    const Bytes pose_bytes = encode(pose);
-    add(channels_.pose_target, pose_bytes);
-    addMalformed(channels_.pose_target, pose_bytes, {0, 3, 7, 40});
-    arm::joint_target_t joints;
-    joints.utime = 1;
-    joints.num_joints = 3;
-    joints.position = {nan, nan, nan};
-    const Bytes joint_bytes = encode(joints);
-    add(channels_.joint_target, joint_bytes);
-    joints.num_joints = 2;
-    joints.position = {0.1, 0.2};
-    add(channels_.joint_target, encode(joints));
-    addMalformed(channels_.joint_target, joint_bytes, {0, 5, 16, 17, 18, 19});
-
-    // Status channels: only bytes that decode as nothing (a forged status would fool the test itself).
-    const Bytes status_like(200, 0x41);
-    for (const auto* channel : {&channels_.controller_status, &channels_.plant_status, &channels_.bridge_status}) {
-      addMalformed(*channel, status_like, {});
-    }
-    return out;
-  }
-
-  std::vector<Bytes> stateGarbage(std::mt19937& rng) const {
-    std::vector<Bytes> out;
-    if (newest_.seq < 10) return out;
-    out.push_back(encode(nanState(newest_)));
-    out.push_back(encode(wrongSizeState(newest_)));
-    const Bytes negative = encode(negativeSeqState(newest_));
-    out.push_back(negative);
-    out.push_back(encode(olderState(newest_, 2)));
-    out.push_back(encode(olderState(newest_, 5)));  // the same sample again: repeated by a replay
-    out.push_back(encode(olderState(newest_, 5)));
-    for (auto& b : malformedVariants(negative, stateCorruptibleOffsets(), rng)) out.push_back(b);
-    return out;
-  }
-
   void run(std::chrono::milliseconds duration) {
     std::mt19937 rng(20260505);
-    const auto fixed = fixedGarbage(rng);
+    const auto fixed = garbageOnEveryChannel(channels_, rng);
     std::vector<Bytes> states;
     Bytes huge(200'000);
     for (auto& b : huge) b = static_cast<uint8_t>(rng());
     const int64_t end = monotonicNs() + std::chrono::nanoseconds(duration).count();
     for (int64_t round = 0; monotonicNs() < end; ++round) {
       bus_.handleReady();
-      if (round % 16 == 0) states = stateGarbage(rng);
+      if (round % 16 == 0 && newest_.seq >= 10) states = garbageStates(newest_, rng);
       for (const auto& [channel, bytes] : fixed) publish(channel, bytes);
       for (const auto& bytes : states) publish(channels_.state, bytes);
       if (round % 50 == 0) {  // a few fragmented messages far beyond any of ours

@@ -1,5 +1,8 @@
 #include "hostile_messages.hpp"
 
+#include <arm/joint_target_t.hpp>
+#include <arm/pose_target_t.hpp>
+
 #include <limits>
 
 namespace arm::test {
@@ -111,5 +114,54 @@ arm::joint_state_t olderState(const arm::joint_state_t& newest, int64_t back) {
 
 std::vector<size_t> commandCorruptibleOffsets() { return offsetsOutsideSeqs(kArraysOffset + 3 * 8); }
 std::vector<size_t> stateCorruptibleOffsets() { return offsetsOutsideSeqs(kArraysOffset + 9 * 8); }
+
+std::vector<std::pair<std::string, Bytes>> garbageOnEveryChannel(const Channels& channels, std::mt19937& rng) {
+  std::vector<std::pair<std::string, Bytes>> out;
+  const auto add = [&](const std::string& channel, const Bytes& bytes) { out.emplace_back(channel, bytes); };
+  const auto addMalformed = [&](const std::string& channel, const Bytes& valid, const std::vector<size_t>& offsets) {
+    for (auto& b : malformedVariants(valid, offsets, rng)) add(channel, b);
+  };
+  const Bytes out_of_range = encode(outOfRangeCommand());
+  add(channels.command, out_of_range);
+  add(channels.command, encode(nanCommand()));
+  add(channels.command, encode(wrongSizeCommand()));
+  addMalformed(channels.command, out_of_range, commandCorruptibleOffsets());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  arm::pose_target_t pose;
+  pose.utime = 1;
+  pose.x = pose.y = pose.alpha = nan;
+  pose.elbow = 9;
+  const Bytes pose_bytes = encode(pose);
+  add(channels.pose_target, pose_bytes);
+  addMalformed(channels.pose_target, pose_bytes, {0, 3, 7, 40});
+  arm::joint_target_t joints;
+  joints.utime = 1;
+  joints.num_joints = 3;
+  joints.position = {nan, nan, nan};
+  const Bytes joint_bytes = encode(joints);
+  add(channels.joint_target, joint_bytes);
+  joints.num_joints = 2;
+  joints.position = {0.1, 0.2};
+  add(channels.joint_target, encode(joints));
+  addMalformed(channels.joint_target, joint_bytes, {0, 5, 16, 17, 18, 19});
+  const Bytes status_like(200, 0x41);
+  for (const auto* channel : {&channels.controller_status, &channels.plant_status, &channels.bridge_status}) {
+    addMalformed(*channel, status_like, {});
+  }
+  return out;
+}
+
+std::vector<Bytes> garbageStates(const arm::joint_state_t& newest, std::mt19937& rng) {
+  std::vector<Bytes> out;
+  out.push_back(encode(nanState(newest)));
+  out.push_back(encode(wrongSizeState(newest)));
+  const Bytes negative = encode(negativeSeqState(newest));
+  out.push_back(negative);
+  out.push_back(encode(olderState(newest, 2)));
+  out.push_back(encode(olderState(newest, 5)));  // the same sample again: repeated by a replay
+  out.push_back(encode(olderState(newest, 5)));
+  for (auto& b : malformedVariants(negative, stateCorruptibleOffsets(), rng)) out.push_back(b);
+  return out;
+}
 
 }  // namespace arm::test

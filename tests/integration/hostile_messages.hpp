@@ -5,8 +5,12 @@
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 
+#include "arm_runtime/channels.hpp"
+
 #include <cstdint>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace arm::test {
@@ -43,5 +47,12 @@ arm::joint_state_t olderState(const arm::joint_state_t& newest, int64_t back);
 // Byte offsets that never make a negative seq valid: not the seq fields.
 std::vector<size_t> commandCorruptibleOffsets();
 std::vector<size_t> stateCorruptibleOffsets();
+
+// A flood's fixed part, (channel, bytes): unfit and malformed commands, targets no controller may accept
+// however one byte of them is changed, and status-channel bytes that decode as nothing (a forged status
+// would fool the test itself).
+std::vector<std::pair<std::string, Bytes>> garbageOnEveryChannel(const Channels& channels, std::mt19937& rng);
+// A flood's ARM_STATE part, from the real plant's newest state: unfit, replayed and malformed states.
+std::vector<Bytes> garbageStates(const arm::joint_state_t& newest, std::mt19937& rng);
 
 }  // namespace arm::test
