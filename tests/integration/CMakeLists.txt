@@ -27,7 +27,7 @@ add_dependencies(arm_physical_arm_integration_tests arm-plant arm-controller arm
 add_executable(lossy_lcm_proxy lossy_lcm_proxy.cpp)
 target_link_libraries(lossy_lcm_proxy PRIVATE arm::runtime arm_warnings)
 arm_add_gtest(arm_fault_injection_tests
-  SOURCES fault_injection_test.cpp flood_and_loss_test.cpp message_recorder.cpp hostile_messages.cpp
+  SOURCES fault_injection_test.cpp flood_and_loss_test.cpp hostile_messages.cpp
   LIBRARIES arm_integration_support
   LABELS integration TIMEOUT 300)
 target_compile_definitions(arm_fault_injection_tests PRIVATE ARM_LOSSY_PROXY_BIN="$<TARGET_FILE:lossy_lcm_proxy>")

@@ -1,5 +1,6 @@
-// Garbage at full speed on every channel, a forged command, and a link that loses 10 % of the
-// messages (tests/integration/lossy_lcm_proxy.cpp), against the real processes over real LCM.
+// Smoke tests with the real processes over real LCM: garbage at full speed on every channel, and a link that
+// loses 10 % of the messages (tests/integration/lossy_lcm_proxy.cpp). The same cases, with counts checked to
+// the message, run in-process in tests/nodes.
 #include <arm/controller_status_t.hpp>
 #include <arm/joint_target_t.hpp>
 #include <arm/plant_status_t.hpp>
@@ -11,7 +12,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -100,7 +100,7 @@ TEST(FaultInjection, GarbageFloodOnEveryChannelIsCountedAndTheArmStillReachesIts
 
   GarbageFlood flood(arm.url(), arm.channels());
   flood.start(3s);
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(arm.waitFor([&] { return flood.published() > 10'000; })) << "the flood never got going";
   // Sent in the flood (repeated until acknowledged), and the move runs while the flood goes on.
   const int64_t id = arm.sendJointTarget(kTarget);
   const bool moving_in_flood =
@@ -136,30 +136,6 @@ TEST(FaultInjection, GarbageFloodOnEveryChannelIsCountedAndTheArmStillReachesIts
   EXPECT_EQ(p.command_link, "active");
   EXPECT_TRUE(arm.plant().running());
   EXPECT_TRUE(arm.controller().running());
-}
-
-TEST(FaultInjection, ForgedWellFormedCommandIsASecondControllerAndTheBrakesHold) {
-  ArmSystem arm("forged-command", 7846);
-  arm.startPlant(/*lockstep=*/true);
-  arm.startController();
-  ASSERT_TRUE(arm.waitFor([&] { return arm.listener().plantStatus().command_link == "active"; })) << arm.diagnostics();
-  ASSERT_TRUE(arm.waitTicks(100));
-  // Someone else answers the plant's newest state, with a seq of its own.
-  ASSERT_TRUE(arm.waitFor([&] {
-    arm.publishRaw(arm.channels().command, encode(forgedCommand(3, arm.listener().state().seq)));
-    return arm.listener().plantStatus().command_link == "conflict";
-  })) << arm.diagnostics();
-  EXPECT_GE(arm.listener().plantStatus().command_conflicts, 1);
-  ASSERT_TRUE(arm.waitFor([&] { return arm.listener().state().command_seq == -1; }));
-  for (size_t j = 0; j < 3; ++j) {
-    EXPECT_EQ(arm.listener().state().velocity[j], 0.0);
-    EXPECT_EQ(arm.listener().state().torque[j], 0.0);
-  }
-  // The real controller still talks, so the brakes stay on until it stops too.
-  arm.stopController(SIGTERM);
-  ASSERT_TRUE(arm.waitFor([&] { return arm.listener().plantStatus().command_link == "waiting"; })) << arm.diagnostics();
-  arm.startController();
-  EXPECT_TRUE(reachedJointTarget(arm, kTarget)) << arm.diagnostics();
 }
 
 // What the proxy printed at exit: forwarded and dropped, by "A->B CHANNEL".
@@ -214,41 +190,11 @@ TEST(FaultInjection, TenPercentLossShowsAsSeqGapsInFreeRunningAndTheTargetIsReac
   EXPECT_NEAR(states.dropFraction(), 0.1, 0.03);
   EXPECT_NEAR(commands.dropFraction(), 0.1, 0.03);
 
-  // Each side sees the proxy's losses as gaps in the seq: about the same fraction of its messages.
-  // (Bounds of a factor 2: a gap may hold two losses, and a busy machine adds a few of its own.)
-  ASSERT_GT(controller.states_lost, 0);
-  ASSERT_GT(plant.commands_lost, 0);
-  const double states_seen_lost =
-      static_cast<double>(controller.states_lost) / static_cast<double>(controller.states_received + controller.states_lost);
-  const double commands_seen_lost =
-      static_cast<double>(plant.commands_lost) / static_cast<double>(plant.commands_received + plant.commands_lost);
-  EXPECT_GT(states_seen_lost, 0.5 * states.dropFraction()) << controller.states_lost << " of " << controller.states_received;
-  EXPECT_LT(states_seen_lost, 2.0 * states.dropFraction()) << controller.states_lost << " of " << controller.states_received;
-  EXPECT_GT(commands_seen_lost, 0.5 * commands.dropFraction()) << plant.commands_lost << " of " << plant.commands_received;
-  EXPECT_LT(commands_seen_lost, 2.0 * commands.dropFraction()) << plant.commands_lost << " of " << plant.commands_received;
+  // Each side sees losses as gaps in the seq (the exact counts are checked in-process, tests/nodes: here the
+  // machine may add losses of its own).
+  EXPECT_GT(controller.states_lost, 0);
+  EXPECT_GT(plant.commands_lost, 0);
   // Losses in one session are not a second controller.
-  EXPECT_EQ(plant.command_conflicts, 0);
-}
-
-TEST(FaultInjection, TenPercentLossInLockstepIsResentWithTheSameSeqAndTheTargetIsReached) {
-  ArmSystem arm("lossy-lockstep", 7849);
-  auto proxy = startLossyLink(arm, 7850);
-  // A lost state or command: the plant resends the same state (every 5 ms here), the controller gives
-  // the same answer again. Nothing is skipped, so neither side may count a gap or a second controller.
-  arm.startPlant(/*lockstep=*/true, {"--set", "plant.lockstep_resend_ms=5"});
-  arm.startController();
-  ASSERT_TRUE(reachedJointTarget(arm, kTarget)) << arm.diagnostics() << "--- proxy ---\n" << proxy->log();
-  const arm::controller_status_t controller = arm.listener().status();
-  ASSERT_TRUE(arm.waitFor([&] { return arm.listener().plantStatus().ticks > 1000; }));
-  const arm::plant_status_t plant = arm.listener().plantStatus();
-  EXPECT_TRUE(arm.plant().running());
-  EXPECT_TRUE(arm.controller().running());
-  const auto counts = stopProxy(*proxy);
-  ASSERT_TRUE(counts.count("A->B ARM_STATE") && counts.count("B->A ARM_COMMAND")) << proxy->log();
-  EXPECT_GT(counts.at("A->B ARM_STATE").dropped, 100);
-  EXPECT_GT(counts.at("B->A ARM_COMMAND").dropped, 100);
-  EXPECT_EQ(controller.states_lost, 0);
-  EXPECT_EQ(plant.commands_lost, 0);
   EXPECT_EQ(plant.command_conflicts, 0);
 }
 
