@@ -34,7 +34,7 @@ for h in "${hosts[@]}"; do
   ip -n "$tag-$h" link set lo up
   ip -n "$tag-$h" addr add "192.0.2.$i/24" dev eth0  # TEST-NET-1: documentation addresses, never routed
   ip -n "$tag-$h" link set eth0 up
-  ip -n "$tag-$h" route add 224.0.0.0/4 dev eth0   # the multicast route of README "Deploying"
+  ip -n "$tag-$h" route add 224.0.0.0/4 dev eth0   # the multicast route of docs/deploying.md
 done
 port=$((7884 + ${ARM_TEST_PORT_OFFSET:-0}))
 url="udpm://239.255.76.67:$port?ttl=1"

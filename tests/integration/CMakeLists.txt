@@ -23,7 +23,7 @@ target_compile_definitions(arm_physical_arm_integration_tests PRIVATE
   ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
 add_dependencies(arm_physical_arm_integration_tests arm-plant arm-controller armctl)
 
-# Fault injection (README, "Safety"): kill, stop and resume, two controllers, garbage floods, a lossy link.
+# Fault injection (docs/safety.md): kill, stop and resume, two controllers, garbage floods, a lossy link.
 add_executable(lossy_lcm_proxy lossy_lcm_proxy.cpp)
 target_link_libraries(lossy_lcm_proxy PRIVATE arm::runtime arm_warnings)
 arm_add_gtest(arm_fault_injection_tests

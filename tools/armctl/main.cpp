@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   arm::armctl::addBenchCommands(app, bench);
 
   auto* log2csv = app.add_subcommand("log2csv", "Export an LCM log (lcm-logger) as CSV: one row per joint state, "
-                                     "with the controller's q_ref, target and mode (README: columns)");
+                                     "with the controller's q_ref, target and mode (docs/recording.md: columns)");
   log2csv->add_option("LOG", o.log_path, "LCM log file")->required()->check(CLI::ExistingFile);
   log2csv->add_option("-o,--output", o.output_path, "CSV file (default: stdout)");
   auto* plot = app.add_subcommand("plot", "Draw an LCM log as a PNG with gnuplot: joint angles and references, "

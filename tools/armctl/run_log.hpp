@@ -47,7 +47,7 @@ RunLog readRunLogReporting(const std::string& path, const SystemConfig& config);
 // One line for people: what was read and what was skipped.
 std::string describe(const RunLog& run);
 
-// The CSV columns, in order (README "Recording, replaying and plotting" explains each).
+// The CSV columns, in order (docs/recording.md, "armctl log2csv", explains each).
 const std::vector<std::string>& csvColumns();
 // A header line, then one row per sample. Radians, metres, N m, seconds; empty cells where a sample
 // has no controller status or no target.
