@@ -1,4 +1,5 @@
-# Operating tests (label "ops"): lcm-spy with our types, and recording, replaying and plotting a run.
+# Operating tests (label "ops"): lcm-spy with our types, recording, replaying and plotting a run, and the
+# docs' links.
 set(types_header ${CMAKE_CURRENT_BINARY_DIR}/all_lcm_types.hpp)
 set(includes "")
 set(entries "")
@@ -50,3 +51,7 @@ else()
   add_test(NAME ops.lcm_spy COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: no JDK or lcm.jar (Debian packages default-jdk-headless liblcm-java), so no types jar for lcm-spy")
   set_tests_properties(ops.lcm_spy PROPERTIES LABELS ops SKIP_REGULAR_EXPRESSION "SKIPPED")
 endif()
+
+# Every relative link in README.md and docs/*.md points at an existing file, and every #anchor at a heading.
+add_test(NAME ops.docs_links COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(ops.docs_links PROPERTIES LABELS ops TIMEOUT 60)
