@@ -28,7 +28,7 @@ bin_dir=""
 stop_timeout=5
 dry_run=0
 declare -a extra_args=()
-usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --host) host=$2; shift 2 ;;
