@@ -2,6 +2,18 @@
 # the fixed-rate timer, signals, logging and the common command line.
 add_library(arm_runtime
   src/config.cpp
+  src/config/table_reader.cpp
+  src/config/read_lcm.cpp
+  src/config/read_loop.cpp
+  src/config/read_arm.cpp
+  src/config/read_dynamics.cpp
+  src/config/read_plant.cpp
+  src/config/read_controller.cpp
+  src/config/read_can.cpp
+  src/config/read_bridge.cpp
+  src/config/read_safety.cpp
+  src/config/read_realtime.cpp
+  src/config/validate.cpp
   src/lcm_bus.cpp
   src/message_checks.cpp
   src/command_session.cpp
@@ -14,7 +26,8 @@ add_library(arm_runtime
   src/latency_report.cpp
   src/realtime.cpp)
 add_library(arm::runtime ALIAS arm_runtime)
-target_include_directories(arm_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(arm_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(arm_runtime
   PUBLIC arm::math arm::lcmtypes CLI11::CLI11 spdlog::spdlog PkgConfig::LCM
   PRIVATE tomlplusplus::tomlplusplus arm_warnings)

@@ -1,0 +1,44 @@
+#include <limits>
+
+#include "config/sections.hpp"
+
+namespace arm {
+namespace {
+
+// How the simulated arm differs from [dynamics]. These keys sit in [plant] itself.
+void readDeviations(TableReader& plant, PlantDeviations& out) {
+  plant.number("payload_kg", out.payload_kg, kNonNegative);
+  plant.number("actuation_delay_us", out.actuation_delay_us, kNonNegative);
+  plant.integer("encoder_counts_per_turn", out.encoder_counts_per_turn, 0, 1 << 30);
+  plant.number("position_noise_rad", out.position_noise_rad, kNonNegative);
+  plant.number("velocity_noise_rad_s", out.velocity_noise_rad_s, kNonNegative);
+  plant.integer("noise_seed", out.noise_seed, 0, std::numeric_limits<int>::max());
+}
+
+// [plant.can]: arm-plant --can, emulating the motor drivers.
+void readDriveEmulator(TableReader emulator, DriveEmulatorConfig& out) {
+  emulator.number("heartbeat_rate_hz", out.heartbeat_rate_hz, kPositive);
+  emulator.number("encoder_rate_hz", out.encoder_rate_hz, kPositive);
+  emulator.number("watchdog_timeout_ms", out.watchdog_timeout_ms, kPositive);
+  emulator.rejectUnknownKeys();
+}
+
+}  // namespace
+
+void readPlant(TableReader plant, PlantConfig& out) {
+  plant.moved("model", "dynamics.model");
+  plant.moved("gravity_m_s2", "dynamics.gravity_m_s2");
+  for (const char* key : {"link2_mass_kg", "link3_mass_kg", "end_mass_kg", "damping"}) {
+    plant.moved(key, std::string("dynamics.seed.") + key);
+  }
+  plant.joints("initial_position_rad", out.initial_position_rad, kFinite);
+  plant.joints("torque_limit_Nm", out.torque_limit_Nm, kPositive);
+  plant.number("command_timeout_ms", out.command_timeout_ms, kPositive);
+  plant.number("lockstep_resend_ms", out.lockstep_resend_ms, kPositive);
+  plant.number("status_rate_hz", out.status_rate_hz, kPositive);
+  readDeviations(plant, out.deviations);
+  readDriveEmulator(plant.section("can"), out.can);
+  plant.rejectUnknownKeys();
+}
+
+}  // namespace arm

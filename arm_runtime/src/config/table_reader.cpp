@@ -1,0 +1,146 @@
+#include "config/table_reader.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <string_view>
+
+namespace arm {
+
+const NumberRule kFinite{[](double v) { return std::isfinite(v); }, "a finite number"};
+const NumberRule kPositive{[](double v) { return std::isfinite(v) && v > 0.0; }, "a positive number"};
+const NumberRule kNonNegative{[](double v) { return std::isfinite(v) && v >= 0.0; }, "a number >= 0"};
+
+std::string show(const toml::node& node) {
+  std::ostringstream out;
+  if (const auto* s = node.as_string()) {
+    out << '"' << s->get() << '"';
+  } else if (const auto* a = node.as_array()) {
+    out << *a;
+  } else if (node.is_table()) {
+    out << "a table";
+  } else if (const auto* f = node.as_floating_point()) {
+    char text[32];
+    const auto end = std::to_chars(text, text + sizeof text, f->get()).ptr;  // shortest exact form: -0.2
+    const std::string_view shown(text, static_cast<size_t>(end - text));
+    out << shown;
+    if (shown.find_first_of(".eEni") == std::string_view::npos) out << ".0";  // 0.0, not 0: it was a float
+  } else {
+    node.visit([&out](const auto& value) { out << value; });
+  }
+  return out.str();
+}
+
+void TableReader::fail(const std::string& key, const toml::node& node, const std::string& expected) {
+  throw ConfigError("config key '" + key + "': expected " + expected + ", got " + show(node));
+}
+
+TableReader TableReader::section(const std::string& key) {
+  const toml::node* node = lookup(key);
+  if (node == nullptr) return TableReader(nullptr, name(key), catalog_);
+  if (!node->is_table()) fail(name(key), *node, "a table");
+  return TableReader(node->as_table(), name(key), catalog_);
+}
+
+void TableReader::number(const std::string& key, double& out, const NumberRule& rule) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  out = toNumber(name(key), *node, rule);
+}
+
+void TableReader::integer(const std::string& key, int& out, int min, int max) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  const auto* value = node->as_integer();
+  const std::string range = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  if (value == nullptr || value->get() < min || value->get() > max) fail(name(key), *node, range);
+  out = static_cast<int>(value->get());
+}
+
+void TableReader::joints(const std::string& key, JointVector& out, const NumberRule& rule) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  const auto* array = node->as_array();
+  const std::string what = "an array of " + std::to_string(kNumJoints) + " numbers, each " + rule.expected;
+  if (array == nullptr || array->size() != static_cast<size_t>(kNumJoints)) fail(name(key), *node, what);
+  for (int i = 0; i < kNumJoints; ++i) {
+    out[i] = toNumber(name(key) + "[" + std::to_string(i) + "]", *array->get(static_cast<size_t>(i)), rule);
+  }
+}
+
+void TableReader::joints(const std::string& key, std::array<double, kNumJoints>& out, const NumberRule& rule) {
+  JointVector v(out[0], out[1], out[2]);
+  joints(key, v, rule);
+  out = {v[0], v[1], v[2]};
+}
+
+void TableReader::integers(const std::string& key, std::array<int, kNumJoints>& out, bool (*accepts)(int64_t),
+                           const std::string& expected) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  const auto* array = node->as_array();
+  const std::string what = "an array of " + std::to_string(kNumJoints) + " integers, each " + expected;
+  if (array == nullptr || array->size() != static_cast<size_t>(kNumJoints)) fail(name(key), *node, what);
+  for (int i = 0; i < kNumJoints; ++i) {
+    const toml::node& element = *array->get(static_cast<size_t>(i));
+    const auto* value = element.as_integer();
+    if (value == nullptr || !accepts(value->get())) fail(name(key) + "[" + std::to_string(i) + "]", element, expected);
+    out[static_cast<size_t>(i)] = static_cast<int>(value->get());
+  }
+}
+
+void TableReader::flag(const std::string& key, bool& out) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  if (!node->is_boolean()) fail(name(key), *node, "true or false");
+  out = node->as_boolean()->get();
+}
+
+void TableReader::text(const std::string& key, std::string& out) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  if (!node->is_string()) fail(name(key), *node, "a string");
+  out = node->as_string()->get();
+}
+
+void TableReader::moved(const std::string& key, const std::string& new_key) {
+  const toml::node* node = lookup(key);
+  if (node == nullptr) return;
+  throw ConfigError("config key '" + name(key) + "' (value " + show(*node) + ") has moved: it is now '" + new_key +
+                    "'");
+}
+
+void TableReader::rejectUnknownKeys() const {
+  if (table_ == nullptr) return;
+  for (const auto& [key, node] : *table_) {
+    const std::string k(key.str());
+    if (used_.count(k) == 0) {
+      throw ConfigError("config key '" + name(k) + "' is not a known setting (value " + show(node) + ")");
+    }
+  }
+}
+
+const toml::node* TableReader::find(const std::string& key) {
+  if (catalog_ != nullptr) catalog_->accepted.push_back(name(key));
+  return lookup(key);
+}
+
+const toml::node* TableReader::lookup(const std::string& key) {
+  used_.insert(key);
+  return table_ == nullptr ? nullptr : table_->get(key);
+}
+
+double TableReader::toNumber(const std::string& key, const toml::node& node, const NumberRule& rule) {
+  double value = 0.0;
+  if (const auto* i = node.as_integer()) {
+    value = static_cast<double>(i->get());
+  } else if (const auto* f = node.as_floating_point()) {
+    value = f->get();
+  } else {
+    fail(key, node, rule.expected);
+  }
+  if (!rule.accepts(value)) fail(key, node, rule.expected);
+  return value;
+}
+
+}  // namespace arm
