@@ -93,7 +93,7 @@ TEST_F(BridgeTest, GapsInTheCommandSeqAreCountedAsLost) {
 
 class BridgeLimitTest : public BridgeTest {
  protected:
-  BridgeLimitTest() : BridgeTest("[arm]\njoint_max_rad = [0.5, 3.14, 3.14]\njoint_velocity_max_rad_s = [4.0, 4.0, 1.0]\n",
+  BridgeLimitTest() : BridgeTest("[arm]\njoint_max_rad = [0.5, 3.14, 3.14]\njoint_velocity_limit_rad_s = [4.0, 4.0, 1.0]\n",
                                  /*emulate=*/false) {}
 };
 

@@ -143,7 +143,7 @@ class BridgeMappingTest : public BridgeTest {
             "gear_ratios = [1.0, 10.0, 1.0]\n"
             "directions = [1, -1, 1]\n"
             "zero_offsets_turns = [0.0, 0.0, 0.25]\n"
-            "torque_limits_Nm = [20.0, 20.0, 8.0]\n",
+            "torque_limit_Nm = [20.0, 20.0, 8.0]\n",
             /*emulate=*/false) {}
 };
 

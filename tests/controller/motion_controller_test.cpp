@@ -379,7 +379,7 @@ TEST(MotionController, TorquesNeverExceedTorqueMax) {
 
 TEST(MotionController, TorquesSaturateAtALowTorqueMaxAndTheTargetIsStillReached) {
   // Low limits, still above gravity (2.94, 1.96, 0.098 N m at worst), so the clamp is really exercised.
-  const SystemConfig config = parseConfig("", "defaults", {"controller.torque_max_Nm = [3.5, 2.5, 0.15]"});
+  const SystemConfig config = parseConfig("", "defaults", {"controller.torque_limit_Nm = [3.5, 2.5, 0.15]"});
   Sim sim(config);
   sim.run(0.01);
   ASSERT_TRUE(sim.controller().setJointTarget({1.2, -1.5, 1.0}, 1).accepted);

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "config_test_support.hpp"
+
 #ifndef ARM_DEFAULT_CONFIG
 #error "ARM_DEFAULT_CONFIG must be the path of config/arm.toml"
 #endif
@@ -22,142 +24,6 @@ namespace arm {
 namespace {
 
 constexpr double kPiLiteral = 3.141592653589793;
-
-SystemConfig defaults() { return parseConfig("", "defaults"); }
-
-// Every field of SystemConfig, once. A field added to the struct belongs here too, or the comparisons below
-// cannot see it.
-#define ARM_CONFIG_FIELDS(X) \
-  X(lcm.url) \
-  X(lcm.channel_prefix) \
-  X(loop.rate_hz) \
-  X(geometry.link_lengths_m) \
-  X(geometry.tcp_offset_m) \
-  X(limits.min_rad) \
-  X(limits.max_rad) \
-  X(limits.velocity_max_rad_s) \
-  X(dynamics.model) \
-  X(dynamics.seed.period_s) \
-  X(dynamics.seed.link_lengths_m) \
-  X(dynamics.seed.link2_mass_kg) \
-  X(dynamics.seed.link3_mass_kg) \
-  X(dynamics.seed.end_mass_kg) \
-  X(dynamics.seed.damping) \
-  X(dynamics.seed.gravity_m_s2) \
-  X(dynamics.rigid_body.link_lengths_m) \
-  X(dynamics.rigid_body.links[0].mass_kg) \
-  X(dynamics.rigid_body.links[0].com_m) \
-  X(dynamics.rigid_body.links[0].inertia_kg_m2) \
-  X(dynamics.rigid_body.links[1].mass_kg) \
-  X(dynamics.rigid_body.links[1].com_m) \
-  X(dynamics.rigid_body.links[1].inertia_kg_m2) \
-  X(dynamics.rigid_body.links[2].mass_kg) \
-  X(dynamics.rigid_body.links[2].com_m) \
-  X(dynamics.rigid_body.links[2].inertia_kg_m2) \
-  X(dynamics.rigid_body.armature_kg_m2) \
-  X(dynamics.rigid_body.viscous_Nm_s_rad) \
-  X(dynamics.rigid_body.coulomb_Nm) \
-  X(dynamics.rigid_body.coulomb_smoothing_rad_s) \
-  X(dynamics.rigid_body.gravity_m_s2) \
-  X(dynamics.integrator) \
-  X(dynamics.substeps) \
-  X(dynamics.period_s) \
-  X(plant.deviations.payload_kg) \
-  X(plant.deviations.actuation_delay_us) \
-  X(plant.deviations.encoder_counts_per_turn) \
-  X(plant.deviations.position_noise_rad) \
-  X(plant.deviations.velocity_noise_rad_s) \
-  X(plant.deviations.noise_seed) \
-  X(plant.initial_position_rad) \
-  X(plant.torque_limit_Nm) \
-  X(plant.command_timeout_ms) \
-  X(plant.lockstep_resend_ms) \
-  X(plant.status_rate_hz) \
-  X(plant.can.heartbeat_rate_hz) \
-  X(plant.can.encoder_rate_hz) \
-  X(plant.can.watchdog_timeout_ms) \
-  X(controller.law) \
-  X(controller.joint_control.position_kp) \
-  X(controller.joint_control.velocity_max_rad_s) \
-  X(controller.joint_control.velocity.kp) \
-  X(controller.joint_control.velocity.ki) \
-  X(controller.joint_control.velocity.torque_max_Nm) \
-  X(controller.computed_torque.position_bandwidth_hz) \
-  X(controller.computed_torque.velocity_bandwidth_hz) \
-  X(controller.computed_torque.integral_bandwidth_hz) \
-  X(controller.worst_case_delay_ticks) \
-  X(controller.allow_unstable) \
-  X(controller.pose_trajectory.max_velocity) \
-  X(controller.pose_trajectory.acceleration) \
-  X(controller.pose_trajectory.deceleration) \
-  X(controller.joint_trajectory.max_velocity) \
-  X(controller.joint_trajectory.acceleration) \
-  X(controller.joint_trajectory.deceleration) \
-  X(controller.default_elbow) \
-  X(controller.reached.position_m) \
-  X(controller.reached.angle_rad) \
-  X(controller.reached.velocity_rad_s) \
-  X(controller.status_rate_hz) \
-  X(controller.rejected_display_s) \
-  X(controller.path_check_samples) \
-  X(controller.state_timeout_ms) \
-  X(can.interface) \
-  X(can.bitrate_bps) \
-  X(can.protocol) \
-  X(can.node_ids) \
-  X(can.gear_ratios) \
-  X(can.directions) \
-  X(can.zero_offsets_turns) \
-  X(can.torque_limits_Nm) \
-  X(bridge.command_timeout_ms) \
-  X(bridge.idle_timeout_ms) \
-  X(bridge.encoder_timeout_ms) \
-  X(bridge.heartbeat_timeout_ms) \
-  X(bridge.startup_timeout_ms) \
-  X(bridge.status_rate_hz) \
-  X(safety.on_limit) \
-  X(safety.conflict_window_ms) \
-  X(realtime.enabled) \
-  X(realtime.priority) \
-  X(realtime.cpu)
-
-// Names of the fields that differ between two configs.
-std::set<std::string> differences(const SystemConfig& a, const SystemConfig& b) {
-  std::set<std::string> out;
-#define ARM_CMP(field) \
-  if (!(a.field == b.field)) out.insert(#field);
-  ARM_CONFIG_FIELDS(ARM_CMP)
-#undef ARM_CMP
-  return out;
-}
-
-std::set<std::string> allFields() {
-  std::set<std::string> out;
-#define ARM_NAME(field) out.insert(#field);
-  ARM_CONFIG_FIELDS(ARM_NAME)
-#undef ARM_NAME
-  return out;
-}
-
-std::string joined(const std::set<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out.empty() ? "<none>" : out;
-}
-
-// The ConfigError message for a text (and overrides); a failure if nothing or something else is thrown.
-std::string configError(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  try {
-    parseConfig(text, "test.toml", overrides);
-  } catch (const ConfigError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw something other than ConfigError: " << e.what() << "\nfor: " << text;
-    return {};
-  }
-  ADD_FAILURE() << "no ConfigError for:\n" << text;
-  return {};
-}
 
 // ---------------------------------------------------------------------------------------------
 // The shipped file and the built-in defaults
@@ -317,7 +183,7 @@ link_lengths_m = [0.3, 0.25, 0.05]
 tcp_offset_m = 0.04
 joint_min_rad = [-1.0, -2.0, -3.0]
 joint_max_rad = [1.5, 2.5, 3.0]
-joint_velocity_max_rad_s = [3.0, 3.5, 5.0]
+joint_velocity_limit_rad_s = [3.0, 3.5, 5.0]
 [dynamics]
 model = "rigid_body"
 gravity_m_s2 = 1.62
@@ -358,9 +224,9 @@ worst_case_delay_ticks = 3
 allow_unstable = true
 velocity_kp = [1.0, 2.0, 3.0]
 velocity_ki = [4.0, 5.0, 6.0]
-torque_max_Nm = [7.0, 8.0, 9.0]
+torque_limit_Nm = [7.0, 8.0, 9.0]
 position_kp = [10.0, 11.0, 12.0]
-velocity_max_rad_s = [1.5, 2.5, 3.5]
+velocity_limit_rad_s = [1.5, 2.5, 3.5]
 elbow = "nearest"
 status_rate_hz = 30.0
 rejected_display_s = 0.0
@@ -390,7 +256,7 @@ node_ids = [7, 8, 9]
 gear_ratios = [9.0, 6.0, 1.0]
 directions = [-1, 1, -1]
 zero_offsets_turns = [0.25, -0.5, 0.125]
-torque_limits_Nm = [10.0, 11.0, 2.0]
+torque_limit_Nm = [10.0, 11.0, 2.0]
 [bridge]
 command_timeout_ms = 40.0
 idle_timeout_ms = 300.0
@@ -530,7 +396,7 @@ TEST(ConfigText, EachKeyChangesOnlyItsOwnField) {
       {"[arm]\ntcp_offset_m = 0.05", {"geometry.tcp_offset_m"}},
       {"[arm]\njoint_min_rad = [-1.0, -3.0, -3.0]", {"limits.min_rad"}},
       {"[arm]\njoint_max_rad = [1.0, 3.0, 3.0]", {"limits.max_rad"}},
-      {"[arm]\njoint_velocity_max_rad_s = [4.0, 4.0, 1.0]", {"limits.velocity_max_rad_s"}},
+      {"[arm]\njoint_velocity_limit_rad_s = [4.0, 4.0, 1.0]", {"limits.velocity_max_rad_s"}},
       {"[dynamics]\nmodel = \"rigid_body\"", {"dynamics.model"}},
       {"[dynamics]\nmodel = \"seed\"", {}},
       {"[dynamics]\ngravity_m_s2 = -9.81", {"dynamics.seed.gravity_m_s2", "dynamics.rigid_body.gravity_m_s2"}},
@@ -570,7 +436,7 @@ TEST(ConfigText, EachKeyChangesOnlyItsOwnField) {
       {"[can]\ndirections = [1, -1, 1]", {"can.directions"}},
       {"[can]\ngear_ratios = [9.0, 9, 1]", {"can.gear_ratios"}},
       {"[can]\nzero_offsets_turns = [0.0, 0.5, 0.0]", {"can.zero_offsets_turns"}},
-      {"[can]\ntorque_limits_Nm = [20.0, 20.0, 2.0]", {"can.torque_limits_Nm"}},
+      {"[can]\ntorque_limit_Nm = [20.0, 20.0, 2.0]", {"can.torque_limits_Nm"}},
       {"[bridge]\ncommand_timeout_ms = 20", {"bridge.command_timeout_ms"}},
       {"[bridge]\nidle_timeout_ms = 500", {"bridge.idle_timeout_ms"}},
       {"[bridge]\nencoder_timeout_ms = 20", {"bridge.encoder_timeout_ms"}},
@@ -595,9 +461,9 @@ TEST(ConfigText, EachKeyChangesOnlyItsOwnField) {
        {"controller.computed_torque.integral_bandwidth_hz"}},
       {"[controller]\nvelocity_kp = [1.0, 300.0, 10.0]", {"controller.joint_control.velocity.kp"}},
       {"[controller]\nvelocity_ki = [0.0, 100.0, 4.0]", {"controller.joint_control.velocity.ki"}},
-      {"[controller]\ntorque_max_Nm = [20.0, 20.0, 5.0]", {"controller.joint_control.velocity.torque_max_Nm"}},
+      {"[controller]\ntorque_limit_Nm = [20.0, 20.0, 5.0]", {"controller.joint_control.velocity.torque_max_Nm"}},
       {"[controller]\nposition_kp = [50.0, 20.0, 50.0]", {"controller.joint_control.position_kp"}},
-      {"[controller]\nvelocity_max_rad_s = [2.0, 2.0, 0.5]", {"controller.joint_control.velocity_max_rad_s"}},
+      {"[controller]\nvelocity_limit_rad_s = [2.0, 2.0, 0.5]", {"controller.joint_control.velocity_max_rad_s"}},
       {"[controller]\nelbow = \"down\"", {"controller.default_elbow"}},
       {"[controller]\nstatus_rate_hz = 50.0", {"controller.status_rate_hz"}},
       {"[controller]\nrejected_display_s = 2.0", {"controller.rejected_display_s"}},
@@ -641,7 +507,7 @@ coulomb_smoothing_rad_s = 1
 payload_kg = 1
 actuation_delay_us = 1500
 [controller]
-torque_max_Nm = [30, 25, 0.5]
+torque_limit_Nm = [30, 25, 0.5]
 [controller.computed_torque]
 velocity_bandwidth_hz = [10, 20, 30]
 [controller.reached]
@@ -838,9 +704,9 @@ TEST(ConfigErrors, NameTheKeyAndTheValue) {
       {"[loop]\nrate_hz = -5", {"'loop.rate_hz'", "-5"}},
       {"[loop]\nrate_hz = nan", {"'loop.rate_hz'", "nan"}},
       {"[loop]\nrate_hz = inf", {"'loop.rate_hz'", "inf"}},
-      {"[controller]\ntorque_max_Nm = [20.0, 0.0, 20.0]", {"'controller.torque_max_Nm[1]'", "0.0"}},
-      {"[controller]\ntorque_max_Nm = [20, 20, 0]", {"'controller.torque_max_Nm[2]'", "0"}},
-      {"[controller]\nvelocity_max_rad_s = [2.0, 2.0, -1.0]", {"'controller.velocity_max_rad_s[2]'", "-1"}},
+      {"[controller]\ntorque_limit_Nm = [20.0, 0.0, 20.0]", {"'controller.torque_limit_Nm[1]'", "0.0"}},
+      {"[controller]\ntorque_limit_Nm = [20, 20, 0]", {"'controller.torque_limit_Nm[2]'", "0"}},
+      {"[controller]\nvelocity_limit_rad_s = [2.0, 2.0, -1.0]", {"'controller.velocity_limit_rad_s[2]'", "-1"}},
       {"[controller]\nvelocity_kp = [-1.0, 300.0, 10.0]", {"'controller.velocity_kp[0]'", "-1"}},
       {"[dynamics.seed]\nlink2_mass_kg = 0", {"'dynamics.seed.link2_mass_kg'", "0"}},
       {"[dynamics.seed]\ndamping = -0.1", {"'dynamics.seed.damping'", "-0.1"}},

@@ -10,7 +10,7 @@ void readCan(TableReader can, CanConfig& out) {
   can.joints("gear_ratios", out.gear_ratios, kPositive);
   can.integers("directions", out.directions, [](int64_t v) { return v == 1 || v == -1; }, "1 or -1");
   can.joints("zero_offsets_turns", out.zero_offsets_turns, kFinite);
-  can.joints("torque_limits_Nm", out.torque_limits_Nm, kPositive);
+  can.joints(can.renamed("torque_limit_Nm", "torque_limits_Nm"), out.torque_limits_Nm, kPositive);
   // Two joints on one node would each drive the other's motor.
   for (size_t i = 0; i < out.node_ids.size(); ++i) {
     for (size_t j = i + 1; j < out.node_ids.size(); ++j) {

@@ -7,9 +7,9 @@ namespace {
 void readJointControl(TableReader& controller, JointControlConfig& out) {
   controller.joints("velocity_kp", out.velocity.kp, kNonNegative);
   controller.joints("velocity_ki", out.velocity.ki, kNonNegative);
-  controller.joints("torque_max_Nm", out.velocity.torque_max_Nm, kPositive);
+  controller.joints(controller.renamed("torque_limit_Nm", "torque_max_Nm"), out.velocity.torque_max_Nm, kPositive);
   controller.joints("position_kp", out.position_kp, kNonNegative);
-  controller.joints("velocity_max_rad_s", out.velocity_max_rad_s,
+  controller.joints(controller.renamed("velocity_limit_rad_s", "velocity_max_rad_s"), out.velocity_max_rad_s,
                     kPositive);
 }
 

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <string_view>
 
+#include <spdlog/spdlog.h>
+
 namespace arm {
 
 const NumberRule kFinite{[](double v) { return std::isfinite(v); }, "a finite number"};
@@ -101,6 +103,20 @@ void TableReader::text(const std::string& key, std::string& out) {
   if (node == nullptr) return;
   if (!node->is_string()) fail(name(key), *node, "a string");
   out = node->as_string()->get();
+}
+
+std::string TableReader::renamed(const std::string& key, const std::string& old_key) {
+  if (catalog_ != nullptr) catalog_->renamed.push_back({name(old_key), name(key)});
+  const toml::node* old_node = lookup(old_key);
+  if (old_node == nullptr) return key;
+  if (const toml::node* node = lookup(key)) {
+    throw ConfigError("config keys '" + name(key) + "' (" + show(*node) + ") and '" + name(old_key) + "' (" +
+                      show(*old_node) + ") are one setting: give only '" + name(key) + "' ('" + name(old_key) +
+                      "' is its deprecated spelling)");
+  }
+  spdlog::warn("config key '{}' is deprecated: use '{}' (the old spelling goes in the next release)", name(old_key),
+               name(key));
+  return old_key;
 }
 
 void TableReader::moved(const std::string& key, const std::string& new_key) {

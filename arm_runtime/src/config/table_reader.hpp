@@ -61,6 +61,10 @@ class TableReader {
     fail(name(key), *node, expected);
   }
 
+  // A key renamed in this release. Returns the spelling the file uses, to read: the old one still works for
+  // one release, with a warning; both at once is an error.
+  std::string renamed(const std::string& key, const std::string& old_key);
+
   // A key that an older version read here: say where it went instead of only "not a known setting".
   void moved(const std::string& key, const std::string& new_key);
 
