@@ -1,10 +1,12 @@
 # Tests of arm_runtime: the config file, the message checks against lcm-gen's wire format, and the
 # LCM bus over the in-process "memq://" provider (no network).
 arm_add_gtest(arm_runtime_tests
-  SOURCES config_test.cpp config_renamed_keys_test.cpp message_checks_test.cpp lcm_bus_test.cpp command_session_test.cpp latency_test.cpp
+  SOURCES config_test.cpp config_renamed_keys_test.cpp config_reference_test.cpp
+          message_checks_test.cpp lcm_bus_test.cpp command_session_test.cpp latency_test.cpp
   LIBRARIES arm::runtime)
 target_compile_definitions(arm_runtime_tests PRIVATE ARM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/arm.toml"
-  ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
+  ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml"
+  ARM_CONFIG_REFERENCE="${PROJECT_SOURCE_DIR}/docs/configuration.md")
 # The config reader's own list of keys (arm_runtime/src/config/key_catalog.hpp), which the tests check against.
 target_include_directories(arm_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/arm_runtime/src)
 
