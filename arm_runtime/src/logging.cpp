@@ -9,6 +9,17 @@
 #include <stdexcept>
 
 namespace arm {
+namespace {
+
+constexpr const char* kPattern = "%Y-%m-%d %H:%M:%S.%e %n %^%l%$: %v";
+
+}  // namespace
+
+void setupStartupLogging(const std::string& process_name) {
+  auto logger = std::make_shared<spdlog::logger>(process_name, std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+  logger->set_pattern(kPattern);
+  spdlog::set_default_logger(logger);
+}
 
 void setupLogging(const std::string& process_name, const std::string& level) {
   const auto parsed = spdlog::level::from_str(level);
@@ -24,8 +35,9 @@ void setupLogging(const std::string& process_name, const std::string& level) {
   spdlog::init_thread_pool(8192, 1);
   pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   // Logs go to stderr, so stdout stays clean for a tool's output.
+  spdlog::drop(process_name);  // the start-up logger of the same name
   auto logger = spdlog::create_async_nb<spdlog::sinks::stderr_color_sink_mt>(process_name);
-  logger->set_pattern("%Y-%m-%d %H:%M:%S.%e %n %^%l%$: %v");
+  logger->set_pattern(kPattern);
   logger->set_level(parsed);
   logger->flush_on(spdlog::level::warn);
   spdlog::set_default_logger(logger);

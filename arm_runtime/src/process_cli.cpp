@@ -2,6 +2,8 @@
 
 #include <iostream>
 
+#include "arm_runtime/logging.hpp"
+
 namespace arm {
 
 void addCommonOptions(CLI::App& app, CommonOptions& options) {
@@ -42,6 +44,7 @@ int runProcess(CLI::App& app, int argc, char** argv, const std::function<int()>&
     app.exit(e);
     return kExitUsage;
   }
+  setupStartupLogging(app.get_name());
   try {
     return body();
   } catch (const RealtimeError& e) {

@@ -213,6 +213,37 @@ TEST(Cli, EveryProcessRejectsABrokenConfigWithStatus2NamingTheKey) {
   EXPECT_NE(armctl.output.find("arm.link_lengths_m[1]"), std::string::npos) << armctl.output;
 }
 
+TEST(Cli, ARenamedKeyWarnsOnStderrAndBothSpellingsExit2) {
+  for (const std::string bin : {ARM_PLANT_BIN, ARM_CONTROLLER_BIN}) {
+    // The zero rate after the renamed key ends the process before its loop, once the warning is out.
+    const std::vector<std::string> old_key = {bin, "--set", "can.torque_limits_Nm=[5, 5, 5]", "--set",
+                                              "bridge.status_rate_hz=0"};
+    const RunResult warned = run(old_key, "renamed");
+    EXPECT_EQ(warned.exit_status, 2) << warned.output;
+    EXPECT_NE(warned.output.find("config key 'can.torque_limits_Nm' is deprecated: use 'can.torque_limit_Nm'"),
+              std::string::npos)
+        << warned.output;
+    std::vector<std::string> stdout_only = {"/bin/sh", "-c", "\"$0\" \"$@\" 2>/dev/null"};
+    stdout_only.insert(stdout_only.end(), old_key.begin(), old_key.end());
+    const RunResult quiet = run(stdout_only, "renamed-stdout");
+    EXPECT_EQ(quiet.exit_status, 2);
+    EXPECT_EQ(quiet.output, "") << "the warning belongs on stderr";
+
+    const RunResult both = run({bin, "--set", "controller.torque_max_Nm=[1, 1, 1]", "--set",
+                                "controller.torque_limit_Nm=[2, 2, 2]"},
+                               "renamed-both");
+    EXPECT_EQ(both.exit_status, 2) << both.output;
+    EXPECT_NE(both.output.find("give only 'controller.torque_limit_Nm'"), std::string::npos) << both.output;
+  }
+  // armctl's JSON stays clean on stdout.
+  const RunResult fk = run({"/bin/sh", "-c", "\"$0\" \"$@\" 2>/dev/null", ARM_ARMCTL_BIN, "--set",
+                            "controller.velocity_max_rad_s=[1, 1, 1]", "fk", "--json", "0", "0", "0"},
+                           "renamed-armctl");
+  EXPECT_EQ(fk.exit_status, 0) << fk.output;
+  EXPECT_EQ(fk.output.find("deprecated"), std::string::npos) << fk.output;
+  EXPECT_NO_THROW(jsonOf(fk));
+}
+
 TEST(Cli, HelpSaysAnglesAreDegreesUnlessRad) {
   const RunResult r = run({ARM_ARMCTL_BIN, "--help"}, "help");
   EXPECT_EQ(r.exit_status, 0);

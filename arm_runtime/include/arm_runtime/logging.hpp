@@ -8,7 +8,10 @@ namespace arm {
 
 // level: trace, debug, info, warn, error, critical or off. Throws std::invalid_argument otherwise.
 void setupLogging(const std::string& process_name, const std::string& level);
-void flushLogging();  // at exit: drains the queue and stops the logging thread
+void flushLogging();
+// Until setupLogging: a synchronous logger to stderr, for what is logged while the config is read (a deprecated
+// key's warning), so that it never lands on a tool's stdout. runProcess sets it up.
+void setupStartupLogging(const std::string& process_name);  // at exit: drains the queue and stops the logging thread
 
 // Lets one message through per interval and counts the ones it held back.
 class RateLimiter {
