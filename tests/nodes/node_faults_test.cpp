@@ -146,7 +146,10 @@ TEST(NodeFaults, AStoppedPlantFaultsTheControllerStaleAndItsMoveResumesOnFreshSt
   for (int i = 0; i < 500; ++i) {
     arm.publishAsIntruder(arm.channels().state, bad_bytes);
     arm.tick();
-    if (i == timeout_ticks - 2) EXPECT_NE(arm.status().mode, "fault") << "faulted before the state timeout";
+    // A fault is published at once, so the newest status tells.
+    if (i == timeout_ticks - 2) {
+      EXPECT_NE(arm.status().mode, "fault") << "faulted before the state timeout";
+    }
   }
   EXPECT_EQ(arm.status().mode, "fault");
   EXPECT_EQ(arm.status().message.rfind("stale state:", 0), 0u) << arm.status().message;
