@@ -49,7 +49,7 @@ BENCHMARK(BM_ForwardKinematics);
 
 // One controller tick while moving along a pose line: trajectory sample, IK, position loop and velocity PI.
 void controllerTickMoving(benchmark::State& state, const arm::SystemConfig& config) {
-  arm::MotionController controller(config);
+  arm::MotionController controller(arm::motionControllerConfig(config));
   arm::JointVector q = arm::JointVector::Zero();
   const arm::JointVector w = arm::JointVector::Zero();
   const arm::JointVector applied = arm::JointVector::Zero();

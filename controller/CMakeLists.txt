@@ -1,7 +1,12 @@
-# arm-controller: the controller's own logic (motion_controller, pure) and its LCM node.
-add_library(arm_controller_core motion_controller.cpp joint_law.cpp velocity_loop_check.cpp controller_node.cpp)
+# arm-controller. The motion controller (targets, trajectory, IK, the control law) is pure: it links the arm's
+# maths only, not the runtime. The node around it does the LCM, the clock and the statuses.
+add_library(arm_motion_controller motion_controller.cpp joint_law.cpp)
+target_include_directories(arm_motion_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(arm_motion_controller PUBLIC arm::math PRIVATE arm_warnings)
+
+add_library(arm_controller_core velocity_loop_check.cpp controller_node.cpp)
 target_include_directories(arm_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_controller_core PUBLIC arm::runtime PRIVATE arm_warnings)
+target_link_libraries(arm_controller_core PUBLIC arm_motion_controller arm::runtime PRIVATE arm_warnings)
 
 add_executable(arm-controller main.cpp)
 target_link_libraries(arm-controller PRIVATE arm_controller_core arm_warnings)

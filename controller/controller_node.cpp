@@ -30,7 +30,7 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const Cl
       channels_(Channels::withPrefix(config.lcm.channel_prefix)),
       bus_(bus),
       clock_(clock),
-      controller_(config),
+      controller_(motionControllerConfig(config)),
       command_publisher_(bus, channels_.command),
       status_publisher_(bus, channels_.controller_status) {
   command_msg_.num_joints = kNumJoints;

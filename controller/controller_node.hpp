@@ -8,6 +8,7 @@
 #include <arm/pose_target_t.hpp>
 
 #include "arm_runtime/channels.hpp"
+#include "arm_runtime/config.hpp"
 #include "arm_runtime/lcm_bus.hpp"
 #include "arm_runtime/drop_reporter.hpp"
 #include "arm_runtime/latency_histogram.hpp"

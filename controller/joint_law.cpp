@@ -2,14 +2,14 @@
 
 namespace arm {
 
-JointLaw::JointLaw(const SystemConfig& config)
-    : law_(config.controller.law), lecture_(config.controller.joint_control) {
-  const JointControlConfig& jc = config.controller.joint_control;
+JointLaw::JointLaw(const MotionControllerConfig& config)
+    : law_(config.motion.law), lecture_(config.motion.joint_control) {
+  const JointControlConfig& jc = config.motion.joint_control;
   if (law_ == ControlLaw::ComputedTorque) {
     std::shared_ptr<const DynamicsModel> model = makeDynamicsModel(config.dynamics);
-    computed_torque_.emplace(config.controller.computed_torque, jc.velocity_max_rad_s, jc.velocity.torque_max_Nm,
+    computed_torque_.emplace(config.motion.computed_torque, jc.velocity_max_rad_s, jc.velocity.torque_max_Nm,
                              std::move(model));
-    position_gain_ = config.controller.computed_torque.positionGain();
+    position_gain_ = config.motion.computed_torque.positionGain();
   } else {
     position_gain_ = jc.position_kp;
   }

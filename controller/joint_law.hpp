@@ -6,13 +6,13 @@
 
 #include "arm_math/computed_torque_control.hpp"
 #include "arm_math/joint_control.hpp"
-#include "arm_runtime/config.hpp"
+#include "arm_math/motion_settings.hpp"
 
 namespace arm {
 
 class JointLaw {
  public:
-  explicit JointLaw(const SystemConfig& config);
+  explicit JointLaw(const MotionControllerConfig& config);
 
   ControlLaw law() const { return law_; }
   // Whether the law uses the reference's velocity and acceleration (else only its position is computed).

@@ -36,12 +36,12 @@ const char* toString(ControllerMode mode) {
   return "unknown";
 }
 
-MotionController::MotionController(const SystemConfig& config)
+MotionController::MotionController(const MotionControllerConfig& config)
     : config_(config), law_(config) {}
 
 JointVector MotionController::update(const JointVector& q, const JointVector& w, const JointVector& applied,
                                      bool followed, double t_s) {
-  const double nominal_dt = config_.loop.period_s();
+  const double nominal_dt = config_.period_s;
   double dt = nominal_dt;
   const bool first = !has_state_;
   if (!first) dt = std::clamp(t_s - last_t_s_, 0.0, kMaxPeriodsPerTick * nominal_dt);
@@ -89,7 +89,7 @@ void MotionController::followPath() {
   if (!law_.usesFeedForward()) return;
   // Central differences over one nominal tick: second-order accurate, and the same for both path spaces.
   // A point that did not solve would read as a jump: no feed-forward from it.
-  const double h = config_.loop.period_s();
+  const double h = config_.period_s;
   JointVector before;
   JointVector after;
   if (solved && pathPoint(trajectory_t_s_ - h, ref.position_rad, before) &&
@@ -118,7 +118,7 @@ JointVector MotionController::track(const JointVector& applied) {
       startTrajectory(PathSpace::Joint, q_, target_q_);
     }
   }
-  const JointVector& limit = config_.controller.joint_control.velocity.torque_max_Nm;
+  const JointVector& limit = config_.motion.joint_control.velocity.torque_max_Nm;
   torque_ = applied.cwiseMax(-limit).cwiseMin(limit);
   law_.initialize(torque_, reference_, q_, w_);
   return torque_;
@@ -145,7 +145,7 @@ std::string MotionController::describeLimitViolation(const JointVector& q, int j
 bool MotionController::checkPoseLine(const Pose2d& goal, Elbow elbow, JointVector& q_goal, std::string& reason) const {
   const Eigen::Vector3d start = toolPose().asVector();
   const Eigen::Vector3d end = goal.asVector();
-  const int samples = config_.controller.path_check_samples;
+  const int samples = config_.motion.path_check_samples;
   JointVector previous = q_;
   for (int i = 1; i <= samples; ++i) {
     const double fraction = static_cast<double>(i) / samples;
@@ -180,7 +180,7 @@ TargetDecision MotionController::setPoseTarget(const Pose2d& pose_in, ElbowChoic
   // The same orientation, taken the short way round from where the tool points now.
   const Pose2d pose{pose_in.x, pose_in.y, unwrapNear(pose_in.alpha, toolPose().alpha)};
 
-  if (choice == ElbowChoice::Default) choice = config_.controller.default_elbow;
+  if (choice == ElbowChoice::Default) choice = config_.motion.default_elbow;
   Elbow elbow = choice == ElbowChoice::Down ? Elbow::Down : Elbow::Up;
   // Each branch's end configuration, fitted into the joint limits as close to the arm as possible.
   std::optional<JointVector> fitted[2];
@@ -248,7 +248,7 @@ TargetDecision MotionController::setJointTarget(const JointVector& q_target, int
 void MotionController::startTrajectory(PathSpace space, const Eigen::Vector3d& start, const Eigen::Vector3d& goal) {
   path_space_ = space;
   const ProfileLimits& limits =
-      space == PathSpace::Pose ? config_.controller.pose_trajectory : config_.controller.joint_trajectory;
+      space == PathSpace::Pose ? config_.motion.pose_trajectory : config_.motion.joint_trajectory;
   trajectory_ = LineTrajectory(start, goal, limits);
   trajectory_t_s_ = 0.0;
   progress_ = 0.0;
@@ -256,7 +256,7 @@ void MotionController::startTrajectory(PathSpace space, const Eigen::Vector3d& s
 }
 
 bool MotionController::targetReached() const {
-  const ReachedTolerance& tol = config_.controller.reached;
+  const ReachedTolerance& tol = config_.motion.reached;
   if (w_.cwiseAbs().maxCoeff() > tol.velocity_rad_s) return false;
   if (target_kind_ == TargetKind::Joint) return (target_q_ - q_).cwiseAbs().maxCoeff() <= tol.angle_rad;
   const Pose2d tool = toolPose();

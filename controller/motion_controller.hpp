@@ -7,7 +7,7 @@
 #include "arm_math/joint_limits.hpp"
 #include "arm_math/kinematics.hpp"
 #include "arm_math/line_trajectory.hpp"
-#include "arm_runtime/config.hpp"
+#include "arm_math/motion_settings.hpp"
 #include "joint_law.hpp"
 
 namespace arm {
@@ -24,7 +24,7 @@ struct TargetDecision {
 
 class MotionController {
  public:
-  MotionController(const SystemConfig& config);
+  explicit MotionController(const MotionControllerConfig& config);
 
   // One tick for a measured state at time t_s (seconds, the state's own clock). Returns the torques.
   // `applied` is the torque the arm gets now (the state's torque field); `followed` says whether the plant
@@ -74,7 +74,7 @@ class MotionController {
   bool targetReached() const;
   JointVector track(const JointVector& applied);  // holds q, integrators set to give `applied`
 
-  SystemConfig config_;
+  MotionControllerConfig config_;
   JointLaw law_;
 
   bool has_state_ = false;

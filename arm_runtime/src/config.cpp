@@ -41,13 +41,6 @@ void readConfig(const toml::table& root, SystemConfig& config, ConfigKeys* catal
 
 }  // namespace
 
-const char* toString(ControlLaw law) {
-  switch (law) {
-    case ControlLaw::Lecture: return "lecture";
-    case ControlLaw::ComputedTorque: return "computed_torque";
-  }
-  return "unknown";
-}
 
 SystemConfig parseConfig(const std::string& toml_text, const std::string& source_name,
                          const std::vector<std::string>& overrides) {

@@ -17,10 +17,10 @@ class Sim {
       : Sim(config, config, q0) {}
   // The arm as `plant` describes it, driven by a controller whose config (and model of the arm) is `controller`.
   Sim(const SystemConfig& plant, const SystemConfig& controller, const JointVector& q0)
-      : config_(controller), arm_(withStart(plant, q0)), controller_(controller) {}
+      : config_(controller), arm_(withStart(plant, q0)), controller_(motionControllerConfig(controller)) {}
 
   // A new controller process takes over the running arm (a restart): it starts from this state.
-  void restartController() { controller_ = MotionController(config_); }
+  void restartController() { controller_ = MotionController(motionControllerConfig(config_)); }
   // The plant stops following the controller (timed out, braked, or a bridge not armed) or follows again.
   void setFollowed(bool followed) { followed_ = followed; }
   const JointVector& applied() const { return applied_; }

@@ -53,7 +53,7 @@ void moveToReachable(Sim& sim, int64_t id = 1) {
 // Before the first state, and idle
 
 TEST(MotionController, RejectsTargetsBeforeAnyState) {
-  MotionController controller(defaults());
+  MotionController controller(motionControllerConfig(defaults()));
   EXPECT_FALSE(controller.hasState());
   const TargetDecision pose = controller.setPoseTarget(kReachable, ElbowChoice::Default, 7);
   EXPECT_FALSE(pose.accepted);

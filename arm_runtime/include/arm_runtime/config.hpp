@@ -9,6 +9,7 @@
 #include "arm_math/joint_control.hpp"
 #include "arm_math/joint_limits.hpp"
 #include "arm_math/kinematics.hpp"
+#include "arm_math/motion_settings.hpp"
 #include "arm_math/torque_guard.hpp"
 #include "arm_math/trapezoidal_profile.hpp"
 #include "arm_runtime/realtime.hpp"
@@ -82,29 +83,13 @@ struct PlantConfig {
   DriveEmulatorConfig can;
 };
 
-struct ReachedTolerance {
-  double position_m = 1e-3;         // tool x-y distance to a pose target
-  double angle_rad = 2e-3;          // alpha error, and every joint's error for a joint target
-  double velocity_rad_s = 0.01;     // every joint must be this still
-};
-
-enum class ControlLaw { Lecture, ComputedTorque };
-const char* toString(ControlLaw law);
-
-struct ControllerConfig {
-  ControlLaw law = ControlLaw::Lecture;
-  JointControlConfig joint_control;          // the lecture's cascade (law "lecture")
-  ComputedTorqueConfig computed_torque;      // law "computed_torque"; its limits are those of joint_control
+// The motion controller's settings (arm_math/motion_settings.hpp), and the node's around them.
+struct ControllerConfig : MotionSettings {
   // The velocity loop must be stable with this many ticks of delay, or the controller refuses to start.
   int worst_case_delay_ticks = 0;
-  bool allow_unstable = false;               // start anyway (experiments)
-  ProfileLimits pose_trajectory{1.0, 0.5, 0.5};   // along the (x, y, alpha) line
-  ProfileLimits joint_trajectory{1.0, 0.5, 0.5};  // along a joint-space line
-  ElbowChoice default_elbow = ElbowChoice::Up;
-  ReachedTolerance reached;
+  bool allow_unstable = false;  // start anyway (experiments)
   double status_rate_hz = 20.0;
   double rejected_display_s = 1.0;  // how long mode reads "rejected" before showing the running mode again
-  int path_check_samples = 200;     // points along a pose line checked against reach and limits
   double state_timeout_ms = 50.0;   // no ARM_STATE for this long: fault, no commands until states come again
 };
 
@@ -133,5 +118,10 @@ struct SystemConfig {
 SystemConfig parseConfig(const std::string& toml_text, const std::string& source_name,
                          const std::vector<std::string>& overrides = {});
 SystemConfig loadConfigFile(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The motion controller's part of the config.
+inline MotionControllerConfig motionControllerConfig(const SystemConfig& config) {
+  return {config.loop.period_s(), config.geometry, config.limits, config.dynamics, config.controller};
+}
 
 }  // namespace arm
