@@ -16,7 +16,7 @@ add_executable(armctl
   armctl/log2csv_command.cpp
   armctl/plot_command.cpp
   armctl/bench_command.cpp)
-target_link_libraries(armctl PRIVATE arm::runtime nlohmann_json::nlohmann_json arm_warnings)
+target_link_libraries(armctl PRIVATE arm::runtime arm::subprocess nlohmann_json::nlohmann_json arm_warnings)
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")
 target_sources(armctl PRIVATE armctl/doctor_command.cpp armctl/doctor_readings.cpp)

@@ -13,7 +13,9 @@
 #include "arm_runtime/arm_listener.hpp"
 #include "arm_runtime/channels.hpp"
 #include "arm_runtime/lcm_bus.hpp"
-#include "child_process.hpp"
+#include "arm_subprocess/child_process.hpp"
+#include "arm_subprocess/run_command.hpp"
+#include "test_directory.hpp"
 
 namespace arm::test {
 

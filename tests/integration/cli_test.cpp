@@ -9,7 +9,8 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
-#include "child_process.hpp"
+#include "arm_subprocess/run_command.hpp"
+#include "test_directory.hpp"
 
 namespace arm::test {
 namespace {

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "child_process.hpp"
+#include "arm_subprocess/child_process.hpp"
 
 namespace arm::test {
 

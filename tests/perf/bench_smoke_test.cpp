@@ -8,7 +8,8 @@
 #include <string>
 
 #include "arm_system.hpp"
-#include "child_process.hpp"
+#include "arm_subprocess/run_command.hpp"
+#include "test_directory.hpp"
 
 namespace arm::test {
 namespace {

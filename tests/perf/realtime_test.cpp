@@ -13,7 +13,9 @@
 #include <vector>
 
 #include "arm_system.hpp"
-#include "child_process.hpp"
+#include "arm_subprocess/child_process.hpp"
+#include "arm_subprocess/run_command.hpp"
+#include "test_directory.hpp"
 
 namespace arm::test {
 namespace {

@@ -1,13 +1,8 @@
 // armctl plot: draws a recorded run with gnuplot: joint angles against their references, torques, the
 // tool path in the x-y plane with the targets, and the controller's mode over time, in one PNG.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <fmt/format.h>
 
-#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -15,12 +10,13 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <optional>
 #include <stdexcept>
+#include <system_error>
 
+#include "arm_subprocess/run_command.hpp"
 #include "armctl.hpp"
 #include "run_log.hpp"
-
-extern char** environ;
 
 namespace arm::armctl {
 namespace {
@@ -112,25 +108,16 @@ unset multiplot
                      fmt::arg("title", quoted(title)), fmt::arg("reach_m", reach_m));
 }
 
-// Runs gnuplot on the script; its output goes to `log`. Returns gnuplot's exit status, or -1 if it is missing.
-int runGnuplot(const fs::path& script_path, const fs::path& log) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  std::string program = "gnuplot";
-  std::string arg = script_path.string();
-  char* argv[] = {program.data(), arg.data(), nullptr};
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return 1;
+// Runs gnuplot on the script; its output goes to `log`. Returns gnuplot's exit status (-1 when it hung and
+// was killed), or nothing when gnuplot is not installed.
+std::optional<int> runGnuplot(const fs::path& script_path, const fs::path& log) {
+  constexpr auto kTimeout = std::chrono::minutes(2);  // a plot of a long run takes seconds
+  try {
+    return runCommand({"gnuplot", script_path.string()}, kTimeout, log.string()).exit_status;
+  } catch (const std::system_error& e) {
+    if (e.code() == std::errc::no_such_file_or_directory) return std::nullopt;
+    throw;
   }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 std::string readText(const fs::path& path) {
@@ -168,14 +155,14 @@ int plot(const Options& options) {
   std::ofstream(script_path) << script(csv, png, title, reach_m);
 
   fs::remove(png);  // so that a stale picture never passes for this one
-  const int status = runGnuplot(script_path, dir.path() / "gnuplot.log");
-  if (status == -1) {
+  const auto status = runGnuplot(script_path, dir.path() / "gnuplot.log");
+  if (!status) {
     std::cerr << "armctl: gnuplot not found: install Debian's gnuplot-nox (tools/deps.sh does)\n";
     return 1;
   }
   std::error_code ec;
-  if (status != 0 || !fs::exists(png, ec) || fs::file_size(png, ec) == 0) {
-    std::cerr << "armctl: gnuplot failed (status " << status << "):\n" << readText(dir.path() / "gnuplot.log");
+  if (*status != 0 || !fs::exists(png, ec) || fs::file_size(png, ec) == 0) {
+    std::cerr << "armctl: gnuplot failed (status " << *status << "):\n" << readText(dir.path() / "gnuplot.log");
     return 1;
   }
   std::cout << "wrote " << png.string() << "\n";
