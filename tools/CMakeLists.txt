@@ -15,7 +15,14 @@ add_executable(armctl
   armctl/run_log.cpp
   armctl/log2csv_command.cpp
   armctl/plot_command.cpp
-  armctl/bench_command.cpp)
+  armctl/bench_command.cpp
+  armctl/bench_stage_result.cpp
+  armctl/bench_processes.cpp
+  armctl/bench_baseline.cpp
+  armctl/bench_loop.cpp
+  armctl/bench_vm.cpp
+  armctl/bench_report.cpp
+  armctl/lcm_echo.cpp)
 target_link_libraries(armctl PRIVATE arm::runtime arm::subprocess nlohmann_json::nlohmann_json arm_warnings)
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")

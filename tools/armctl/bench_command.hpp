@@ -15,7 +15,6 @@ struct BenchOptions {
   std::string can;            // stage 3 here, on this CAN interface (a machine with vcan0)
   std::string stages = "baseline,loop,bridge";
   std::string bin_dir;        // where arm-plant, arm-controller, arm-bridge are; default: next to armctl
-  std::string echo_channel;   // lcm-echo: listen here (PING), answer on PONG
   CLI::App* bench = nullptr;
   CLI::App* echo = nullptr;
 };

@@ -1,0 +1,97 @@
+// armctl bench, stage 1: raw LCM ping-pong against `armctl lcm-echo`.
+#include <arm/joint_state_t.hpp>
+#include <poll.h>
+
+#include <cerrno>
+#include <cmath>
+#include <stdexcept>
+
+#include "arm_runtime/clock.hpp"
+#include "arm_runtime/latency_report.hpp"
+#include "arm_runtime/lcm_bus.hpp"
+#include "arm_runtime/message_checks.hpp"
+#include "arm_runtime/periodic_timer.hpp"
+#include "arm_runtime/round_trip_meter.hpp"
+#include "arm_subprocess/child_process.hpp"
+#include "bench_processes.hpp"
+#include "bench_stages.hpp"
+#include "lcm_echo.hpp"
+
+namespace arm::armctl::bench {
+namespace {
+
+// The same message as ARM_STATE, same size.
+arm::joint_state_t statePing() {
+  arm::joint_state_t ping{};
+  ping.num_joints = kNumJoints;
+  ping.position.assign(kNumJoints, 0.1);
+  ping.velocity.assign(kNumJoints, 0.2);
+  ping.torque.assign(kNumJoints, 0.3);
+  ping.command_seq = -1;
+  return ping;
+}
+
+}  // namespace
+
+StageResult runBaseline(const Options& options, const BenchOptions& bench, const SystemConfig& config,
+                        const std::string& dir) {
+  StageResult r;
+  r.name = "baseline";
+  const std::string url = benchUrl(options);
+  LcmBus bus(url);
+  const auto period_ns = static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9));
+  RoundTripMeter meter(period_ns);
+  arm::joint_state_t pong;
+  bool got_pong = false;
+  bus.subscribe(kPongChannel, [&](const uint8_t* data, size_t size, int64_t) {
+    if (!decodeChecked(pong, data, size)) return;
+    got_pong = true;
+    meter.commandArrived(pong.seq, monotonicNs());
+  });
+  std::vector<std::string> echo_args{selfPath(), "lcm-echo", "--lcm-url", url};
+  if (options.common.realtime) echo_args.emplace_back("--realtime");  // the baseline runs as the loop does
+  if (options.common.rt_priority) echo_args.insert(echo_args.end(), {"--rt-priority", std::to_string(*options.common.rt_priority)});
+  ChildProcess echo(echo_args, dir + "/lcm-echo.log");
+  arm::joint_state_t ping = statePing();
+  Publisher<arm::joint_state_t> publisher(bus, kPingChannel);
+  // Until the echo answers (it takes a moment to start), slowly.
+  for (int i = 0; i < 100 && !got_pong; ++i) {
+    ping.seq = -2 - i;
+    publisher.publish(ping);
+    pollfd p{bus.fileno(), POLLIN, 0};
+    if (poll(&p, 1, 100) > 0) bus.handleReady();
+    if (!echo.running()) throw std::runtime_error("armctl bench: the echo process ended: " + echo.describe());
+  }
+  if (!got_pong) throw std::runtime_error("armctl bench: no answer from " + echo.describe());
+  meter = RoundTripMeter(period_ns);
+  LatencyHistogram jitter;
+  PeriodicTimer timer(period_ns, &jitter);
+  const int64_t end = monotonicNs() + static_cast<int64_t>(bench.duration_s * 1e9);
+  pollfd fds[2] = {{bus.fileno(), POLLIN, 0}, {timer.fd(), POLLIN, 0}};
+  int64_t seq = 0;
+  while (monotonicNs() < end) {
+    if (poll(fds, 2, 100) < 0 && errno != EINTR) throw std::runtime_error("poll failed");
+    if (fds[0].revents != 0) bus.handleReady();
+    if (fds[1].revents != 0 && timer.consumeExpirations() > 0) {
+      ping.seq = seq;
+      ping.utime = wallUtime();
+      meter.statePublished(seq++, monotonicNs());
+      publisher.publish(ping);
+    }
+  }
+  const LatencyHistogram& h = meter.histogram();
+  r.rt_p50_us = toUs(h.percentile_ns(0.5));
+  r.rt_p99_us = toUs(h.percentile_ns(0.99));
+  r.rt_max_us = toUs(h.max_ns());
+  r.round_trips = h.count();
+  r.on_time = meter.onTime();
+  r.late = meter.late();
+  r.missed = meter.missed();
+  r.jitter_p50_us = toUs(jitter.percentile_ns(0.5));
+  r.jitter_p99_us = toUs(jitter.percentile_ns(0.99));
+  r.jitter_max_us = toUs(jitter.max_ns());
+  r.overruns = timer.overruns();
+  return r;
+}
+
+}  // namespace arm::armctl::bench
