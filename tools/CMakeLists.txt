@@ -1,6 +1,6 @@
 # Operator tools: armctl (the scripts beside this file need no build).
 # armctl doctor's checks are a library of their own so that tests can feed them fake readings.
-add_library(armctl_doctor STATIC armctl/doctor_checks.cpp)
+add_library(armctl_doctor STATIC armctl/doctor_checks.cpp armctl/doctor_parsing.cpp)
 target_include_directories(armctl_doctor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
 target_link_libraries(armctl_doctor PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohmann_json arm_warnings)
 

@@ -14,7 +14,7 @@ ARM_PACKAGES=(
   xvfb                                                # X server in memory: the lcm-spy tests run it headless
   gnuplot-nox                                         # armctl plot draws its PNG with gnuplot
   python3
-  iproute2                                            # ip: armctl doctor's CAN check, the network-namespace tests
+  iproute2                                            # ip: armctl doctor's route and CAN checks, the network-namespace tests
   systemd                                             # systemd-analyze verify checks deploy/systemd
   clang libclang-rt-14-dev                            # tools/fuzz.sh: libFuzzer with ASan and UBSan
   ccache                                              # rebuilds, and the same sources in test/demo/CI, from cache

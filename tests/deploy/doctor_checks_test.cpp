@@ -9,18 +9,21 @@
 namespace arm::doctor {
 namespace {
 
-// /proc/net/route of a machine on a LAN: a default route through eth0 and its subnet 192.0.2.0/24.
-const char* kLanRoutes =
-    "Iface\tDestination\tGateway \tFlags\tRefCnt\tUse\tMetric\tMask\t\tMTU\tWindow\tIRTT\n"
-    "eth0\t00000000\t010200C0\t0003\t0\t0\t0\t00000000\t0\t0\t0\n"
-    "eth0\t000200C0\t00000000\t0001\t0\t0\t0\t00FFFFFF\t0\t0\t0\n";
-// The same, plus LCM's single-host fix: 224.0.0.0/4 on lo.
-const char* kLoopbackMulticastRoute = "lo\t000000E0\t00000000\t0001\t0\t0\t0\t000000F0\t0\t0\t0\n";
+// `ip -json route get 239.255.76.67` as iproute2 prints it: on a LAN host, whose default route through eth0
+// also carries multicast; after LCM's single-host fix (224.0.0.0/4 on lo); and in a namespace with no route.
+const char* kThroughEth0 =
+    R"([{"type":"multicast","dst":"239.255.76.67","dev":"eth0","prefsrc":"192.0.2.2","flags":["rt_offload_failed"],"uid":0,"cache":["mc"]}])"
+    "\n";
+const char* kThroughLo =
+    R"([{"type":"multicast","dst":"239.255.76.67","dev":"lo","flags":["rt_offload_failed"],"uid":0,"cache":["mc"]}])"
+    "\n";
+const char* kUnreachable = "RTNETLINK answers: Network is unreachable\n";
+constexpr int kIpKernelError = 2;  // ip's exit status when the kernel refuses the request
 
 Readings healthyMachine() {
   Readings r;
   r.lcm = parseLcmUrl("udpm://239.255.76.67:7667?ttl=0", nullptr);
-  r.routes = parseProcNetRoute(kLanRoutes);
+  r.route = parseIpRouteGet(0, kThroughEth0);
   r.loopback = {"lo", true, true, false, "", {}, ""};
   r.lan_interfaces = {"eth0"};
   r.rmem_max = kLcmWantedReceiveBuffer;
@@ -36,7 +39,7 @@ Readings healthyMachine() {
 
 Readings isolatedMachine() {  // a fresh network namespace: lo down, no route at all
   Readings r = healthyMachine();
-  r.routes = std::vector<Route>{};
+  r.route = parseIpRouteGet(kIpKernelError, kUnreachable);
   r.loopback = {"lo", true, false, false, "", {}, ""};
   r.lan_interfaces = {};
   r.self_test = {false, "LCM cannot start"};
@@ -51,7 +54,6 @@ TEST(DoctorUrl, ParsesGroupPortTtlAndReceiveBuffer) {
   const auto a = parseLcmUrl("udpm://239.255.76.68:7890?ttl=1&recv_buf_size=4194304", nullptr);
   EXPECT_TRUE(a.udpm);
   EXPECT_EQ(a.group, "239.255.76.68");
-  EXPECT_EQ(a.group_address, 0xEFFF4C44u);
   EXPECT_EQ(a.port, 7890);
   EXPECT_EQ(a.ttl, 1);
   EXPECT_EQ(a.recv_buf_size, 4194304);
@@ -65,22 +67,47 @@ TEST(DoctorUrl, EmptyMeansLcmDefaultOrTheEnvironment) {
   EXPECT_FALSE(parseLcmUrl("memq://", nullptr).udpm);
 }
 
-TEST(DoctorRoutes, ParsesProcNetRouteAndPicksTheMostSpecificRoute) {
-  auto routes = parseProcNetRoute(kLanRoutes);
-  ASSERT_EQ(routes.size(), 2u);
-  EXPECT_EQ(routes[1].destination, 0xC0000200u);  // 192.0.2.0
-  EXPECT_EQ(routes[1].mask, 0xFFFFFF00u);
-  EXPECT_EQ(routeFor(routes, 0xEFFF4C43u)->mask, 0u);  // multicast falls to the default route
-  routes = parseProcNetRoute(std::string(kLanRoutes) + kLoopbackMulticastRoute);
-  const auto route = routeFor(routes, 0xEFFF4C43u);
-  ASSERT_TRUE(route);
-  EXPECT_EQ(route->device, "lo");  // 224.0.0.0/4 beats 0.0.0.0/0
-  EXPECT_FALSE(routeFor(parseProcNetRoute(""), 0xEFFF4C43u));
+TEST(DoctorRoutes, ReadsTheKernelsAnswerFromIpRouteGet) {
+  RouteReading route = parseIpRouteGet(0, kThroughEth0);
+  EXPECT_EQ(route.answer, RouteAnswer::Route);
+  EXPECT_EQ(route.device, "eth0");
+  EXPECT_EQ(parseIpRouteGet(0, kThroughLo).device, "lo");
+  route = parseIpRouteGet(kIpKernelError, kUnreachable);
+  EXPECT_EQ(route.answer, RouteAnswer::NoRoute);
+  EXPECT_EQ(route.message, "Network is unreachable");
+}
+
+TEST(DoctorRoutes, AnIpThatFailsOrSaysNothingUsefulIsNotANoRoute) {
+  RouteReading route = parseIpRouteGet(255, "Option \"-json\" is unknown, try \"ip -help\".\n");  // iproute2 < 4.13
+  EXPECT_EQ(route.answer, RouteAnswer::IpFailed);
+  EXPECT_EQ(route.message, "Option \"-json\" is unknown, try \"ip -help\".");
+  EXPECT_EQ(parseIpRouteGet(0, "not json").answer, RouteAnswer::IpFailed);
+  EXPECT_EQ(parseIpRouteGet(0, "[]").answer, RouteAnswer::IpFailed);
+  EXPECT_EQ(parseIpRouteGet(1, "").message, "exit status 1");
+  EXPECT_EQ(parseIpRouteGet(-1, "").message, "it did not answer in time");
+}
+
+TEST(DoctorRoutes, WithoutIpOrWhenItFailsTheRouteWarnsAndSaysWhy) {
+  Readings r = healthyMachine();
+  r.route = RouteReading{};  // no ip on this machine
+  Check c = checkMulticastRoute(r);
+  EXPECT_EQ(c.level, Level::Warn);
+  EXPECT_NE(c.detail.find("iproute2's ip is not installed"), std::string::npos) << c.detail;
+  EXPECT_TRUE(hasFix(c, "sudo apt-get install iproute2"));
+
+  r.route = parseIpRouteGet(1, "Cannot open netlink socket: Permission denied\n");
+  c = checkMulticastRoute(r);
+  EXPECT_EQ(c.level, Level::Warn);
+  EXPECT_NE(c.detail.find("ip route get failed: Cannot open netlink socket: Permission denied"), std::string::npos)
+      << c.detail;
+  EXPECT_TRUE(hasFix(c, "ip route get 239.255.76.67"));
 }
 
 TEST(DoctorRoutes, NoRouteFailsWithTheLoopbackRouteAndLoUpFirst) {
   const Check c = checkMulticastRoute(isolatedMachine());
   EXPECT_EQ(c.level, Level::Fail);
+  EXPECT_NE(c.detail.find("no route to 239.255.76.67 (the kernel: Network is unreachable)"), std::string::npos)
+      << c.detail;
   ASSERT_EQ(c.fix.size(), 2u);
   EXPECT_EQ(c.fix[0], "sudo ip link set lo up");  // a route on a down lo is refused
   EXPECT_EQ(c.fix[1], "sudo ip route add 224.0.0.0/4 dev lo");
@@ -89,14 +116,14 @@ TEST(DoctorRoutes, NoRouteFailsWithTheLoopbackRouteAndLoUpFirst) {
 TEST(DoctorRoutes, TtlOneThroughLoopbackFailsBecauseOtherHostsHearNothing) {
   Readings r = healthyMachine();
   r.lcm = parseLcmUrl("udpm://239.255.76.67:7667?ttl=1", nullptr);
-  r.routes = parseProcNetRoute(std::string(kLanRoutes) + kLoopbackMulticastRoute);
+  r.route = parseIpRouteGet(0, kThroughLo);
   const Check c = checkMulticastRoute(r);
   EXPECT_EQ(c.level, Level::Fail);
   EXPECT_TRUE(hasFix(c, "sudo ip route replace 224.0.0.0/4 dev eth0")) << c.fix.front();
 
-  r.routes = parseProcNetRoute(kLanRoutes);
+  r.route = parseIpRouteGet(0, kThroughEth0);
   EXPECT_EQ(checkMulticastRoute(r).level, Level::Ok);
-  r.routes = std::vector<Route>{};
+  r.route = parseIpRouteGet(kIpKernelError, kUnreachable);
   EXPECT_TRUE(hasFix(checkMulticastRoute(r), "sudo ip route add 224.0.0.0/4 dev eth0"));
 }
 
@@ -104,7 +131,7 @@ TEST(DoctorLoopback, DownLoFailsOnlyWhenLcmRoutesThroughIt) {
   Readings r = healthyMachine();
   r.loopback.up = false;
   EXPECT_EQ(checkLoopback(r).level, Level::Warn);
-  r.routes = parseProcNetRoute(std::string(kLanRoutes) + kLoopbackMulticastRoute);
+  r.route = parseIpRouteGet(0, kThroughLo);
   const Check c = checkLoopback(r);
   EXPECT_EQ(c.level, Level::Fail);
   EXPECT_TRUE(hasFix(c, "sudo ip link set lo up"));

@@ -20,7 +20,8 @@ echo "== a fresh namespace: lo down, no route"
 status=0; doctor >"$work/before.txt" || status=$?
 cat "$work/before.txt"
 [ "$status" -eq 1 ] || fail "doctor exited $status, expected 1"
-grep -q '^FAIL  multicast route  no route to 239.255.76.67' "$work/before.txt" || fail "no route failure"
+grep -q '^FAIL  multicast route  no route to 239.255.76.67 (the kernel: Network is unreachable)' "$work/before.txt" ||
+  fail "no route failure, with the kernel's reason"
 grep -q 'fix: sudo ip route add 224.0.0.0/4 dev lo$' "$work/before.txt" || fail "the route fix is missing"
 grep -q '^FAIL  lcm self test' "$work/before.txt" || fail "the self test did not fail"
 status=0; doctor --json >"$work/before.json" || status=$?
@@ -65,6 +66,14 @@ ip netns exec "$ns" "$armctl" doctor --lcm-url "udpm://239.255.76.67:$((7883 + $
 cat "$work/ttl1.txt"
 [ "$status" -eq 1 ] || fail "ttl=1 through lo: doctor exited $status, expected 1"
 grep -q 'they will not hear this one' "$work/ttl1.txt" || fail "ttl=1 through lo not explained"
+
+echo "== an ip that fails: doctor says what it printed, and the route only warns"
+mkdir "$work/broken-ip"
+printf '#!/bin/sh\necho "Cannot open netlink socket: Permission denied" >&2\nexit 1\n' >"$work/broken-ip/ip"
+chmod +x "$work/broken-ip/ip"
+ip netns exec "$ns" env PATH="$work/broken-ip:$PATH" "$armctl" doctor --lcm-url "$url" | tee "$work/broken-ip.txt"
+grep -q '^WARN  multicast route  cannot ask the kernel for the route to 239.255.76.67: ip route get failed: Cannot open netlink socket: Permission denied$' \
+  "$work/broken-ip.txt" || fail "a failing ip is not reported"
 
 echo "== --can with no such interface"
 status=0; doctor --can --set 'can.interface="vcan7"' --json >"$work/can.json" || status=$?

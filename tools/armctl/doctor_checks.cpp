@@ -1,11 +1,8 @@
 #include "doctor_checks.hpp"
 
-#include <arpa/inet.h>
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
 namespace arm::doctor {
 
@@ -17,109 +14,6 @@ const char* levelName(Level level) {
     case Level::Skip: return "skip";
   }
   return "?";
-}
-
-LcmAddress parseLcmUrl(const std::string& url, const char* default_url_env) {
-  LcmAddress a;
-  a.url = url;
-  if (a.url.empty()) a.url = (default_url_env != nullptr && *default_url_env != '\0') ? default_url_env : kLcmDefaultUrl;
-  const std::string scheme = "udpm://";
-  if (a.url.rfind(scheme, 0) != 0) return a;
-  a.udpm = true;
-  // LCM's defaults for the parts a udpm URL leaves out.
-  a.group = "239.255.76.67";
-  a.port = 7667;
-  std::string rest = a.url.substr(scheme.size());
-  std::string options;
-  if (const auto q = rest.find('?'); q != std::string::npos) {
-    options = rest.substr(q + 1);
-    rest = rest.substr(0, q);
-  }
-  if (const auto colon = rest.find(':'); colon != std::string::npos) {
-    a.port = std::atoi(rest.substr(colon + 1).c_str());
-    rest = rest.substr(0, colon);
-  }
-  if (!rest.empty()) a.group = rest;
-  in_addr addr{};
-  if (inet_pton(AF_INET, a.group.c_str(), &addr) == 1) a.group_address = ntohl(addr.s_addr);
-  std::stringstream ss(options);
-  std::string option;
-  while (std::getline(ss, option, '&')) {
-    const auto eq = option.find('=');
-    if (eq == std::string::npos) continue;
-    const std::string key = option.substr(0, eq);
-    const std::string value = option.substr(eq + 1);
-    if (key == "ttl") a.ttl = std::atoi(value.c_str());
-    if (key == "recv_buf_size") a.recv_buf_size = std::atol(value.c_str());
-  }
-  return a;
-}
-
-std::vector<Route> parseProcNetRoute(const std::string& text) {
-  constexpr unsigned kRouteUp = 0x1;  // RTF_UP
-  std::vector<Route> routes;
-  std::istringstream lines(text);
-  std::string line;
-  std::getline(lines, line);  // header
-  while (std::getline(lines, line)) {
-    std::istringstream fields(line);
-    std::string iface, dest, gateway, flags, refcnt, use, metric, mask;
-    if (!(fields >> iface >> dest >> gateway >> flags >> refcnt >> use >> metric >> mask)) continue;
-    if ((std::stoul(flags, nullptr, 16) & kRouteUp) == 0) continue;
-    // The kernel prints the addresses as native integers of network-order bytes.
-    Route r;
-    r.device = iface;
-    r.destination = ntohl(static_cast<uint32_t>(std::stoul(dest, nullptr, 16)));
-    r.mask = ntohl(static_cast<uint32_t>(std::stoul(mask, nullptr, 16)));
-    r.metric = std::stoi(metric);
-    routes.push_back(r);
-  }
-  return routes;
-}
-
-std::optional<Route> routeFor(const std::vector<Route>& routes, uint32_t address) {
-  std::optional<Route> best;
-  for (const auto& r : routes) {
-    if ((address & r.mask) != (r.destination & r.mask)) continue;
-    if (!best || r.mask > best->mask || (r.mask == best->mask && r.metric < best->metric)) best = r;
-  }
-  return best;
-}
-
-InterfaceReading parseIpLinkJson(const std::string& json, const std::string& name) {
-  InterfaceReading reading;
-  reading.name = name;
-  const auto parsed = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
-  if (!parsed.is_array()) return reading;
-  for (const auto& link : parsed) {
-    if (!link.is_object() || link.value("ifname", "") != name) continue;
-    reading.exists = true;
-    if (link.contains("flags") && link["flags"].is_array()) {
-      for (const auto& flag : link["flags"]) {
-        if (flag == "UP") reading.up = true;
-        if (flag == "MULTICAST") reading.multicast = true;
-      }
-    }
-    if (!link.contains("linkinfo") || !link["linkinfo"].is_object()) break;
-    const auto& info = link["linkinfo"];
-    reading.kind = info.value("info_kind", "");
-    if (!info.contains("info_data") || !info["info_data"].is_object()) break;
-    const auto& data = info["info_data"];
-    reading.can_state = data.value("state", "");
-    if (data.contains("bittiming") && data["bittiming"].is_object() && data["bittiming"].contains("bitrate") &&
-        data["bittiming"]["bitrate"].is_number()) {
-      reading.bitrate = data["bittiming"]["bitrate"].get<long>();
-    }
-    break;
-  }
-  return reading;
-}
-
-uint64_t parseCapEff(const std::string& proc_status) {
-  const std::string key = "CapEff:";
-  const auto at = proc_status.find(key);
-  if (at == std::string::npos) return 0;
-  return std::stoull(proc_status.substr(at + key.size()), nullptr, 16);
 }
 
 namespace {
@@ -139,46 +33,51 @@ Check checkMulticastRoute(const Readings& r) {
     c.detail = fmt::format("{} is not udpm://: no multicast", r.lcm.url);
     return c;
   }
-  if (!r.routes) {
+  const RouteReading& route = r.route;
+  if (route.answer == RouteAnswer::IpMissing) {
     c.level = Level::Warn;
-    c.detail = "cannot read /proc/net/route";
+    c.detail = fmt::format("cannot ask the kernel for the route to {}: iproute2's ip is not installed", r.lcm.group);
+    c.fix = {"sudo apt-get install iproute2"};
+    return c;
+  }
+  if (route.answer == RouteAnswer::IpFailed) {
+    c.level = Level::Warn;
+    c.detail = fmt::format("cannot ask the kernel for the route to {}: ip route get failed: {}", r.lcm.group,
+                           route.message);
     c.fix = {fmt::format("ip route get {}", r.lcm.group)};
     return c;
   }
-  const auto route = routeFor(*r.routes, r.lcm.group_address);
-  if (!route) {
+  if (route.answer == RouteAnswer::NoRoute) {
     c.level = Level::Fail;
     if (r.lcm.ttl == 0) {
-      c.detail = fmt::format("no route to {}: LCM cannot open {}", r.lcm.group, r.lcm.url);
+      c.detail = fmt::format("no route to {} (the kernel: {}): LCM cannot open {}", r.lcm.group, route.message,
+                             r.lcm.url);
       if (!r.loopback.up) c.fix.push_back("sudo ip link set lo up");
       c.fix.push_back("sudo ip route add 224.0.0.0/4 dev lo");
     } else {
-      c.detail = fmt::format("no route to {}: with ttl={} it must go out of the interface that links the hosts",
-                             r.lcm.group, r.lcm.ttl);
+      c.detail = fmt::format("no route to {} (the kernel: {}): with ttl={} it must go out of the interface that "
+                             "links the hosts",
+                             r.lcm.group, route.message, r.lcm.ttl);
       c.fix.push_back(fmt::format("sudo ip route add 224.0.0.0/4 dev {}", lanCandidate(r)));
     }
     return c;
   }
-  const bool via_default = route->mask == 0;
-  const std::string how = fmt::format("{} routes through {}{}", r.lcm.group, route->device,
-                                      via_default ? " (the default route)" : "");
+  const std::string how = fmt::format("{} routes through {}", r.lcm.group, route.device);
   if (r.lcm.ttl == 0) {
     c.detail = how + "; ttl=0 keeps LCM on this host";
-  } else if (isLoopback(route->device)) {
+  } else if (isLoopback(route.device)) {
     c.level = Level::Fail;
     c.detail = how + fmt::format(", but ttl={} is meant for other hosts: they will not hear this one", r.lcm.ttl);
     c.fix.push_back(fmt::format("sudo ip route replace 224.0.0.0/4 dev {}", lanCandidate(r)));
   } else {
-    c.detail = how + fmt::format("; ttl={} reaches the hosts on {}'s network", r.lcm.ttl, route->device);
+    c.detail = how + fmt::format("; ttl={} reaches the hosts on {}'s network", r.lcm.ttl, route.device);
   }
   return c;
 }
 
 Check checkLoopback(const Readings& r) {
   Check c{"loopback", Level::Ok, "", {}};
-  std::optional<Route> route;
-  if (r.lcm.udpm && r.routes) route = routeFor(*r.routes, r.lcm.group_address);
-  const bool used = route && isLoopback(route->device);
+  const bool used = r.lcm.udpm && r.route.answer == RouteAnswer::Route && isLoopback(r.route.device);
   if (!r.loopback.up) {
     c.level = used ? Level::Fail : Level::Warn;
     c.detail = "lo is down";

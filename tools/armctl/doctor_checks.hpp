@@ -1,7 +1,7 @@
 #pragma once
 // armctl doctor's judgement: what a machine needs before a run, decided from readings of it. The
 // readings are plain data (doctor_readings.cpp takes them from the live machine), so that tests can
-// feed in any machine: no route, lo down, a CAN bus at the wrong bitrate, no real-time limits.
+// feed in any machine: no route, no ip, lo down, a CAN bus at the wrong bitrate, no real-time limits.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,7 +28,6 @@ struct LcmAddress {
   std::string url;                 // as LCM will open it
   bool udpm = false;               // only udpm:// uses multicast routes and kernel buffers
   std::string group;               // dotted quad
-  uint32_t group_address = 0;      // host byte order
   int port = 0;
   int ttl = 0;
   std::optional<long> recv_buf_size;
@@ -37,16 +36,15 @@ struct LcmAddress {
 // variable's value as `default_url_env`).
 LcmAddress parseLcmUrl(const std::string& url, const char* default_url_env);
 
-// One row of /proc/net/route (the main table), addresses in host byte order.
-struct Route {
-  std::string device;
-  uint32_t destination = 0;
-  uint32_t mask = 0;
-  int metric = 0;
+// The kernel's answer to `ip -json route get GROUP`: the route LCM's datagrams to the group take.
+enum class RouteAnswer { Route, NoRoute, IpMissing, IpFailed };
+struct RouteReading {
+  RouteAnswer answer = RouteAnswer::IpMissing;
+  std::string device;   // Route: the interface the datagrams leave by
+  std::string message;  // NoRoute: the kernel's reason ("Network is unreachable"); IpFailed: what ip printed
 };
-std::vector<Route> parseProcNetRoute(const std::string& text);
-// The most specific route that matches (lowest metric on a tie), as the kernel picks it.
-std::optional<Route> routeFor(const std::vector<Route>& routes, uint32_t address);
+// From ip's exit status (-1: it did not end in time) and its stdout and stderr together.
+RouteReading parseIpRouteGet(int exit_status, const std::string& output);
 
 struct InterfaceReading {
   std::string name;
@@ -78,14 +76,14 @@ struct SelfTest {
 
 struct Readings {
   LcmAddress lcm;
-  std::optional<std::vector<Route>> routes;   // nullopt: /proc/net/route unreadable
+  RouteReading route;                         // to lcm.group (udpm:// only)
   InterfaceReading loopback;
   std::vector<std::string> lan_interfaces;    // up, not loopback: candidates for a ttl=1 route
   std::optional<long> rmem_max;
   std::optional<long> rmem_default;
   SelfTest self_test;
   bool check_can = false;                     // --can
-  bool ip_available = true;                   // iproute2's ip, for the CAN kind and bitrate
+  bool ip_available = true;                   // iproute2's ip, for the route and the CAN kind and bitrate
   InterfaceReading can;
   long can_bitrate_bps = 0;                   // can.bitrate_bps from the config
   RealtimeReading realtime;

@@ -10,7 +10,6 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -19,9 +18,11 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 #include "arm_runtime/lcm_bus.hpp"
+#include "arm_subprocess/run_command.hpp"
 
 namespace arm::doctor {
 namespace {
@@ -95,21 +96,26 @@ std::optional<std::string> findInPath(const std::string& program) {
   return std::nullopt;
 }
 
-bool safeInterfaceName(const std::string& name) {
-  return !name.empty() && name.size() < IFNAMSIZ &&
-         name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") == std::string::npos;
+constexpr auto kIpTimeout = std::chrono::seconds(5);  // ip answers from netlink at once
+
+RouteReading askKernelForRoute(const std::optional<std::string>& ip, const std::string& group) {
+  if (!ip) return {};
+  try {
+    const RunResult r = runCommand({*ip, "-json", "route", "get", group}, kIpTimeout);
+    return parseIpRouteGet(r.exit_status, r.output);
+  } catch (const std::system_error& e) {
+    return {RouteAnswer::IpFailed, "", e.what()};
+  }
 }
 
-std::string runIpJson(const std::string& ip, const std::string& name) {
-  const std::string command = fmt::format("'{}' -details -json link show dev '{}' 2>/dev/null", ip, name);
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return "";
-  std::string out;
-  std::array<char, 4096> buffer{};
-  size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-  ::pclose(pipe);
-  return out;
+InterfaceReading detailedInterface(const std::string& ip, const std::string& name) {
+  try {
+    const RunResult r = runCommand({ip, "-details", "-json", "link", "show", "dev", name}, kIpTimeout);
+    if (r.exit_status == 0) return parseIpLinkJson(r.output, name);
+  } catch (const std::system_error&) {
+    // the ioctl reading stands; its kind stays unknown
+  }
+  return {};
 }
 
 RealtimeReading readRealtime() {
@@ -197,7 +203,9 @@ SelfTest lcmSelfTest(const std::string& url, int timeout_ms) {
 Readings readMachine(const ReadOptions& options) {
   Readings r;
   r.lcm = parseLcmUrl(options.lcm_url, std::getenv("LCM_DEFAULT_URL"));
-  if (const auto text = readFile("/proc/net/route")) r.routes = parseProcNetRoute(*text);
+  const auto ip = findInPath("ip");
+  r.ip_available = ip.has_value();
+  if (r.lcm.udpm) r.route = askKernelForRoute(ip, r.lcm.group);
   r.loopback = interfaceByIoctl("lo");
   r.lan_interfaces = lanInterfaces();
   r.rmem_max = readLong("/proc/sys/net/core/rmem_max");
@@ -208,10 +216,8 @@ Readings readMachine(const ReadOptions& options) {
   r.can.name = options.can_interface;
   if (options.check_can) {
     r.can = interfaceByIoctl(options.can_interface);
-    const auto ip = findInPath("ip");
-    r.ip_available = ip.has_value();
-    if (r.can.exists && ip && safeInterfaceName(options.can_interface)) {
-      InterfaceReading detailed = parseIpLinkJson(runIpJson(*ip, options.can_interface), options.can_interface);
+    if (r.can.exists && ip) {
+      InterfaceReading detailed = detailedInterface(*ip, options.can_interface);
       if (detailed.exists) r.can = detailed;
     }
   }

@@ -1,6 +1,7 @@
 #pragma once
-// Takes armctl doctor's readings from the live machine: /proc, sysctl, ioctl, `ip -json`, getrlimit,
-// a SCHED_FIFO attempt on a throwaway thread, and an LCM round trip on the configured URL.
+// Takes armctl doctor's readings from the live machine: /proc, sysctl, ioctl, `ip -json` (the kernel's route
+// to the group, the CAN link), getrlimit, a SCHED_FIFO attempt on a throwaway thread, and an LCM round trip
+// on the configured URL.
 #include <string>
 
 #include "doctor_checks.hpp"
