@@ -15,6 +15,7 @@ function(arm_add_gtest name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABELS} TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
+add_subdirectory(allocation_counter)
 add_subdirectory(unit)
 add_subdirectory(runtime)
 add_subdirectory(plant)

@@ -1,7 +1,7 @@
 # The zero-allocation test: each process's loop body under a counting allocator, on real LCM on loopback.
 arm_add_gtest(arm_zero_allocation_tests
-  SOURCES zero_allocation_test.cpp allocation_counter.cpp
-  LIBRARIES arm_plant_core arm_controller_core arm_bridge_core arm_integration_support
+  SOURCES zero_allocation_test.cpp
+  LIBRARIES arm_plant_core arm_controller_core arm_bridge_core arm_integration_support arm_allocation_counter
   LABELS perf TIMEOUT 300)
 # --realtime's both paths and armctl bench's JSON: the real processes (label integration).
 arm_add_gtest(arm_perf_integration_tests

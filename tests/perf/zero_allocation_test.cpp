@@ -1,5 +1,5 @@
 // No heap allocation in any loop after start-up: each process's loop body runs a few thousand ticks under a
-// counting allocator (allocation_counter.cpp) on real LCM (udpm on loopback, a private port) and must count 0.
+// counting allocator (tests/allocation_counter) on real LCM (udpm on loopback, a private port) and must count 0.
 // LCM's in-process memq:// provider cannot be used: LCM 1.3.1 mallocs a copy of every message it queues.
 // The counted region is the loop thread's; LCM's receive thread and the logging thread are outside it.
 #include <arm/bridge_status_t.hpp>
@@ -237,6 +237,21 @@ TEST(ZeroAllocation, TheCounterSeesNewMallocAndStringGrowth) {
   values.push_back(1.0);
   g_escape = values.data();
   EXPECT_EQ(counter.count(), 4);
+}
+
+// The largest allocation, which the message checks use to show that hostile lengths allocate nothing huge.
+TEST(ZeroAllocation, TheCounterKeepsTheLargestAllocationOfEachScope) {
+  CountAllocations outer;
+  {
+    CountAllocations inner;
+    void* block = std::malloc(5000);
+    g_escape = block;
+    std::free(block);
+    EXPECT_EQ(inner.largest(), 5000u);
+  }
+  EXPECT_EQ(outer.largest(), 5000u);
+  const CountAllocations later;
+  EXPECT_EQ(later.largest(), 0u);
 }
 
 }  // namespace

@@ -4,56 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <type_traits>
 #include <string>
 #include <vector>
 
-// ---------------------------------------------------------------------------------------------
-// Allocation probe: the global operator new of this test binary counts allocations and remembers the
-// largest one while a probe is active, so that "no huge allocation" is measured, not assumed.
-namespace {
-std::atomic<bool> g_probe_active{false};
-std::atomic<long> g_probe_allocations{0};
-std::atomic<size_t> g_probe_largest{0};
-
-void* countedAlloc(size_t size) {
-  if (g_probe_active.load(std::memory_order_relaxed)) {
-    g_probe_allocations.fetch_add(1, std::memory_order_relaxed);
-    size_t largest = g_probe_largest.load(std::memory_order_relaxed);
-    while (size > largest && !g_probe_largest.compare_exchange_weak(largest, size)) {
-    }
-  }
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-
-void* operator new(size_t size) { return countedAlloc(size); }
-void* operator new[](size_t size) { return countedAlloc(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
-void operator delete[](void* p, size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"
 
 namespace arm {
 namespace {
 
-class AllocationProbe {
- public:
-  AllocationProbe() {
-    g_probe_allocations = 0;
-    g_probe_largest = 0;
-    g_probe_active = true;
-  }
-  ~AllocationProbe() { g_probe_active = false; }
-  long allocations() const { return g_probe_allocations.load(); }
-  size_t largest() const { return g_probe_largest.load(); }
-};
+using test::CountAllocations;
 
 constexpr size_t kHugeAllocation = 1 << 20;  // 1 MiB: no message of this project comes near it
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -217,12 +179,12 @@ TEST(DecodeChecked, WarmMessageDecodesWithoutAllocating) {
   next_state.seq += 1;
   next_state.position[1] = -2.0;
   const Bytes next = encode(next_state);
-  long allocations = -1;
+  int64_t allocations = -1;
   bool ok = false;
   {
-    AllocationProbe probe;
+    CountAllocations probe;
     ok = decodeChecked(warm, next.data(), next.size());
-    allocations = probe.allocations();
+    allocations = probe.count();
   }
   EXPECT_TRUE(ok);
   EXPECT_EQ(allocations, 0);
@@ -240,7 +202,7 @@ void expectRejectedQuietly(const Bytes& bytes, const char* what) {
   bool ok = true;
   size_t largest = 0;
   {
-    AllocationProbe probe;
+    CountAllocations probe;
     EXPECT_NO_THROW(ok = decodeChecked(m, bytes.data(), bytes.size()));
     largest = probe.largest();
   }
@@ -401,7 +363,7 @@ FuzzTally fuzz(std::mt19937& rng, Make make, int cases) {
     bool ok = false;
     size_t largest = 0;
     {
-      AllocationProbe probe;
+      CountAllocations probe;
       try {
         ok = decodeChecked(warm, bytes.data(), bytes.size());
       } catch (...) {

@@ -4,29 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <string>
 #include <vector>
 
-// The largest allocation made while a test watches, so that "no huge allocation" is measured.
-namespace {
-std::atomic<bool> g_watching{false};
-std::atomic<size_t> g_largest{0};
-}  // namespace
-// gcc cannot see that these new and delete pair up through malloc and free, and warns on every delete.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(size_t size) {
-  if (g_watching.load(std::memory_order_relaxed) && size > g_largest.load(std::memory_order_relaxed)) g_largest = size;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
-void operator delete[](void* p, size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"
 
 namespace arm {
 namespace {
@@ -124,12 +105,15 @@ TEST(StatusChecks, AHostileAxisCountIsRejectedWithoutAllocating) {
     Bytes bytes = encode(original);
     writeBe32(bytes, numAxesOffset(original), count);  // the rest as it was: only the count is wrong
     arm::bridge_status_t m;
-    g_largest = 0;
-    g_watching = true;
-    const bool accepted = decodeChecked(m, bytes.data(), bytes.size());
-    g_watching = false;
+    bool accepted = true;
+    size_t largest = 0;
+    {
+      test::CountAllocations allocations;
+      accepted = decodeChecked(m, bytes.data(), bytes.size());
+      largest = allocations.largest();
+    }
     EXPECT_FALSE(accepted) << count;
-    EXPECT_LT(g_largest.load(), size_t{4096}) << "num_axes " << count;
+    EXPECT_LT(largest, size_t{4096}) << "num_axes " << count;
   }
 }
 
