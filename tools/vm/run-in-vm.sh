@@ -8,6 +8,7 @@ set -euo pipefail
 prog=run-in-vm
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 self="$here/$(basename "${BASH_SOURCE[0]}")"
+guest_init="$here/guest-init.sh"  # the guest's PID 1
 
 usage() {
   cat <<'EOF'
@@ -151,104 +152,12 @@ trap 'note "terminated"; exit 143' TERM
 trap 'note "hangup"; exit 129' HUP
 
 # ---------------------------------------------------------------------------------------------- helpers
-declare -A copied=()
-add_file() {  # add_file ROOT SRC DEST [strip]: copy SRC (symlinks followed) to ROOT/DEST, once per ROOT
-  local root=$1 src=$2 dest=$3 how=${4:-}
-  [ -n "${copied["$root|$dest"]:-}" ] && return 0
-  mkdir -p "$root$(dirname "$dest")"
-  # Debug sections only make the initramfs bigger (a RelWithDebInfo binary is 20 times its stripped size,
-  # and unpacking it costs seconds under TCG). strip fails on what is not ELF: that is copied as it is.
-  if [ "$how" = strip ] && [ -n "$strip_cmd" ] &&
-     "$strip_cmd" --strip-debug -o "$root$dest" "$src" 2>/dev/null; then
-    chmod --reference="$src" "$root$dest"
-  else
-    cp -L --preserve=mode "$src" "$root$dest" || die "cannot copy $src"
-  fi
-  copied["$root|$dest"]=1
-}
-add_elf() {  # add_elf ROOT SRC DEST [strip]: add_file, plus every shared library and the loader ldd lists for SRC
-  local root=$1 src=$2 dest=$3 how=${4:-} out lib
-  add_file "$root" "$src" "$dest" "$how"
-  out=$(LC_ALL=C ldd "$src" 2>/dev/null) || return 0  # static binaries and scripts need nothing more
-  if grep -q 'not found' <<<"$out"; then
-    die "$src: ldd cannot resolve all of its libraries:"$'\n'"$out"
-  fi
-  while read -r lib; do
-    [ -n "$lib" ] && add_file "$root" "$lib" "$lib" "$how"
-  done < <(awk '$2 == "=>" && $3 ~ /^\// { print $3; next } $1 ~ /^\// { print $1 }' <<<"$out")
-}
-
-resolve_modules() {  # resolve_modules NAME...: module files (relative to $moddir), dependencies first
-  awk -v want="$*" -v builtin="$moddir/modules.builtin" '
-    function norm(p,   b) { b = p; sub(/.*\//, "", b); sub(/\.ko(\.(xz|zst|gz))?$/, "", b); gsub(/_/, "-", b); return b }
-    function visit(n,   k, d, i) {
-      if (n in done) return
-      done[n] = 1
-      if (!(n in file)) {
-        if (!(n in isbuiltin)) { print "MISSING " n; bad = 1 }
-        return
-      }
-      k = split(deps[n], d, " ")
-      for (i = 1; i <= k; i++) visit(d[i])
-      print file[n]
-    }
-    BEGIN { while ((getline line < builtin) > 0) isbuiltin[norm(line)] = 1 }
-    {
-      p = $1; sub(/:$/, "", p); n = norm(p); file[n] = p; deps[n] = ""
-      for (i = 2; i <= NF; i++) deps[n] = deps[n] " " norm($i)
-    }
-    END {
-      k = split(want, w, " ")
-      for (i = 1; i <= k; i++) { x = w[i]; gsub(/_/, "-", x); visit(x) }
-      exit bad
-    }' "$moddir/modules.dep"
-}
-
-add_module() {  # add_module ROOT RELPATH LIST: copy a module, decompressed (busybox insmod wants a plain .ko)
-  local root=$1 rel=$2 list=$3 plain
-  plain=${rel%.xz}; plain=${plain%.zst}; plain=${plain%.gz}
-  mkdir -p "$root$moddir/$(dirname "$plain")"
-  case $rel in
-    *.xz) xz -dc "$moddir/$rel" > "$root$moddir/$plain" ;;
-    *.zst) command -v zstd >/dev/null || die "need zstd to unpack $rel"; zstd -qdc "$moddir/$rel" > "$root$moddir/$plain" ;;
-    *.gz) gzip -dc "$moddir/$rel" > "$root$moddir/$plain" ;;
-    *) cp "$moddir/$rel" "$root$moddir/$plain" ;;
-  esac
-  echo "$moddir/$plain" >> "$root/etc/vm/$list"
-}
-
-make_cpio() {  # make_cpio ROOT OUTFILE: gzip-compressed newc archive of ROOT, everything owned by root
-  (cd "$1" && find . -print0 | LC_ALL=C sort -z | cpio --null -o -H newc --owner=0:0 --quiet) | gzip -1 -n > "$2.part"
-  mv -f "$2.part" "$2"
-}
-
-fingerprint() {  # fingerprint FILE...: name, size and mtime of each FILE and of every library it loads
-  local files
-  files=$( { printf '%s\n' "$@"; readlink -f "$@"
-             LC_ALL=C ldd "$@" 2>/dev/null | awk '$2 == "=>" && $3 ~ /^\// { print $3 } $1 ~ /^\/.*[^:]$/ { print $1 }'
-           } | sort -u)
-  tr '\n' '\0' <<<"$files" | xargs -0 stat -L -c '%n %s %Y'
-}
-
-extract_vmlinux() {  # extract_vmlinux BZIMAGE OUT: the uncompressed ELF kernel, if it can boot by PVH
-  # Booting the ELF through its PVH entry skips the kernel's self-decompression, which takes ~4 s under TCG.
-  local bz=$1 out=$2 off
-  off=$(LC_ALL=C grep -obUaP '\xfd7zXZ\x00' "$bz" | head -n 1 | cut -d: -f1) || true
-  [ -n "$off" ] || return 1
-  tail -c +"$((off + 1))" "$bz" | xz -dcq > "$out.part" 2>/dev/null || true  # trailing data makes xz complain
-  # an ELF file with the Xen PVH entry note (namesz 4, type XEN_ELFNOTE_PHYS32_ENTRY = 18, "Xen")
-  if [ "$(head -c 4 "$out.part" | od -An -c | tr -d ' ')" = '177ELF' ] &&
-     LC_ALL=C grep -qaP '\x04\x00\x00\x00[\x04\x08]\x00\x00\x00\x12\x00\x00\x00Xen\x00' "$out.part"; then
-    mv -f "$out.part" "$out"
-  else
-    rm -f "$out.part"
-    return 1
-  fi
-}
+# shellcheck source=tools/vm/boot-image.sh
+source "$here/boot-image.sh"
 
 # ---------------------------------------------------------------------------------------------- base initramfs
-# busybox, bash, ip, can-utils, the CAN modules, /etc and /init. It depends only on the host's packages and on
-# this script, so it is cached, keyed on the kernel version and a fingerprint of all its inputs.
+# busybox, bash, ip, can-utils, the CAN modules, /etc and /init (guest-init.sh). It depends only on the host's
+# packages and on these scripts, so it is cached, keyed on the kernel version and a fingerprint of all its inputs.
 modules=(can can-raw can-dev vcan "${extra_modules[@]}")
 busybox_bin=$(command -v busybox)
 bash_bin=$(command -v bash)
@@ -299,123 +208,11 @@ build_base() {  # build_base OUTFILE: also writes OUTFILE.list, the files it hol
   printf '127.0.0.1\tlocalhost\n::1\tlocalhost ip6-localhost\n' > "$root/etc/hosts"
   printf '%s: files\n' passwd group shadow hosts networks protocols services > "$root/etc/nsswitch.conf"
   echo vm > "$root/etc/hostname"
-  write_init "$root/init"
+  add_file "$root" "$guest_init" /init
   (cd "$root" && find . ! -type d | sed 's/^\.//') > "$1.list.part"
   make_cpio "$root" "$1"
   mv -f "$1.list.part" "$1.list"
   rm -rf "$root"
-}
-
-write_init() {  # the guest's PID 1
-  cat > "$1" <<'INIT'
-#!/bin/busybox sh
-# PID 1 of the run-in-vm.sh guest. The console is ttyS0; the results (status, /out) go to ttyS1, a file on the
-# host, where kernel messages cannot get in between.
-export PATH=/usr/local/bin:/usr/bin:/bin:/usr/sbin:/sbin
-export HOME=/root TERM=dumb LANG=C.UTF-8
-mount -t devtmpfs devtmpfs /dev 2>/dev/null
-exec </dev/console >/dev/console 2>&1
-stty -onlcr 2>/dev/null
-mkdir -p /dev/pts /dev/shm
-ln -sf /proc/self/fd /dev/fd  # for bash's <(...); devtmpfs has none of these links
-ln -sf /proc/self/fd/0 /dev/stdin
-ln -sf /proc/self/fd/1 /dev/stdout
-ln -sf /proc/self/fd/2 /dev/stderr
-mount -t proc proc /proc
-mount -t sysfs sysfs /sys
-mount -t devpts devpts /dev/pts
-mount -t tmpfs tmpfs /dev/shm
-mount -t tmpfs tmpfs /tmp
-mount -t tmpfs tmpfs /run
-hostname vm
-IP="busybox ip"  # starts much faster under TCG than iproute2's ip, which loads eight libraries
-
-user_processes_left() {  # kernel threads have no executable; zombies neither
-  for d in /proc/[0-9]*; do
-    [ "$d" = /proc/1 ] || [ ! -e "$d/exe" ] || return 0
-  done
-  return 1
-}
-
-send_out() {  # write /out as a tar archive onto the virtio disk the host attached; print the outcome
-  while read -r m; do
-    [ -n "$m" ] && { insmod "$m" || { echo "insmod-failed:$m"; return; }; }
-  done </etc/vm/out-modules
-  n=0
-  while [ ! -b /dev/vda ] && [ $n -lt 200 ]; do sleep 0.05; n=$((n + 1)); done
-  [ -b /dev/vda ] || { echo "no-disk"; return; }
-  if tar -C /out -cf /dev/vda . && sync; then echo ok; else echo "tar-failed"; fi
-}
-
-finish() {  # finish STATUS: stop stragglers, send /out, report the status on ttyS1, power off
-  status=$1
-  read -r end _ </proc/uptime
-  timed_out=no
-  if [ -e /run/vm-timed-out ]; then
-    echo "vm: the script ran out of time (the --timeout less the boot and a margin of 8 s); killed it"
-    status=124
-    timed_out=yes
-  fi
-  if user_processes_left; then
-    kill -TERM -1 2>/dev/null
-    n=0
-    while user_processes_left && [ $n -lt 20 ]; do sleep 0.05; n=$((n + 1)); done
-    kill -KILL -1 2>/dev/null
-  fi
-  out=none
-  [ -e /etc/vm/want-out ] && out=$(send_out)
-  {
-    echo "VM-READY-UPTIME=${ready:-}"
-    echo "VM-END-UPTIME=$end"
-    echo "VM-OUT=$out"
-    echo "VM-SCRIPT-TIMED-OUT=$timed_out"
-    echo "VM-EXIT-STATUS=$status"
-  } >/dev/ttyS1
-  echo "VM-EXIT-STATUS=$status"
-  poweroff -f
-  sleep 2
-  reboot -f
-}
-
-setup_failed() {
-  echo "vm: setup failed: $*"
-  dmesg | tail -n 30
-  finish 125
-}
-
-$IP link set lo up || setup_failed "ip link set lo up"
-$IP link set lo multicast on || setup_failed "ip link set lo multicast on"
-$IP route add 224.0.0.0/4 dev lo || setup_failed "ip route add 224.0.0.0/4 dev lo"
-while read -r m; do
-  [ -n "$m" ] && { insmod "$m" || setup_failed "insmod $m"; }
-done </etc/vm/modules
-$IP link add dev vcan0 type vcan || setup_failed "ip link add dev vcan0 type vcan"
-$IP link set vcan0 up || setup_failed "ip link set vcan0 up"
-
-read -r ready _ </proc/uptime
-echo "VM-READY uptime=${ready}s kernel=$(uname -r)"
-cd /
-chmod 755 /test.sh
-if [ "$(head -c 2 /test.sh)" = "#!" ]; then
-  /test.sh </dev/null &
-else
-  /bin/sh /test.sh </dev/null &
-fi
-test_pid=$!
-# A watchdog stops the script a little before the host's --timeout kills the VM, so that /out still comes back.
-read -r host_timeout </etc/vm/timeout
-budget=$((host_timeout - ${ready%.*} - 8))
-watchdog=""
-if [ "$budget" -ge 1 ]; then
-  (sleep "$budget"; : >/run/vm-timed-out; kill -TERM "$test_pid"; sleep 2; kill -KILL "$test_pid") 2>/dev/null &
-  watchdog=$!
-fi
-wait "$test_pid"
-rc=$?
-[ -z "$watchdog" ] || kill "$watchdog" 2>/dev/null
-finish "$rc"
-INIT
-  chmod 755 "$1"
 }
 
 cache_dir=${ARM_VM_CACHE_DIR:-${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/lcm-arm-vm}
@@ -424,7 +221,7 @@ if [ "$cache_dir" = none ] || ! mkdir -p "$cache_dir" 2>/dev/null || [ ! -w "$ca
 fi
 base_key=$({
   echo "kernel=$kver modules=${modules[*]} ${out_modules[*]}"
-  sha256sum < "$self"
+  cat "$self" "$guest_init" "$here/boot-image.sh" | sha256sum
   fingerprint "$busybox_bin" "$bash_bin" "${base_tools[@]}" /etc/ld.so.cache
   for f in $mod_list $out_mod_list; do stat -L -c '%n %s %Y' "$moddir/$f"; done
 } | sha256sum | cut -c1-16)
