@@ -3,8 +3,9 @@
 # arm-controller <-LCM-> arm-bridge --can vcan0 <-CAN-> arm-plant --can vcan0 (emulated ODrive axes).
 # Writes its evidence to /out; the host checks it (can_chain_test.sh).
 set -u
-# On a machine whose kernel has vcan (tools/vcan.sh up), it runs directly: set ARM_CONFIG and ARM_OUT
-# and put the four binaries on PATH (can_chain_test.sh --direct does that).
+# On a machine whose kernel has vcan (tools/vcan.sh up), it runs directly: set ARM_CONFIG, ARM_OUT and
+# ARM_GUEST_HELPERS (tests/vm/guest_helpers.sh) and put the four binaries on PATH (can_chain_test.sh --direct
+# does that).
 cfg=${ARM_CONFIG:-/etc/arm/arm.toml}
 out=${ARM_OUT:-/out}
 mkdir -p "$out"
@@ -17,26 +18,8 @@ mkdir -p "$out"
 slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=500 \
 --set bridge.heartbeat_timeout_ms=1500 --set bridge.command_timeout_ms=200 --set bridge.idle_timeout_ms=1000"
 slow_controller="--set controller.state_timeout_ms=2000"  # lockstep under emulation: states come every 20-200 ms
-pids=""
-log() { echo "[guest $(date +%H:%M:%S)] $*"; }
-fail() { log "FAIL: $*"; for f in "$out"/*.log; do echo "--- $f"; tail -n 20 "$f"; done; exit 1; }
-stop_all() { for p in $pids; do kill "$p" 2>/dev/null; done; for p in $pids; do wait "$p" 2>/dev/null; done; pids=""; }
-start() {  # start NAME COMMAND...
-  name=$1; shift
-  "$@" > "$out/$name.log" 2>&1 &
-  pids="$pids $!"
-  eval "pid_$name=$!"
-}
-bridge_state() { armctl --config "$cfg" bridge status --json > "$out/bridge-status.json" 2>/dev/null; \
-                 sed -n 's/^  "state": "\(.*\)",$/\1/p' "$out/bridge-status.json"; }
-wait_bridge() {  # wait_bridge STATE SECONDS
-  i=0
-  while [ "$(bridge_state)" != "$1" ]; do
-    i=$((i + 1)); [ "$i" -gt $(($2 * 2)) ] && fail "bridge not '$1' after $2 s: $(cat "$out/bridge-status.json")"
-    sleep 0.5
-  done
-  cp "$out/bridge-status.json" "$out/bridge-status-$1.json"
-}
+# shellcheck source=tests/vm/guest_helpers.sh
+. "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
 
 log "1. the whole chain moves the arm to a pose target"
 candump -L vcan0 > "$out/candump.log" 2>&1 &

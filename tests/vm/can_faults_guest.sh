@@ -6,7 +6,8 @@
 #   3. bus-off,
 #   4. the interface down for 3 s and up again (ip link set vcan0 down / up).
 # Snapshots of ARM_BRIDGE_STATUS (armctl bridge status --json) go to /out; the host checks them
-# (can_faults_test.sh, check_can_faults.py). Direct run: see can_chain_guest.sh (ARM_CONFIG, ARM_OUT, PATH).
+# (can_faults_test.sh, check_can_faults.py). Direct run: see can_chain_guest.sh (ARM_CONFIG, ARM_OUT,
+# ARM_GUEST_HELPERS, PATH).
 set -u
 cfg=${ARM_CONFIG:-/etc/arm/arm.toml}
 out=${ARM_OUT:-/out}
@@ -17,14 +18,8 @@ mkdir -p "$out"
 slow="--set plant.can.watchdog_timeout_ms=3000 --set bridge.encoder_timeout_ms=2000 \
 --set bridge.heartbeat_timeout_ms=3000 --set bridge.command_timeout_ms=1000 --set bridge.idle_timeout_ms=5000 \
 --set bridge.startup_timeout_ms=10000"
-pids=""
-log() { echo "[guest $(date +%H:%M:%S)] $*"; }
-fail() { log "FAIL: $*"; for f in "$out"/*.log; do echo "--- $f"; tail -n 20 "$f"; done; exit 1; }
-start() {  # start NAME COMMAND...
-  name=$1; shift
-  "$@" > "$out/$name.log" 2>&1 &
-  pids="$pids $!"
-}
+# shellcheck source=tests/vm/guest_helpers.sh
+. "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
 status() { armctl --config "$cfg" bridge status --json > "$out/bridge-status.json" 2>/dev/null; }
 field() { sed -n "s/^  \"$1\": \"\{0,1\}\([^\"]*\)\"\{0,1\},\{0,1\}\$/\1/p" "$out/bridge-status.json"; }
 snapshot() { status; cp "$out/bridge-status.json" "$out/status-$1.json"; }

@@ -5,8 +5,9 @@
 # FREE-RUNNING on their own 1 kHz clock (no --lockstep). Writes its evidence to /out; the host checks it
 # (physical_arm_chain_test.sh).
 set -u
-# On a machine whose kernel has vcan (tools/vcan.sh up), it runs directly: set ARM_CONFIG and ARM_OUT
-# and put the four binaries on PATH (physical_arm_chain_test.sh --direct does that).
+# On a machine whose kernel has vcan (tools/vcan.sh up), it runs directly: set ARM_CONFIG, ARM_OUT and
+# ARM_GUEST_HELPERS (tests/vm/guest_helpers.sh) and put the four binaries on PATH (physical_arm_chain_test.sh
+# --direct does that).
 cfg=${ARM_CONFIG:-/etc/arm/physical-arm.toml}
 out=${ARM_OUT:-/out}
 mkdir -p "$out"
@@ -23,17 +24,8 @@ mkdir -p "$out"
 slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=500 \
 --set bridge.heartbeat_timeout_ms=1500 --set bridge.command_timeout_ms=200 --set bridge.idle_timeout_ms=1000"
 slow_controller="--set controller.state_timeout_ms=500"
-pids=""
-log() { echo "[guest $(date +%H:%M:%S)] $*"; }
-fail() { log "FAIL: $*"; measure; for f in "$out"/*.log; do echo "--- $f"; tail -n 20 "$f"; done; exit 1; }
-stop_all() { for p in $pids; do kill "$p" 2>/dev/null; done; for p in $pids; do wait "$p" 2>/dev/null; done; pids=""; }
-start() {  # start NAME COMMAND...
-  name=$1; shift
-  "$@" > "$out/$name.log" 2>&1 &
-  pids="$pids $!"
-  eval "pid_$name=$!"
-}
-uptime_s() { cut -d' ' -f1 /proc/uptime; }  # wall time in the guest, 10 ms resolution
+# shellcheck source=tests/vm/guest_helpers.sh
+. "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
 json_int() { sed -n "s/^  \"$1\": \([0-9-]*\),\{0,1\}$/\1/p" "$2"; }  # json_int KEY FILE (top-level keys)
 measured=0
 measure() {  # stops every process and writes the rate the emulator held to $out/rate.txt (also on failure)
@@ -66,16 +58,7 @@ measure() {  # stops every process and writes the rate the emulator held to $out
     > "$out/latency.txt" 2>/dev/null
   log "rate: $(tr '\n' ' ' < "$out/rate.txt")"
 }
-bridge_state() { armctl --config "$cfg" bridge status --json > "$out/bridge-status.json" 2>/dev/null; \
-                 sed -n 's/^  "state": "\(.*\)",$/\1/p' "$out/bridge-status.json"; }
-later_than() { awk -v t="$(uptime_s)" -v d="$1" 'BEGIN { exit !(t > d) }'; }  # later_than UPTIME
-wait_bridge() {  # wait_bridge STATE SECONDS: each look waits for the bridge's next status (10 Hz)
-  deadline=$(awk -v t="$(uptime_s)" -v s="$2" 'BEGIN { print t + s }')
-  while [ "$(bridge_state)" != "$1" ]; do
-    later_than "$deadline" && fail "bridge not '$1' after $2 s: $(cat "$out/bridge-status.json")"
-  done
-  cp "$out/bridge-status.json" "$out/bridge-status-$1.json"
-}
+on_failure() { measure; }  # the rate goes to /out on a failure too
 
 log "physical arm, emulated drives free-running: two targets through the whole chain"
 plant_t0=$(uptime_s)

@@ -9,14 +9,15 @@ run_chain_scenario() {
   if [ "$mode" = --direct ]; then
     ip link show vcan0 >/dev/null 2>&1 || { echo "no vcan0 here: run tools/vcan.sh up first"; exit 1; }
     PATH="$build/plant:$build/bridge:$build/controller:$build/tools:$PATH" ARM_CONFIG="$root/config/$config" \
-      ARM_OUT="$out" sh "$here/$guest" > "$out/console.log" 2>&1 || status=$?
+      ARM_OUT="$out" ARM_GUEST_HELPERS="$here/guest_helpers.sh" sh "$here/$guest" > "$out/console.log" 2>&1 || status=$?
   else
     bash "$root/tools/vm/install-deps.sh" --check  # tools/test.sh installs them
     bash "$root/tools/vm/run-in-vm.sh" --timeout 600 --quiet --out "$out" \
       --bin "$build/plant/arm-plant" --bin "$build/bridge/arm-bridge" \
       --bin "$build/controller/arm-controller" --bin "$build/tools/armctl" \
       --file "$root/config/arm.toml:/etc/arm/arm.toml" \
-      --file "$root/config/$config:/etc/arm/$config" "$here/$guest" || status=$?
+      --file "$root/config/$config:/etc/arm/$config" \
+      --file "$here/guest_helpers.sh:/usr/local/lib/lcm-arm/guest_helpers.sh" "$here/$guest" || status=$?
   fi
   grep '^\[guest' "$out/console.log" || true
   if [ "$status" -ne 0 ]; then
