@@ -79,17 +79,8 @@ StageResult runBaseline(const Options& options, const BenchOptions& bench, const
       publisher.publish(ping);
     }
   }
-  const LatencyHistogram& h = meter.histogram();
-  r.rt_p50_us = toUs(h.percentile_ns(0.5));
-  r.rt_p99_us = toUs(h.percentile_ns(0.99));
-  r.rt_max_us = toUs(h.max_ns());
-  r.round_trips = h.count();
-  r.on_time = meter.onTime();
-  r.late = meter.late();
-  r.missed = meter.missed();
-  r.jitter_p50_us = toUs(jitter.percentile_ns(0.5));
-  r.jitter_p99_us = toUs(jitter.percentile_ns(0.99));
-  r.jitter_max_us = toUs(jitter.max_ns());
+  reportRoundTrip(r, meter);
+  reportWakeupJitter(r, jitter);
   r.overruns = timer.overruns();
   return r;
 }

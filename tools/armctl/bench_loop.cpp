@@ -26,16 +26,16 @@ constexpr Target kTargets[] = {{0.3, 0.1, 30}, {0.15, 0.25, 90}, {0.32, -0.12, -
 
 template <class Status>
 void copyRoundTrip(StageResult& r, const Status& s) {
-  r.rt_p50_us = s.round_trip_p50_us;
-  r.rt_p99_us = s.round_trip_p99_us;
-  r.rt_max_us = s.round_trip_max_us;
+  r.round_trip_p50_us = s.round_trip_p50_us;
+  r.round_trip_p99_us = s.round_trip_p99_us;
+  r.round_trip_max_us = s.round_trip_max_us;
   r.round_trips = s.round_trips;
-  r.on_time = s.ticks_on_time;
-  r.late = s.ticks_late;
-  r.missed = s.ticks_missed;
-  r.jitter_p50_us = s.wakeup_jitter_p50_us;
-  r.jitter_p99_us = s.wakeup_jitter_p99_us;
-  r.jitter_max_us = s.wakeup_jitter_max_us;
+  r.ticks_on_time = s.ticks_on_time;
+  r.ticks_late = s.ticks_late;
+  r.ticks_missed = s.ticks_missed;
+  r.wakeup_jitter_p50_us = s.wakeup_jitter_p50_us;
+  r.wakeup_jitter_p99_us = s.wakeup_jitter_p99_us;
+  r.wakeup_jitter_max_us = s.wakeup_jitter_max_us;
 }
 
 // Moves the arm from target to target for the duration, sending a new pose every few seconds. The bench does

@@ -37,8 +37,8 @@ json loopOverBaseline(const std::vector<StageResult>& results) {
     if (r.name == "baseline") base = &r;
     if (r.name == "loop") loop = &r;
   }
-  if (base == nullptr || loop == nullptr || base->rt_p50_us <= 0 || base->rt_p99_us <= 0) return nullptr;
-  return {{"p50", loop->rt_p50_us / base->rt_p50_us}, {"p99", loop->rt_p99_us / base->rt_p99_us}};
+  if (base == nullptr || loop == nullptr || base->round_trip_p50_us <= 0 || base->round_trip_p99_us <= 0) return nullptr;
+  return {{"p50", loop->round_trip_p50_us / base->round_trip_p50_us}, {"p99", loop->round_trip_p99_us / base->round_trip_p99_us}};
 }
 
 void printTable(const std::vector<StageResult>& results, const json& ratio, const json& m, const BenchOptions& b,
@@ -53,8 +53,8 @@ void printTable(const std::vector<StageResult>& results, const json& ratio, cons
       continue;
     }
     std::cout << fmt::format("{:<10} {:>10.1f} us {:>6.1f} us {:>6.0f} us {:>8} {:>6} {:>7} {:>6.1f}/{:.1f}/{:.0f} us {:>5.1f}/{:.1f} us\n",
-                             r.name, r.rt_p50_us, r.rt_p99_us, r.rt_max_us, r.round_trips, r.late, r.missed,
-                             r.jitter_p50_us, r.jitter_p99_us, r.jitter_max_us, r.handler_p50_us, r.handler_p99_us);
+                             r.name, r.round_trip_p50_us, r.round_trip_p99_us, r.round_trip_max_us, r.round_trips, r.ticks_late, r.ticks_missed,
+                             r.wakeup_jitter_p50_us, r.wakeup_jitter_p99_us, r.wakeup_jitter_max_us, r.handler_p50_us, r.handler_p99_us);
   }
   if (!ratio.is_null()) {
     std::cout << fmt::format("loop / baseline: p50 {:.2f}x (target <= 1.3), p99 {:.2f}x (target <= 2)\n",

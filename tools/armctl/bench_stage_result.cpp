@@ -1,8 +1,32 @@
 #include "bench_stage_result.hpp"
 
+#include <type_traits>
+
 namespace arm::armctl::bench {
+namespace {
 
 using nlohmann::json;
+
+// Every figure of a stage with its JSON key, listed once for both directions.
+template <class Result, class Visit>
+void forEachFigure(Result& r, Visit&& visit) {
+  visit("round_trip_p50_us", r.round_trip_p50_us);
+  visit("round_trip_p99_us", r.round_trip_p99_us);
+  visit("round_trip_max_us", r.round_trip_max_us);
+  visit("round_trips", r.round_trips);
+  visit("ticks_on_time", r.ticks_on_time);
+  visit("ticks_late", r.ticks_late);
+  visit("ticks_missed", r.ticks_missed);
+  visit("wakeup_jitter_p50_us", r.wakeup_jitter_p50_us);
+  visit("wakeup_jitter_p99_us", r.wakeup_jitter_p99_us);
+  visit("wakeup_jitter_max_us", r.wakeup_jitter_max_us);
+  visit("overruns", r.overruns);
+  visit("targets_accepted", r.targets_accepted);
+  visit("controller_handler_p50_us", r.handler_p50_us);
+  visit("controller_handler_p99_us", r.handler_p99_us);
+}
+
+}  // namespace
 
 StageResult skippedStage(const std::string& name, const std::string& why) {
   StageResult r;
@@ -13,32 +37,16 @@ StageResult skippedStage(const std::string& name, const std::string& why) {
 
 json toJson(const StageResult& r) {
   if (!r.skipped.empty()) return {{"skipped", r.skipped}};
-  return {{"round_trip_p50_us", r.rt_p50_us}, {"round_trip_p99_us", r.rt_p99_us}, {"round_trip_max_us", r.rt_max_us},
-          {"round_trips", r.round_trips}, {"ticks_on_time", r.on_time}, {"ticks_late", r.late},
-          {"ticks_missed", r.missed}, {"wakeup_jitter_p50_us", r.jitter_p50_us},
-          {"wakeup_jitter_p99_us", r.jitter_p99_us}, {"wakeup_jitter_max_us", r.jitter_max_us},
-          {"overruns", r.overruns}, {"targets_accepted", r.targets_accepted},
-          {"controller_handler_p50_us", r.handler_p50_us}, {"controller_handler_p99_us", r.handler_p99_us}};
+  json j = json::object();
+  forEachFigure(r, [&j](const char* key, const auto& value) { j[key] = value; });
+  return j;
 }
 
 StageResult stageFromJson(const std::string& name, const json& j) {
   if (j.contains("skipped")) return skippedStage(name, j.at("skipped").get<std::string>());
   StageResult r;
   r.name = name;
-  r.rt_p50_us = j.at("round_trip_p50_us");
-  r.rt_p99_us = j.at("round_trip_p99_us");
-  r.rt_max_us = j.at("round_trip_max_us");
-  r.round_trips = j.at("round_trips");
-  r.on_time = j.at("ticks_on_time");
-  r.late = j.at("ticks_late");
-  r.missed = j.at("ticks_missed");
-  r.jitter_p50_us = j.at("wakeup_jitter_p50_us");
-  r.jitter_p99_us = j.at("wakeup_jitter_p99_us");
-  r.jitter_max_us = j.at("wakeup_jitter_max_us");
-  r.overruns = j.at("overruns");
-  r.targets_accepted = j.at("targets_accepted");
-  r.handler_p50_us = j.at("controller_handler_p50_us");
-  r.handler_p99_us = j.at("controller_handler_p99_us");
+  forEachFigure(r, [&j](const char* key, auto& value) { value = j.at(key).get<std::decay_t<decltype(value)>>(); });
   return r;
 }
 

@@ -10,9 +10,10 @@ namespace arm::armctl::bench {
 struct StageResult {
   std::string name;
   std::string skipped;  // why it did not run; empty when it ran
-  double rt_p50_us = 0, rt_p99_us = 0, rt_max_us = 0;
-  int64_t round_trips = 0, on_time = 0, late = 0, missed = 0;
-  double jitter_p50_us = 0, jitter_p99_us = 0, jitter_max_us = 0;
+  // Named as in plant_status_t and bridge_status_t, so that latency_report.hpp fills them alike.
+  double round_trip_p50_us = 0, round_trip_p99_us = 0, round_trip_max_us = 0;
+  int64_t round_trips = 0, ticks_on_time = 0, ticks_late = 0, ticks_missed = 0;
+  double wakeup_jitter_p50_us = 0, wakeup_jitter_p99_us = 0, wakeup_jitter_max_us = 0;
   int64_t overruns = 0;
   int64_t targets_accepted = 0;
   double handler_p50_us = 0, handler_p99_us = 0;  // the controller's state -> command (stages 2 and 3)
