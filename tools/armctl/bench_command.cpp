@@ -3,6 +3,7 @@
 
 #include <stdlib.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 #include <vector>
@@ -38,8 +39,12 @@ int runBench(const Options& options, const BenchOptions& b) {
   if (wanted("loop")) results.push_back(bench::runLoop(options, b, dir, false));
   if (wanted("bridge")) results.push_back(runBridgeStage(options, b, dir));
   bench::printReport(results, b, config.loop.rate_hz, dir);
+  // The processes' logs matter only when a stage fails, and then its reason names them.
+  const bool logs_named = std::any_of(results.begin(), results.end(), [&](const StageResult& r) {
+    return r.skipped.find(dir) != std::string::npos;
+  });
   std::error_code ignored;
-  std::filesystem::remove_all(dir, ignored);  // the processes' logs matter only when a stage fails (the error names them)
+  if (!logs_named) std::filesystem::remove_all(dir, ignored);
   return 0;
 }
 

@@ -110,8 +110,9 @@ StageResult runLoop(const Options& options, const BenchOptions& bench, const std
   if (with_bridge) {
     children.push_back(std::make_unique<ChildProcess>(
         args(findBinary("arm-plant", "plant", bench.bin_dir), {"--can", bench.can}), dir + "/plant-can.log"));
+    // --arm: the bridge starts disarmed otherwise, and the stage waits for it to be armed.
     children.push_back(std::make_unique<ChildProcess>(
-        args(findBinary("arm-bridge", "bridge", bench.bin_dir), {"--can", bench.can}), dir + "/bridge.log"));
+        args(findBinary("arm-bridge", "bridge", bench.bin_dir), {"--can", bench.can, "--arm"}), dir + "/bridge.log"));
   } else {
     children.push_back(std::make_unique<ChildProcess>(args(findBinary("arm-plant", "plant", bench.bin_dir), {}),
                                                       dir + "/plant.log"));
