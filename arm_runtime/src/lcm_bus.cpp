@@ -1,6 +1,9 @@
 #include "arm_runtime/lcm_bus.hpp"
 
 #include <lcm/lcm.h>
+#include <spdlog/spdlog.h>
+
+#include "arm_runtime/clock.hpp"
 
 #include <stdexcept>
 
@@ -16,6 +19,8 @@ constexpr size_t kInitialBufferBytes = 4096;
 }  // namespace
 
 struct LcmBus::Subscription {
+  LcmBus* bus = nullptr;
+  std::string channel;
   Handler handler;
   lcm_subscription_t* lcm_subscription = nullptr;
   std::vector<uint8_t> latest;  // grows to the largest message seen, then is reused
@@ -23,13 +28,16 @@ struct LcmBus::Subscription {
   bool pending = false;
   Delivery delivery = Delivery::Newest;
 
-  static void onMessage(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* user) {
+  // LCM's C frames are below: nothing may unwind through them.
+  static void onMessage(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* user) noexcept {
     auto* self = static_cast<Subscription*>(user);
     const auto* data = static_cast<const uint8_t*>(rbuf->data);
-    if (self->delivery == Delivery::Each) return self->handler(data, rbuf->data_size, rbuf->recv_utime);
-    self->latest.assign(data, data + rbuf->data_size);
-    self->latest_recv_utime = rbuf->recv_utime;
-    self->pending = true;
+    self->bus->guarded(self->channel.c_str(), [&] {
+      if (self->delivery == Delivery::Each) return self->handler(data, rbuf->data_size, rbuf->recv_utime);
+      self->latest.assign(data, data + rbuf->data_size);
+      self->latest_recv_utime = rbuf->recv_utime;
+      self->pending = true;
+    });
   }
 };
 
@@ -48,6 +56,8 @@ LcmBus::~LcmBus() {
 
 void LcmBus::subscribe(const std::string& channel, Handler handler, Delivery delivery) {
   auto subscription = std::make_unique<Subscription>();
+  subscription->bus = this;
+  subscription->channel = channel;
   subscription->handler = std::move(handler);
   subscription->delivery = delivery;
   subscription->latest.reserve(kInitialBufferBytes);
@@ -63,6 +73,15 @@ bool LcmBus::publish(const std::string& channel, const void* data, size_t size) 
   return lcm_publish(lcm_, channel.c_str(), data, static_cast<unsigned int>(size)) == 0;
 }
 
+void LcmBus::reportFailure(const char* channel, const char* what) noexcept {
+  ++handler_failures_;
+  int64_t suppressed = 0;
+  if (failure_log_.allow(monotonicNs(), suppressed)) {
+    spdlog::error("a handler on {} failed: {}; the message is dropped and the loop goes on ({} more since the last "
+                  "report, {} in all)", channel, what, suppressed, handler_failures_);
+  }
+}
+
 int LcmBus::fileno() const { return lcm_get_fileno(lcm_); }
 
 int LcmBus::handleReady(int max_messages) {
@@ -72,9 +91,11 @@ int LcmBus::handleReady(int max_messages) {
   for (auto& subscription : subscriptions_) {
     if (!subscription->pending) continue;
     subscription->pending = false;
-    subscription->handler(subscription->latest.data(), subscription->latest.size(), subscription->latest_recv_utime);
+    guarded(subscription->channel.c_str(), [&] {
+      subscription->handler(subscription->latest.data(), subscription->latest.size(), subscription->latest_recv_utime);
+    });
   }
-  if (handled > 0 && drained_) drained_();
+  if (handled > 0 && drained_) guarded("(end of the messages waiting)", drained_);
   return handled;
 }
 

@@ -10,7 +10,7 @@ NodeNetwork::Node& NodeNetwork::node(const std::string& name) {
   for (auto& n : nodes_) {
     if (n->name == name) return *n;
   }
-  nodes_.push_back(std::make_unique<Node>(Node{name, std::make_unique<LcmBus>("memq://")}));
+  nodes_.push_back(std::make_unique<Node>(Node{name, std::make_unique<LcmBus>("memq://"), nullptr, false}));
   return *nodes_.back();
 }
 

@@ -53,6 +53,35 @@ TEST(LcmBus, DispatchesPublishedBytesToTheSubscriber) {
   EXPECT_GT(got.recv_utimes[0], 0);
 }
 
+TEST(LcmBus, AHandlerThatThrowsIsCaughtCountedAndTheOtherMessagesStillArrive) {
+  LcmBus bus("memq://");
+  Received got;
+  int drained = 0;
+  bus.subscribe("ARM_BAD", [](const uint8_t*, size_t size, int64_t) {
+    if (size == 3) throw std::runtime_error("bad size");
+    throw 42;  // not even a std::exception
+  }, LcmBus::Delivery::Each);
+  bus.subscribe("ARM_NEWEST", [](const uint8_t*, size_t, int64_t) { throw std::logic_error("newest"); });
+  bus.subscribe("ARM_TEST", got.handler(), LcmBus::Delivery::Each);
+  bus.onDrained([&] {
+    if (++drained == 1) throw std::runtime_error("drained");
+  });
+  ASSERT_TRUE(publishText(bus, "ARM_BAD", "abc"));
+  ASSERT_TRUE(publishText(bus, "ARM_TEST", "one"));
+  ASSERT_TRUE(publishText(bus, "ARM_BAD", "abcde"));
+  ASSERT_TRUE(publishText(bus, "ARM_TEST", "two"));
+  ASSERT_TRUE(publishText(bus, "ARM_NEWEST", "x"));
+  ASSERT_TRUE(publishText(bus, "ARM_TEST", "three"));
+  ASSERT_TRUE(publishText(bus, "ARM_TEST", "four"));
+  EXPECT_EQ(bus.handleReady(), 7);
+  EXPECT_EQ(got.messages.size(), 4u) << "the messages after a failing handler are handled";
+  EXPECT_EQ(bus.handlerFailures(), 4) << "two on ARM_BAD, one on ARM_NEWEST, one in the drained callback";
+  ASSERT_TRUE(publishText(bus, "ARM_TEST", "next"));
+  EXPECT_EQ(bus.handleReady(), 1);
+  EXPECT_EQ(drained, 2);
+  EXPECT_EQ(bus.handlerFailures(), 4);
+}
+
 TEST(LcmBus, HandleReadyReturnsAtOnceWhenNothingIsWaiting) {
   LcmBus bus("memq://");
   Received got;

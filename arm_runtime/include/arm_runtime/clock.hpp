@@ -1,5 +1,6 @@
 #pragma once
-// One clock for deadlines and ages (CLOCK_MONOTONIC), and the wall clock only for LCM utime stamps.
+// The kernel's two clocks: CLOCK_MONOTONIC for deadlines and ages, CLOCK_REALTIME read once per node by
+// LoopClock (loop_clock.hpp) to anchor its utime stamps, and by the operator tools for their target ids.
 #include <time.h>
 
 #include <cstdint>

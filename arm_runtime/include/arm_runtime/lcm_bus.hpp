@@ -4,10 +4,13 @@
 // hidden allocation in LCM's typed handlers).
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "arm_runtime/logging.hpp"
 
 typedef struct _lcm_t lcm_t;
 
@@ -39,9 +42,27 @@ class LcmBus {
   // handler once with its channel's newest. Returns how many messages were taken in.
   int handleReady(int max_messages = 256);
 
+  // Handlers that threw: each is caught at the bus (nothing unwinds through LCM's C frames), counted and
+  // logged at most once a second, and its message dropped.
+  int64_t handlerFailures() const { return handler_failures_; }
+
  private:
   struct Subscription;
+  template <class Call>
+  void guarded(const char* channel, Call&& call) noexcept {
+    try {
+      call();
+    } catch (const std::exception& e) {
+      reportFailure(channel, e.what());
+    } catch (...) {
+      reportFailure(channel, "an exception that is not a std::exception");
+    }
+  }
+  void reportFailure(const char* channel, const char* what) noexcept;
+
   lcm_t* lcm_;
+  int64_t handler_failures_ = 0;
+  RateLimiter failure_log_{1'000'000'000};
   std::vector<std::unique_ptr<Subscription>> subscriptions_;
   std::function<void()> drained_;
 };

@@ -89,7 +89,7 @@ bool allFinite(const Vector& values) {
 
 // Checks a decoded message on its own: sizes, finite values, ranges (seq >= 0, utime > 0, known enums).
 // Nothing is returned for a message that is fit for use. Order (seq and utime increasing) depends on
-// the stream and is checked by the receiver (StreamOrder, CommandSession).
+// the stream and is checked by the receiver (StreamOrder, CommandGate).
 std::optional<DropReason> check(const arm::joint_state_t& state);
 std::optional<DropReason> check(const arm::joint_command_t& command);
 std::optional<DropReason> check(const arm::joint_target_t& target);
