@@ -8,4 +8,5 @@ add_library(arm_can STATIC
   src/candump_log.cpp)
 add_library(arm::can ALIAS arm_can)
 target_include_directories(arm_can PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(arm_can PRIVATE arm_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(arm_can PUBLIC Threads::Threads PRIVATE arm_warnings)

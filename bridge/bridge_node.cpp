@@ -370,7 +370,10 @@ int BridgeNode::run(int stop_fd, bool arm_on_start) {
   });
   const int status = loop.run(stop_fd);
   disarm(clock_.nowNs(), "arm-bridge stopped");
-  if (can_log_ != nullptr) can_log_->flush();
+  if (can_log_ != nullptr) {
+    can_log_->flush();
+    if (can_log_->dropped() > 0) spdlog::warn("--can-log: {} frames dropped from the log (its disk fell behind)", can_log_->dropped());
+  }
   spdlog::info("arm-bridge: stopping; {} frames sent, {} received, {} send failures, {} error frames, {} states, "
                "{} commands", can_counters_.frames_sent, can_counters_.frames_received, can_counters_.send_failures,
                can_counters_.error_frames, states_published_, gate_.counters().received);

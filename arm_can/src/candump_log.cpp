@@ -3,6 +3,7 @@
 #include <linux/can.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <stdexcept>
 
@@ -33,22 +34,60 @@ std::string formatCandumpLine(const CanFrame& frame, int64_t utime, const std::s
   return std::string(line, static_cast<size_t>(n));
 }
 
-CandumpLog::CandumpLog(const std::string& path, std::string interface) : interface_(std::move(interface)) {
+CandumpLog::CandumpLog(const std::string& path, std::string interface)
+    : interface_(std::move(interface)), ring_(std::make_unique<Entry[]>(kCapacity)) {
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr) throw std::runtime_error("--can-log '" + path + "': " + std::strerror(errno));
+  writer_ = std::thread([this] { runWriter(); });
 }
 
 CandumpLog::~CandumpLog() {
-  if (file_ != nullptr) std::fclose(file_);
+  stopping_.store(true);
+  if (writer_.joinable()) writer_.join();
+  writeOut();
+  std::fclose(file_);
 }
 
 void CandumpLog::write(const CanFrame& frame, int64_t utime) {
-  char line[128];
-  const int n = formatInto(line, sizeof line - 1, frame, utime, interface_.c_str());
-  line[n] = '\n';
-  std::fwrite(line, 1, static_cast<size_t>(n) + 1, file_);
+  const size_t head = head_.load(std::memory_order_relaxed);
+  if (head - tail_.load(std::memory_order_acquire) == kCapacity) {
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  ring_[head & (kCapacity - 1)] = {frame, utime};
+  head_.store(head + 1, std::memory_order_release);
 }
 
-void CandumpLog::flush() { std::fflush(file_); }
+void CandumpLog::writeOut() {
+  // One consumer at a time: the writer thread, or flush() from the loop at stop.
+  bool expected = false;
+  while (!writing_.compare_exchange_weak(expected, true, std::memory_order_acquire)) {
+    expected = false;
+    std::this_thread::yield();
+  }
+  const size_t head = head_.load(std::memory_order_acquire);
+  size_t tail = tail_.load(std::memory_order_relaxed);
+  char line[128];
+  for (; tail != head; ++tail) {
+    const Entry& e = ring_[tail & (kCapacity - 1)];
+    const int n = formatInto(line, sizeof line - 1, e.frame, e.utime, interface_.c_str());
+    line[n] = '\n';
+    std::fwrite(line, 1, static_cast<size_t>(n) + 1, file_);
+    tail_.store(tail + 1, std::memory_order_release);
+  }
+  writing_.store(false, std::memory_order_release);
+}
+
+void CandumpLog::runWriter() {
+  while (!stopping_.load()) {
+    writeOut();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // the drain period, not a wait for anything
+  }
+}
+
+void CandumpLog::flush() {
+  writeOut();
+  std::fflush(file_);
+}
 
 }  // namespace arm::can

@@ -194,6 +194,29 @@ TEST(CandumpLog, TheDestructorFlushes) {
   EXPECT_EQ(lines[0], "(2.500000) can0 02E#00000000");
 }
 
+TEST(CandumpLog, EveryFrameIsWrittenInOrderOrCountedAsDropped) {
+  // Far more frames than the ring holds, as fast as one thread can give them: the writer thread keeps up with
+  // some, and whatever it could not is counted, never lost unseen nor reordered.
+  TempFile file;
+  constexpr int kFrames = 200'000;
+  int64_t dropped = 0;
+  {
+    CandumpLog log(file.path(), "vcan0");
+    for (int i = 0; i < kFrames; ++i) log.write(dataFrame(0x06E, {0, 0, 0, 0}), 1'000'000 + i);
+    log.flush();
+    dropped = log.dropped();
+  }
+  const std::vector<std::string> lines = readLines(file.path());
+  EXPECT_EQ(static_cast<int64_t>(lines.size()) + dropped, kFrames);
+  EXPECT_GE(lines.size(), 32'768u) << "at least a full ring is written";
+  EXPECT_EQ(lines.front(), "(1.000000) vcan0 06E#00000000");
+  std::string previous;
+  for (const std::string& line : lines) {
+    ASSERT_LT(previous, line) << "written in the order given";
+    previous = line;
+  }
+}
+
 TEST(CandumpLog, AnUnopenablePathThrowsNamingIt) {
   try {
     CandumpLog log("/nonexistent-dir/arm/can.log", "vcan0");
