@@ -5,7 +5,8 @@
 # pose), prints progress and a summary, and stops everything it started, also on Ctrl-C. lcm-logger
 # records the whole run; at the end armctl draws it (run.png) and exports it (run.csv).
 #
-#   tools/demo.sh [--lcm-url URL] [--config FILE] [--bin BUILD_DIR] [--run-dir DIR]
+#   tools/demo.sh [--lcm-url URL] [--config FILE] [--set KEY=VALUE]... [--bin BUILD_DIR] [--run-dir DIR]
+# --set overrides a config key in every process (as their own --set does);
 # --bin runs the binaries of an existing build (tests do) instead of installing and building first;
 # --run-dir puts the run's logs, recording, CSV and plot there instead of BUILD_DIR/demo-DATE.
 set -euo pipefail
@@ -15,15 +16,17 @@ source "$root/tools/deps.sh"
 
 config="$root/config/arm.toml"
 lcm_args=()
+set_args=()
 bin=""
 run_dir=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --lcm-url) lcm_args=(--lcm-url "$2"); shift 2 ;;
     --config) config=$2; shift 2 ;;
+    --set) set_args+=(--set "$2"); shift 2 ;;
     --bin) bin=$(cd "$2" && pwd); shift 2 ;;
     --run-dir) run_dir=$2; shift 2 ;;
-    -h|--help) sed -n '2,10s/^# \{0,1\}//p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,11s/^# \{0,1\}//p' "$0"; exit 0 ;;
     *) echo "demo.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -37,7 +40,7 @@ if [ -z "$bin" ]; then
 fi
 [ -n "$run_dir" ] || run_dir="$bin/demo-$(date +%Y%m%d-%H%M%S)"
 mkdir -p "$run_dir"
-common=(--config "$config" "${lcm_args[@]}")
+common=(--config "$config" "${lcm_args[@]}" "${set_args[@]}")
 pids=()
 cleanup() {
   trap - EXIT INT TERM

@@ -12,7 +12,10 @@ log="$work/demo.log"
 config=${2:-$root/config/arm.toml}
 port=$((${3:-7887} + ${ARM_TEST_PORT_OFFSET:-0}))
 
+# The run is real time: on a shared machine a process can be descheduled for tens of ms, which the default
+# timeouts (50 ms, meant for the control loop) would take for a dead peer. This test is about the output.
 bash "$root/tools/demo.sh" --bin "$build" --config "$config" --run-dir "$work/run" \
+  --set controller.state_timeout_ms=1000 --set plant.command_timeout_ms=1000 \
   --lcm-url "udpm://239.255.76.67:$port?ttl=0" >"$log" 2>&1 </dev/null || fail "the demo exited with $?"
 
 # Every step's header, its progress and how it ended, in the order the demo runs them.
