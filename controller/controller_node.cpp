@@ -132,12 +132,14 @@ void ControllerNode::decide(const TargetDecision& decision, int64_t id, const ch
   if (decision.accepted) {
     ++targets_accepted_;
     message_ = decision.message;
+    showing_rejection_ = false;  // a new target's acceptance is what the status says now
     spdlog::info("{} target {} accepted: {}", what, id, decision.message);
   } else {
     ++targets_rejected_;
     last_rejected_id_ = id;
     last_rejection_ = decision.message;
     last_rejection_ns_ = lcm_now_ns_;
+    showing_rejection_ = true;
     spdlog::warn("{} target {} rejected: {}", what, id, decision.message);
   }
   publishStatus(lcm_now_ns_);
@@ -207,7 +209,7 @@ bool ControllerNode::isRepeat(int64_t id) const {
 ControllerMode ControllerNode::displayedMode(int64_t now_ns) const {
   const int64_t display_ns = static_cast<int64_t>(config_.controller.rejected_display_s * 1e9);
   if (controller_.mode() == ControllerMode::Fault) return ControllerMode::Fault;
-  if (targets_rejected_ > 0 && now_ns - last_rejection_ns_ < display_ns) return ControllerMode::Rejected;
+  if (showing_rejection_ && now_ns - last_rejection_ns_ < display_ns) return ControllerMode::Rejected;
   return controller_.mode();
 }
 

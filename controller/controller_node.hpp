@@ -87,6 +87,7 @@ class ControllerNode {
 
   int64_t last_rejected_id_ = 0;
   int64_t last_rejection_ns_ = 0;
+  bool showing_rejection_ = false;  // mode reads "rejected" for rejected_display_s, unless a target is accepted
   std::string last_rejection_;
   std::string message_;
   ControllerMode last_published_mode_ = ControllerMode::Idle;

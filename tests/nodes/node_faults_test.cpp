@@ -258,5 +258,20 @@ TEST(NodeFaults, AForgedWellFormedCommandIsASecondControllerAndTheBrakesHold) {
   EXPECT_TRUE(reachJointTarget(arm, kFarTarget));
 }
 
+TEST(NodeTargets, ATargetAcceptedRightAfterARejectionIsWhatTheStatusSays) {
+  InProcessArm arm(/*lockstep=*/true);
+  arm.startController();
+  ASSERT_TRUE(arm.tickUntil([&] { return arm.plant().gate().state() == LinkState::Active; }));
+  const int64_t unreachable = arm.sendJointTarget(JointVector(9.0, 0.0, 0.0));
+  ASSERT_TRUE(arm.tickUntil([&] { return arm.status().last_rejected_utime == unreachable; }, 10));
+  EXPECT_EQ(arm.status().mode, "rejected");
+  const std::string rejection = arm.status().message;
+  const int64_t reachable = arm.sendJointTarget(kNewTarget);
+  ASSERT_TRUE(arm.tickUntil([&] { return arm.status().target_utime == reachable; }, 10));
+  EXPECT_EQ(arm.status().mode, "moving") << "well within controller.rejected_display_s of the rejection";
+  EXPECT_NE(arm.status().message, rejection);
+  EXPECT_EQ(arm.status().last_rejected_utime, unreachable) << "the rejection stays on record";
+}
+
 }  // namespace
 }  // namespace arm::test
