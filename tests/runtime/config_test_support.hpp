@@ -1,6 +1,6 @@
 #pragma once
-// What the config tests share: every field of SystemConfig, to compare whole configs field by field and name
-// what differs, and the error a text is refused with.
+// What the config tests share: the paths of the shipped files, every field of SystemConfig, to compare whole
+// configs field by field and name what differs, and the error a text is refused with.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -8,6 +8,14 @@
 #include <vector>
 
 #include "arm_runtime/config.hpp"
+
+// The shipped files, config/arm.toml and config/physical-arm.toml: the build gives their paths.
+#ifndef ARM_DEFAULT_CONFIG
+#error "ARM_DEFAULT_CONFIG must be the path of config/arm.toml"
+#endif
+#ifndef ARM_PHYSICAL_CONFIG
+#error "ARM_PHYSICAL_CONFIG must be the path of config/physical-arm.toml"
+#endif
 
 namespace arm {
 
