@@ -2,7 +2,10 @@
 arm_add_gtest(arm_math_tests
   SOURCES
     rototranslation_test.cpp
-    kinematics_test.cpp
+    kinematics_forward_test.cpp
+    kinematics_inverse_test.cpp
+    kinematics_inverse_errors_test.cpp
+    kinematics_singularities_test.cpp
     seed_model_test.cpp
     velocity_pi_test.cpp
     trapezoidal_profile_test.cpp
