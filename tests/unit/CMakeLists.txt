@@ -13,6 +13,9 @@ arm_add_gtest(arm_math_tests
     joint_limits_test.cpp
     joint_control_test.cpp
     torque_guard_test.cpp
-    rigid_body_model_test.cpp
+    rigid_body_model_structure_test.cpp
+    rigid_body_model_newton_euler_test.cpp
+    rigid_body_model_integrator_test.cpp
+    rigid_body_model_payload_test.cpp
     loop_stability_test.cpp
   LIBRARIES arm::math)
