@@ -2,7 +2,10 @@
 arm_add_gtest(arm_math_tests
   SOURCES
     rototranslation_test.cpp
-    kinematics_test.cpp
+    kinematics_forward_test.cpp
+    kinematics_inverse_test.cpp
+    kinematics_inverse_errors_test.cpp
+    kinematics_singularities_test.cpp
     seed_model_test.cpp
     velocity_pi_test.cpp
     trapezoidal_profile_test.cpp
@@ -10,6 +13,9 @@ arm_add_gtest(arm_math_tests
     joint_limits_test.cpp
     joint_control_test.cpp
     torque_guard_test.cpp
-    rigid_body_model_test.cpp
+    rigid_body_model_structure_test.cpp
+    rigid_body_model_newton_euler_test.cpp
+    rigid_body_model_integrator_test.cpp
+    rigid_body_model_payload_test.cpp
     loop_stability_test.cpp
   LIBRARIES arm::math)
