@@ -9,13 +9,13 @@ int64_t msToNs(double ms) { return static_cast<int64_t>(std::llround(ms * 1e6));
 
 }  // namespace
 
-AxisSupervisor::AxisSupervisor(const SystemConfig& config, const can::MotorProtocol& protocol)
+AxisSupervisor::AxisSupervisor(const BridgeConfig& bridge, const CanConfig& can_config, const can::MotorProtocol& protocol)
     : protocol_(protocol),
-      heartbeat_timeout_ns_(msToNs(config.bridge.heartbeat_timeout_ms)),
-      encoder_timeout_ns_(msToNs(config.bridge.encoder_timeout_ms)) {
+      heartbeat_timeout_ns_(msToNs(bridge.heartbeat_timeout_ms)),
+      encoder_timeout_ns_(msToNs(bridge.encoder_timeout_ms)) {
   for (int i = 0; i < kNumJoints; ++i) {
     AxisStatus& a = axis(i);
-    a.mapping = can::axisMapping(config.can, i);
+    a.mapping = can::axisMapping(can_config, i);
     a.error_text.reserve(256);
   }
 }

@@ -29,7 +29,7 @@ struct AxisStatus {
 
 class AxisSupervisor {
  public:
-  AxisSupervisor(const SystemConfig& config, const can::MotorProtocol& protocol);
+  AxisSupervisor(const BridgeConfig& bridge, const CanConfig& can_config, const can::MotorProtocol& protocol);
 
   // Feedback decoded from a driver. Returns false when it is from no axis of ours.
   bool onFeedback(const can::DriveFeedback& feedback, int64_t now_ns);

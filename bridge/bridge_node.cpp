@@ -58,7 +58,7 @@ BridgeNode::BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can
       clock_(clock),
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.bridge_status),
-      axes_(config, *protocol_),
+      axes_(config.bridge, config.can, *protocol_),
       gate_(gateConfig(config)),
       load_(config.can.bitrate_bps, kLoadWindow_ns),
       log_limiter_(kLogInterval_ns),

@@ -20,8 +20,8 @@ CanPlantNode::CanPlantNode(const SystemConfig& config, const CanPlantOptions& op
       bus_(bus),
       can_(can),
       clock_(clock),
-      arm_(config),
-      drives_(config, can),
+      arm_(simulatedArmConfig(config)),
+      drives_(config.plant.can, config.can, can),
       status_publisher_(bus, channels_.plant_status) {}
 
 void CanPlantNode::onTick(uint64_t expirations, int64_t now_ns) {

@@ -6,9 +6,9 @@ namespace arm {
 
 namespace odrive = can::odrive;
 
-DriveEmulator::DriveEmulator(const SystemConfig& config, can::CanBus& can)
-    : can_(can), watchdog_ns_(static_cast<int64_t>(std::llround(config.plant.can.watchdog_timeout_ms * 1e6))) {
-  for (int i = 0; i < kNumJoints; ++i) axes_[static_cast<size_t>(i)].mapping = can::axisMapping(config.can, i);
+DriveEmulator::DriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can)
+    : can_(can), watchdog_ns_(static_cast<int64_t>(std::llround(drives.watchdog_timeout_ms * 1e6))) {
+  for (int i = 0; i < kNumJoints; ++i) axes_[static_cast<size_t>(i)].mapping = can::axisMapping(can_config, i);
 }
 
 void DriveEmulator::send(const can::CanFrame& frame) {

@@ -27,7 +27,8 @@ struct EmulatedAxis {
 
 class DriveEmulator {
  public:
-  DriveEmulator(const SystemConfig& config, can::CanBus& can);
+  // The drives' own settings ([plant.can]) and the joints' mapping to motors ([can]).
+  DriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can);
 
   // Handles one frame from the bus.
   void onFrame(const can::CanFrame& frame, int64_t now_ns);

@@ -31,7 +31,7 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
       channels_(Channels::withPrefix(config.lcm.channel_prefix)),
       bus_(bus),
       clock_(clock),
-      arm_(config),
+      arm_(simulatedArmConfig(config)),
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.plant_status),
       gate_(gateConfig(config)),

@@ -8,12 +8,12 @@
 
 namespace arm {
 
-SimulatedArm::SimulatedArm(const SystemConfig& config)
-    : model_(makeDynamicsModel(config.dynamics.withPayload(config.plant.deviations.payload_kg))),
-      deviations_(config.plant.deviations),
-      period_ns_(std::llround(config.loop.period_s() * 1e9)),
-      delay_ns_(std::llround(config.plant.deviations.actuation_delay_us * 1e3)),
-      rng_(static_cast<uint64_t>(config.plant.deviations.noise_seed)) {
+SimulatedArm::SimulatedArm(const SimulatedArmConfig& config)
+    : model_(makeDynamicsModel(config.dynamics.withPayload(config.deviations.payload_kg))),
+      deviations_(config.deviations),
+      period_ns_(std::llround(config.period_s * 1e9)),
+      delay_ns_(std::llround(config.deviations.actuation_delay_us * 1e3)),
+      rng_(static_cast<uint64_t>(config.deviations.noise_seed)) {
   // One pending command per tick of delay, and one for the tick in progress. The config allows at most
   // kMaxActuationDelayTicks; this guards hand-built configs.
   static_assert(kQueueCapacity >= kMaxActuationDelayTicks + 2);
@@ -22,7 +22,7 @@ SimulatedArm::SimulatedArm(const SystemConfig& config)
                       " us is more than " + std::to_string(kQueueCapacity - 2) + " ticks of the loop");
   }
   if (deviations_.encoder_counts_per_turn > 0) encoder_step_rad_ = kTwoPi / deviations_.encoder_counts_per_turn;
-  truth_.position_rad = config.plant.initial_position_rad;
+  truth_.position_rad = config.initial_position_rad;
   measure();
 }
 

@@ -13,10 +13,22 @@
 
 namespace arm {
 
+// What the simulated arm is made of: the model, how the arm differs from it, and where it starts.
+struct SimulatedArmConfig {
+  double period_s = 1e-3;
+  DynamicsConfig dynamics;
+  PlantDeviations deviations;
+  JointVector initial_position_rad = JointVector::Zero();
+};
+
+inline SimulatedArmConfig simulatedArmConfig(const SystemConfig& config) {
+  return {config.loop.period_s(), config.dynamics, config.plant.deviations, config.plant.initial_position_rad};
+}
+
 class SimulatedArm {
  public:
   // Throws ConfigError when the deviations do not fit the loop (a delay longer than the queue holds).
-  explicit SimulatedArm(const SystemConfig& config);
+  explicit SimulatedArm(const SimulatedArmConfig& config);
 
   const char* modelName() const { return model_->name(); }
   // The model and its deviations in words, for the start-up log: "rigid_body, actuation delay 1000 us, ...".

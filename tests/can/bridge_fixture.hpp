@@ -74,7 +74,7 @@ class BridgeTest : public ::testing::Test {
         drive_can_(network_.addEndpoint("drives")),
         other_host_(network_.addEndpoint("another host")),
         bridge_(config_, lcm_, bridge_can_, can::makeMotorProtocol("odrive"), nullptr, clock_),
-        drives_(config_, drive_can_),
+        drives_(config_.plant.can, config_.can, drive_can_),
         model_(config_.dynamics.seed),
         command_publisher_(lcm_, channels_.command),
         bridge_command_publisher_(lcm_, channels_.bridge_command),

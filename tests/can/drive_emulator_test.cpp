@@ -31,7 +31,7 @@ class DriveEmulatorTest : public ::testing::Test {
       : config_(parseConfig(toml, "drive_emulator_test.toml")),
         host_(network_.addEndpoint("host")),
         drive_can_(network_.addEndpoint("drives")),
-        drives_(config_, drive_can_) {}
+        drives_(config_.plant.can, config_.can, drive_can_) {}
 
   // The host sends a frame; the emulator handles everything waiting at time now_.
   void hostSends(const CanFrame& frame) {

@@ -17,7 +17,7 @@ class Sim {
       : Sim(config, config, q0) {}
   // The arm as `plant` describes it, driven by a controller whose config (and model of the arm) is `controller`.
   Sim(const SystemConfig& plant, const SystemConfig& controller, const JointVector& q0)
-      : config_(controller), arm_(withStart(plant, q0)), controller_(motionControllerConfig(controller)) {}
+      : config_(controller), arm_(simulatedArmConfig(withStart(plant, q0))), controller_(motionControllerConfig(controller)) {}
 
   // A new controller process takes over the running arm (a restart): it starts from this state.
   void restartController() { controller_ = MotionController(motionControllerConfig(config_)); }

@@ -182,7 +182,7 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
   can::testing::RingCanPair can;
   ManualClock clock;
   BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol("odrive"), nullptr, clock);
-  DriveEmulator drives(config, can.b);
+  DriveEmulator drives(config.plant.can, config.can, can.b);
   SeedModel model(config.dynamics.seed);
   JointState plant;
   ControllerNode controller(config, bus, clock);

@@ -15,8 +15,8 @@ namespace {
 
 TEST(SimulatedArm, ALateCommandActsFromTheCurrentTick) {
   const JointVector late(4.0, -1.0, 0.3);
-  SimulatedArm arm(configWith(plus(kSeed, "plant.actuation_delay_us = 1000")));
-  SimulatedArm reference(configWith(kSeed));  // no delay: torques given when they act
+  SimulatedArm arm(simulatedArmConfig(configWith(plus(kSeed, "plant.actuation_delay_us = 1000"))));
+  SimulatedArm reference(simulatedArmConfig(configWith(kSeed)));  // no delay: torques given when they act
   for (int k = 0; k < 10; ++k) {
     arm.step();
     reference.step();
@@ -39,7 +39,7 @@ TEST(SimulatedArm, ALateCommandActsFromTheCurrentTick) {
 TEST(SimulatedArm, ALateCommandOnAFractionalDelayActsForTheWholeTick) {
   const SystemConfig config = configWith(plus(kSeed, "plant.actuation_delay_us = 500"));
   const JointVector late(4.0, -1.0, 0.3);
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   const SeedModel model(config.dynamics.seed);
   for (int k = 0; k < 10; ++k) arm.step();
   JointState expected = arm.truth();
@@ -52,7 +52,7 @@ TEST(SimulatedArm, ALateCommandOnAFractionalDelayActsForTheWholeTick) {
 TEST(SimulatedArm, RepeatedCommandsForOneStateReplaceEachOther) {
   // More repeats than the queue has slots: each replaces the last, none acts early, the newest acts.
   const SystemConfig config = configWith(plus(kSeed, "plant.actuation_delay_us = 1000"));
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   const SeedModel model(config.dynamics.seed);
   driveOneTick(arm, torqueAt(0));
   JointState expected = arm.truth();
@@ -69,7 +69,7 @@ TEST(SimulatedArm, RepeatedCommandsForOneStateReplaceEachOther) {
 
 TEST(SimulatedArm, ReleaseGivesZeroTorqueAndDropsPendingCommands) {
   const SystemConfig config = configWith(plus(kSeed, "plant.actuation_delay_us = 1000"));
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   const SeedModel model(config.dynamics.seed);
   for (int k = 0; k < 10; ++k) driveOneTick(arm, torqueAt(k));
   ASSERT_EQ(arm.appliedTorque(), torqueAt(9));
@@ -87,7 +87,7 @@ TEST(SimulatedArm, ReleaseGivesZeroTorqueAndDropsPendingCommands) {
 
 TEST(SimulatedArm, BrakeStopsTheArmWhereItIs) {
   for (const auto& base : {kSeed, kRigidBody}) {
-    SimulatedArm arm(configWith(plus(base, "plant.actuation_delay_us = 1000")));
+    SimulatedArm arm(simulatedArmConfig(configWith(plus(base, "plant.actuation_delay_us = 1000"))));
     SCOPED_TRACE(arm.modelName());
     for (int k = 0; k < 20; ++k) driveOneTick(arm, torqueAt(k));
     ASSERT_GT(arm.truth().velocity_rad_s.norm(), 0.1) << "the arm must be moving for this test";

@@ -25,8 +25,8 @@ namespace {
 void expectShiftedByWholeTicks(const std::vector<std::string>& base, int ticks, int total_ticks) {
   const SystemConfig delayed_config =
       configWith(plus(base, "plant.actuation_delay_us = " + std::to_string(ticks * 1000)));
-  SimulatedArm delayed(delayed_config);
-  SimulatedArm undelayed(configWith(base));
+  SimulatedArm delayed(simulatedArmConfig(delayed_config));
+  SimulatedArm undelayed(simulatedArmConfig(configWith(base)));
   for (int k = 0; k < total_ticks; ++k) {
     driveOneTick(delayed, torqueAt(k));
     const JointVector shifted = k >= ticks ? torqueAt(k - ticks) : JointVector::Zero();
@@ -42,7 +42,7 @@ TEST(SimulatedArm, TwoTicksOfDelayShiftTheCommandsByTwo) { expectShiftedByWholeT
 TEST(SimulatedArm, TheConfigsLongestDelayShiftsByFiftyTicks) { expectShiftedByWholeTicks(kSeed, 50, 200); }
 
 TEST(SimulatedArm, OneTickOfDelayStartsWithNoTorque) {
-  SimulatedArm arm(configWith(plus(kSeed, "plant.actuation_delay_us = 1000")));
+  SimulatedArm arm(simulatedArmConfig(configWith(plus(kSeed, "plant.actuation_delay_us = 1000"))));
   arm.command(JointVector::Constant(3.0), 0);
   EXPECT_EQ(arm.appliedTorque(), JointVector::Zero()) << "the command acts one tick after the state it answers";
 }
@@ -52,7 +52,7 @@ TEST(SimulatedArm, OneTickOfDelayStartsWithNoTorque) {
 
 TEST(SimulatedArm, HalfATickOfDelayOnTheSeedModelIsTheMeanOfOldAndNewTorque) {
   const SystemConfig config = configWith(plus(kSeed, "plant.actuation_delay_us = 500"));
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   const SeedModel model(config.dynamics.seed);
   JointVector old_torque = JointVector::Zero();
   for (int k = 0; k < 100; ++k) {
@@ -66,7 +66,7 @@ TEST(SimulatedArm, HalfATickOfDelayOnTheSeedModelIsTheMeanOfOldAndNewTorque) {
 
 TEST(SimulatedArm, AQuarterTickOfDelayWeighsTheOldTorqueAQuarter) {
   const SystemConfig config = configWith(plus(kSeed, "plant.actuation_delay_us = 250"));
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   const SeedModel model(config.dynamics.seed);
   JointVector old_torque = JointVector::Zero();
   for (int k = 0; k < 50; ++k) {
@@ -80,7 +80,7 @@ TEST(SimulatedArm, AQuarterTickOfDelayWeighsTheOldTorqueAQuarter) {
 
 TEST(SimulatedArm, OneAndAHalfTicksOfDelayAverageTheTwoPreviousCommands) {
   const SystemConfig config = configWith(plus(kSeed, "plant.actuation_delay_us = 1500"));
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   const SeedModel model(config.dynamics.seed);
   auto command = [](int k) { return k >= 0 ? torqueAt(k) : JointVector::Zero(); };
   for (int k = 0; k < 50; ++k) {
@@ -93,7 +93,7 @@ TEST(SimulatedArm, OneAndAHalfTicksOfDelayAverageTheTwoPreviousCommands) {
 
 TEST(SimulatedArm, HalfATickOfDelayOnTheRigidBodyIsTwoSubstepsOldAndTwoNew) {
   const SystemConfig config = configWith(plus(kRigidBody, "plant.actuation_delay_us = 500"));
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   const RigidBodyModel model(config.dynamics.rigid_body, config.dynamics.period_s, 4);
   JointVector old_torque = JointVector::Zero();
   for (int k = 0; k < 100; ++k) {
@@ -112,7 +112,7 @@ TEST(SimulatedArm, ADelayInsideASubstepAveragesThatSubstepOnly) {
   // 300 us with 4 substeps of 250 us: the first substep has the old torque, the second 50 us of the old and
   // 200 us of the new, the last two the new.
   const SystemConfig config = configWith(plus(kRigidBody, "plant.actuation_delay_us = 300"));
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   const RigidBodyModel model(config.dynamics.rigid_body, config.dynamics.period_s, 4);
   JointVector old_torque = JointVector::Zero();
   for (int k = 0; k < 50; ++k) {
@@ -134,7 +134,7 @@ TEST(SimulatedArm, AppliedTorqueIsTheOneInForceAtTheEndOfTheTick) {
   const JointVector a(1.0, 2.0, 0.1), b(-1.0, 3.0, 0.2);
   {
     SCOPED_TRACE("no delay: a command is in force at once");
-    SimulatedArm arm(configWith(kSeed));
+    SimulatedArm arm(simulatedArmConfig(configWith(kSeed)));
     arm.command(a, arm.tick());
     EXPECT_EQ(arm.appliedTorque(), a);
     arm.step();
@@ -142,7 +142,7 @@ TEST(SimulatedArm, AppliedTorqueIsTheOneInForceAtTheEndOfTheTick) {
   }
   {
     SCOPED_TRACE("half a tick: the new command from the middle of the tick on");
-    SimulatedArm arm(configWith(plus(kSeed, "plant.actuation_delay_us = 500")));
+    SimulatedArm arm(simulatedArmConfig(configWith(plus(kSeed, "plant.actuation_delay_us = 500"))));
     driveOneTick(arm, a);
     EXPECT_EQ(arm.appliedTorque(), a);
     arm.command(b, arm.tick());
@@ -152,7 +152,7 @@ TEST(SimulatedArm, AppliedTorqueIsTheOneInForceAtTheEndOfTheTick) {
   }
   {
     SCOPED_TRACE("a tick and a half: the command answering the previous state");
-    SimulatedArm arm(configWith(plus(kSeed, "plant.actuation_delay_us = 1500")));
+    SimulatedArm arm(simulatedArmConfig(configWith(plus(kSeed, "plant.actuation_delay_us = 1500"))));
     driveOneTick(arm, a);
     EXPECT_EQ(arm.appliedTorque(), JointVector::Zero());
     driveOneTick(arm, b);
@@ -162,7 +162,7 @@ TEST(SimulatedArm, AppliedTorqueIsTheOneInForceAtTheEndOfTheTick) {
   }
   {
     SCOPED_TRACE("one tick: a command takes effect exactly at the end of the tick it answers");
-    SimulatedArm arm(configWith(plus(kSeed, "plant.actuation_delay_us = 1000")));
+    SimulatedArm arm(simulatedArmConfig(configWith(plus(kSeed, "plant.actuation_delay_us = 1000"))));
     driveOneTick(arm, a);
     EXPECT_EQ(arm.appliedTorque(), a);
     arm.command(b, arm.tick());
@@ -180,30 +180,30 @@ TEST(SimulatedArm, RefusesADelayBeyondItsQueue) {
   SystemConfig config = configWith(kSeed);
   config.plant.deviations.actuation_delay_us = 63000.0;
   try {
-    SimulatedArm arm(config);
+    SimulatedArm arm(simulatedArmConfig(config));
     ADD_FAILURE() << "63 ticks of delay accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("'plant.actuation_delay_us'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("63000"), std::string::npos) << e.what();
   }
   config.plant.deviations.actuation_delay_us = 62500.0;
-  EXPECT_THROW(SimulatedArm{config}, ConfigError);
+  EXPECT_THROW(SimulatedArm{simulatedArmConfig(config)}, ConfigError);
   config.plant.deviations.actuation_delay_us = 62000.0;
-  EXPECT_NO_THROW(SimulatedArm{config});
+  EXPECT_NO_THROW(SimulatedArm{simulatedArmConfig(config)});
   // At 500 Hz a tick is 2 ms: the same queue holds 124 ms.
   config.loop.rate_hz = 500.0;
   config.plant.deviations.actuation_delay_us = 124000.0;
-  EXPECT_NO_THROW(SimulatedArm{config});
+  EXPECT_NO_THROW(SimulatedArm{simulatedArmConfig(config)});
   config.plant.deviations.actuation_delay_us = 126000.0;
-  EXPECT_THROW(SimulatedArm{config}, ConfigError);
+  EXPECT_THROW(SimulatedArm{simulatedArmConfig(config)}, ConfigError);
 }
 
 TEST(SimulatedArm, TheLongestDelayItAcceptsStillShiftsExactly) {
   // 62 ticks: the queue holds 62 pending commands and wraps around its 64 slots several times in 300 ticks.
   SystemConfig config = configWith(kSeed);
   config.plant.deviations.actuation_delay_us = 62000.0;
-  SimulatedArm delayed(config);
-  SimulatedArm undelayed(configWith(kSeed));
+  SimulatedArm delayed(simulatedArmConfig(config));
+  SimulatedArm undelayed(simulatedArmConfig(configWith(kSeed)));
   for (int k = 0; k < 300; ++k) {
     driveOneTick(delayed, torqueAt(k));
     driveOneTick(undelayed, k >= 62 ? torqueAt(k - 62) : JointVector::Zero());
@@ -214,7 +214,7 @@ TEST(SimulatedArm, TheLongestDelayItAcceptsStillShiftsExactly) {
 
 TEST(SimulatedArm, ThePhysicalArmFileBuildsADelayedRigidBody) {
   const SystemConfig config = loadConfigFile(ARM_PHYSICAL_CONFIG);
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   EXPECT_STREQ(arm.modelName(), "rigid_body");
   // Its one tick of delay: the first command acts from the end of tick 0.
   arm.command(JointVector(1.0, 0.5, 0.1), 0);

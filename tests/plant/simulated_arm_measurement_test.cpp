@@ -21,8 +21,8 @@ constexpr double kTwoPi = 6.283185307179586;
 
 TEST(SimulatedArm, EncoderCountsQuantiseThePositionsOnly) {
   const double count_rad = kTwoPi / 4096.0;
-  SimulatedArm arm(configWith(plus(kSeed, "plant.encoder_counts_per_turn = 4096")));
-  SimulatedArm exact(configWith(kSeed));
+  SimulatedArm arm(simulatedArmConfig(configWith(plus(kSeed, "plant.encoder_counts_per_turn = 4096"))));
+  SimulatedArm exact(simulatedArmConfig(configWith(kSeed)));
   int quantised = 0;
   for (int k = 0; k < 200; ++k) {
     driveOneTick(arm, torqueAt(k));
@@ -44,7 +44,7 @@ TEST(SimulatedArm, EncoderCountsQuantiseThePositionsOnly) {
 TEST(SimulatedArm, EncoderCountsHandNumbers) {
   // 4096 counts: one count is 1.5339807878856412e-3 rad. 0.3 rad is 195.57 counts, so it reads 196 counts;
   // -0.5 rad is -325.95 counts: -326; 0.8 rad is 521.52 counts: 522.
-  SimulatedArm arm(configWith(plus(kSeed, "plant.encoder_counts_per_turn = 4096")));
+  SimulatedArm arm(simulatedArmConfig(configWith(plus(kSeed, "plant.encoder_counts_per_turn = 4096"))));
   const double count_rad = kTwoPi / 4096.0;
   EXPECT_DOUBLE_EQ(arm.measured().position_rad[0], 196 * count_rad);
   EXPECT_DOUBLE_EQ(arm.measured().position_rad[1], -326 * count_rad);
@@ -60,9 +60,9 @@ struct NoiseRun {
 };
 
 NoiseRun runNoisy(int seed, int ticks, double position_sigma, double velocity_sigma) {
-  SimulatedArm arm(configWith({"plant.position_noise_rad = " + std::to_string(position_sigma),
+  SimulatedArm arm(simulatedArmConfig(configWith({"plant.position_noise_rad = " + std::to_string(position_sigma),
                                "plant.velocity_noise_rad_s = " + std::to_string(velocity_sigma),
-                               "plant.noise_seed = " + std::to_string(seed)}));
+                               "plant.noise_seed = " + std::to_string(seed)})));
   NoiseRun run;
   run.measured.reserve(static_cast<size_t>(ticks));
   run.truth.reserve(static_cast<size_t>(ticks));

@@ -19,7 +19,7 @@ namespace {
 
 TEST(SimulatedArm, WithoutDeviationsTheSeedArmIsTheSeedModel) {
   const SystemConfig config = configWith(kSeed);
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   EXPECT_STREQ(arm.modelName(), "seed");
   const SeedModel model(config.dynamics.seed);
   JointState expected;
@@ -41,7 +41,7 @@ TEST(SimulatedArm, WithoutDeviationsTheSeedArmIsTheSeedModel) {
 
 TEST(SimulatedArm, WithoutDeviationsTheRigidBodyArmIsTheRigidBodyModel) {
   const SystemConfig config = configWith(kRigidBody);
-  SimulatedArm arm(config);
+  SimulatedArm arm(simulatedArmConfig(config));
   EXPECT_STREQ(arm.modelName(), "rigid_body");
   EXPECT_EQ(arm.model().substeps(), 4);
   const RigidBodyModel model(config.dynamics.rigid_body, config.dynamics.period_s, config.dynamics.substeps);
@@ -62,7 +62,7 @@ TEST(SimulatedArm, WithoutDeviationsTheRigidBodyArmIsTheRigidBodyModel) {
 TEST(SimulatedArm, PayloadIsTheModelOfTheArmWithThePayload) {
   for (const auto& base : {kSeed, kRigidBody}) {
     const SystemConfig config = configWith(plus(base, "plant.payload_kg = 0.1"));
-    SimulatedArm arm(config);
+    SimulatedArm arm(simulatedArmConfig(config));
     SCOPED_TRACE(arm.modelName());
     const auto with_payload = makeDynamicsModel(config.dynamics.withPayload(0.1));
     const auto without = makeDynamicsModel(config.dynamics);  // the controller's model: no payload
@@ -82,7 +82,7 @@ TEST(SimulatedArm, PayloadHandNumbers) {
   const JointVector q(0.3, -0.5, 0.8);
   {
     // Seed: Mend 0.5 + 0.1 = 0.6 lumps into every joint, M = (1.6, 1.1, 0.6), and M L = (0.32, 0.22, 0.012).
-    SimulatedArm arm(configWith(plus(kSeed, "plant.payload_kg = 0.1")));
+    SimulatedArm arm(simulatedArmConfig(configWith(plus(kSeed, "plant.payload_kg = 0.1"))));
     const JointMatrix m = arm.model().massMatrix(q);
     EXPECT_NEAR(m(0, 0), 0.32, 1e-15);
     EXPECT_NEAR(m(1, 1), 0.22, 1e-15);
@@ -90,9 +90,9 @@ TEST(SimulatedArm, PayloadHandNumbers) {
   }
   {
     // Rigid body: the point mass at the end of link 3 becomes 0.6 kg, so joint 3 moves 0.6 * 0.02^2.
-    SimulatedArm arm(configWith(plus(kRigidBody, "plant.payload_kg = 0.1")));
+    SimulatedArm arm(simulatedArmConfig(configWith(plus(kRigidBody, "plant.payload_kg = 0.1"))));
     EXPECT_NEAR(arm.model().massMatrix(q)(2, 2), 0.6 * 0.02 * 0.02, 1e-18);
-    SimulatedArm unloaded(configWith(kRigidBody));
+    SimulatedArm unloaded(simulatedArmConfig(configWith(kRigidBody)));
     EXPECT_NEAR(unloaded.model().massMatrix(q)(2, 2), 0.5 * 0.02 * 0.02, 1e-18);
   }
 }
