@@ -375,8 +375,9 @@ int BridgeNode::run(int stop_fd, bool arm_on_start) {
     if (can_log_->dropped() > 0) spdlog::warn("--can-log: {} frames dropped from the log (its disk fell behind)", can_log_->dropped());
   }
   spdlog::info("arm-bridge: stopping; {} frames sent, {} received, {} send failures, {} error frames, {} states, "
-               "{} commands", can_counters_.frames_sent, can_counters_.frames_received, can_counters_.send_failures,
-               can_counters_.error_frames, states_published_, gate_.counters().received);
+               "{} commands, {} handler failures", can_counters_.frames_sent, can_counters_.frames_received,
+               can_counters_.send_failures, can_counters_.error_frames, states_published_, gate_.counters().received,
+               bus_.handlerFailures());
   spdlog::info("arm-bridge: {}; tick wake-up jitter {}", describeRoundTrip(round_trip_), describeLatency(tick_jitter_));
   return status;
 }

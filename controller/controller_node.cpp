@@ -285,8 +285,9 @@ int ControllerNode::run(int stop_fd) {
   });
   const int status = loop.run(stop_fd);
   spdlog::info("arm-controller: stopping; {} states received, {} commands sent, {} targets accepted, {} rejected, "
-               "{} messages dropped, {} states lost, {} state timeouts", states_received_, commands_sent_,
-               targets_accepted_, targets_rejected_, drops_.counters().total(), states_lost_, state_timeouts_);
+               "{} messages dropped, {} states lost, {} state timeouts, {} handler failures", states_received_,
+               commands_sent_, targets_accepted_, targets_rejected_, drops_.counters().total(), states_lost_,
+               state_timeouts_, bus_.handlerFailures());
   spdlog::info("arm-controller: state to command {}", describeLatency(handler_latency_));
   return status;
 }

@@ -194,9 +194,9 @@ int PlantNode::run(int stop_fd) {
   const int status = loop.run(stop_fd);
   const CommandCounters& c = gate_.counters();
   spdlog::info("arm-plant: stopping after {} ticks ({:.3f} s simulated), {} overruns, {} commands, {} stale, "
-               "{} timeouts, {} lost, {} conflicts, {} limited, {} refused, {} messages dropped", ticks_,
+               "{} timeouts, {} lost, {} conflicts, {} limited, {} refused, {} messages dropped, {} handler failures", ticks_,
                static_cast<double>(seq_) * config_.loop.period_s(), overruns_, c.received, c.stale, c.timeouts, c.lost,
-               c.conflicts, c.limited, c.refused, drops_.counters().total());
+               c.conflicts, c.limited, c.refused, drops_.counters().total(), bus_.handlerFailures());
   spdlog::info("arm-plant: {}; tick wake-up jitter {}", describeRoundTrip(round_trip_), describeLatency(tick_jitter_));
   return status;
 }
