@@ -63,10 +63,7 @@ BridgeNode::BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can
       load_(config.can.bitrate_bps, kLoadWindow_ns),
       log_limiter_(kLogInterval_ns),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
-  state_msg_.num_joints = kNumJoints;
-  state_msg_.position.assign(kNumJoints, 0.0);
-  state_msg_.velocity.assign(kNumJoints, 0.0);
-  state_msg_.torque.assign(kNumJoints, 0.0);
+  sizeForTheArm(state_msg_);
   command_msg_.torque.reserve(kNumJoints);
   reserveStatus();
   // Every command is checked in order: a flood of bad ones cannot hide the controller's answer.
@@ -362,12 +359,8 @@ int BridgeNode::run(int stop_fd, bool arm_on_start) {
   EventLoop loop(clock_);
   loop.watch(can_.fd(), [this](int64_t now) { receiveFrames(now); });
   loop.watch(bus_.fileno(), [this](int64_t now) { handleLcm(now); });
-  loop.watch(tick_timer.fd(), [&](int64_t now) {
-    if (tick_timer.consumeExpirations(now) > 0) onTick(now);
-  });
-  loop.watch(status_timer.fd(), [&](int64_t now) {
-    if (status_timer.consumeExpirations(now) > 0) publishStatus(now);
-  });
+  loop.every(tick_timer, [this](uint64_t, int64_t now) { onTick(now); });
+  loop.every(status_timer, [this](uint64_t, int64_t now) { publishStatus(now); });
   const int status = loop.run(stop_fd);
   disarm(clock_.nowNs(), "arm-bridge stopped");
   if (can_log_ != nullptr) {

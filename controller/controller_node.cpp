@@ -280,9 +280,7 @@ int ControllerNode::run(int stop_fd) {
   // Before the states that woke it: a stopped controller sees its own silence first.
   loop.onWake([this](int64_t now) { return checkStateFresh(now); });
   loop.watch(bus_.fileno(), [this](int64_t now) { handleLcm(now); });
-  loop.watch(status_timer.fd(), [&](int64_t now) {
-    if (status_timer.consumeExpirations(now) > 0) publishStatus(now);
-  });
+  loop.every(status_timer, [this](uint64_t, int64_t now) { publishStatus(now); });
   const int status = loop.run(stop_fd);
   spdlog::info("arm-controller: stopping; {} states received, {} commands sent, {} targets accepted, {} rejected, "
                "{} messages dropped, {} states lost, {} state timeouts, {} handler failures", states_received_,

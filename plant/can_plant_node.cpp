@@ -120,12 +120,8 @@ int CanPlantNode::run(int stop_fd) {
                config_.can.interface);
   EventLoop loop(clock_);
   loop.watch(can_.fd(), [this](int64_t now) { receiveFrames(now); });
-  loop.watch(tick_timer.fd(), [&](int64_t now) {
-    if (const uint64_t expirations = tick_timer.consumeExpirations(now); expirations > 0) onTick(expirations, now);
-  });
-  loop.watch(status_timer.fd(), [&](int64_t now) {
-    if (status_timer.consumeExpirations(now) > 0) publishStatus(now);
-  });
+  loop.every(tick_timer, [this](uint64_t expirations, int64_t now) { onTick(expirations, now); });
+  loop.every(status_timer, [this](uint64_t, int64_t now) { publishStatus(now); });
   const int status = loop.run(stop_fd);
   spdlog::info("arm-plant: stopping after {} ticks, {} overruns; CAN {} frames sent, {} received, {} send failures",
                ticks_, overruns_, drives_.framesSent(), drives_.framesReceived(), drives_.sendFailures());

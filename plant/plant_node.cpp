@@ -36,10 +36,7 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
       status_publisher_(bus, channels_.plant_status),
       gate_(gateConfig(config)),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
-  state_msg_.num_joints = kNumJoints;
-  state_msg_.position.assign(kNumJoints, 0.0);
-  state_msg_.velocity.assign(kNumJoints, 0.0);
-  state_msg_.torque.assign(kNumJoints, 0.0);
+  sizeForTheArm(state_msg_);
   command_msg_.torque.reserve(kNumJoints);
   message_ = "waiting for the first command on " + channels_.command + "; brakes hold the arm";
   // Every command is checked in order: a flood of bad ones cannot hide the controller's answer.
@@ -185,12 +182,8 @@ int PlantNode::run(int stop_fd) {
   start(clock_.nowNs());
   EventLoop loop(clock_);
   loop.watch(bus_.fileno(), [this](int64_t now) { handleLcm(now); });
-  loop.watch(tick_timer.fd(), [&](int64_t now) {
-    if (const uint64_t expirations = tick_timer.consumeExpirations(now); expirations > 0) onTick(expirations, now);
-  });
-  loop.watch(status_timer.fd(), [&](int64_t now) {
-    if (status_timer.consumeExpirations(now) > 0) publishStatus(now);
-  });
+  loop.every(tick_timer, [this](uint64_t expirations, int64_t now) { onTick(expirations, now); });
+  loop.every(status_timer, [this](uint64_t, int64_t now) { publishStatus(now); });
   const int status = loop.run(stop_fd);
   const CommandCounters& c = gate_.counters();
   spdlog::info("arm-plant: stopping after {} ticks ({:.3f} s simulated), {} overruns, {} commands, {} stale, "

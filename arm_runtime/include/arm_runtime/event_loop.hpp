@@ -9,6 +9,7 @@
 #include <functional>
 
 #include "arm_runtime/loop_clock.hpp"
+#include "arm_runtime/periodic_timer.hpp"
 
 namespace arm {
 
@@ -24,6 +25,12 @@ class EventLoop {
 
   // Callbacks run in the order they were added. Set up before run(); nothing allocates while it runs.
   void watch(int fd, Callback on_ready);
+  // A periodic timer: on_tick(expirations, now) when at least one period has passed (more: ticks were missed).
+  void every(PeriodicTimer& timer, std::function<void(uint64_t expirations, int64_t now_ns)> on_tick) {
+    watch(timer.fd(), [&timer, on_tick = std::move(on_tick)](int64_t now) {
+      if (const uint64_t expirations = timer.consumeExpirations(now); expirations > 0) on_tick(expirations, now);
+    });
+  }
   void onWake(WakeHook hook) { wake_hook_ = std::move(hook); }
 
   // Returns 0 once stop_fd is readable, 1 when poll() fails.

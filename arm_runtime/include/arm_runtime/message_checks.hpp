@@ -18,6 +18,14 @@
 
 namespace arm {
 
+// A state message with its arrays sized for the arm, to be filled in place each tick (no allocation).
+inline void sizeForTheArm(arm::joint_state_t& m) {
+  m.num_joints = kNumJoints;
+  m.position.assign(kNumJoints, 0.0);
+  m.velocity.assign(kNumJoints, 0.0);
+  m.torque.assign(kNumJoints, 0.0);
+}
+
 enum class DropReason { Undecodable, WrongSize, NonFinite, OutOfRange, NotIncreasing };
 const char* toString(DropReason reason);
 
