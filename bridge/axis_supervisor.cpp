@@ -1,6 +1,7 @@
 #include "axis_supervisor.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace arm {
 namespace {
@@ -17,6 +18,7 @@ AxisSupervisor::AxisSupervisor(const BridgeConfig& bridge, const CanConfig& can_
     AxisStatus& a = axis(i);
     a.mapping = can::axisMapping(can_config, i);
     a.error_text.reserve(256);
+    a.previous_error_text.reserve(256);
   }
 }
 
@@ -26,6 +28,9 @@ std::string AxisSupervisor::name(int i) const {
 
 void AxisSupervisor::setErrors(AxisStatus& axis, uint32_t errors) {
   if (errors == axis.errors) return;
+  std::swap(axis.errors, axis.previous_errors);
+  std::swap(axis.error_text, axis.previous_error_text);
+  if (errors == axis.errors) return;  // back to the word before: its text is kept
   axis.errors = errors;
   axis.error_text = protocol_.describeErrors(errors);
 }

@@ -20,6 +20,8 @@ struct AxisStatus {
   bool closed_loop = false;
   uint32_t errors = 0;
   std::string error_text = "none";  // the protocol's words for `errors`, made when they change, not per status
+  uint32_t previous_errors = 0;      // the word before, and its words: a word that alternates allocates nothing
+  std::string previous_error_text = "none";
   const char* state_name = "UNKNOWN";
   double position_turns = 0.0;
   double velocity_turns_s = 0.0;

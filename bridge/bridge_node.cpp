@@ -219,8 +219,9 @@ void BridgeNode::onTick(int64_t now_ns) {
     // would otherwise expire (WATCHDOG_TIMER_EXPIRED) while another node is still arming or not answering.
     sendTorques(now_ns, /*zero=*/true);
   } else if (state_ == BridgeState::Armed) {
-    // Silence since this arming counts; a controller heard before it does not disarm the bridge at once.
-    const int64_t heard = gate_.lastHeardNs();
+    // Silence of the followed controller since this arming counts: one heard before it does not disarm the
+    // bridge at once, and commands refused (a foreign session, two controllers) do not keep it armed.
+    const int64_t heard = last_followed_ns_;
     if (heard >= arming_started_ns_ && now_ns - heard > msToNs(config_.bridge.idle_timeout_ms)) {
       disarm(now_ns, "no ARM_COMMAND for more than " + std::to_string(static_cast<int>(config_.bridge.idle_timeout_ms)) +
                          " ms: every axis sent to IDLE. Re-arm with: armctl bridge arm");
@@ -276,6 +277,7 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
                           " (seq going back, or two answers to one state); following neither. Stop every controller "
                           "but one");
   }
+  if (d.action == GateAction::Apply || d.reason == GateReason::Late) last_followed_ns_ = now;
   if (d.action != GateAction::Apply) return;
   command_torque_ = d.torque_Nm;
   command_seq_ = command_msg_.seq;

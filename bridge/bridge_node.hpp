@@ -105,6 +105,7 @@ class BridgeNode {
   CommandGate gate_;
   JointVector command_torque_ = JointVector::Zero();  // the newest command let through, limited
   int64_t command_seq_ = -1;
+  int64_t last_followed_ns_ = -1;  // the newest command of the session followed (a late one too): the controller lives
   bool arm_deferred_ = false;  // an arm request waits for ARM_COMMAND to fall silent
 
   arm::joint_state_t state_msg_;

@@ -26,7 +26,11 @@ int main(int argc, char** argv) {
     arm::SystemConfig config = arm::resolveConfig(options);
     if (interface) config.can.interface = *interface;
     arm::setupLogging("arm-bridge", options.log_level);
-    arm::StopSignals signals;  // before LCM starts its thread
+    arm::StopSignals signals;  // before any thread starts: they all inherit the blocked signals
+    // The log's writer thread starts before the real-time settings: it must not inherit the loop's priority
+    // and CPU, or a slow disk would stall the loop after all.
+    std::unique_ptr<arm::can::CandumpLog> can_log;
+    if (!can_log_path.empty()) can_log = std::make_unique<arm::can::CandumpLog>(can_log_path, config.can.interface);
     spdlog::info("arm-bridge: {}", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
     auto protocol = arm::can::makeMotorProtocol(config.can.protocol);
     std::vector<arm::can::CanFilter> filters;
@@ -34,8 +38,6 @@ int main(int argc, char** argv) {
       for (const auto& f : protocol->filters(static_cast<uint8_t>(node))) filters.push_back(f);
     }
     arm::can::SocketCanBus can(config.can.interface, filters);
-    std::unique_ptr<arm::can::CandumpLog> can_log;
-    if (!can_log_path.empty()) can_log = std::make_unique<arm::can::CandumpLog>(can_log_path, config.can.interface);
     arm::LcmBus bus(config.lcm.url);
     arm::BridgeNode node(config, bus, can, std::move(protocol), can_log.get(), arm::systemClock());
     const int status = node.run(signals.fd(), arm_on_start);

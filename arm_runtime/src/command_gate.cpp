@@ -92,13 +92,18 @@ bool CommandGate::conflictSigns(int64_t seq, int64_t state_seq, bool over_answer
   return true;
 }
 
+bool CommandGate::isLate(int64_t state_seq) const {
+  return config_.newest_state_only ? state_seq != newest_published_ : state_seq < newest_answered_;
+}
+
+GateDecision CommandGate::late() {
+  ++counters_.stale;
+  return refuse(GateReason::Late);
+}
+
 GateDecision CommandGate::apply(GateReason reason, int64_t state_seq, const JointVector& torque_Nm, const JointVector& q,
                                 const JointVector& w) {
-  const bool late = config_.newest_state_only ? state_seq != newest_published_ : state_seq < newest_answered_;
-  if (late) {
-    ++counters_.stale;
-    return refuse(GateReason::Late);
-  }
+  if (isLate(state_seq)) return late();
   newest_answered_ = state_seq;
   const GuardedTorque g = guardTorque(torque_Nm, config_.torque_limit_Nm, config_.joint_limits, q, w, config_.on_limit);
   if (g.clamped) ++counters_.clamped;
@@ -137,6 +142,8 @@ GateDecision CommandGate::onCommand(int64_t seq, int64_t state_seq, const JointV
                                                                  : nullptr;
   const bool over_answered = answered != nullptr && ++answered->answers > answered->publishes;
   if (no_session) {
+    // A late answer (a replay, a command delayed in the network) opens no session: the brakes stay on.
+    if (isLate(state_seq)) return late();
     startSession(seq, state_seq, now_ns);
     return apply(GateReason::Fresh, state_seq, torque_Nm, q, w);
   }

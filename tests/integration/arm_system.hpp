@@ -31,6 +31,12 @@ class ArmSystem {
   // The processes read this config file instead of config/arm.toml.
   void useConfig(const std::string& path) { config_ = path; }
   const std::string& config() const { return config_; }
+  // For a free-running test about motion, not about the timeouts: on a shared machine a process can be
+  // descheduled for tens of ms, which the default peer timeouts (50 ms, meant for the control loop) would take
+  // for a dead peer.
+  static std::vector<std::string> patientPeers() {
+    return {"--set", "controller.state_timeout_ms = 1000", "--set", "plant.command_timeout_ms = 1000"};
+  }
   void startPlant(bool lockstep, const std::vector<std::string>& extra = {});
   void startController(const std::vector<std::string>& extra = {});
   // One more controller beside controller(), which the test owns: two controllers at once.

@@ -172,8 +172,9 @@ std::unique_ptr<ChildProcess> startLossyLink(ArmSystem& arm, int plant_port) {
 TEST(FaultInjection, TenPercentLossShowsAsSeqGapsInFreeRunningAndTheTargetIsReached) {
   ArmSystem arm("lossy-free-running", 7847);
   auto proxy = startLossyLink(arm, 7848);
-  arm.startPlant(/*lockstep=*/false);  // real time: a lost state or command is gone for good, a gap in the seq
-  arm.startController();
+  // Real time: a lost state or command is gone for good, a gap in the seq.
+  arm.startPlant(/*lockstep=*/false, ArmSystem::patientPeers());
+  arm.startController(ArmSystem::patientPeers());
   ASSERT_TRUE(reachedJointTarget(arm, kTarget)) << arm.diagnostics() << "--- proxy ---\n" << proxy->log();
   ASSERT_TRUE(arm.waitFor([&] { return arm.listener().status().states_received > 3000; }));
   const arm::controller_status_t controller = arm.listener().status();

@@ -9,8 +9,8 @@ namespace {
 
 TEST(FreeRunning, ArmctlMoveReachesAPoseAndReportsARejection) {
   ArmSystem arm("free-running", 7831);
-  arm.startPlant(/*lockstep=*/false);
-  arm.startController();
+  arm.startPlant(/*lockstep=*/false, ArmSystem::patientPeers());
+  arm.startController(ArmSystem::patientPeers());
   const std::vector<std::string> common{"--lcm-url", arm.url(), "--config", ARM_DEFAULT_CONFIG, "--timeout", "120"};
 
   std::vector<std::string> move{ARM_ARMCTL_BIN, "move", "0.3", "-0.1", "-20"};

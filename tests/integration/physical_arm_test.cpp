@@ -20,8 +20,8 @@ struct DemoStep {
 TEST(PhysicalArm, FreeRunningProcessesReachTheDemosTargets) {
   ArmSystem arm("physical-arm", 7851);
   arm.useConfig(ARM_PHYSICAL_CONFIG);
-  arm.startPlant(/*lockstep=*/false);
-  arm.startController();
+  arm.startPlant(/*lockstep=*/false, ArmSystem::patientPeers());
+  arm.startController(ArmSystem::patientPeers());
   const std::vector<std::string> common{"--lcm-url", arm.url(), "--config", ARM_PHYSICAL_CONFIG, "--timeout", "120"};
   // tools/demo.sh's targets, in its order.
   const std::vector<DemoStep> steps = {

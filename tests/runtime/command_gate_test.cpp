@@ -177,6 +177,21 @@ TEST(CommandGate, ThePlantTakesALateAnswerButNotOneOlderThanTheNewestAnswered) {
   EXPECT_EQ(g.counters().stale, 1);
 }
 
+TEST(CommandGate, ALateCommandAfterSilenceOpensNoSessionAndTheBrakesStayOn) {
+  CommandGate g(plantGate());
+  for (int64_t n = 0; n <= 5; ++n) g.statePublished(n);
+  command(g, 0, 5, 0);
+  EXPECT_TRUE(g.update(51 * kMs));
+  ASSERT_EQ(g.state(), LinkState::Timeout);
+  // A replay of an old answer (lcm-logplayer on the live network, say) arrives after the silence.
+  const GateDecision d = command(g, 3, 2, 60 * kMs);
+  EXPECT_EQ(d.reason, GateReason::Late);
+  EXPECT_FALSE(d.link_changed);
+  EXPECT_EQ(g.state(), LinkState::Timeout) << "still zero torque, no session";
+  EXPECT_EQ(g.tickAction(), GateAction::Zero);
+  EXPECT_EQ(g.counters().sessions, 1);
+}
+
 TEST(CommandGate, TheBridgeTakesOnlyTheAnswerToTheNewestState) {
   CommandGate g(bridgeGate());
   g.statePublished(0);

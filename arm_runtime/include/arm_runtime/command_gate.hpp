@@ -123,6 +123,8 @@ class CommandGate {
   bool startSession(int64_t seq, int64_t state_seq, int64_t now_ns);  // false when guarded
   // A sign of a second controller, if any; true when the signs make a conflict.
   bool conflictSigns(int64_t seq, int64_t state_seq, bool over_answered, int64_t now_ns);
+  bool isLate(int64_t state_seq) const;
+  GateDecision late();
   GateDecision apply(GateReason reason, int64_t state_seq, const JointVector& torque_Nm, const JointVector& q,
                      const JointVector& w);
 
