@@ -11,10 +11,9 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <thread>
-
 #include "arm_math/angles.hpp"
 #include "arm_system.hpp"
+#include "file_wait.hpp"
 
 namespace arm::test {
 namespace {
@@ -76,13 +75,10 @@ class RecordedRun : public ::testing::Test {
     ASSERT_EQ(system_->listener().status().mode, "holding");
     ASSERT_TRUE(system_->waitTicks(500));
     // lcm-logger writes from a queue; on a loaded machine it lags, and SIGINT drops what is still queued.
-    // So it is stopped only once the log holds the state last seen here.
+    // So it is stopped only once the log holds the state last seen here: looked at after each write to it.
     const int64_t last_seen = system_->listener().state().seq;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (lastLoggedSeq() < last_seen) {
-      ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "lcm-logger did not write seq " << last_seen;
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
+    ASSERT_TRUE(waitForFile(log_, [&] { return lastLoggedSeq() >= last_seen; }, std::chrono::seconds(60), logger.pid()))
+        << "lcm-logger did not write seq " << last_seen << "\n" << logger.log();
     logger.signal(SIGINT);
     ASSERT_EQ(logger.wait(std::chrono::seconds(30)), std::optional<int>(0)) << logger.log();
   }

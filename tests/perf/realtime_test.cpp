@@ -9,10 +9,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "arm_system.hpp"
+#include "file_wait.hpp"
 #include "arm_subprocess/child_process.hpp"
 #include "arm_subprocess/run_command.hpp"
 #include "test_directory.hpp"
@@ -40,19 +40,12 @@ std::string procStatus(pid_t pid, const std::string& key) {
   return "";
 }
 
-bool waitForLog(ChildProcess& child, const std::string& part) {
-  for (int i = 0; i < 300 && child.running(); ++i) {
-    if (contains(child.log(), part)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return contains(child.log(), part);
-}
 
 TEST(Realtime, WithPermissionTheLoopRunsUnderSchedFifoWithLockedMemory) {
   const std::string dir = testDirectory("realtime_ok");
   ChildProcess controller({ARM_CONTROLLER_BIN, "--realtime", "--rt-priority", "42", "--cpu", "0", "--lcm-url",
                            privateLcmUrl(7894)}, dir + "/controller.log");
-  ASSERT_TRUE(waitForLog(controller, "listening on")) << controller.log();
+  ASSERT_TRUE(waitForLogText(controller, dir + "/controller.log", "listening on")) << controller.log();
   EXPECT_TRUE(contains(controller.log(), "real time: memory locked, SCHED_FIFO priority 42, pinned to CPU 0"))
       << controller.log();
   const auto stat = statFields(controller.pid());
@@ -68,7 +61,7 @@ TEST(Realtime, WithPermissionTheLoopRunsUnderSchedFifoWithLockedMemory) {
 TEST(Realtime, WithoutItTheDefaultIsNormalScheduling) {
   const std::string dir = testDirectory("realtime_off");
   ChildProcess controller({ARM_CONTROLLER_BIN, "--lcm-url", privateLcmUrl(7894)}, dir + "/controller.log");
-  ASSERT_TRUE(waitForLog(controller, "listening on")) << controller.log();
+  ASSERT_TRUE(waitForLogText(controller, dir + "/controller.log", "listening on")) << controller.log();
   EXPECT_TRUE(contains(controller.log(), "real time: off")) << controller.log();
   EXPECT_EQ(statFields(controller.pid())[41], "0") << "SCHED_OTHER";
 }
