@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "arm_system.hpp"
+#include "file_wait.hpp"
 #include "virtual_display.hpp"
 
 namespace arm::test {
@@ -176,12 +177,11 @@ TEST(LcmSpy, ShowsEveryLiveChannelWithItsDecodedType) {
                       "90", c.state, c.command, c.controller_status, c.plant_status, c.pose_target, c.joint_target,
                       c.bridge_status, c.bridge_command},
                      arm.system().dir() + "/spy-probe.log");
-  std::optional<int> status;
-  for (int i = 0; i < 1000 && !status; ++i) {
-    arm.publishTheOthers();
-    arm.system().waitTicks(50);
-    status = probe.wait(std::chrono::milliseconds(100));
-  }
+  // Once lcm-spy listens, one message on each of the other channels is enough (the arm's own are live).
+  ASSERT_TRUE(waitForLogText(probe, arm.system().dir() + "/spy-probe.log", "listening", std::chrono::seconds(90)))
+      << probe.log();
+  arm.publishTheOthers();
+  const std::optional<int> status = probe.wait(std::chrono::seconds(120));
   ASSERT_TRUE(status.has_value()) << probe.log();
   EXPECT_EQ(*status, 0) << probe.log() << arm.system().diagnostics();
   const std::string seen = probe.log();
@@ -204,9 +204,7 @@ TEST(LcmSpyLauncher, StartsLcmSpyAndStaysUpWhileTheArmRuns) {
                    arm.dir() + "/lcm-spy.log");
   // lcm-spy prints how many types its database found once its window is up.
   const std::string found_types = "Found " + std::to_string(ARM_LCM_TYPE_COUNT) + " LCM types";
-  const bool up = arm.waitFor([&] { return spy.log().find(found_types) != std::string::npos || !spy.running(); },
-                              std::chrono::seconds(90));
-  ASSERT_TRUE(up) << spy.log();
+  ASSERT_TRUE(waitForLogText(spy, arm.dir() + "/lcm-spy.log", found_types, std::chrono::seconds(90))) << spy.log();
   ASSERT_TRUE(spy.running()) << spy.log();
   ASSERT_TRUE(arm.waitTicks(2000));  // traffic for it to take in
   EXPECT_TRUE(spy.running()) << spy.log();
