@@ -1,6 +1,6 @@
 #pragma once
 // An X server in memory (Xvfb) for tests that start a GUI tool such as lcm-spy. Xvfb picks a free
-// display number itself (-displayfd), so tests running at once do not collide.
+// display number itself (-displayfd, read from a pipe), so tests running at once do not collide.
 #include <memory>
 #include <string>
 
