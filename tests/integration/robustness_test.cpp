@@ -75,20 +75,39 @@ TEST(Robustness, GarbageOnEveryChannelIsDroppedAndCountedAndBothProcessesKeepWor
   ASSERT_TRUE(arm.waitFor([&] { return arm.listener().hasStatus() && arm.listener().hasPlantStatus(); }))
       << arm.diagnostics();
 
-  std::mt19937 rng(20261212);
-  const auto& ch = arm.channels();
+  // First one message of each kind, each counted once. Nothing else is garbage yet, and a datagram on loopback
+  // is lost only when its socket's buffer is full, which lockstep traffic never fills: so each is sent once.
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  arm::pose_target_t pose;
-  pose.x = 0.3;
-  arm::joint_target_t joints;
+  const auto& plant = arm.listener().plantStatus();
+  const auto& controller = arm.listener().status();
+  const auto counted = [&](const std::string& channel, const std::vector<uint8_t>& bytes, const int64_t& counter) {
+    const int64_t before = counter;
+    arm.publishRaw(channel, bytes);
+    return arm.waitFor([&] { return counter > before; }) && counter == before + 1;
+  };
+  const auto& ch = arm.channels();
+  arm::joint_target_t joints{};
   joints.num_joints = 3;
+  EXPECT_TRUE(counted(ch.command, {1, 2, 3}, plant.dropped_undecodable));
+  EXPECT_TRUE(counted(ch.command, encode(command(2, 0.0)), plant.dropped_wrong_size));
+  EXPECT_TRUE(counted(ch.command, encode(command(3, nan)), plant.dropped_non_finite));
+  EXPECT_TRUE(counted(ch.state, {1, 2, 3}, controller.dropped_undecodable));
+  EXPECT_TRUE(counted(ch.state, encode(state(4, 0.0)), controller.dropped_wrong_size));
+  EXPECT_TRUE(counted(ch.state, encode(state(3, nan)), controller.dropped_non_finite));
+  joints.position = {nan, 0.0, 0.0};
+  EXPECT_TRUE(counted(ch.joint_target, encode(joints), controller.dropped_non_finite));
+  EXPECT_TRUE(counted(ch.pose_target, {9, 9}, controller.dropped_undecodable));
+
+  // Then a burst of garbage on every channel. It may overflow a socket's buffer, so not every one of these
+  // reaches a handler; what counts is that both processes survive it.
+  std::mt19937 rng(20261212);
+  arm::pose_target_t pose{};
+  pose.x = 0.3;
   joints.position = {0.1, 0.2, 0.3};
   const std::vector<std::pair<std::string, std::vector<uint8_t>>> valid = {
       {ch.command, encode(command(3, 0.0))},   {ch.state, encode(state(3, 0.0))},
       {ch.pose_target, encode(pose)},          {ch.joint_target, encode(joints)},
       {ch.controller_status, encode(state(3, 0.0))}, {ch.plant_status, encode(command(3, 0.0))}};
-  // A burst of garbage on every channel. LCM keeps only the latest message of a channel when the
-  // loop falls behind (queue capacity 1), so not every one of these reaches a handler.
   // A corruption that still decodes as a valid command is no garbage but a second controller, which the
   // plant must refuse to follow (FaultInjection.ForgedWellFormedCommandIsASecondControllerAndTheBrakesHold).
   const auto forgedCommand = [](const std::vector<uint8_t>& bytes) {
@@ -103,26 +122,6 @@ TEST(Robustness, GarbageOnEveryChannelIsDroppedAndCountedAndBothProcessesKeepWor
       }
     }
   }
-  // Then one of each kind, repeated until it is seen counted on the status channel.
-  const auto& plant = arm.listener().plantStatus();
-  const auto& controller = arm.listener().status();
-  const auto counted = [&](const std::string& channel, const std::vector<uint8_t>& bytes, const int64_t& counter) {
-    const int64_t before = counter;
-    for (int attempt = 0; attempt < 50; ++attempt) {
-      arm.publishRaw(channel, bytes);
-      if (arm.waitFor([&] { return counter > before; }, std::chrono::milliseconds(200))) return true;
-    }
-    return false;
-  };
-  EXPECT_TRUE(counted(ch.command, {1, 2, 3}, plant.dropped_undecodable));
-  EXPECT_TRUE(counted(ch.command, encode(command(2, 0.0)), plant.dropped_wrong_size));
-  EXPECT_TRUE(counted(ch.command, encode(command(3, nan)), plant.dropped_non_finite));
-  EXPECT_TRUE(counted(ch.state, {1, 2, 3}, controller.dropped_undecodable));
-  EXPECT_TRUE(counted(ch.state, encode(state(4, 0.0)), controller.dropped_wrong_size));
-  EXPECT_TRUE(counted(ch.state, encode(state(3, nan)), controller.dropped_non_finite));
-  joints.position = {nan, 0.0, 0.0};
-  EXPECT_TRUE(counted(ch.joint_target, encode(joints), controller.dropped_non_finite));
-  EXPECT_TRUE(counted(ch.pose_target, {9, 9}, controller.dropped_undecodable));
 
   // ...and both processes still run and still move the arm.
   EXPECT_TRUE(arm.plant().running());
