@@ -31,6 +31,23 @@ for p in plant controller bridge; do
   echo "verified arm-$p@.service"
 done
 
+# logged FILE TEXT PID SECONDS: true once FILE has a line holding TEXT; false if process PID ends first, or after
+# SECONDS. tail -f follows the file with inotify, so nothing sleeps; its --pid makes it end with the process.
+logged() {
+  local fd follower line
+  exec {fd}< <(exec timeout "$4" tail -n +1 -f --pid="$3" "$1")
+  follower=$!
+  while IFS= read -r -u "$fd" line; do
+    if [[ $line == *"$2"* ]]; then
+      kill "$follower" 2>/dev/null
+      exec {fd}<&-
+      return 0
+    fi
+  done
+  exec {fd}<&-
+  return 1
+}
+
 # ExecStart as systemd would run it for instance "test", with this checkout's config in place of
 # /etc/lcm-arm/test.toml and ARM_ARGS giving a private LCM URL.
 for p in plant controller; do
@@ -42,8 +59,8 @@ for p in plant controller; do
   read -r -a cmd <<<"$line"
   "${cmd[@]}" >"$work/$p.log" 2>&1 &
   pid=$!
-  sleep 1
-  kill -0 "$pid" 2>/dev/null || { cat "$work/$p.log"; fail "arm-$p did not start from its ExecStart line"; }
+  logged "$work/$p.log" "listening on" "$pid" 60 ||
+    { cat "$work/$p.log"; fail "arm-$p did not start from its ExecStart line"; }
   kill -TERM "$pid"
   status=0
   wait "$pid" || status=$?
