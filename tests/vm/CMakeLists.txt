@@ -45,7 +45,8 @@ set_tests_properties(vm.can_chain PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
   ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
 
 # Issue 5's CAN faults over a real vcan0: error frames, a rogue node's malformed frames, bus-off, and vcan0
-# down for 3 s and up again, each injected into the running chain; checked on the host (can_faults_test.sh).
+# down (for 10 of the bridge's statuses) and up again, each injected into the running chain; checked on the
+# host (can_faults_test.sh).
 add_test(NAME vm.can_faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_faults_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(vm.can_faults PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
   ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")

@@ -37,13 +37,19 @@ log "reached: $(grep reached "$out/move.log" | tail -1)"
 log "2. the controller dies: zero torque, then every axis to IDLE; re-arming is explicit"
 kill -9 "$pid_controller"
 wait_bridge idle 10
-sleep 2
-[ "$(bridge_state)" = idle ] || fail "the bridge left IDLE on its own: $(cat "$out/bridge-status.json")"
+bridge_holds idle 10  # it does not leave IDLE on its own: the next 10 statuses (1 s at 10 Hz; more under emulation)
 armctl --config "$cfg" bridge arm > "$out/rearm.log" 2>&1
 wait_bridge armed 20
+commands=$(bridge_field commands_received)
 start controller2 arm-controller --config "$cfg" $slow_controller
-sleep 3
-[ "$(bridge_state)" = armed ] || fail "a new controller did not keep the bridge armed: $(cat "$out/bridge-status.json")"
+# The new controller takes over: its commands arrive while the bridge stays armed, then it holds armed.
+armed_commanded() {
+  bridge_status
+  [ "$(bridge_field state)" = armed ] || fail "a new controller did not keep the bridge armed: $(cat "$out/bridge-status.json")"
+  [ "$(bridge_field commands_received)" -gt "$commands" ]
+}
+wait_status 30 armed_commanded
+bridge_holds armed 10
 armctl --config "$cfg" watch --count 1 > "$out/watch-after-restart.log" 2>&1
 grep -q "state seq" "$out/watch-after-restart.log" || fail "no ARM_STATE after the restart"
 stop_all

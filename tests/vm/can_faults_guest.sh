@@ -4,7 +4,7 @@
 #   1. error frames (vcan makes none itself: cansend writes them with CAN_ERR_FLAG, 0x20000000, in the id),
 #   2. a rogue node sending malformed frames with our nodes' ids while the arm moves,
 #   3. bus-off,
-#   4. the interface down for 3 s and up again (ip link set vcan0 down / up).
+#   4. the interface down (for 10 of the bridge's statuses) and up again (ip link set vcan0 down / up).
 # Snapshots of ARM_BRIDGE_STATUS (armctl bridge status --json) go to /out; the host checks them
 # (can_faults_test.sh, check_can_faults.py). Direct run: see can_chain_guest.sh (ARM_CONFIG, ARM_OUT,
 # ARM_GUEST_HELPERS, PATH).
@@ -20,17 +20,7 @@ slow="--set plant.can.watchdog_timeout_ms=3000 --set bridge.encoder_timeout_ms=2
 --set bridge.startup_timeout_ms=10000"
 # shellcheck source=tests/vm/guest_helpers.sh
 . "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
-status() { armctl --config "$cfg" bridge status --json > "$out/bridge-status.json" 2>/dev/null; }
-field() { sed -n "s/^  \"$1\": \"\{0,1\}\([^\"]*\)\"\{0,1\},\{0,1\}\$/\1/p" "$out/bridge-status.json"; }
-snapshot() { status; cp "$out/bridge-status.json" "$out/status-$1.json"; }
-wait_for() {  # wait_for FIELD PATTERN SECONDS NAME: until the status field matches the grep pattern
-  i=0
-  while status; ! field "$1" | grep -q -- "$2"; do
-    i=$((i + 1)); [ "$i" -gt $(($3 * 4)) ] && fail "bridge $1 not '$2' after $3 s: $(cat "$out/bridge-status.json")"
-    sleep 0.25
-  done
-  cp "$out/bridge-status.json" "$out/status-$4.json"
-}
+snapshot() { cp "$out/bridge-status.json" "$out/status-$1.json"; }  # the status last seen, as status-NAME.json
 move() {  # move NAME ARGS...: an armctl move that must be reached
   name=$1; shift
   armctl --config "$cfg" "$@" --timeout 120 > "$out/move-$name.log" 2>&1 || fail "move $name: $(cat "$out/move-$name.log")"
@@ -40,16 +30,18 @@ log "0. the chain arms"
 start plant arm-plant --config "$cfg" $slow --can vcan0 --lockstep
 start bridge arm-bridge --config "$cfg" $slow --can vcan0 --arm --can-log "$out/bridge-frames.log"
 start controller arm-controller --config "$cfg" --set controller.state_timeout_ms=5000  # lockstep under emulation: states come every 20-200 ms
-wait_for state armed 30 armed
+wait_bridge armed 30
+snapshot armed
 snapshot before-error-frames
+error_frames=$(bridge_field error_frames)
 
 log "1. error frames: counted, decoded, no fault"
 cansend vcan0 20000004#0011       # CAN_ERR_CRTL: rx buffer overflow, rx error-passive
 cansend vcan0 20000008#0000000000000000   # CAN_ERR_PROT: protocol violation
 cansend vcan0 20000020#           # CAN_ERR_ACK: no ACK
-sleep 1
+wait_status 10 bridge_shows error_frames -ge $((error_frames + 3))
 snapshot after-error-frames
-[ "$(field state)" = armed ] || fail "an error frame that is not bus-off faulted the bridge: $(cat "$out/bridge-status.json")"
+[ "$(bridge_field state)" = armed ] || fail "an error frame that is not bus-off faulted the bridge: $(cat "$out/bridge-status.json")"
 
 log "2. a rogue node sends malformed frames with the ids of nodes 1-3 while the arm moves"
 (
@@ -63,32 +55,41 @@ log "2. a rogue node sends malformed frames with the ids of nodes 1-3 while the 
   echo done > "$out/rogue.done"
 ) > "$out/rogue.log" 2>&1 &
 rogue=$!
+malformed=$(bridge_field malformed_frames)
 move rogue move-joints 20 -30 10
 wait "$rogue"
+# 40 of the 50 frames carry our nodes' ids and are malformed: once all are counted the burst is over
+wait_status 10 bridge_shows malformed_frames -ge $((malformed + 40))
 snapshot after-rogue
-[ "$(field state)" = armed ] || fail "malformed frames stopped the control: $(cat "$out/bridge-status.json")"
+[ "$(bridge_field state)" = armed ] || fail "malformed frames stopped the control: $(cat "$out/bridge-status.json")"
 
 log "3. bus-off: a fault; re-arming is explicit"
 cansend vcan0 20000040#           # CAN_ERR_BUSOFF
-wait_for state fault 10 bus-off
-sleep 2
+wait_bridge fault 10
+snapshot bus-off
+bridge_holds fault 10  # it stays in fault: the next 10 statuses (1 s at 10 Hz; several under emulation)
 snapshot bus-off-later
 armctl --config "$cfg" bridge arm > "$out/arm-after-bus-off.log" 2>&1
-wait_for state armed 30 rearmed-after-bus-off
+wait_bridge armed 30
+snapshot rearmed-after-bus-off
 
-log "4. vcan0 down for 3 s, then up: a fault naming the interface, recovery on 'armctl bridge arm'"
+log "4. vcan0 down for 10 statuses, then up: a fault naming the interface, recovery on 'armctl bridge arm'"
 ip link set vcan0 down
-wait_for message "vcan0 is down" 10 link-down
-sleep 3
+wait_status 10 bridge_says message "vcan0 is down"
+snapshot link-down
+bridge_holds fault 10  # down for the next 10 statuses (1 s at 10 Hz; several under emulation): still a fault
 snapshot link-down-later
 ip -details link show vcan0 > "$out/link-down.txt" 2>&1
 ip link set vcan0 up
-wait_for message "vcan0 is up again" 10 link-up
-sleep 2
+wait_status 10 bridge_says message "vcan0 is up again"
+snapshot link-up
+bridge_holds fault 10  # up again, and the next 10 statuses still a fault: re-arming is the operator's
 snapshot link-up-later
 armctl --config "$cfg" bridge arm > "$out/arm-after-link.log" 2>&1
-wait_for state armed 30 rearmed-after-link
+wait_bridge armed 30
+snapshot rearmed-after-link
 move after-link move 0.3 0.1 30
+bridge_status
 snapshot end
 armctl --config "$cfg" watch --count 1 > "$out/watch.log" 2>&1
 log "done"

@@ -47,17 +47,17 @@ check("rogue node", rogue["state"] == "armed" and moved("rogue") != "",
 bus_off, later, rearmed = status("bus-off"), status("bus-off-later"), status("rearmed-after-bus-off")
 check("bus-off", bus_off["state"] == "fault" and "bus-off" in bus_off["message"], bus_off["message"])
 check("bus-off", later["state"] == "fault" and rearmed["state"] == "armed",
-      "still %s 2 s later; %s after armctl bridge arm" % (later["state"], rearmed["state"]))
+      "%s through the next 10 statuses; %s after armctl bridge arm" % (later["state"], rearmed["state"]))
 
 down, down_later = status("link-down"), status("link-down-later")
 check("link down", down["state"] == "fault" and "CAN interface vcan0 is down (ENETDOWN: Network is down)" in
       down["message"] and "armctl bridge arm" in down["message"], down["message"])
 check("link down", down_later["state"] == "fault" and down_later["send_failures"] >= down["send_failures"],
-      "still %s after 3 s down, %d send failures" % (down_later["state"], down_later["send_failures"]))
+      "%s through the next 10 statuses down, %d send failures" % (down_later["state"], down_later["send_failures"]))
 up, up_later, rearmed = status("link-up"), status("link-up-later"), status("rearmed-after-link")
 check("link up", up["state"] == "fault" and "vcan0 is up again" in up["message"] and
       "Re-arm with: armctl bridge arm" in up["message"], up["message"])
-check("link up", up_later["state"] == "fault", "still %s 2 s later: re-arming waits for the operator" %
+check("link up", up_later["state"] == "fault", "%s through the next 10 statuses: re-arming waits for the operator" %
       up_later["state"])
 check("link up", rearmed["state"] == "armed" and moved("after-link") != "",
       "%s after armctl bridge arm; then %s" % (rearmed["state"], moved("after-link") or "the move was not reached"))

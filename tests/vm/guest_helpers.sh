@@ -1,8 +1,11 @@
-# guest_helpers.sh: what the chain scenarios that run in the VM (can_chain_guest.sh, physical_arm_chain_guest.sh,
-# can_faults_guest.sh) share: logging, failing with the logs, starting and stopping the processes, the guest's
-# clock, and waiting for the bridge's state. POSIX sh: with --direct the scenarios run under the host's sh.
-# Sourced once $cfg (the config) and $out (the folder of evidence) are set. A scenario with more to do when it
-# fails (measuring, say) defines on_failure after sourcing this.
+# guest_helpers.sh: what the scenarios that run in the VM (can_chain_guest.sh, physical_arm_chain_guest.sh,
+# can_faults_guest.sh, vcan_smoke.sh's guest) share: logging, failing with the logs, starting and stopping the
+# processes, the guest's clock, and waiting for the bridge's state. POSIX sh: with --direct the scenarios run
+# under the host's sh. Sourced once $cfg (the config) and $out (the folder of evidence) are set. A scenario
+# with more to do when it fails (measuring, say) defines on_failure after sourcing this.
+# Nothing here sleeps: a wait looks at the real condition until it holds, with a deadline on the guest's
+# /proc/uptime that only bounds a failing run; where the condition is the bridge's state, each look waits for
+# the bridge's next status (armctl bridge status waits for one, at 10 Hz).
 # shellcheck shell=sh disable=SC2154  # $cfg and $out are the scenario's
 pids=""
 log() { echo "[guest $(date +%H:%M:%S)] $*"; }
@@ -17,12 +20,41 @@ start() {  # start NAME COMMAND...: in the background, its output in $out/NAME.l
 stop_all() { for p in $pids; do kill "$p" 2>/dev/null; done; for p in $pids; do wait "$p" 2>/dev/null; done; pids=""; }
 uptime_s() { cut -d' ' -f1 /proc/uptime; }  # wall time in the guest, 10 ms resolution
 later_than() { awk -v t="$(uptime_s)" -v d="$1" 'BEGIN { exit !(t > d) }'; }  # later_than UPTIME
-bridge_state() { armctl --config "$cfg" bridge status --json > "$out/bridge-status.json" 2>/dev/null; \
-                 sed -n 's/^  "state": "\(.*\)",$/\1/p' "$out/bridge-status.json"; }
-wait_bridge() {  # wait_bridge STATE SECONDS: each look waits for the bridge's next status (10 Hz)
-  deadline=$(awk -v t="$(uptime_s)" -v s="$2" 'BEGIN { print t + s }')
-  while [ "$(bridge_state)" != "$1" ]; do
-    later_than "$deadline" && fail "bridge not '$1' after $2 s: $(cat "$out/bridge-status.json")"
+deadline_in() { awk -v t="$(uptime_s)" -v s="$1" 'BEGIN { print t + s }'; }  # deadline_in SECONDS: an UPTIME
+wait_until() {  # wait_until SECONDS WHAT COMMAND...: until COMMAND succeeds; fails naming WHAT after SECONDS
+  wait_deadline=$(deadline_in "$1"); wait_s=$1; wait_what=$2; shift 2
+  until "$@"; do later_than "$wait_deadline" && fail "$wait_what: not after $wait_s s"; done
+  return 0
+}
+
+# The bridge. bridge_status writes its next status to $out/bridge-status.json (its exit status says nothing:
+# armctl exits 4 when the state is fault); bridge_field reads a top-level field of it.
+bridge_status() { armctl --config "$cfg" bridge status --json > "$out/bridge-status.json" 2>/dev/null; :; }
+bridge_field() {  # a string without its quotes, or a number
+  sed -n -e "s/^  \"$1\": \"\(.*\)\",\{0,1\}\$/\1/p" -e t -e "s/^  \"$1\": \([^\",]*\),\{0,1\}\$/\1/p" \
+    "$out/bridge-status.json"
+}
+bridge_state() { bridge_status; bridge_field state; }
+bridge_shows() {  # bridge_shows FIELD OP VALUE: the next status's FIELD compared with test(1)'s OP (= -ge ...)
+  bridge_status; [ "$(bridge_field "$1")" "$2" "$3" ] 2>/dev/null
+}
+bridge_says() { bridge_status; bridge_field "$1" | grep -q -- "$2"; }  # bridge_says FIELD PATTERN: grep(1)'s
+wait_status() {  # wait_status SECONDS TEST ARGS...: the bridge's statuses until TEST ARGS holds (bridge_shows, say)
+  status_deadline=$(deadline_in "$1"); status_s=$1; shift
+  until "$@"; do
+    later_than "$status_deadline" && fail "bridge: not '$*' after $status_s s: $(cat "$out/bridge-status.json")"
   done
+  return 0
+}
+wait_bridge() {  # wait_bridge STATE SECONDS: then the status is in $out/bridge-status-STATE.json too
+  wait_status "$2" bridge_shows state = "$1"
   cp "$out/bridge-status.json" "$out/bridge-status-$1.json"
+}
+bridge_holds() {  # bridge_holds STATE N: each of the bridge's next N statuses shows STATE (N/10 s of its time)
+  # Each armctl hears only statuses published after it started, so the N looks see N distinct statuses.
+  holds=0
+  while [ "$holds" -lt "$2" ]; do
+    [ "$(bridge_state)" = "$1" ] || fail "bridge left '$1' at status $((holds + 1)) of $2: $(cat "$out/bridge-status.json")"
+    holds=$((holds + 1))
+  done
 }

@@ -74,12 +74,11 @@ start bridge arm-bridge --config "$cfg" $slow --can vcan0
 start controller arm-controller --config "$cfg" $slow_controller
 wait_bridge idle 60
 # Arm once the controller has taken states (its status no longer waits for ARM_STATE), not after a fixed time.
-i=0
-until armctl --config "$cfg" watch --count 1 > "$out/watch-before-arming.log" 2>&1 &&
-      grep -q '| idle ' "$out/watch-before-arming.log" && ! grep -q 'waiting for' "$out/watch-before-arming.log"; do
-  i=$((i + 1))
-  [ "$i" -gt 60 ] && fail "the controller never took a state: $(cat "$out/watch-before-arming.log")"
-done
+took_state() {  # each look waits for the controller's next status (armctl watch --count 1)
+  armctl --config "$cfg" watch --count 1 > "$out/watch-before-arming.log" 2>&1 &&
+    grep -q '| idle ' "$out/watch-before-arming.log" && ! grep -q 'waiting for' "$out/watch-before-arming.log"
+}
+wait_until 60 "the controller takes a state" took_state
 armctl --config "$cfg" bridge arm > "$out/arm.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm.log")"
 wait_bridge armed 60
 armctl --config "$cfg" watch --count 1 > "$out/watch-armed.log" 2>&1
