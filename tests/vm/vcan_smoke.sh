@@ -41,7 +41,8 @@ lcm_event() {  # lcm_event NUMBER UTIME CHANNEL DATA
 cat > "$work/guest.sh" <<'GUEST'
 #!/bin/sh
 set -eu
-fail() { echo "guest: FAIL: $*"; exit 1; }
+out=/out
+. /usr/local/lib/lcm-arm/guest_helpers.sh  # log, fail, wait_until (no sleeps: deadlines on /proc/uptime)
 
 echo "== vcan0"
 ip -d link show vcan0
@@ -52,18 +53,14 @@ echo "== candump / cansend"
 candump -L vcan0 > /out/dump.log &
 dump=$!
 # send only once candump's raw socket is bound, else the first frames are lost
-i=0
-until grep -q 'vcan0 .* raw' /proc/net/can/rcvlist_all 2>/dev/null; do
-  i=$((i + 1)); [ $i -le 100 ] || fail "candump never bound to vcan0"; sleep 0.05
-done
+candump_bound() { grep -q 'vcan0 .* raw' /proc/net/can/rcvlist_all 2>/dev/null; }
+wait_until 10 "candump binds to vcan0" candump_bound
 cansend vcan0 06E#0000C03F          # 1.5f, little-endian
 cansend vcan0 063#R                 # remote request
 cansend vcan0 1F334455#1122334455667788  # extended id
 cansend vcan0 123##1DEADBEEF        # CAN FD, flags 1 (bit rate switch)
-i=0
-until [ "$(wc -l < /out/dump.log)" -ge 4 ]; do
-  i=$((i + 1)); [ $i -le 100 ] || break; sleep 0.05
-done
+dumped() { [ "$(wc -l < /out/dump.log)" -ge "$1" ]; }  # candump flushes each frame
+wait_until 10 "candump writes the 4 frames (dump.log)" dumped 4
 kill "$dump"
 wait "$dump" || true
 cat /out/dump.log
@@ -79,27 +76,25 @@ head -n 2 /out/lcm-gen-help.txt
 
 echo "== LCM UDP multicast on loopback"
 ip route show 224.0.0.0/4
-lcm_round() {  # lcm-logger records while lcm-logplayer publishes; true if it recorded all 3 messages
-  rm -f /out/lcm.log
-  lcm-logger -f /out/lcm.log > /out/lcm-logger.txt 2>&1 &
-  logger=$!
-  # wait until it has its file and has joined 239.255.76.67, LCM's default group (434CFFEF in /proc/net/igmp)
-  i=0
-  until [ -e /out/lcm.log ] && grep -q 434CFFEF /proc/net/igmp; do
-    i=$((i + 1)); [ $i -le 100 ] || fail "lcm-logger did not start: $(cat /out/lcm-logger.txt)"; sleep 0.05
-  done
-  sleep 0.2
-  lcm-logplayer -s 10 /data/smoke.lcmlog
-  sleep 0.2
-  kill -INT "$logger"  # it flushes its file when it exits
-  wait "$logger" || true
-  [ "$(grep -ao 'hello-[0-9]' /out/lcm.log | sort -u | wc -l)" -ge 3 ]
+# It flushes its file after writing an event received more than --flush-interval after the last flush. Played at
+# normal speed (-s 1), the 3 events are sent at least 10 ms apart (their log times), and LCM stamps each with its
+# arrival time (SO_TIMESTAMP): with a 1 ms interval each is flushed once written, and the file shows all 3.
+lcm-logger --flush-interval=1 -f /out/lcm.log > /out/lcm-logger.log 2>&1 &
+logger=$!
+# It records every message once it has subscribed. It opens its file, joins 239.255.76.67 (LCM's default
+# group, 434CFFEF in /proc/net/igmp), subscribes and only then enters its main loop, where its main thread
+# waits in poll(2): syscall 7 in /proc/PID/syscall (x86-64). LCM's self-test before that waits in pselect6, 270.
+logger_subscribed() {
+  kill -0 "$logger" 2>/dev/null || fail "lcm-logger exited: $(cat /out/lcm-logger.log)"
+  [ -e /out/lcm.log ] && grep -q 434CFFEF /proc/net/igmp && [ "$(cut -d' ' -f1 "/proc/$logger/syscall")" = 7 ]
 }
-try=1
-until lcm_round; do
-  try=$((try + 1)); [ $try -le 3 ] || fail "lcm-logger did not record the 3 messages lcm-logplayer published"
-done
-echo "lcm-logger recorded the 3 messages lcm-logplayer published (round $try)"
+wait_until 20 "lcm-logger subscribes (lcm-logger.log)" logger_subscribed
+lcm-logplayer -s 1 /data/smoke.lcmlog
+recorded() { [ "$(grep -ao 'hello-[0-9]' /out/lcm.log | sort -u | wc -l)" -ge 3 ]; }
+wait_until 20 "lcm-logger records the 3 messages lcm-logplayer published" recorded
+kill -INT "$logger"
+wait "$logger" || true
+echo "lcm-logger recorded the 3 messages lcm-logplayer published"
 
 echo "== tools/vcan.sh"
 /opt/vcan.sh up vcan1
@@ -116,6 +111,7 @@ rc=0
 "$run_in_vm" --timeout 150 \
   --bin "$(command -v lcm-gen)" --bin "$(command -v lcm-logger)" --bin "$(command -v lcm-logplayer)" \
   --file "$work/smoke.lcmlog:/data/smoke.lcmlog" --file "$root/tools/vcan.sh:/opt/vcan.sh" \
+  --file "$here/guest_helpers.sh:/usr/local/lib/lcm-arm/guest_helpers.sh" \
   --out "$out" "$work/guest.sh" || rc=$?
 
 [ "$rc" -ne 124 ] || fail "the VM timed out"
