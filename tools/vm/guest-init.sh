@@ -32,8 +32,7 @@ send_out() {  # write /out as a tar archive onto the virtio disk the host attach
   while read -r m; do
     [ -n "$m" ] && { insmod "$m" || { echo "insmod-failed:$m"; return; }; }
   done </etc/vm/out-modules
-  n=0
-  while [ ! -b /dev/vda ] && [ $n -lt 200 ]; do sleep 0.05; n=$((n + 1)); done
+  # No wait: insmod probes the disk before it returns, and devtmpfs makes /dev/vda before the probe returns.
   [ -b /dev/vda ] || { echo "no-disk"; return; }
   if tar -C /out -cf /dev/vda . && sync; then echo ok; else echo "tar-failed"; fi
 }

@@ -131,6 +131,7 @@ tmp=$(mktemp -d "${TMPDIR:-/tmp}/run-in-vm.XXXXXX")
 echo $$ > "$tmp/pid"
 qemu_pid=""
 tail_pid=""
+timer_pid=""
 # shellcheck disable=SC2317  # cleanup runs from the trap
 cleanup() {
   local rc=$?
@@ -139,10 +140,11 @@ cleanup() {
     kill -KILL "$qemu_pid" 2>/dev/null || true
     wait "$qemu_pid" 2>/dev/null || true
   fi
-  if [ -n "$tail_pid" ]; then
-    kill "$tail_pid" 2>/dev/null || true
-    wait "$tail_pid" 2>/dev/null || true
-  fi
+  for p in "$tail_pid" "$timer_pid"; do
+    [ -n "$p" ] || continue
+    kill "$p" 2>/dev/null || true
+    wait "$p" 2>/dev/null || true
+  done
   rm -rf "$tmp"
   exit "$rc"
 }
@@ -324,18 +326,23 @@ if [ "$quiet" = 0 ]; then
   tail -n +1 -s 0.1 --pid="$qemu_pid" -f "$console" &
   tail_pid=$!
 fi
+# Wait for qemu to end, or for the --timeout: whichever comes first (the timer is a sleep that ends then).
+sleep "$timeout_s" &
+timer_pid=$!
 timed_out=0
-deadline=$((SECONDS + timeout_s))
-while kill -0 "$qemu_pid" 2>/dev/null; do
-  if [ "$SECONDS" -ge "$deadline" ]; then
-    timed_out=1
-    kill -KILL "$qemu_pid" 2>/dev/null || true
-    break
-  fi
-  sleep 0.1
-done
 qemu_rc=0
-wait "$qemu_pid" 2>/dev/null || qemu_rc=$?
+ended=""
+wait -n -p ended "$qemu_pid" "$timer_pid" || qemu_rc=$?
+if [ "$ended" = "$qemu_pid" ]; then
+  kill "$timer_pid" 2>/dev/null || true
+  wait "$timer_pid" 2>/dev/null || true
+else
+  timed_out=1
+  qemu_rc=0
+  kill -KILL "$qemu_pid" 2>/dev/null || true
+  wait "$qemu_pid" 2>/dev/null || qemu_rc=$?
+fi
+timer_pid=""
 qemu_pid=""
 end_ns=$(date +%s%N)
 if [ -n "$tail_pid" ]; then
