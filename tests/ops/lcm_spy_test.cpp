@@ -137,7 +137,8 @@ TEST(LcmSpyLauncher, NamesTheMissingPackage) {
 // publishes on its own here: every one of our channels is live.
 class LiveArm {
  public:
-  explicit LiveArm(int port) : system_("lcm_spy_live", port) {
+  explicit LiveArm(int port) : system_("lcm_spy_live", port) {}
+  void start() {
     system_.startPlant(true);
     system_.startController();
   }
@@ -177,10 +178,14 @@ TEST(LcmSpy, ShowsEveryLiveChannelWithItsDecodedType) {
                       "90", c.state, c.command, c.controller_status, c.plant_status, c.pose_target, c.joint_target,
                       c.bridge_status, c.bridge_command},
                      arm.system().dir() + "/spy-probe.log");
-  // Once lcm-spy listens, one message on each of the other channels is enough (the arm's own are live).
+  // Once lcm-spy listens, one message on each of the other channels is enough. They go first, while the
+  // network is quiet: the lockstep arm, started after them, sends as fast as it can and may fill the socket
+  // buffer of a JVM that takes its messages in more slowly, and then the kernel drops what comes. The arm's
+  // own channels keep coming, so a drop among them does not matter.
   ASSERT_TRUE(waitForLogText(probe, arm.system().dir() + "/spy-probe.log", "listening", std::chrono::seconds(90)))
       << probe.log();
   arm.publishTheOthers();
+  arm.start();
   const std::optional<int> status = probe.wait(std::chrono::seconds(120));
   ASSERT_TRUE(status.has_value()) << probe.log();
   EXPECT_EQ(*status, 0) << probe.log() << arm.system().diagnostics();
@@ -192,7 +197,12 @@ TEST(LcmSpy, ShowsEveryLiveChannelWithItsDecodedType) {
            {c.bridge_status, "arm.bridge_status_t"}, {c.bridge_command, "arm.bridge_command_t"}}) {
     EXPECT_NE(seen.find(channel + " " + type + " "), std::string::npos) << channel << "\n" << seen;
   }
-  EXPECT_EQ(seen.find(" ?? "), std::string::npos) << seen;
+  // Every channel is decoded, but LCM's own: each process started after lcm-spy sends LCM_SELF_TEST.
+  std::istringstream lines(seen);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("LCM_SELF_TEST ", 0) == 0) continue;
+    EXPECT_EQ(line.find(" ?? "), std::string::npos) << seen;
+  }
 }
 
 TEST(LcmSpyLauncher, StartsLcmSpyAndStaysUpWhileTheArmRuns) {
