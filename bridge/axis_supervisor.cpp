@@ -35,11 +35,15 @@ void AxisSupervisor::setErrors(AxisStatus& axis, uint32_t errors) {
   axis.error_text = protocol_.describeErrors(errors);
 }
 
-bool AxisSupervisor::onFeedback(const can::DriveFeedback& feedback, int64_t now_ns) {
-  AxisStatus* axis = nullptr;
-  for (AxisStatus& a : axes_) {
-    if (a.mapping.node_id == feedback.node_id) axis = &a;
+const AxisStatus* AxisSupervisor::find(uint8_t node_id) const {
+  for (const AxisStatus& a : axes_) {
+    if (a.mapping.node_id == node_id) return &a;
   }
+  return nullptr;
+}
+
+bool AxisSupervisor::onFeedback(const can::DriveFeedback& feedback, int64_t now_ns) {
+  auto* axis = const_cast<AxisStatus*>(find(feedback.node_id));  // the one lookup; this member may change it
   if (axis == nullptr) return false;
   switch (feedback.kind) {
     case can::DriveFeedback::Kind::Status:

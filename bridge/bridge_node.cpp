@@ -319,9 +319,7 @@ void BridgeNode::onFrame(const can::CanFrame& frame, int64_t now_ns) {
   const can::DecodeResult result = protocol_->decode(frame, feedback);
   if (result == can::DecodeResult::NotOurs) return;
   if (result == can::DecodeResult::Malformed) {
-    bool ours = false;
-    for (int i = 0; i < kNumJoints; ++i) ours = ours || axes_.axis(i).mapping.node_id == feedback.node_id;
-    if (!ours) return;
+    if (axes_.find(feedback.node_id) == nullptr) return;
     ++can_counters_.malformed_frames;
     int64_t suppressed = 0;
     if (log_limiter_.allow(now_ns, suppressed)) {
