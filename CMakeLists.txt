@@ -18,8 +18,8 @@ if(ARM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "ARM_FUZZ=ON needs clang: cmake -DCMAKE_CXX_COMPILER=clang++ (tools/fuzz.sh does it)")
   endif()
-  # coverage for libFuzzer in every library; the fuzz targets add -fsanitize=fuzzer (the driver) when linking
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # libFuzzer's coverage hooks go into what the fuzz targets run (see the end of this file), not into the tests
+  # that share this build (tools/sanitize.sh): they slow every compile, and the tests gain nothing from them.
   set(ARM_SANITIZE ON)
 endif()
 if(ARM_SANITIZE)
@@ -55,6 +55,14 @@ add_subdirectory(tools)
 if(BUILD_TESTING)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(ARM_FUZZ)
+  # The code the fuzz targets reach; tests/fuzz instruments the targets' own sources. They add -fsanitize=fuzzer
+  # (the driver) when linking.
+  foreach(covered arm_math arm_runtime arm_can arm_bridge_core)
+    target_compile_options(${covered} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
 endif()
 
 # After enable_testing(), so that the benchmarks' ctest smoke run is registered.

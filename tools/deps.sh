@@ -100,7 +100,24 @@ arm_cmake_build() {
 arm_build() {  # arm_build ROOT [TARGET...]: configure and build into ROOT/build
   local root=$1
   shift
-  arm_cmake_build "$root/build" "build/" -S "$root" -DCMAKE_BUILD_TYPE=RelWithDebInfo -- "$@"
+  # -g1: line tables, enough for backtraces and perf; full -g costs a third of the build's time.
+  arm_cmake_build "$root/build" "build/" -S "$root" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -- "$@"
+}
+
+# arm_sanitizer_build ROOT [TARGET...]: the one ASan+UBSan build, ROOT/build-asan, that tools/sanitize.sh runs the
+# tests from and tools/fuzz.sh fuzzes with. clang compiles it in half GCC's time; ARM_FUZZ=ON adds libFuzzer's
+# coverage hooks (inert without the fuzzer) and the fuzz_<target> binaries. -O1 -g1, as OSS-Fuzz builds.
+arm_sanitizer_build() {
+  local root=$1
+  shift
+  # A build-asan/ configured with another compiler (GCC, before) cannot switch in place.
+  local cache="$root/build-asan/CMakeCache.txt"
+  if [ -f "$cache" ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang' "$cache"; then
+    rm -rf "$cache" "$root/build-asan/CMakeFiles"
+  fi
+  arm_cmake_build "$root/build-asan" "build-asan/" -S "$root" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_CXX_FLAGS="-O1 -g1" -DARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -- "$@"
 }
 
 if [ "${BASH_SOURCE[0]}" = "$0" ]; then

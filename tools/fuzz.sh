@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (tests/fuzz: one per LCM type, one for the bridge's CAN receive path) with clang,
-# ASan and UBSan into build-fuzz/, and runs each for ARM_FUZZ_SECONDS (default 60) s, ARM_FUZZ_JOBS (default 2)
-# at a time, starting from the committed corpus tests/fuzz/corpus/<target>/ (never written to: what a run finds
-# goes to build-fuzz/fuzz-run/<target>/corpus). Exits non-zero on any crash, leak, timeout or failed
-# invariant, and prints the input that caused it; rerun it with build-fuzz/tests/fuzz/fuzz_<target> INPUT.
+# ASan and UBSan into build-asan/ (the build tools/sanitize.sh tests: after it, nothing is left to build), and
+# runs each for ARM_FUZZ_SECONDS (default 60) s, ARM_FUZZ_JOBS (default 2) at a time, starting from the
+# committed corpus tests/fuzz/corpus/<target>/ (never written to: what a run finds goes to
+# build-asan/fuzz-run/<target>/corpus). Exits non-zero on any crash, leak, timeout or failed invariant, and
+# prints the input that caused it; rerun it with build-asan/tests/fuzz/fuzz_<target> INPUT.
 #   tools/fuzz.sh [TARGET...]     e.g. tools/fuzz.sh bridge_can lcm_joint_state_t
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -13,10 +14,9 @@ arm_install_deps
 
 seconds=${ARM_FUZZ_SECONDS:-60}
 jobs=${ARM_FUZZ_JOBS:-2}
-build="$root/build-fuzz"
+build="$root/build-asan"
 corpus="$root/tests/fuzz/corpus"
-arm_cmake_build "$build" "build-fuzz/" -S "$root" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DARM_FUZZ=ON -- fuzz_targets
+arm_sanitizer_build "$root" fuzz_targets
 
 if [ $# -gt 0 ]; then
   targets=("$@")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds the whole suite with AddressSanitizer and UndefinedBehaviorSanitizer (-fno-sanitize-recover=all) into
-# build-asan/ and runs every test but the VM ones (they copy the binaries into a VM without the sanitizer
-# runtimes' environment) and the allocation-counting and benchmark ones: the first report of either sanitizer stops the process and fails its test.
+# Builds the whole suite with clang's AddressSanitizer and UndefinedBehaviorSanitizer (-fno-sanitize-recover=all)
+# into build-asan/ (the build tools/fuzz.sh fuzzes with) and runs every test but the VM ones (they copy the
+# binaries into a VM without the sanitizer runtimes' environment) and the allocation-counting and benchmark
+# ones: the first report of either sanitizer stops the process and fails its test.
 # Extra arguments go to ctest, e.g. tools/sanitize.sh -R bridge.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -10,9 +11,7 @@ source "$root/tools/deps.sh"
 arm_install_deps
 
 build="$root/build-asan"
-# -O1 without debug info: the sanitizers need no more, and the build is most of this script's time.
-arm_cmake_build "$build" "build-asan/" -S "$root" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DARM_SANITIZE=ON \
-  -DBUILD_BENCHMARKS=OFF
+arm_sanitizer_build "$root"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 cd "$build"

@@ -5,9 +5,9 @@ embedded NUL), plus CAN scripts for the bridge target. Deterministic; rerun afte
 
     tests/fuzz/make_seeds.py build/lcmtypes/arm_lcmtypes/python
 
-tools/fuzz.sh never writes here: what a run finds stays in build-fuzz/fuzz-run/<target>/corpus. To keep the
-inputs that add coverage, minimised: build-fuzz/tests/fuzz/fuzz_<target> -merge=1 tests/fuzz/corpus/<target>
-build-fuzz/fuzz-run/<target>/corpus. A crash input that was fixed goes in too, as a regression test.
+tools/fuzz.sh never writes here: what a run finds stays in build-asan/fuzz-run/<target>/corpus. To keep the
+inputs that add coverage, minimised: build-asan/tests/fuzz/fuzz_<target> -merge=1 tests/fuzz/corpus/<target>
+build-asan/fuzz-run/<target>/corpus. A crash input that was fixed goes in too, as a regression test.
 """
 import math
 import os

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/process_cli.hpp"
+#include "arm_runtime/common_options.hpp"
 
 namespace arm::armctl {
 

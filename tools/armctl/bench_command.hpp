@@ -1,6 +1,8 @@
 #pragma once
 // armctl bench: the loop's latency against the raw LCM floor, measured in one run on one machine; and the
 // hidden `armctl lcm-echo` that the baseline uses as its second process.
+#include <CLI/CLI.hpp>
+
 #include <optional>
 #include <string>
 

@@ -2,6 +2,7 @@
 #include "armctl.hpp"
 #include "bench_command.hpp"
 #include "arm_runtime/logging.hpp"
+#include "arm_runtime/process_cli.hpp"
 
 namespace {
 

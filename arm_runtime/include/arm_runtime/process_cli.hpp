@@ -6,30 +6,12 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
-#include <optional>
-#include <string>
-#include <vector>
 
-#include "arm_runtime/config.hpp"
+#include "arm_runtime/common_options.hpp"
 
 namespace arm {
 
-inline constexpr int kExitUsage = 2;
-
-struct CommonOptions {
-  std::string config_path;
-  std::vector<std::string> overrides;
-  std::optional<std::string> lcm_url;
-  std::optional<std::string> channel_prefix;
-  std::string log_level = "info";
-  bool realtime = false;
-  std::optional<int> rt_priority;
-  std::optional<int> cpu;
-};
-
 void addCommonOptions(CLI::App& app, CommonOptions& options);
-// The config file (or the built-in defaults, which config/arm.toml repeats), then --set, then flags.
-SystemConfig resolveConfig(const CommonOptions& options);
 
 // Parses the command line and runs `body`, mapping usage and config errors to exit status 2 and
 // a refused --realtime to 2 as well, and any other escaping error to 1, each with a one-line message.
