@@ -1,14 +1,10 @@
 #include "axis_supervisor.hpp"
 
-#include <cmath>
 #include <utility>
 
+#include "arm_runtime/clock.hpp"
+
 namespace arm {
-namespace {
-
-int64_t msToNs(double ms) { return static_cast<int64_t>(std::llround(ms * 1e6)); }
-
-}  // namespace
 
 AxisSupervisor::AxisSupervisor(const BridgeConfig& bridge, const CanConfig& can_config, const can::MotorProtocol& protocol)
     : protocol_(protocol),

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "arm_can/can_errors.hpp"
+#include "arm_runtime/clock.hpp"
 #include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/periodic_timer.hpp"
@@ -18,8 +19,6 @@ constexpr int64_t kRearmInterval_ns = 200'000'000;  // arming requests are repea
 constexpr int64_t kLogInterval_ns = 1'000'000'000;
 constexpr int64_t kLoadWindow_ns = 1'000'000'000;
 constexpr int kMaxFramesPerWake = 256;
-
-int64_t msToNs(double ms) { return static_cast<int64_t>(std::llround(ms * 1e6)); }
 
 CommandGateConfig gateConfig(const SystemConfig& config) {
   CommandGateConfig gate;

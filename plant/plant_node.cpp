@@ -4,14 +4,13 @@
 
 #include <cmath>
 
+#include "arm_runtime/clock.hpp"
 #include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/periodic_timer.hpp"
 
 namespace arm {
 namespace {
-
-int64_t msToNs(double ms) { return static_cast<int64_t>(std::llround(ms * 1e6)); }
 
 CommandGateConfig gateConfig(const SystemConfig& config) {
   CommandGateConfig gate;

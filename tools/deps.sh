@@ -102,7 +102,7 @@ arm_build() {  # arm_build ROOT [TARGET...]: configure and build into ROOT/build
   shift
   # -g1: line tables, enough for backtraces and perf; full -g costs a third of the build's time.
   arm_cmake_build "$root/build" "build/" -S "$root" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -- "$@"
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_UNITY_BUILD=ON -- "$@"
 }
 
 # arm_sanitizer_build ROOT [TARGET...]: the one ASan+UBSan build, ROOT/build-asan, that tools/sanitize.sh runs the
@@ -117,7 +117,7 @@ arm_sanitizer_build() {
     rm -rf "$cache" "$root/build-asan/CMakeFiles"
   fi
   arm_cmake_build "$root/build-asan" "build-asan/" -S "$root" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_CXX_FLAGS="-O1 -g1" -DARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -- "$@"
+    -DCMAKE_CXX_FLAGS="-O1 -g1" -DARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -DCMAKE_UNITY_BUILD=ON -- "$@"
 }
 
 if [ "${BASH_SOURCE[0]}" = "$0" ]; then

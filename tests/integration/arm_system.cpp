@@ -98,6 +98,13 @@ bool ArmSystem::targetSettled(int64_t id) const {
   return (s.target_utime == id && s.mode == "holding") || s.last_rejected_utime == id;
 }
 
+bool ArmSystem::reachedJointTarget(const std::vector<double>& q) {
+  const int64_t id = sendJointTarget(q);
+  if (!waitFor([&] { return targetSettled(id); })) return false;
+  const auto& s = listener_->status();
+  return s.mode == "holding" && s.target_utime == id;
+}
+
 void ArmSystem::publishRaw(const std::string& channel, const std::vector<uint8_t>& bytes) {
   bus_->publish(channel, bytes.data(), bytes.size());
 }

@@ -57,6 +57,8 @@ class ArmSystem {
   int64_t sendPoseTarget(double x, double y, double alpha, int8_t elbow = 0);
   int64_t sendJointTarget(const std::vector<double>& q);
   bool targetSettled(int64_t id) const;  // holding it, or rejected it
+  // Sends a joint target and waits until the controller holds it: false if it was rejected or never settled.
+  bool reachedJointTarget(const std::vector<double>& q);
   void publishRaw(const std::string& channel, const std::vector<uint8_t>& bytes);
 
   const ArmListener& listener() const { return *listener_; }

@@ -21,13 +21,6 @@ using namespace std::chrono_literals;
 const std::vector<double> kFarTarget{0.6, 0.9, -0.7};
 const std::vector<double> kNewTarget{0.2, -0.4, 0.3};
 
-bool reachedJointTarget(ArmSystem& arm, const std::vector<double>& q) {
-  const int64_t id = arm.sendJointTarget(q);
-  if (!arm.waitFor([&] { return arm.targetSettled(id); })) return false;
-  const auto& s = arm.listener().status();
-  return s.mode == "holding" && s.target_utime == id;
-}
-
 TEST(FaultInjection, ControllerKilledMidMoveRestartsIdleAndTheArmMovesAgain) {
   ArmSystem arm("kill-restart", 7840);
   arm.startPlant(/*lockstep=*/true);  // the plant freezes while no controller answers: nothing moves unseen
@@ -44,7 +37,7 @@ TEST(FaultInjection, ControllerKilledMidMoveRestartsIdleAndTheArmMovesAgain) {
   })) << arm.diagnostics();
   EXPECT_NE(arm.listener().status().target_utime, old_target) << "the killed controller's target is gone";
   EXPECT_EQ(arm.listener().plantStatus().command_conflicts, 0) << "a restart is one controller, not two";
-  EXPECT_TRUE(reachedJointTarget(arm, kNewTarget)) << arm.diagnostics();
+  EXPECT_TRUE(arm.reachedJointTarget(kNewTarget)) << arm.diagnostics();
 }
 
 TEST(FaultInjection, StoppedPlantMakesTheControllerFaultStaleAndResumeItsMove) {
@@ -86,7 +79,7 @@ TEST(FaultInjection, TwoControllersMakeThePlantBrakeUntilBothStop) {
   ASSERT_TRUE(arm.waitFor([&] { return arm.listener().plantStatus().command_link == "waiting"; })) << arm.diagnostics();
   EXPECT_EQ(arm.listener().plantStatus().command_conflicts, 1);
   arm.startController();
-  EXPECT_TRUE(reachedJointTarget(arm, kNewTarget)) << arm.diagnostics();
+  EXPECT_TRUE(arm.reachedJointTarget(kNewTarget)) << arm.diagnostics();
   EXPECT_TRUE(arm.plant().running());
 }
 

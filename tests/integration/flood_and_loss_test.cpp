@@ -28,12 +28,6 @@ using namespace std::chrono_literals;
 
 const std::vector<double> kTarget{0.6, 0.9, -0.7};
 
-bool reachedJointTarget(ArmSystem& arm, const std::vector<double>& q) {
-  const int64_t id = arm.sendJointTarget(q);
-  if (!arm.waitFor([&] { return arm.targetSettled(id); })) return false;
-  return arm.listener().status().mode == "holding" && arm.listener().status().target_utime == id;
-}
-
 // Publishes hostile bytes on every channel from a thread of its own, as fast as it can, with its own LCM.
 class GarbageFlood {
  public:
@@ -175,7 +169,7 @@ TEST(FaultInjection, TenPercentLossShowsAsSeqGapsInFreeRunningAndTheTargetIsReac
   // Real time: a lost state or command is gone for good, a gap in the seq.
   arm.startPlant(/*lockstep=*/false, ArmSystem::patientPeers());
   arm.startController(ArmSystem::patientPeers());
-  ASSERT_TRUE(reachedJointTarget(arm, kTarget)) << arm.diagnostics() << "--- proxy ---\n" << proxy->log();
+  ASSERT_TRUE(arm.reachedJointTarget(kTarget)) << arm.diagnostics() << "--- proxy ---\n" << proxy->log();
   ASSERT_TRUE(arm.waitFor([&] { return arm.listener().status().states_received > 3000; }));
   const arm::controller_status_t controller = arm.listener().status();
   ASSERT_TRUE(arm.waitFor([&] { return arm.listener().plantStatus().commands_received > 3000; }));

@@ -12,7 +12,7 @@
 namespace arm {
 namespace {
 
-constexpr double kTol = 1e-12;
+constexpr double kJointTol = 1e-12;
 
 TEST(JointControl, DefaultsAreTheLectures) {
   const JointControlConfig c;
@@ -27,9 +27,9 @@ TEST(JointControl, VelocityReferenceIsSaturatedProportional) {
   EXPECT_EQ(control.velocityReference({0.5, -0.3, 0.2}, JointVector::Zero()), JointVector(2.0, -2.0, 2.0));
   // Small errors: 50 * (0.01, -0.02, 0.03) = (0.5, -1, 1.5).
   const JointVector w = control.velocityReference({1.01, 0.98, -0.47}, {1.0, 1.0, -0.5});
-  EXPECT_NEAR(w[0], 0.5, kTol);
-  EXPECT_NEAR(w[1], -1.0, kTol);
-  EXPECT_NEAR(w[2], 1.5, kTol);
+  EXPECT_NEAR(w[0], 0.5, kJointTol);
+  EXPECT_NEAR(w[1], -1.0, kJointTol);
+  EXPECT_NEAR(w[2], 1.5, kJointTol);
   // No error, no motion.
   EXPECT_EQ(control.velocityReference({0.3, 0.3, 0.3}, {0.3, 0.3, 0.3}), JointVector::Zero());
 }
@@ -41,9 +41,9 @@ TEST(JointControl, VelocityReferencePerJointGainsAndLimits) {
   const JointControl control{config};
   // kp e = (10 * 0.5, 20 * -0.5, 30 * 0.1) = (5, -10, 3) -> (0.1, -1, 3).
   const JointVector w = control.velocityReference({0.5, -0.5, 0.1}, JointVector::Zero());
-  EXPECT_NEAR(w[0], 0.1, kTol);
-  EXPECT_NEAR(w[1], -1.0, kTol);
-  EXPECT_NEAR(w[2], 3.0, kTol);
+  EXPECT_NEAR(w[0], 0.1, kJointTol);
+  EXPECT_NEAR(w[1], -1.0, kJointTol);
+  EXPECT_NEAR(w[2], 3.0, kJointTol);
 }
 
 TEST(JointControl, UpdateGivesTheCascadeTorque) {
@@ -54,15 +54,15 @@ TEST(JointControl, UpdateGivesTheCascadeTorque) {
   // w_ref = 50 * q_ref = (0.05, -0.1, 0.15); e = w_ref - w = (0.04, -0.1, 0.2);
   // T = kp e = (400 * 0.04, 300 * -0.1, 10 * 0.2) = (16, -30 -> -20, 2) with dt = 0.
   const JointVector t0 = control.update(q_ref, q, w, 0.0);
-  EXPECT_NEAR(t0[0], 16.0, kTol);
+  EXPECT_NEAR(t0[0], 16.0, kJointTol);
   EXPECT_EQ(t0[1], -20.0);
-  EXPECT_NEAR(t0[2], 2.0, kTol);
+  EXPECT_NEAR(t0[2], 2.0, kJointTol);
   // With dt = 1 ms the integral adds ki e dt = (100 * 0.04e-3, -, 4 * 0.2e-3) = (0.004, -, 0.0008);
   // joint 2 stays saturated and does not integrate (anti-windup).
   const JointVector t1 = control.update(q_ref, q, w, 0.001);
-  EXPECT_NEAR(t1[0], 16.004, kTol);
+  EXPECT_NEAR(t1[0], 16.004, kJointTol);
   EXPECT_EQ(t1[1], -20.0);
-  EXPECT_NEAR(t1[2], 2.0008, kTol);
+  EXPECT_NEAR(t1[2], 2.0008, kJointTol);
   EXPECT_NEAR(control.velocityPi().integral()[0], 0.04e-3, 1e-18);
   EXPECT_EQ(control.velocityPi().integral()[1], 0.0);
   EXPECT_NEAR(control.velocityPi().integral()[2], 0.2e-3, 1e-18);

@@ -12,7 +12,7 @@
 namespace arm {
 namespace {
 
-constexpr double kTol = 1e-15;
+constexpr double kFrameTol = 1e-15;
 
 TEST(Rototranslation, DefaultIsIdentity) {
   const Rototranslation2d t;
@@ -28,11 +28,11 @@ TEST(Rototranslation, MatrixLayoutIsExactlyTheLectures) {
   const Eigen::Matrix3d& m = t.matrix();
   const double c = std::sqrt(3.0) / 2.0;
   const double s = 0.5;
-  EXPECT_NEAR(m(0, 0), c, kTol);
-  EXPECT_NEAR(m(0, 1), -s, kTol);  // the minus sits in the first row
+  EXPECT_NEAR(m(0, 0), c, kFrameTol);
+  EXPECT_NEAR(m(0, 1), -s, kFrameTol);  // the minus sits in the first row
   EXPECT_EQ(m(0, 2), 1.5);
-  EXPECT_NEAR(m(1, 0), s, kTol);
-  EXPECT_NEAR(m(1, 1), c, kTol);
+  EXPECT_NEAR(m(1, 0), s, kFrameTol);
+  EXPECT_NEAR(m(1, 1), c, kFrameTol);
   EXPECT_EQ(m(1, 2), -2.0);
   EXPECT_EQ(m(2, 0), 0.0);
   EXPECT_EQ(m(2, 1), 0.0);
@@ -42,8 +42,8 @@ TEST(Rototranslation, MatrixLayoutIsExactlyTheLectures) {
 TEST(Rototranslation, OriginAndAngle) {
   const auto t = Rototranslation2d::make(2.5, 0.25, -0.125);
   EXPECT_EQ(t.origin(), Eigen::Vector2d(0.25, -0.125));
-  EXPECT_NEAR(t.angle(), 2.5, kTol);
-  EXPECT_NEAR(Rototranslation2d::make(-3.0, 0.0, 0.0).angle(), -3.0, kTol);
+  EXPECT_NEAR(t.angle(), 2.5, kFrameTol);
+  EXPECT_NEAR(Rototranslation2d::make(-3.0, 0.0, 0.0).angle(), -3.0, kFrameTol);
   // The angle is reported in (-pi, pi]: 4 rad comes back as 4 - 2 pi.
   EXPECT_NEAR(Rototranslation2d::make(4.0, 0.0, 0.0).angle(), 4.0 - 2.0 * kPi, 1e-14);
 }
@@ -53,12 +53,12 @@ TEST(Rototranslation, ApplyToPointsHandWorked) {
   const auto t = Rototranslation2d::make(kPi / 2.0, 1.0, 2.0);
   // (1, 0) -> rotated (0, 1) -> (1, 3).
   const Eigen::Vector2d a = t.apply({1.0, 0.0});
-  EXPECT_NEAR(a.x(), 1.0, kTol);
-  EXPECT_NEAR(a.y(), 3.0, kTol);
+  EXPECT_NEAR(a.x(), 1.0, kFrameTol);
+  EXPECT_NEAR(a.y(), 3.0, kFrameTol);
   // (0, 1) -> rotated (-1, 0) -> (0, 2).
   const Eigen::Vector2d b = t.apply({0.0, 1.0});
-  EXPECT_NEAR(b.x(), 0.0, kTol);
-  EXPECT_NEAR(b.y(), 2.0, kTol);
+  EXPECT_NEAR(b.x(), 0.0, kFrameTol);
+  EXPECT_NEAR(b.y(), 2.0, kFrameTol);
   // The frame's own origin lands on (X0, Y0).
   EXPECT_EQ(t.apply({0.0, 0.0}), Eigen::Vector2d(1.0, 2.0));
 
@@ -66,8 +66,8 @@ TEST(Rototranslation, ApplyToPointsHandWorked) {
   //   x = 0.1 + c*0.2 - s*0.1 = 0.1 + 0.17320508075688773 - 0.05 = 0.22320508075688773
   //   y = 0.2 + s*0.2 + c*0.1 = 0.2 + 0.1 + 0.08660254037844387 = 0.38660254037844387
   const Eigen::Vector2d p = Rototranslation2d::make(kPi / 6.0, 0.1, 0.2).apply({0.2, 0.1});
-  EXPECT_NEAR(p.x(), 0.22320508075688773, kTol);
-  EXPECT_NEAR(p.y(), 0.38660254037844387, kTol);
+  EXPECT_NEAR(p.x(), 0.22320508075688773, kFrameTol);
+  EXPECT_NEAR(p.y(), 0.38660254037844387, kFrameTol);
 }
 
 TEST(Rototranslation, CompositionHandWorked) {
@@ -76,21 +76,21 @@ TEST(Rototranslation, CompositionHandWorked) {
   const auto child = Rototranslation2d::make(0.0, 0.2, 0.0);
   const auto pc = parent * child;
   // The child's origin, (0.2, 0) in the parent frame, becomes (1, 0.2) in the base frame.
-  EXPECT_NEAR(pc.origin().x(), 1.0, kTol);
-  EXPECT_NEAR(pc.origin().y(), 0.2, kTol);
-  EXPECT_NEAR(pc.angle(), kPi / 2.0, kTol);
+  EXPECT_NEAR(pc.origin().x(), 1.0, kFrameTol);
+  EXPECT_NEAR(pc.origin().y(), 0.2, kFrameTol);
+  EXPECT_NEAR(pc.angle(), kPi / 2.0, kFrameTol);
   // The other order is a different transform: translate first in the base frame, then rotate.
   const auto cp = child * parent;
-  EXPECT_NEAR(cp.origin().x(), 1.2, kTol);
-  EXPECT_NEAR(cp.origin().y(), 0.0, kTol);
+  EXPECT_NEAR(cp.origin().x(), 1.2, kFrameTol);
+  EXPECT_NEAR(cp.origin().y(), 0.0, kFrameTol);
 
   // Angles add under composition, translations go through the parent's rotation.
   const auto a = Rototranslation2d::make(0.3, 0.1, -0.2);
   const auto b = Rototranslation2d::make(0.5, 0.4, 0.0);
   const auto ab = a * b;
-  EXPECT_NEAR(ab.angle(), 0.8, kTol);
-  EXPECT_NEAR(ab.origin().x(), 0.1 + 0.4 * std::cos(0.3), kTol);
-  EXPECT_NEAR(ab.origin().y(), -0.2 + 0.4 * std::sin(0.3), kTol);
+  EXPECT_NEAR(ab.angle(), 0.8, kFrameTol);
+  EXPECT_NEAR(ab.origin().x(), 0.1 + 0.4 * std::cos(0.3), kFrameTol);
+  EXPECT_NEAR(ab.origin().y(), -0.2 + 0.4 * std::sin(0.3), kFrameTol);
   EXPECT_EQ(ab.matrix()(2, 0), 0.0);
   EXPECT_EQ(ab.matrix()(2, 1), 0.0);
   EXPECT_EQ(ab.matrix()(2, 2), 1.0);

@@ -15,7 +15,7 @@
 namespace arm {
 namespace {
 
-constexpr double kTol = 1e-15;
+constexpr double kSeedTol = 1e-15;
 
 TEST(SeedModel, NameAndLumpedMasses) {
   const SeedModel model{SeedModelConfig{}};
@@ -34,7 +34,7 @@ TEST(SeedModel, ItIsADynamicsModel) {
   const DynamicsModel& model = seed;
   JointState state;
   model.step(state, JointVector::Zero());
-  EXPECT_NEAR(state.velocity_rad_s[0], -0.00981, kTol);
+  EXPECT_NEAR(state.velocity_rad_s[0], -0.00981, kSeedTol);
 }
 
 TEST(SeedModel, FirstStepsFromRestHandComputed) {
@@ -46,7 +46,7 @@ TEST(SeedModel, FirstStepsFromRestHandComputed) {
   //         q1 = 0 + 0.001 * 0 = 0 (the position uses the old velocity).
   model.step(state, no_torque);
   for (int i = 0; i < kNumJoints; ++i) {
-    EXPECT_NEAR(state.velocity_rad_s[i], -0.00981, kTol) << "joint " << i;
+    EXPECT_NEAR(state.velocity_rad_s[i], -0.00981, kSeedTol) << "joint " << i;
     EXPECT_EQ(state.position_rad[i], 0.0) << "joint " << i;
   }
 
@@ -59,9 +59,9 @@ TEST(SeedModel, FirstStepsFromRestHandComputed) {
   //   joint 3: b L / M = 0.8 * 0.02 / 0.5 = 0.032; 0.032 * 0.001 * 0.00981 = 3.1392e-7
   //            w2 = -0.01962 + 3.1392e-7 = -0.01961968608
   model.step(state, no_torque);
-  EXPECT_NEAR(state.velocity_rad_s[0], -0.0196189536, kTol);
-  EXPECT_NEAR(state.velocity_rad_s[1], -0.0196184304, kTol);
-  EXPECT_NEAR(state.velocity_rad_s[2], -0.01961968608, kTol);
+  EXPECT_NEAR(state.velocity_rad_s[0], -0.0196189536, kSeedTol);
+  EXPECT_NEAR(state.velocity_rad_s[1], -0.0196184304, kSeedTol);
+  EXPECT_NEAR(state.velocity_rad_s[2], -0.01961968608, kSeedTol);
   for (int i = 0; i < kNumJoints; ++i) EXPECT_NEAR(state.position_rad[i], -9.81e-6, 1e-20) << "joint " << i;
 
   // Step 3: q3 = q2 + dT w2, e.g. joint 1: -9.81e-6 + 0.001 * (-0.0196189536) = -2.94289536e-5.
@@ -86,15 +86,15 @@ TEST(SeedModel, PositiveTorqueSpeedsTheJointUp) {
   state.position_rad = JointVector::Constant(kPi / 2);
   model.step(state, {0.3, 0.2, 0.01});
   for (int i = 0; i < kNumJoints; ++i) {
-    EXPECT_NEAR(state.velocity_rad_s[i], 0.001, kTol) << "joint " << i;
+    EXPECT_NEAR(state.velocity_rad_s[i], 0.001, kSeedTol) << "joint " << i;
     EXPECT_EQ(state.position_rad[i], kPi / 2) << "joint " << i;
   }
   // The next step moves q up by dT w = 1e-6 and damps w by (b L / M) dT w; gravity still sees the old
   // q = pi/2 (explicit Euler), so it adds nothing:
   //   joint 1: w = 0.001 - 9.81 * 0.001 * cos(pi/2) - 0.10666... * 0.001 * 0.001 = 0.001 - 1.0666...e-7
   model.step(state, JointVector::Zero());
-  EXPECT_NEAR(state.position_rad[0], kPi / 2 + 1e-6, kTol);
-  EXPECT_NEAR(state.velocity_rad_s[0], 0.001 - 0.8 * 0.2 / 1.5 * 1e-6, kTol);
+  EXPECT_NEAR(state.position_rad[0], kPi / 2 + 1e-6, kSeedTol);
+  EXPECT_NEAR(state.velocity_rad_s[0], 0.001 - 0.8 * 0.2 / 1.5 * 1e-6, kSeedTol);
   // Step 3 feels gravity at q = pi/2 + 1e-6: cos = -sin(1e-6) = -1e-6, so + 9.81e-3 * 1e-6 = +9.81e-9.
   const double w2 = state.velocity_rad_s[0];
   model.step(state, JointVector::Zero());
@@ -104,7 +104,7 @@ TEST(SeedModel, PositiveTorqueSpeedsTheJointUp) {
   JointState other;
   other.position_rad = JointVector::Constant(kPi / 2);
   model.step(other, {-0.3, -0.2, -0.01});
-  for (int i = 0; i < kNumJoints; ++i) EXPECT_NEAR(other.velocity_rad_s[i], -0.001, kTol) << "joint " << i;
+  for (int i = 0; i < kNumJoints; ++i) EXPECT_NEAR(other.velocity_rad_s[i], -0.001, kSeedTol) << "joint " << i;
 }
 
 TEST(SeedModel, TorqueBalancingGravityHoldsTheArm) {
@@ -132,9 +132,9 @@ TEST(SeedModel, GravityUsesEachJointsOwnRelativeAngle) {
   JointState state;
   state.position_rad = {kPi / 2, 0.0, kPi / 2};
   model.step(state, {0.3, 0.0, 0.0});
-  EXPECT_NEAR(state.velocity_rad_s[0], 0.001, kTol);     // torque only, cos(pi/2) = 0
-  EXPECT_NEAR(state.velocity_rad_s[1], -0.00981, kTol);  // gravity only, cos(0) = 1
-  EXPECT_NEAR(state.velocity_rad_s[2], 0.0, kTol);       // neither
+  EXPECT_NEAR(state.velocity_rad_s[0], 0.001, kSeedTol);     // torque only, cos(pi/2) = 0
+  EXPECT_NEAR(state.velocity_rad_s[1], -0.00981, kSeedTol);  // gravity only, cos(0) = 1
+  EXPECT_NEAR(state.velocity_rad_s[2], 0.0, kSeedTol);       // neither
 }
 
 TEST(SeedModel, DampingOpposesVelocity) {
@@ -144,11 +144,11 @@ TEST(SeedModel, DampingOpposesVelocity) {
   state.position_rad = JointVector::Constant(kPi / 2);
   state.velocity_rad_s = {1.0, -1.0, 1.0};
   model.step(state, JointVector::Zero());
-  EXPECT_NEAR(state.velocity_rad_s[0], 1.0 - 0.8 * 0.2 / 1.5 * 0.001, kTol);
-  EXPECT_NEAR(state.velocity_rad_s[1], -1.0 + 0.8 * 0.2 / 1.0 * 0.001, kTol);
-  EXPECT_NEAR(state.velocity_rad_s[2], 1.0 - 0.8 * 0.02 / 0.5 * 0.001, kTol);
-  EXPECT_NEAR(state.position_rad[0], kPi / 2 + 0.001, kTol);
-  EXPECT_NEAR(state.position_rad[1], kPi / 2 - 0.001, kTol);
+  EXPECT_NEAR(state.velocity_rad_s[0], 1.0 - 0.8 * 0.2 / 1.5 * 0.001, kSeedTol);
+  EXPECT_NEAR(state.velocity_rad_s[1], -1.0 + 0.8 * 0.2 / 1.0 * 0.001, kSeedTol);
+  EXPECT_NEAR(state.velocity_rad_s[2], 1.0 - 0.8 * 0.02 / 0.5 * 0.001, kSeedTol);
+  EXPECT_NEAR(state.position_rad[0], kPi / 2 + 0.001, kSeedTol);
+  EXPECT_NEAR(state.position_rad[1], kPi / 2 - 0.001, kSeedTol);
 }
 
 TEST(SeedModel, ConfigPeriodAndGravityAreUsed) {
@@ -158,7 +158,7 @@ TEST(SeedModel, ConfigPeriodAndGravityAreUsed) {
   const SeedModel model{config};
   JointState state;
   model.step(state, JointVector::Zero());
-  EXPECT_NEAR(state.velocity_rad_s[0], -0.0162, kTol);
+  EXPECT_NEAR(state.velocity_rad_s[0], -0.0162, kSeedTol);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 namespace arm {
 namespace {
 
-constexpr double kTol = 1e-12;
+constexpr double kProfileTol = 1e-12;
 
 ProfileLimits limits(double v, double a, double d) {
   ProfileLimits l;
@@ -76,19 +76,19 @@ TEST(TrapezoidalProfile, LongMoveCruises) {
   EXPECT_TRUE(p.reachesCruise());
   EXPECT_EQ(p.distance(), 5.0);
   EXPECT_EQ(p.peakVelocity(), 1.0);
-  EXPECT_NEAR(p.duration_s(), 5.0 / 1.0 + 1.0 / (2 * 0.5) + 1.0 / (2 * 0.5), kTol);
+  EXPECT_NEAR(p.duration_s(), 5.0 / 1.0 + 1.0 / (2 * 0.5) + 1.0 / (2 * 0.5), kProfileTol);
   // Hand-worked samples.
   const ProfileSample s1 = p.sample(1.0);  // accelerating: 0.5 a t^2 = 0.25, v = a t = 0.5
-  EXPECT_NEAR(s1.position, 0.25, kTol);
-  EXPECT_NEAR(s1.velocity, 0.5, kTol);
+  EXPECT_NEAR(s1.position, 0.25, kProfileTol);
+  EXPECT_NEAR(s1.velocity, 0.5, kProfileTol);
   EXPECT_EQ(s1.acceleration, 0.5);
   const ProfileSample s2 = p.sample(3.5);  // cruising: 1 + 1.5 = 2.5, the midpoint
-  EXPECT_NEAR(s2.position, 2.5, kTol);
+  EXPECT_NEAR(s2.position, 2.5, kProfileTol);
   EXPECT_EQ(s2.velocity, 1.0);
   EXPECT_EQ(s2.acceleration, 0.0);
   const ProfileSample s3 = p.sample(6.0);  // decelerating, 1 s left: 5 - 0.5 d 1^2 = 4.75, v = 0.5
-  EXPECT_NEAR(s3.position, 4.75, kTol);
-  EXPECT_NEAR(s3.velocity, 0.5, kTol);
+  EXPECT_NEAR(s3.position, 4.75, kProfileTol);
+  EXPECT_NEAR(s3.velocity, 0.5, kProfileTol);
   EXPECT_EQ(s3.acceleration, -0.5);
   // Exactly on the distance at the duration and after it.
   EXPECT_EQ(p.sample(p.duration_s()).position, 5.0);
@@ -105,11 +105,11 @@ TEST(TrapezoidalProfile, AsymmetricLongMove) {
   const ProfileLimits l = limits(1.0, 2.0, 0.5);
   const TrapezoidalProfile p(3.0, l);
   EXPECT_TRUE(p.reachesCruise());
-  EXPECT_NEAR(p.duration_s(), 4.25, kTol);
-  EXPECT_NEAR(p.sample(0.25).position, 0.5 * 2.0 * 0.25 * 0.25, kTol);
-  EXPECT_NEAR(p.sample(0.5).velocity, 1.0, kTol);
-  EXPECT_NEAR(p.sample(2.25).velocity, 1.0, kTol);
-  EXPECT_NEAR(p.sample(3.25).velocity, 0.5, kTol);  // 1 s left at d = 0.5
+  EXPECT_NEAR(p.duration_s(), 4.25, kProfileTol);
+  EXPECT_NEAR(p.sample(0.25).position, 0.5 * 2.0 * 0.25 * 0.25, kProfileTol);
+  EXPECT_NEAR(p.sample(0.5).velocity, 1.0, kProfileTol);
+  EXPECT_NEAR(p.sample(2.25).velocity, 1.0, kProfileTol);
+  EXPECT_NEAR(p.sample(3.25).velocity, 0.5, kProfileTol);  // 1 s left at d = 0.5
   EXPECT_EQ(p.sample(3.25).acceleration, -0.5);
   checkProfileBounds(p, l);
 }
@@ -120,11 +120,11 @@ TEST(TrapezoidalProfile, ShortMoveIsATriangle) {
   const ProfileLimits l;
   const TrapezoidalProfile p(0.5, l);
   EXPECT_FALSE(p.reachesCruise());
-  EXPECT_NEAR(p.peakVelocity(), 0.5, kTol);
+  EXPECT_NEAR(p.peakVelocity(), 0.5, kProfileTol);
   EXPECT_LT(p.peakVelocity(), l.max_velocity);
-  EXPECT_NEAR(p.duration_s(), 2.0, kTol);
-  EXPECT_NEAR(p.sample(1.0).velocity, 0.5, kTol);
-  EXPECT_NEAR(p.sample(1.0).position, 0.25, kTol);
+  EXPECT_NEAR(p.duration_s(), 2.0, kProfileTol);
+  EXPECT_NEAR(p.sample(1.0).velocity, 0.5, kProfileTol);
+  EXPECT_NEAR(p.sample(1.0).position, 0.25, kProfileTol);
   EXPECT_EQ(p.sample(p.duration_s()).position, 0.5);
   checkProfileBounds(p, l);
 }
@@ -136,8 +136,8 @@ TEST(TrapezoidalProfile, AsymmetricTriangle) {
   const ProfileLimits l = limits(10.0, 2.0, 0.5);
   const TrapezoidalProfile p(1.0, l);
   EXPECT_FALSE(p.reachesCruise());
-  EXPECT_NEAR(p.peakVelocity(), std::sqrt(0.8), kTol);
-  EXPECT_NEAR(p.duration_s(), std::sqrt(5.0), kTol);
+  EXPECT_NEAR(p.peakVelocity(), std::sqrt(0.8), kProfileTol);
+  EXPECT_NEAR(p.duration_s(), std::sqrt(5.0), kProfileTol);
   // At the peak, t = peak / a: covered 0.5 a t^2 = peak^2 / (2a) = 0.2 of the 1.
   const double t_peak = std::sqrt(0.8) / 2.0;
   EXPECT_NEAR(p.sample(t_peak).position, 0.2, 1e-9);
@@ -148,8 +148,8 @@ TEST(TrapezoidalProfile, AsymmetricTriangle) {
 TEST(TrapezoidalProfile, ExactlyRampLengthPeaksAtMaxVelocity) {
   // D = 2 with the defaults: both ramps and no cruise; peak is exactly v_max, duration 4 s.
   const TrapezoidalProfile p(2.0, ProfileLimits{});
-  EXPECT_NEAR(p.peakVelocity(), 1.0, kTol);
-  EXPECT_NEAR(p.duration_s(), 4.0, kTol);
+  EXPECT_NEAR(p.peakVelocity(), 1.0, kProfileTol);
+  EXPECT_NEAR(p.duration_s(), 4.0, kProfileTol);
   checkProfileBounds(p, ProfileLimits{});
 }
 

@@ -10,7 +10,7 @@
 namespace arm {
 namespace {
 
-constexpr double kTol = 1e-12;
+constexpr double kPiTol = 1e-12;
 constexpr double kDt = 0.001;
 
 TEST(VelocityPi, DefaultsAreTheLectures) {
@@ -24,15 +24,15 @@ TEST(VelocityPi, PureProportionalWithEmptyIntegralAndZeroDt) {
   VelocityPi pi{VelocityPiConfig{}};
   // kp e = (400 * 0.01, 300 * 0.02, 10 * 0.5) = (4, 6, 5)
   const JointVector t = pi.update({0.01, 0.02, 0.5}, 0.0);
-  EXPECT_NEAR(t[0], 4.0, kTol);
-  EXPECT_NEAR(t[1], 6.0, kTol);
-  EXPECT_NEAR(t[2], 5.0, kTol);
+  EXPECT_NEAR(t[0], 4.0, kPiTol);
+  EXPECT_NEAR(t[1], 6.0, kPiTol);
+  EXPECT_NEAR(t[2], 5.0, kPiTol);
   EXPECT_EQ(pi.integral(), JointVector::Zero());
   // Negative errors, negative torques: (400 * -0.03, 300 * -0.01, 10 * -1) = (-12, -3, -10)
   const JointVector n = pi.update({-0.03, -0.01, -1.0}, 0.0);
-  EXPECT_NEAR(n[0], -12.0, kTol);
-  EXPECT_NEAR(n[1], -3.0, kTol);
-  EXPECT_NEAR(n[2], -10.0, kTol);
+  EXPECT_NEAR(n[0], -12.0, kPiTol);
+  EXPECT_NEAR(n[1], -3.0, kPiTol);
+  EXPECT_NEAR(n[2], -10.0, kPiTol);
 }
 
 TEST(VelocityPi, IntegratesErrorTimesDt) {
@@ -45,15 +45,15 @@ TEST(VelocityPi, IntegratesErrorTimesDt) {
   EXPECT_NEAR(pi.integral()[1], -6e-5, 1e-18);
   EXPECT_NEAR(pi.integral()[2], 1.5e-3, 1e-16);
   // T = kp e + ki integral = (4 + 100 * 3e-5, -6 + 100 * -6e-5, 5 + 4 * 1.5e-3) = (4.003, -6.006, 5.006)
-  EXPECT_NEAR(t[0], 4.003, kTol);
-  EXPECT_NEAR(t[1], -6.006, kTol);
-  EXPECT_NEAR(t[2], 5.006, kTol);
+  EXPECT_NEAR(t[0], 4.003, kPiTol);
+  EXPECT_NEAR(t[1], -6.006, kPiTol);
+  EXPECT_NEAR(t[2], 5.006, kPiTol);
 
   // A zero error keeps the integral and gives ki * integral alone.
   const JointVector hold = pi.update(JointVector::Zero(), kDt);
-  EXPECT_NEAR(hold[0], 100 * 3e-5, kTol);
-  EXPECT_NEAR(hold[1], 100 * -6e-5, kTol);
-  EXPECT_NEAR(hold[2], 4 * 1.5e-3, kTol);
+  EXPECT_NEAR(hold[0], 100 * 3e-5, kPiTol);
+  EXPECT_NEAR(hold[1], 100 * -6e-5, kPiTol);
+  EXPECT_NEAR(hold[2], 4 * 1.5e-3, kPiTol);
 
   pi.reset();
   EXPECT_EQ(pi.integral(), JointVector::Zero());
@@ -69,7 +69,7 @@ TEST(VelocityPi, OutputSaturatesAtTorqueMax) {
   VelocityPi limited{config};
   EXPECT_EQ(limited.update({1.0, -1.0, 1.0}, 0.0), JointVector(5.0, -1.0, 0.5));
   // Just below the limit is untouched: 400 * 0.01 = 4 < 5.
-  EXPECT_NEAR(limited.update({0.01, 0.0, 0.0}, 0.0)[0], 4.0, kTol);
+  EXPECT_NEAR(limited.update({0.01, 0.0, 0.0}, 0.0)[0], 4.0, kPiTol);
 }
 
 // One joint with a slow P and a fast I, so that the output reaches saturation through the integral:
@@ -125,9 +125,9 @@ TEST(VelocityPiAntiWindup, SaturatedFromTheFirstTickWithDefaultGains) {
   EXPECT_EQ(pi.integral(), JointVector::Zero());
   // A small reversed error gives its P torque at once: 400 * -0.01 = -4.
   const JointVector t = pi.update({-0.01, 0.01, -0.1}, kDt);
-  EXPECT_NEAR(t[0], -4.0 + 100 * -0.01 * kDt, kTol);
-  EXPECT_NEAR(t[1], 3.0 + 100 * 0.01 * kDt, kTol);
-  EXPECT_NEAR(t[2], -1.0 + 4 * -0.1 * kDt, kTol);
+  EXPECT_NEAR(t[0], -4.0 + 100 * -0.01 * kDt, kPiTol);
+  EXPECT_NEAR(t[1], 3.0 + 100 * 0.01 * kDt, kPiTol);
+  EXPECT_NEAR(t[2], -1.0 + 4 * -0.1 * kDt, kPiTol);
 }
 
 TEST(VelocityPiAntiWindup, LeavesSaturationPromptlyWhenTheErrorReverses) {

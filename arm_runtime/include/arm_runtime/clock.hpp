@@ -3,6 +3,7 @@
 // LoopClock (loop_clock.hpp) to anchor its utime stamps, and by the operator tools for their target ids.
 #include <time.h>
 
+#include <cmath>
 #include <cstdint>
 
 namespace arm {
@@ -19,5 +20,8 @@ inline int64_t wallUtime() {
   clock_gettime(CLOCK_REALTIME, &ts);
   return int64_t{ts.tv_sec} * 1'000'000 + ts.tv_nsec / 1000;
 }
+
+// A duration from the config, in milliseconds, on the nanosecond scale of the clocks above.
+inline int64_t msToNs(double ms) { return static_cast<int64_t>(std::llround(ms * 1e6)); }
 
 }  // namespace arm
