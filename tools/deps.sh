@@ -100,14 +100,17 @@ arm_cmake_build() {
 arm_build() {  # arm_build ROOT [TARGET...]: configure and build into ROOT/build
   local root=$1
   shift
-  # -g1: line tables, enough for backtraces and perf; full -g costs a third of the build's time.
+  # -g1: line tables, enough for backtraces and perf; full -g costs a third of the build's time. Unity builds
+  # (each target's sources compiled eight to a file) parse the heavy headers once per eight files, and save
+  # another third. A build configured by hand (cmake -B build) compiles file by file, so a missing include
+  # still shows there.
   arm_cmake_build "$root/build" "build/" -S "$root" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_UNITY_BUILD=ON -- "$@"
 }
 
 # arm_sanitizer_build ROOT [TARGET...]: the one ASan+UBSan build, ROOT/build-asan, that tools/sanitize.sh runs the
-# tests from and tools/fuzz.sh fuzzes with. clang compiles it in half GCC's time; ARM_FUZZ=ON adds libFuzzer's
-# coverage hooks (inert without the fuzzer) and the fuzz_<target> binaries. -O1 -g1, as OSS-Fuzz builds.
+# tests from and tools/fuzz.sh fuzzes with. clang compiles it in about half GCC's time; ARM_FUZZ=ON adds the
+# fuzz_<target> binaries, and libFuzzer's coverage hooks to the code they reach. -O1 -g1, as OSS-Fuzz builds.
 arm_sanitizer_build() {
   local root=$1
   shift
