@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "arm_math/angles.hpp"
+#include "arm_runtime/clock.hpp"
 #include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/periodic_timer.hpp"
@@ -94,7 +95,7 @@ void ControllerNode::answerNewestState() {
 }
 
 int ControllerNode::checkStateFresh(int64_t now_ns) {
-  const auto timeout_ns = static_cast<int64_t>(config_.controller.state_timeout_ms * 1e6);
+  const int64_t timeout_ns = msToNs(config_.controller.state_timeout_ms);
   if (last_state_ns_ < 0 || state_stale_) return -1;
   const int64_t silent_ns = now_ns - last_state_ns_;
   if (silent_ns <= timeout_ns) return static_cast<int>((timeout_ns - silent_ns) / 1'000'000) + 1;

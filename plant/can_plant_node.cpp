@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "arm_can/odrive_cansimple.hpp"
+#include "arm_runtime/clock.hpp"
 #include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/periodic_timer.hpp"
@@ -39,7 +40,7 @@ void CanPlantNode::onTick(uint64_t expirations, int64_t now_ns) {
     drives_.update(now_ns);
     sendHeartbeatsWhenDue(now_ns);
     if (drives_.armedAxes() == 0 &&
-        now_ns - last_estimates_ns_ > static_cast<int64_t>(config_.plant.lockstep_resend_ms * 1e6)) {
+        now_ns - last_estimates_ns_ > msToNs(config_.plant.lockstep_resend_ms)) {
       drives_.sendEncoderEstimates(arm_.measured());
       last_estimates_ns_ = now_ns;
     }

@@ -2,12 +2,14 @@
 
 #include <cmath>
 
+#include "arm_runtime/clock.hpp"
+
 namespace arm {
 
 namespace odrive = can::odrive;
 
 DriveEmulator::DriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can)
-    : can_(can), watchdog_ns_(static_cast<int64_t>(std::llround(drives.watchdog_timeout_ms * 1e6))) {
+    : can_(can), watchdog_ns_(msToNs(drives.watchdog_timeout_ms)) {
   for (int i = 0; i < kNumJoints; ++i) axes_[static_cast<size_t>(i)].mapping = can::axisMapping(can_config, i);
 }
 

@@ -114,11 +114,9 @@ arm_build() {  # arm_build ROOT [TARGET...]: configure and build into ROOT/build
 arm_sanitizer_build() {
   local root=$1
   shift
-  # A build-asan/ configured with another compiler (GCC, before) cannot switch in place.
+  # A build-asan/ made with GCC (before clang built it) cannot switch compilers in place; ccache refills it.
   local cache="$root/build-asan/CMakeCache.txt"
-  if [ -f "$cache" ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang' "$cache"; then
-    rm -rf "$cache" "$root/build-asan/CMakeFiles"
-  fi
+  if [ -f "$cache" ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang' "$cache"; then rm -rf "$root/build-asan"; fi
   arm_cmake_build "$root/build-asan" "build-asan/" -S "$root" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_CXX_FLAGS="-O1 -g1" -DARM_FUZZ=ON -DBUILD_BENCHMARKS=OFF -DCMAKE_UNITY_BUILD=ON -- "$@"
 }

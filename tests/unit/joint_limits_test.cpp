@@ -14,8 +14,8 @@
 namespace arm {
 namespace {
 
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
-const double kInf = std::numeric_limits<double>::infinity();
+const double kNaNLimit = std::numeric_limits<double>::quiet_NaN();
+const double kInfLimit = std::numeric_limits<double>::infinity();
 
 JointLimits limits(double lo, double hi) {
   JointLimits l;
@@ -50,16 +50,16 @@ TEST(JointLimits, ContainsAndFirstViolation) {
 
 TEST(JointLimits, NaNAndInfAreViolations) {
   const JointLimits l;
-  EXPECT_EQ(l.firstViolation({kNaN, 0.0, 0.0}), 0);
-  EXPECT_EQ(l.firstViolation({0.0, kNaN, 0.0}), 1);
-  EXPECT_EQ(l.firstViolation({0.0, 0.0, kNaN}), 2);
-  EXPECT_FALSE(l.contains({0.0, kNaN, 0.0}));
-  EXPECT_EQ(l.firstViolation({0.0, kInf, 0.0}), 1);
-  EXPECT_EQ(l.firstViolation({0.0, 0.0, -kInf}), 2);
+  EXPECT_EQ(l.firstViolation({kNaNLimit, 0.0, 0.0}), 0);
+  EXPECT_EQ(l.firstViolation({0.0, kNaNLimit, 0.0}), 1);
+  EXPECT_EQ(l.firstViolation({0.0, 0.0, kNaNLimit}), 2);
+  EXPECT_FALSE(l.contains({0.0, kNaNLimit, 0.0}));
+  EXPECT_EQ(l.firstViolation({0.0, kInfLimit, 0.0}), 1);
+  EXPECT_EQ(l.firstViolation({0.0, 0.0, -kInfLimit}), 2);
   // Even with infinite limits, NaN is not inside.
-  const JointLimits open = limits(-kInf, kInf);
+  const JointLimits open = limits(-kInfLimit, kInfLimit);
   EXPECT_TRUE(open.contains({1e300, -1e300, 0.0}));
-  EXPECT_EQ(open.firstViolation({0.0, 0.0, kNaN}), 2);
+  EXPECT_EQ(open.firstViolation({0.0, 0.0, kNaNLimit}), 2);
 }
 
 TEST(JointLimits, PerJointLimits) {
@@ -164,8 +164,8 @@ TEST(JointLimits, FitIntoLimitsImpossible) {
 
 TEST(JointLimits, FitIntoLimitsRejectsNaN) {
   const JointLimits l;
-  EXPECT_FALSE(l.fitIntoLimits({kNaN, 0.0, 0.0}, JointVector::Zero()).has_value());
-  EXPECT_FALSE(l.fitIntoLimits({0.0, 0.0, kNaN}, JointVector::Zero()).has_value());
+  EXPECT_FALSE(l.fitIntoLimits({kNaNLimit, 0.0, 0.0}, JointVector::Zero()).has_value());
+  EXPECT_FALSE(l.fitIntoLimits({0.0, 0.0, kNaNLimit}, JointVector::Zero()).has_value());
 }
 
 // Infinite or absurdly large angles must give an answer (nothing, or an angle inside the limits) and
@@ -180,8 +180,8 @@ void fitMustReturn(double angle) {
 
 TEST(JointLimitsDeathTest, FitIntoLimitsReturnsForInfiniteAngles) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
-  EXPECT_EXIT(fitMustReturn(kInf), ::testing::ExitedWithCode(0), "") << "fitIntoLimits(+Inf) did not return";
-  EXPECT_EXIT(fitMustReturn(-kInf), ::testing::ExitedWithCode(0), "") << "fitIntoLimits(-Inf) did not return";
+  EXPECT_EXIT(fitMustReturn(kInfLimit), ::testing::ExitedWithCode(0), "") << "fitIntoLimits(+Inf) did not return";
+  EXPECT_EXIT(fitMustReturn(-kInfLimit), ::testing::ExitedWithCode(0), "") << "fitIntoLimits(-Inf) did not return";
 }
 
 TEST(JointLimitsDeathTest, FitIntoLimitsReturnsForHugeAngles) {

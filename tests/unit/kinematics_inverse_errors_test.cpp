@@ -14,8 +14,8 @@
 namespace arm {
 namespace {
 
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
-const double kInf = std::numeric_limits<double>::infinity();
+const double kNaNIk = std::numeric_limits<double>::quiet_NaN();
+const double kInfIk = std::numeric_limits<double>::infinity();
 
 TEST(InverseKinematicsErrors, BeyondReach) {
   const ArmGeometry g;
@@ -89,14 +89,14 @@ TEST(InverseKinematicsErrors, InsideReachWithUnequalLinks) {
 
 TEST(InverseKinematicsErrors, NonFiniteInput) {
   const ArmGeometry g;
-  for (const Pose2d& pose : {Pose2d{kNaN, 0.1, 0.0}, Pose2d{0.1, kNaN, 0.0}, Pose2d{0.3, 0.1, kNaN},
-                             Pose2d{kInf, 0.0, 0.0}, Pose2d{0.0, -kInf, 0.0}, Pose2d{0.3, 0.1, kInf}}) {
+  for (const Pose2d& pose : {Pose2d{kNaNIk, 0.1, 0.0}, Pose2d{0.1, kNaNIk, 0.0}, Pose2d{0.3, 0.1, kNaNIk},
+                             Pose2d{kInfIk, 0.0, 0.0}, Pose2d{0.0, -kInfIk, 0.0}, Pose2d{0.3, 0.1, kInfIk}}) {
     const IkResult r = inverseKinematics(g, pose);
     EXPECT_EQ(r.error, IkError::NonFinite) << pose.x << " " << pose.y << " " << pose.alpha;
     EXPECT_FALSE(r.ok());
     EXPECT_TRUE(allFinite(r));
   }
-  const IkResult hint = inverseKinematics(g, {0.3, 0.1, 0.0}, kNaN);
+  const IkResult hint = inverseKinematics(g, {0.3, 0.1, 0.0}, kNaNIk);
   EXPECT_EQ(hint.error, IkError::NonFinite);
   const std::string text = describe(g, hint);
   EXPECT_NE(text.find("NaN"), std::string::npos) << text;

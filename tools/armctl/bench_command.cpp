@@ -1,6 +1,8 @@
 // armctl bench: runs the stages asked for (bench_stages.hpp) in one go, then reports them side by side.
 #include "bench_command.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <stdlib.h>
 
 #include <algorithm>

@@ -1,12 +1,14 @@
 #pragma once
 // armctl bench: the loop's latency against the raw LCM floor, measured in one run on one machine; and the
 // hidden `armctl lcm-echo` that the baseline uses as its second process.
-#include <CLI/CLI.hpp>
-
 #include <optional>
 #include <string>
 
 #include "armctl.hpp"
+
+namespace CLI {
+class App;  // declared only: CLI11 costs seconds in every file that includes it, and the bench files need none
+}  // namespace CLI
 
 namespace arm::armctl {
 

@@ -10,8 +10,6 @@
 
 namespace arm {
 
-inline constexpr int kExitUsage = 2;
-
 struct CommonOptions {
   std::string config_path;
   std::vector<std::string> overrides;

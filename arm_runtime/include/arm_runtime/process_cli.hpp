@@ -11,6 +11,8 @@
 
 namespace arm {
 
+inline constexpr int kExitUsage = 2;
+
 void addCommonOptions(CLI::App& app, CommonOptions& options);
 
 // Parses the command line and runs `body`, mapping usage and config errors to exit status 2 and
