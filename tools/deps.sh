@@ -102,8 +102,8 @@ arm_build() {  # arm_build ROOT [TARGET...]: configure and build into ROOT/build
   shift
   # -g1: line tables, enough for backtraces and perf; full -g costs a third of the build's time. Unity builds
   # (each target's sources compiled eight to a file) parse the heavy headers once per eight files, and save
-  # another third. A build configured by hand (cmake -B build) compiles file by file, so a missing include
-  # still shows there.
+  # another third. A build configured by hand in a directory of its own compiles file by file, and shows a
+  # missing include that a unity build hides.
   arm_cmake_build "$root/build" "build/" -S "$root" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_UNITY_BUILD=ON -- "$@"
 }
