@@ -50,6 +50,7 @@ add_subdirectory(arm_subprocess)
 add_subdirectory(plant)
 add_subdirectory(controller)
 add_subdirectory(bridge)
+add_subdirectory(sim)
 add_subdirectory(tools)
 
 if(BUILD_TESTING)

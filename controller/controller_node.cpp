@@ -2,13 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "arm_math/angles.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
-#include "arm_runtime/periodic_timer.hpp"
 
 namespace arm {
 namespace {
@@ -46,9 +46,9 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const Cl
   bus_.subscribe(channels_.joint_target, [this](const uint8_t* d, size_t n, int64_t) { onJointTarget(d, n); });
 }
 
-void ControllerNode::handleLcm(int64_t now_ns) {
+int ControllerNode::handleLcm(int64_t now_ns, int max_messages) {
   lcm_now_ns_ = now_ns;
-  bus_.handleReady();
+  return bus_.handleReady(max_messages);
 }
 
 void ControllerNode::onState(const uint8_t* data, size_t size) {
@@ -92,6 +92,13 @@ void ControllerNode::answerNewestState() {
   handler_latency_.record(clock_.nowNs() - lcm_now_ns_);  // from the wake-up that took the state in
   if (pending_ != PendingTarget::None) replayPendingTarget();
   publishStatusIfModeChanged();
+  publishStatusIfDue(lcm_now_ns_, 0);
+}
+
+void ControllerNode::publishStatusIfDue(int64_t now_ns, int64_t late_ns) {
+  if (status_period_ns_ == 0 || now_ns < next_status_ns_ + late_ns) return;
+  publishStatus(now_ns);
+  while (next_status_ns_ <= now_ns) next_status_ns_ += status_period_ns_;  // absolute deadlines: no drift
 }
 
 int ControllerNode::checkStateFresh(int64_t now_ns) {
@@ -275,13 +282,23 @@ void ControllerNode::publishStatus(int64_t now_ns) {
 }
 
 int ControllerNode::run(int stop_fd) {
-  PeriodicTimer status_timer(static_cast<int64_t>(1e9 / config_.controller.status_rate_hz));
+  status_period_ns_ = static_cast<int64_t>(std::llround(1e9 / config_.controller.status_rate_hz));
+  next_status_ns_ = clock_.nowNs();
   spdlog::info("arm-controller: listening on {}, commanding on {}", channels_.state, channels_.command);
   EventLoop loop(clock_);
-  // Before the states that woke it: a stopped controller sees its own silence first.
-  loop.onWake([this](int64_t now) { return checkStateFresh(now); });
-  loop.watch(bus_.fileno(), [this](int64_t now) { handleLcm(now); });
-  loop.every(status_timer, [this](uint64_t, int64_t now) { publishStatus(now); });
+  // Before the states that woke it: a stopped controller sees its own silence first. While states come, the
+  // status goes out after a command once it is due (answerNewestState); when they do not, a wake-up timed a
+  // fifth of its period later sends it, on the same absolute schedule. No timer of its own wakes the loop.
+  const int64_t late_ns = status_period_ns_ / 5;
+  loop.onWake([this, late_ns](int64_t now) {
+    const int fresh_ms = checkStateFresh(now);
+    publishStatusIfDue(now, late_ns);
+    const int status_ms = static_cast<int>((next_status_ns_ + late_ns - now + 999'999) / 1'000'000);
+    return fresh_ms < 0 ? status_ms : std::min(fresh_ms, status_ms);
+  });
+  // In its own loop a node answers a fresh message at once; a test driving the steps takes in all that waits.
+  bus_.setCatchUpAge(config_.loop.catchUpAgeUs());
+  loop.watch(bus_, [this](int64_t now) { handleLcm(now); });
   const int status = loop.run(stop_fd);
   spdlog::info("arm-controller: stopping; {} states received, {} commands sent, {} targets accepted, {} rejected, "
                "{} messages dropped, {} states lost, {} state timeouts, {} handler failures", states_received_,

@@ -25,7 +25,7 @@ class ControllerNode {
   int run(int stop_fd);
 
   // The loop's steps, public so that tests drive them with their own clock.
-  void handleLcm(int64_t now_ns);  // the states and targets waiting, as of now_ns
+  int handleLcm(int64_t now_ns, int max_messages = 256);  // the states and targets waiting, as of now_ns; how many
   // Faults when ARM_STATE has been silent past controller.state_timeout_ms. Returns the ms until it would.
   int checkStateFresh(int64_t now_ns);
   void publishStatus(int64_t now_ns);
@@ -43,6 +43,10 @@ class ControllerNode {
   int64_t newest_target_utime_ = 0;
   ControllerMode displayedMode(int64_t now_ns) const;
   void publishStatusIfModeChanged();
+  // The status schedule of run()'s loop: due every status period, sent once it is `late_ns` past due.
+  void publishStatusIfDue(int64_t now_ns, int64_t late_ns);
+  int64_t status_period_ns_ = 0;  // 0 while the steps are driven from outside: they publish statuses themselves
+  int64_t next_status_ns_ = 0;
 
   SystemConfig config_;
   Channels channels_;

@@ -48,9 +48,9 @@ void PlantNode::setMessage(const std::string& message, int64_t now_ns) {
   publishStatus(now_ns);
 }
 
-void PlantNode::handleLcm(int64_t now_ns) {
+int PlantNode::handleLcm(int64_t now_ns, int max_messages) {
   lcm_now_ns_ = now_ns;
-  bus_.handleReady();
+  return bus_.handleReady(max_messages);
 }
 
 void PlantNode::onCommand(const uint8_t* data, size_t size) {
@@ -180,7 +180,9 @@ int PlantNode::run(int stop_fd) {
                options_.lockstep ? ", lockstep" : "", channels_.state, channels_.command);
   start(clock_.nowNs());
   EventLoop loop(clock_);
-  loop.watch(bus_.fileno(), [this](int64_t now) { handleLcm(now); });
+  // In its own loop a node answers a fresh message at once; a test driving the steps takes in all that waits.
+  bus_.setCatchUpAge(config_.loop.catchUpAgeUs());
+  loop.watch(bus_, [this](int64_t now) { handleLcm(now); });
   loop.every(tick_timer, [this](uint64_t expirations, int64_t now) { onTick(expirations, now); });
   loop.every(status_timer, [this](uint64_t, int64_t now) { publishStatus(now); });
   const int status = loop.run(stop_fd);

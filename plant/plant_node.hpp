@@ -30,7 +30,7 @@ class PlantNode {
 
   // The loop's steps, public so that tests drive them with their own clock.
   void start(int64_t now_ns);                       // the first state and status
-  void handleLcm(int64_t now_ns);                   // the commands waiting, as of now_ns
+  int handleLcm(int64_t now_ns, int max_messages = 256);  // the commands waiting, as of now_ns; how many it took in
   void onTick(uint64_t expirations, int64_t now_ns);
   void publishStatus(int64_t now_ns);
   const CommandGate& gate() const { return gate_; }

@@ -19,6 +19,8 @@ add_executable(armctl
   armctl/bench_stage_result.cpp
   armctl/bench_processes.cpp
   armctl/bench_baseline.cpp
+  armctl/bench_turnaround.cpp
+  armctl/bench_lockstep.cpp
   armctl/bench_loop.cpp
   armctl/bench_vm.cpp
   armctl/bench_report.cpp

@@ -18,6 +18,7 @@ ARM_PACKAGES=(
   systemd                                             # systemd-analyze verify checks deploy/systemd
   clang libclang-rt-14-dev                            # tools/fuzz.sh: libFuzzer with ASan and UBSan
   ccache                                              # rebuilds, and the same sources in test/demo/CI, from cache
+  strace                                              # the syscall-count test: system calls per tick, counted
 )
 
 arm_missing_packages() {

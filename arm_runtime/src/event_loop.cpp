@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "arm_runtime/lcm_bus.hpp"
+
 namespace arm {
 
 void EventLoop::watch(int fd, Callback on_ready) {
@@ -13,6 +15,13 @@ void EventLoop::watch(int fd, Callback on_ready) {
   fds_[static_cast<size_t>(watches_) + 1] = {fd, POLLIN, 0};
   callbacks_[static_cast<size_t>(watches_)] = std::move(on_ready);
   ++watches_;
+}
+
+void EventLoop::watch(LcmBus& bus, Callback on_ready) {
+  watch(bus.fileno(), [&bus, on_ready = std::move(on_ready)](int64_t now) {
+    bus.markReadable();
+    on_ready(now);
+  });
 }
 
 int EventLoop::run(int stop_fd) {

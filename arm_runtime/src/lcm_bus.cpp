@@ -1,11 +1,13 @@
 #include "arm_runtime/lcm_bus.hpp"
 
 #include <lcm/lcm.h>
+#include <poll.h>
 #include <spdlog/spdlog.h>
 
 #include "arm_runtime/clock.hpp"
 
 #include <stdexcept>
+#include <utility>
 
 namespace arm {
 
@@ -32,6 +34,7 @@ struct LcmBus::Subscription {
   static void onMessage(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* user) noexcept {
     auto* self = static_cast<Subscription*>(user);
     const auto* data = static_cast<const uint8_t*>(rbuf->data);
+    self->bus->last_recv_utime_ = rbuf->recv_utime;
     self->bus->guarded(self->channel.c_str(), [&] {
       if (self->delivery == Delivery::Each) return self->handler(data, rbuf->data_size, rbuf->recv_utime);
       self->latest.assign(data, data + rbuf->data_size);
@@ -84,10 +87,28 @@ void LcmBus::reportFailure(const char* channel, const char* what) noexcept {
 
 int LcmBus::fileno() const { return lcm_get_fileno(lcm_); }
 
+bool LcmBus::messageWaiting() const {
+  pollfd ready{lcm_get_fileno(lcm_), POLLIN, 0};
+  return ::poll(&ready, 1, 0) > 0 && (ready.revents & POLLIN) != 0;
+}
+
+bool LcmBus::lookBehind() const {
+  // recv_utime is the kernel's receive stamp on the wall clock, read here from the vDSO: no system call.
+  return last_recv_utime_ == 0 || wallUtime() - last_recv_utime_ >= catch_up_age_us_;
+}
+
 int LcmBus::handleReady(int max_messages) {
+  if (max_messages <= 0) return 0;
   int handled = 0;
-  // A zero timeout returns at once when nothing is queued; the cap keeps a flood from starving the loop.
-  while (handled < max_messages && lcm_handle_timeout(lcm_, 0) > 0) ++handled;
+  // lcm_handle() reads LCM's notify pipe and blocks on an empty one, so it runs only on a readable fd. The cap
+  // keeps a flood from starving the loop, which polls its other fds before it comes back here.
+  bool waiting = std::exchange(readable_, false) || messageWaiting();
+  while (waiting && handled < max_messages) {
+    last_recv_utime_ = 0;
+    if (lcm_handle(lcm_) != 0) break;
+    ++handled;
+    waiting = handled < max_messages && lookBehind() && messageWaiting();
+  }
   for (auto& subscription : subscriptions_) {
     if (!subscription->pending) continue;
     subscription->pending = false;

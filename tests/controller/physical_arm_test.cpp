@@ -1,8 +1,11 @@
 // The physical arm in-process: both models, actuation delays of 0 to 2 ticks, and a controller whose model
 // is exact, too light at the end (the plant carries 20 % more end mass) or off in friction by +-30 %.
-// computed_torque must reach and hold the demo's targets; the start-up stability check must be right:
+// computed_torque must reach and hold the demo's targets, with the plant's and the controller's own nodes
+// exchanging their messages on memq:// (arm-sim's batch run); the start-up stability check must be right:
 // the gains it refuses oscillate in simulation, and the gains it accepts do not.
+#include <arm/pose_target_t.hpp>
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <cstdio>
@@ -10,6 +13,7 @@
 #include <vector>
 
 #include "arm_math/angles.hpp"
+#include "batch_run.hpp"
 #include "closed_loop_sim.hpp"
 #include "velocity_loop_check.hpp"
 
@@ -110,34 +114,50 @@ struct TargetRun {
   double hold_drift = 0.0;       // largest |q| change over the hold [rad]
 };
 
-TargetRun runTarget(Sim& sim, const Target& target, int64_t id, const SystemConfig& controller_config) {
+sim::ScenarioMove toMove(const Target& target) {
+  sim::ScenarioMove move;
+  move.kind = target.joint ? sim::ScenarioMove::Kind::Joints : sim::ScenarioMove::Kind::Pose;
+  move.q_rad = target.value;
+  move.x_m = target.value.x();
+  move.y_m = target.value.y();
+  move.alpha_rad = target.value.z();
+  move.elbow = target.elbow == ElbowChoice::Down      ? arm::pose_target_t::ELBOW_DOWN
+               : target.elbow == ElbowChoice::Nearest ? arm::pose_target_t::ELBOW_NEAREST
+                                                      : arm::pose_target_t::ELBOW_DEFAULT;
+  move.timeout_s = 30.0;
+  return move;
+}
+
+// The target as the operator sends it, over LCM to the controller node, which runs the plant node in lockstep.
+TargetRun runTarget(sim::BatchRun& batch, const Target& target, const SystemConfig& controller_config) {
   TargetRun run;
-  MotionController& c = sim.controller();
-  const TargetDecision d = target.joint ? c.setJointTarget(target.value, id)
-                                        : c.setPoseTarget(Pose2d::fromVector(target.value), target.elbow, id);
-  run.accepted = d.accepted;
-  if (!d.accepted) return run;
   const JointVector& limit = controller_config.controller.joint_control.velocity.torque_max_Nm;
   ReversalCounter reversals;
-  sim.observe([&] {
-    reversals.add(sim.w());
-    if ((sim.lastCommand().cwiseAbs() - 0.99 * limit).maxCoeff() >= 0.0) ++run.ticks_on_limit;
+  JointVector q = JointVector::Zero();
+  batch.observe([&](const arm::joint_state_t& state, const arm::joint_command_t& command) {
+    q = JointVector(state.position[0], state.position[1], state.position[2]);
+    reversals.add(JointVector(state.velocity[0], state.velocity[1], state.velocity[2]));
+    const JointVector torque(command.torque[0], command.torque[1], command.torque[2]);
+    if ((torque.cwiseAbs() - 0.99 * limit).maxCoeff() >= 0.0) ++run.ticks_on_limit;
   });
-  run.settle_s = sim.runUntilHolding(30.0);
-  const JointVector held = sim.q();
+  const sim::MoveOutcome outcome = batch.run(toMove(target));
+  run.accepted = !outcome.rejected;
+  if (!run.accepted) return run;
+  run.settle_s = outcome.reached ? outcome.settle_s : -1.0;
+  const JointVector held = q;
   double drift = 0.0;
   for (int i = 0; i < 1000; ++i) {
-    sim.step();
-    drift = std::max(drift, (sim.q() - held).cwiseAbs().maxCoeff());
+    batch.tick();
+    drift = std::max(drift, (q - held).cwiseAbs().maxCoeff());
   }
-  sim.observe(nullptr);
+  batch.observe(nullptr);
   run.hold_drift = drift;
   run.reversals = reversals.worst();
   if (target.joint) {
-    run.angle_error_rad = (sim.q() - target.value).cwiseAbs().maxCoeff();
+    run.angle_error_rad = (q - target.value).cwiseAbs().maxCoeff();
     run.position_error_m = 0.0;
   } else {
-    const Pose2d tool = sim.pose();
+    const Pose2d tool = forwardKinematics(controller_config.geometry, q);
     run.position_error_m = std::hypot(tool.x - target.value.x(), tool.y - target.value.y());
     run.angle_error_rad = std::abs(wrapToPi(tool.alpha - target.value.z()));
   }
@@ -171,18 +191,18 @@ std::vector<Case> matrix() {
 }
 
 TEST(PhysicalArm, ComputedTorqueReachesAndHoldsTheDemoTargetsOnEveryModelDelayAndModelError) {
+  spdlog::set_level(spdlog::level::warn);  // the nodes' log of every move, 32 times over, would hide the table
   std::printf("%-52s %-40s %9s %10s %10s %5s %5s\n", "case", "target", "settle_s", "err_mm", "err_deg", "rev",
               "limit");
   for (const Case& k : matrix()) {
     SCOPED_TRACE(caseName(k));
     SystemConfig controller;
     const SystemConfig plant = withModelError(physicalConfig(k.model, k.delay_us), k.error, controller);
-    Sim sim(plant, controller, JointVector::Zero());
-    sim.run(0.05);
-    int64_t id = 1;
+    sim::BatchRun batch(plant, controller, "");
+    for (int i = 0; i < 50; ++i) batch.tick();
     for (const Target& target : kDemoTargets) {
       SCOPED_TRACE(target.name);
-      const TargetRun run = runTarget(sim, target, id++, controller);
+      const TargetRun run = runTarget(batch, target, controller);
       std::printf("%-52s %-40s %9.3f %10.4f %10.4f %5d %5d\n", caseName(k).c_str(), target.name, run.settle_s,
                   run.position_error_m * 1e3, radToDeg(run.angle_error_rad), run.reversals, run.ticks_on_limit);
       EXPECT_EQ(run.accepted, target.reachable);

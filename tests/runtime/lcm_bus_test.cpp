@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "arm_runtime/clock.hpp"
 #include "arm_runtime/logging.hpp"
 #include "arm_runtime/message_checks.hpp"
 
@@ -183,6 +184,38 @@ TEST(LcmBus, HandleReadyTakesInAtMostMaxMessages) {
   EXPECT_EQ(bus.handleReady(), 3);
   ASSERT_EQ(got.messages.size(), 2u);
   EXPECT_EQ(got.messages[1], bytesOf("5"));
+}
+
+TEST(LcmBus, AFreshMessageIsDeliveredAloneAndAnOldOneAfterWhatWaitsBehindIt) {
+  LcmBus bus("memq://");
+  Received got;
+  bus.subscribe("ARM_LOG", got.handler());
+  // Younger than the catch-up age: the newest its sender has sent, delivered without looking for more.
+  bus.setCatchUpAge(60'000'000);
+  for (const char* text : {"1", "2", "3"}) ASSERT_TRUE(publishText(bus, "ARM_LOG", text));
+  EXPECT_EQ(bus.handleReady(), 1);
+  ASSERT_EQ(got.messages.size(), 1u);
+  EXPECT_EQ(got.messages[0], bytesOf("1"));
+  EXPECT_TRUE(readable(bus.fileno())) << "the others wait for the loop's next poll";
+  // Older than it: the loop fell behind, so what waits is taken in first and the newest delivered.
+  bus.setCatchUpAge(1);
+  while (wallUtime() - got.recv_utimes[0] < 10) {
+  }
+  EXPECT_EQ(bus.handleReady(), 2);
+  ASSERT_EQ(got.messages.size(), 2u);
+  EXPECT_EQ(got.messages[1], bytesOf("3"));
+  EXPECT_FALSE(readable(bus.fileno()));
+}
+
+TEST(LcmBus, AReadableMarkSkipsTheCheckAndIsUsedOnce) {
+  LcmBus bus("memq://");
+  Received got;
+  bus.subscribe("ARM_LOG", got.handler());
+  EXPECT_EQ(bus.handleReady(), 0) << "nothing waits: it returns at once";
+  ASSERT_TRUE(publishText(bus, "ARM_LOG", "1"));
+  bus.markReadable();  // as the event loop does once its poll() saw the fd readable
+  EXPECT_EQ(bus.handleReady(), 1);
+  EXPECT_EQ(bus.handleReady(), 0) << "the mark is spent: an empty bus is asked, never read blocking";
 }
 
 TEST(LcmBus, PublisherRoundTripsAJointState) {

@@ -38,6 +38,10 @@ int runBench(const Options& options, const BenchOptions& b) {
     if (config.realtime.enabled) applyRealtime(config.realtime);
     results.push_back(bench::runBaseline(options, b, config, dir));
   }
+  if (wanted("turnaround")) {
+    for (StageResult& r : bench::runTurnaround(options, b, dir)) results.push_back(std::move(r));
+  }
+  if (wanted("lockstep")) results.push_back(bench::runLockstep(options, b, dir));
   if (wanted("loop")) results.push_back(bench::runLoop(options, b, dir, false));
   if (wanted("bridge")) results.push_back(runBridgeStage(options, b, dir));
   bench::printReport(results, b, config.loop.rate_hz, dir);
@@ -53,21 +57,25 @@ int runBench(const Options& options, const BenchOptions& b) {
 }  // namespace
 
 void addBenchCommands(CLI::App& app, BenchOptions& o) {
-  o.bench = app.add_subcommand("bench", "Measure the loop's round trip against raw LCM ping-pong, in one run: "
-                                        "baseline, plant + controller, and with the bridge (--can or --vm)");
+  o.bench = app.add_subcommand("bench", "Measure the loop against the LCM floor, in one run: raw ping-pong, the "
+                                        "controller's turnaround against a bare LCM echo as a third process sees "
+                                        "them, lockstep's speed against LCM's back-to-back floor, plant + "
+                                        "controller, and with the bridge (--can or --vm)");
   o.bench->add_option("--duration", o.duration_s, "Seconds per stage (default 10)")->check(CLI::PositiveNumber);
   o.bench->add_flag("--json", o.json, "JSON output with the same figures");
   o.bench->add_flag("--vm", o.vm, "Run stage 3 (plant on CAN + bridge) in the qemu VM (tools/vm/run-in-vm.sh)");
   o.bench->add_option("--can", o.can, "Run stage 3 here on this CAN interface (e.g. vcan0)");
-  o.bench->add_option("--stages", o.stages, "Comma-separated subset of baseline,loop,bridge");
+  o.bench->add_option("--stages", o.stages, "Comma-separated subset of baseline,turnaround,lockstep,loop,bridge");
   o.bench->add_option("--bin-dir", o.bin_dir, "Folder of arm-plant, arm-controller and arm-bridge");
-  o.echo = app.add_subcommand("lcm-echo", "(bench's baseline) republish every ARM_BENCH_PING as ARM_BENCH_PONG");
+  o.echo = app.add_subcommand("lcm-echo", "(bench's floor) a bare LCM echo: republish every message it hears");
   o.echo->group("");  // hidden: only armctl bench starts it
+  o.echo->add_option("--listen", o.echo_channels.listen, "The channel it hears (default ARM_BENCH_PING)");
+  o.echo->add_option("--answer", o.echo_channels.answer, "The channel it answers on (default ARM_BENCH_PONG)");
 }
 
 std::optional<int> runBenchCommands(const Options& options, const BenchOptions& b) {
   if (b.bench != nullptr && *b.bench) return runBench(options, b);
-  if (b.echo != nullptr && *b.echo) return bench::lcmEcho(options);
+  if (b.echo != nullptr && *b.echo) return bench::lcmEcho(options, b.echo_channels);
   return std::nullopt;
 }
 

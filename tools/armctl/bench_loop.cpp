@@ -19,11 +19,6 @@ namespace {
 
 constexpr int64_t kSecond_ns = 1'000'000'000;
 
-struct Target {
-  double x, y, alpha_deg;
-};
-constexpr Target kTargets[] = {{0.3, 0.1, 30}, {0.15, 0.25, 90}, {0.32, -0.12, -20}, {0.25, 0.05, 10}};
-
 template <class Status>
 void copyRoundTrip(StageResult& r, const Status& s) {
   r.round_trip_p50_us = s.round_trip_p50_us;
@@ -60,12 +55,7 @@ void moveThroughTargets(const std::string& url, const Channels& channels, double
     }
     const int64_t now = monotonicNs();
     if (last_move == 0 || now - last_move > kMoveInterval_ns) {
-      const Target& t = kTargets[next++ % std::size(kTargets)];
-      target.utime = wallUtime();
-      target.x = t.x;
-      target.y = t.y;
-      target.alpha = t.alpha_deg * M_PI / 180.0;
-      target.elbow = arm::pose_target_t::ELBOW_DEFAULT;
+      target = benchTarget(next++);
       last_move = now;
       sends = 0;
     }
@@ -90,6 +80,21 @@ void waitForFreshStatus(ArmListener& listener, int64_t since_utime, bool bridge)
 }
 
 }  // namespace
+
+arm::pose_target_t benchTarget(size_t index) {
+  struct Pose {
+    double x, y, alpha_deg;
+  };
+  constexpr Pose kPoses[] = {{0.3, 0.1, 30}, {0.15, 0.25, 90}, {0.32, -0.12, -20}, {0.25, 0.05, 10}};
+  const Pose& p = kPoses[index % std::size(kPoses)];
+  arm::pose_target_t target{};
+  target.utime = wallUtime();
+  target.x = p.x;
+  target.y = p.y;
+  target.alpha = p.alpha_deg * M_PI / 180.0;
+  target.elbow = arm::pose_target_t::ELBOW_DEFAULT;
+  return target;
+}
 
 StageResult runLoop(const Options& options, const BenchOptions& bench, const std::string& dir, bool with_bridge) {
   StageResult r;

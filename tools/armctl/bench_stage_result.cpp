@@ -24,6 +24,8 @@ void forEachFigure(Result& r, Visit&& visit) {
   visit("targets_accepted", r.targets_accepted);
   visit("controller_handler_p50_us", r.handler_p50_us);
   visit("controller_handler_p99_us", r.handler_p99_us);
+  visit("lockstep_ticks_per_s", r.ticks_per_s);
+  visit("floor_round_trips_per_s", r.floor_round_trips_per_s);
 }
 
 }  // namespace

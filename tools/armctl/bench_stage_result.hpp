@@ -10,6 +10,7 @@ namespace arm::armctl::bench {
 struct StageResult {
   std::string name;
   std::string skipped;  // why it did not run; empty when it ran
+  bool turnaround = false;  // stage 2: the round_trip figures are state seen -> answer seen, from a third process
   // Named as in plant_status_t and bridge_status_t, so that latency_report.hpp fills them alike.
   double round_trip_p50_us = 0, round_trip_p99_us = 0, round_trip_max_us = 0;
   int64_t round_trips = 0, ticks_on_time = 0, ticks_late = 0, ticks_missed = 0;
@@ -17,6 +18,7 @@ struct StageResult {
   int64_t overruns = 0;
   int64_t targets_accepted = 0;
   double handler_p50_us = 0, handler_p99_us = 0;  // the controller's state -> command (stages 2 and 3)
+  double ticks_per_s = 0, floor_round_trips_per_s = 0;  // stage lockstep: its rate, and the LCM floor's
 };
 
 StageResult skippedStage(const std::string& name, const std::string& why);

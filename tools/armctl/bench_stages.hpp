@@ -1,9 +1,14 @@
 #pragma once
-// armctl bench's three stages. 1. baseline: raw LCM ping-pong between this process and `armctl lcm-echo`, with
-// a message the size of ARM_STATE at the loop rate: the floor the transport sets. 2. loop: the real arm-plant
-// (free running) and arm-controller moving through targets, with the plant's own round-trip figures. 3. bridge:
-// the same with arm-plant --can and arm-bridge on a CAN interface, here (--can IFACE) or in the qemu VM (--vm).
+// armctl bench's stages. 1. baseline: raw LCM ping-pong between this process and `armctl lcm-echo`, with a
+// message the size of ARM_STATE at the loop rate: the floor the transport sets. 2. turnaround: the free-running
+// arm-plant's states answered by arm-controller, and by the bare echo, as this third process sees them. 3. loop:
+// the real arm-plant (free running) and arm-controller moving through targets, with the plant's own round-trip
+// figures. 4. bridge: the same with arm-plant --can and arm-bridge on a CAN interface, here (--can IFACE) or in
+// the qemu VM (--vm). And lockstep: arm-plant --lockstep with arm-controller, against LCM's back-to-back floor.
+#include <arm/pose_target_t.hpp>
+
 #include <string>
+#include <vector>
 
 #include "armctl.hpp"
 #include "bench_command.hpp"
@@ -14,7 +19,13 @@ namespace arm::armctl::bench {
 // `dir` holds the processes' logs.
 StageResult runBaseline(const Options& options, const BenchOptions& bench, const SystemConfig& config,
                         const std::string& dir);
+// Stages "echo" and "controller": their turnaround in the round_trip figures.
+std::vector<StageResult> runTurnaround(const Options& options, const BenchOptions& bench, const std::string& dir);
+StageResult runLockstep(const Options& options, const BenchOptions& bench, const std::string& dir);
 StageResult runLoop(const Options& options, const BenchOptions& bench, const std::string& dir, bool with_bridge);
 StageResult runBridgeInVm(const Options& options, const BenchOptions& bench, const std::string& dir);
+
+// The poses the stages move the arm through, in turn; utime is now.
+arm::pose_target_t benchTarget(size_t index);
 
 }  // namespace arm::armctl::bench

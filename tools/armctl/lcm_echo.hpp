@@ -1,6 +1,8 @@
 #pragma once
-// `armctl lcm-echo`, hidden: the second process of armctl bench's baseline, which sends every ping
-// straight back.
+// `armctl lcm-echo`, hidden: armctl bench's floor. A bare LCM echo on the C API, lcm_handle() in a loop and a
+// handler that publishes what it got: no event loop, no decoding, nothing of ours between LCM's two calls.
+#include <string>
+
 #include "armctl.hpp"
 
 namespace arm::armctl::bench {
@@ -8,7 +10,12 @@ namespace arm::armctl::bench {
 inline constexpr const char* kPingChannel = "ARM_BENCH_PING";
 inline constexpr const char* kPongChannel = "ARM_BENCH_PONG";
 
-// Republishes every ARM_BENCH_PING as ARM_BENCH_PONG until SIGINT or SIGTERM.
-int lcmEcho(const Options& options);
+struct EchoChannels {
+  std::string listen = kPingChannel;  // what it hears
+  std::string answer = kPongChannel;  // where it sends the same bytes back
+};
+
+// Republishes every message on `listen` to `answer`, until a signal ends the process.
+int lcmEcho(const Options& options, const EchoChannels& channels);
 
 }  // namespace arm::armctl::bench

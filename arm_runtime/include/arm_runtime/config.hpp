@@ -30,6 +30,9 @@ struct LcmConfig {
 struct LoopConfig {
   double rate_hz = 1000.0;  // state/command rate of the plant (and bridge); the controller's nominal tick
   double period_s() const { return 1.0 / rate_hz; }
+  // A sender on this loop sends one message a period, so one younger than that has nothing newer behind it
+  // (or, when the sender jittered, one more that is answered too: never a backlog).
+  int64_t catchUpAgeUs() const { return static_cast<int64_t>(1e6 / rate_hz); }
 };
 
 // How each joint maps to its motor driver on the CAN bus (shared by arm-bridge and the emulator).

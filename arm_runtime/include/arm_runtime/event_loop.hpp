@@ -13,6 +13,8 @@
 
 namespace arm {
 
+class LcmBus;
+
 class EventLoop {
  public:
   using Callback = std::function<void(int64_t now_ns)>;
@@ -25,6 +27,8 @@ class EventLoop {
 
   // Callbacks run in the order they were added. Set up before run(); nothing allocates while it runs.
   void watch(int fd, Callback on_ready);
+  // The bus's fd, marked readable before on_ready runs, so that its handleReady() need not poll it again.
+  void watch(LcmBus& bus, Callback on_ready);
   // A periodic timer: on_tick(expirations, now) when at least one period has passed (more: ticks were missed).
   void every(PeriodicTimer& timer, std::function<void(uint64_t expirations, int64_t now_ns)> on_tick) {
     watch(timer.fd(), [&timer, on_tick = std::move(on_tick)](int64_t now) {

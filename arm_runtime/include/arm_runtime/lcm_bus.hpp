@@ -26,10 +26,10 @@ class LcmBus {
   LcmBus(const LcmBus&) = delete;
   LcmBus& operator=(const LcmBus&) = delete;
 
-  // Newest: the handler sees only the newest message of its channel among those waiting when
-  // handleReady() runs, so a loop that fell behind acts on the latest. Each: the handler sees every message
-  // in order, so that a flood of bad ones cannot hide a good one; a node that acts once per wake-up on
-  // the newest good one does so in its drained() callback.
+  // Newest: the handler sees only the newest message of its channel among those one handleReady() takes in,
+  // so a loop that fell behind acts on the latest. Each: the handler sees every message in order, so that a
+  // flood of bad ones cannot hide a good one; a node that acts once per wake-up on the newest good one does
+  // so in its drained() callback.
   enum class Delivery { Newest, Each };
   void subscribe(const std::string& channel, Handler handler, Delivery delivery = Delivery::Newest);
   // Called at the end of every handleReady() that took in at least one message.
@@ -38,8 +38,14 @@ class LcmBus {
   bool publish(const std::string& channel, const void* data, size_t size);
 
   int fileno() const;
-  // Takes in the messages already waiting (at most max_messages; never blocks), then calls each
-  // handler once with its channel's newest. Returns how many messages were taken in.
+  // The caller's own poll() has just seen fileno() readable, so the next handleReady() need not ask again.
+  void markReadable() { readable_ = true; }
+  // A message received less than this long ago is the newest its sender has sent, so handleReady() delivers it
+  // without a system call to look for more behind it. An older one means this loop fell behind: what waits
+  // behind it is taken in first, so that the newest is acted on. 0, the default, always looks.
+  void setCatchUpAge(int64_t age_us) { catch_up_age_us_ = age_us; }
+  // Takes in waiting messages (at most max_messages; never blocks), then calls each Newest handler once with its
+  // channel's newest. Returns how many messages were taken in; with max_messages 0, none (no system call).
   int handleReady(int max_messages = 256);
 
   // Handlers that threw: each is caught at the bus (nothing unwinds through LCM's C frames), counted and
@@ -59,8 +65,13 @@ class LcmBus {
     }
   }
   void reportFailure(const char* channel, const char* what) noexcept;
+  bool messageWaiting() const;  // one poll() with no timeout
+  bool lookBehind() const;      // whether the message just taken in may have newer ones behind it
 
   lcm_t* lcm_;
+  bool readable_ = false;
+  int64_t catch_up_age_us_ = 0;
+  int64_t last_recv_utime_ = 0;  // of the message lcm_handle() dispatched last; 0 when none of ours
   int64_t handler_failures_ = 0;
   RateLimiter failure_log_{1'000'000'000};
   std::vector<std::unique_ptr<Subscription>> subscriptions_;

@@ -1,0 +1,40 @@
+// arm-sim: a scenario of targets run by arm-plant's and arm-controller's own nodes in one process, on an
+// in-memory LCM and a simulated clock, far faster than real time. It writes the LCM log armctl plot reads.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "arm_runtime/logging.hpp"
+#include "arm_runtime/process_cli.hpp"
+#include "batch_run.hpp"
+#include "scenario.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"arm-sim: runs SCENARIO (a TOML list of [[move]] targets) with the plant and the controller in one "
+               "process on LCM memq://, in lockstep on a simulated clock, and writes every message to an LCM log. "
+               "Exits 0 when every move ended as the scenario expects (reached, or rejected), 1 otherwise",
+               "arm-sim"};
+  arm::CommonOptions options;
+  arm::addCommonOptions(app, options);
+  std::string scenario_path;
+  std::string log_path = "arm-sim.lcmlog";
+  app.add_option("SCENARIO", scenario_path, "The scenario file, e.g. config/demo-scenario.toml")->required();
+  app.add_option("--log", log_path, "Where the LCM log goes (default arm-sim.lcmlog); armctl plot reads it");
+  return arm::runProcess(app, argc, argv, [&] {
+    const arm::SystemConfig config = arm::resolveConfig(options);
+    const auto moves = arm::sim::loadScenario(scenario_path);
+    arm::setupLogging("arm-sim", options.log_level);
+    spdlog::info("arm-sim: {} moves from {}, model {}, law {}, logging to {}", moves.size(), scenario_path,
+                 arm::toString(config.dynamics.model), arm::toString(config.controller.law), log_path);
+    const arm::sim::BatchResult result = arm::sim::runBatch(config, moves, log_path);
+    arm::flushLogging();
+    size_t as_expected = 0;
+    for (const auto& m : result.moves) as_expected += m.as_expected ? 1 : 0;
+    std::cout << fmt::format("arm-sim: {}/{} moves as expected; {:.3f} s simulated ({} ticks) in {:.3f} s: {:.0f}x real "
+                             "time; log {}\n",
+                             as_expected, result.moves.size(), result.simulated_s, result.ticks, result.wall_s,
+                             result.wall_s > 0 ? result.simulated_s / result.wall_s : 0.0, log_path);
+    return result.allAsExpected() ? 0 : 1;
+  });
+}
