@@ -3,7 +3,8 @@
 # fresh machine), starts arm-plant (real time, 1 kHz) and arm-controller, sends the arm through a few
 # targets with armctl (pose targets through IK, a joint target, an elbow change and one unreachable
 # pose), prints progress and a summary, and stops everything it started, also on Ctrl-C. lcm-logger
-# records the whole run; at the end armctl draws it (run.png) and exports it (run.csv).
+# records the whole run; at the end armctl draws it (run.png) and exports it (run.csv), and arm-sim runs
+# the same targets again in batch, far faster than real time (config/demo-scenario.toml).
 #
 #   tools/demo.sh [--lcm-url URL] [--config FILE] [--set KEY=VALUE]... [--bin BUILD_DIR] [--run-dir DIR]
 # --set overrides a config key in every process (as their own --set does);
@@ -34,8 +35,8 @@ done
 start=$SECONDS
 if [ -z "$bin" ]; then
   arm_install_deps
-  echo "== building arm-plant, arm-controller and armctl into build/"
-  arm_build "$root" arm-plant arm-controller armctl
+  echo "== building arm-plant, arm-controller, armctl and arm-sim into build/"
+  arm_build "$root" arm-plant arm-controller armctl arm-sim
   bin="$root/build"
 fi
 [ -n "$run_dir" ] || run_dir="$bin/demo-$(date +%Y%m%d-%H%M%S)"
@@ -115,5 +116,9 @@ echo "== the recorded run"
 echo "   log:  ${run_dir#"$root"/}/run.lcm   (replay: lcm-logplayer ${run_dir#"$root"/}/run.lcm)"
 echo "   plot: ${run_dir#"$root"/}/run.png"
 echo "   csv:  ${run_dir#"$root"/}/run.csv"
+echo
+echo "== the same targets in batch: arm-sim, the plant and the controller in one process on memq://, simulated time"
+"$bin/sim/arm-sim" --config "$config" "${set_args[@]}" --log-level warn --log "$run_dir/sim.lcm" \
+  "$root/config/demo-scenario.toml"
 unexpected=$(printf '%s\n' "${summary[@]}" | grep -c UNEXPECTED || true)
 [ "$unexpected" -eq 0 ] || { echo "== $unexpected step(s) did not end as expected"; exit 1; }

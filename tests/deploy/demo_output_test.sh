@@ -36,4 +36,6 @@ second=$(grep -nxF '== pose (0.15, 0.25) m, 90 deg, through IK' "$log" | cut -d:
 [ "$first" -lt "$second" ] || fail "the first step's outcome is not before the second step"
 grep -q '^== the demo took [0-9]* s$' "$log" || fail "no closing line"
 [ -s "$work/run/run.png" ] && [ -s "$work/run/run.csv" ] || fail "no plot or CSV of the run"
+grep -qE '^arm-sim: 6/6 moves as expected; .* [0-9]+x real time' "$log" || fail "no batch run of the same targets"
+[ -s "$work/run/sim.lcm" ] || fail "no LCM log of the batch run"
 echo "PASS: $(wc -l <"$log") lines, every step with its progress and outcome"

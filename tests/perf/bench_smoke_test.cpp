@@ -50,6 +50,22 @@ TEST(Bench, JsonHasEveryStageAndConsistentFigures) {
   EXPECT_GT(j["stages"]["loop"]["controller_handler_p50_us"].get<double>(), 0.0);
   // No CAN here and no --vm: stage 3 says why it did not run.
   EXPECT_NE(j["stages"]["bridge"]["skipped"].get<std::string>().find("--vm"), std::string::npos);
+  // The turnaround, seen from armctl as the third process: the controller's and the bare echo's, each over
+  // hundreds of states, and their ratio.
+  for (const char* name : {"echo", "controller"}) {
+    SCOPED_TRACE(name);
+    const auto& t = j["stages"][name];
+    EXPECT_GT(t["round_trips"].get<int64_t>(), 100);
+    EXPECT_GT(t["round_trip_p50_us"].get<double>(), 0.0);
+    EXPECT_LE(t["round_trip_p50_us"].get<double>(), t["round_trip_p99_us"].get<double>());
+    EXPECT_LE(t["round_trip_p99_us"].get<double>(), t["round_trip_max_us"].get<double>());
+  }
+  EXPECT_NEAR(j["controller_over_echo"]["p50"].get<double>(),
+              j["stages"]["controller"]["round_trip_p50_us"].get<double>() /
+                  j["stages"]["echo"]["round_trip_p50_us"].get<double>(), 1e-9);
+  // Lockstep through LCM, and the floor LCM sets for it: both ran, at some rate.
+  EXPECT_GT(j["stages"]["lockstep"]["lockstep_ticks_per_s"].get<double>(), 100.0);
+  EXPECT_GT(j["stages"]["lockstep"]["floor_round_trips_per_s"].get<double>(), 100.0);
   const auto& ratio = j["loop_over_baseline"];
   EXPECT_NEAR(ratio["p50"].get<double>(),
               j["stages"]["loop"]["round_trip_p50_us"].get<double>() /
