@@ -50,9 +50,9 @@ TEST(Bench, JsonHasEveryStageAndConsistentFigures) {
   EXPECT_GT(j["stages"]["loop"]["controller_handler_p50_us"].get<double>(), 0.0);
   // No CAN here and no --vm: stage 3 says why it did not run.
   EXPECT_NE(j["stages"]["bridge"]["skipped"].get<std::string>().find("--vm"), std::string::npos);
-  // The turnaround, seen from armctl as the third process: the controller's and the bare echo's, each over
-  // hundreds of states, and their ratio.
-  for (const char* name : {"echo", "controller"}) {
+  // The turnaround, seen from armctl as the third process: the controller's, the bare echo's and the echo's
+  // through the nodes' loop, each over hundreds of states, and the controller's over the bare echo's.
+  for (const char* name : {"echo", "loop_echo", "controller"}) {
     SCOPED_TRACE(name);
     const auto& t = j["stages"][name];
     EXPECT_GT(t["round_trips"].get<int64_t>(), 100);

@@ -71,6 +71,7 @@ void addBenchCommands(CLI::App& app, BenchOptions& o) {
   o.echo->group("");  // hidden: only armctl bench starts it
   o.echo->add_option("--listen", o.echo_channels.listen, "The channel it hears (default ARM_BENCH_PING)");
   o.echo->add_option("--answer", o.echo_channels.answer, "The channel it answers on (default ARM_BENCH_PONG)");
+  o.echo->add_flag("--event-loop", o.echo_channels.event_loop, "Through the nodes' event loop and LcmBus, not bare");
 }
 
 std::optional<int> runBenchCommands(const Options& options, const BenchOptions& b) {

@@ -21,7 +21,6 @@
 namespace arm::armctl::bench {
 namespace {
 
-constexpr int64_t kStartup_ns = 30'000'000'000;
 
 // Round trips per second between this process and a bare echo, each sent when the last came back.
 double pingPongFloor(const std::string& url, double duration_s, const std::string& log_path) {
@@ -53,7 +52,7 @@ double pingPongFloor(const std::string& url, double duration_s, const std::strin
     return answered >= seq;
   };
   int64_t seq = 0;
-  const int64_t startup_end = monotonicNs() + kStartup_ns;
+  const int64_t startup_end = monotonicNs() + kStartupTimeout_ns;
   while (!exchange(seq++, 100)) {
     if (!echo.running() || monotonicNs() > startup_end) throw std::runtime_error("armctl bench: no answer from " + echo.describe());
   }
@@ -90,7 +89,7 @@ StageResult runLockstep(const Options& options, const BenchOptions& bench, const
   auto plantStatus = [&](int64_t after_utime) {
     LcmBus bus(url);
     ArmListener listener(bus, channels);
-    const int64_t deadline = monotonicNs() + kStartup_ns;
+    const int64_t deadline = monotonicNs() + kStartupTimeout_ns;
     while (!(listener.hasPlantStatus() && listener.plantStatus().utime > after_utime && listener.plantStatus().ticks > 0)) {
       if (monotonicNs() > deadline || !plant.running() || !controller.running()) {
         throw std::runtime_error("armctl bench: no lockstep ticks; see " + plant.describe() + " and " + controller.describe());

@@ -1,11 +1,15 @@
 #pragma once
 // armctl bench: where it finds the processes it measures, and the URL and flags it starts them with.
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "armctl.hpp"
 
 namespace arm::armctl::bench {
+
+// How long a process the bench starts may take to answer (LCM's self-test, a loaded machine).
+inline constexpr int64_t kStartupTimeout_ns = 30'000'000'000;
 
 // This armctl, which runs again as `armctl lcm-echo` (stage 1) and inside the VM (stage 3).
 std::string selfPath();

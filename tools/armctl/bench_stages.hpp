@@ -19,7 +19,7 @@ namespace arm::armctl::bench {
 // `dir` holds the processes' logs.
 StageResult runBaseline(const Options& options, const BenchOptions& bench, const SystemConfig& config,
                         const std::string& dir);
-// Stages "echo" and "controller": their turnaround in the round_trip figures.
+// Stages "echo", "loop_echo" and "controller": their turnaround in the round_trip figures.
 std::vector<StageResult> runTurnaround(const Options& options, const BenchOptions& bench, const std::string& dir);
 StageResult runLockstep(const Options& options, const BenchOptions& bench, const std::string& dir);
 StageResult runLoop(const Options& options, const BenchOptions& bench, const std::string& dir, bool with_bridge);

@@ -1,8 +1,10 @@
 // armctl bench, stage 2: the controller's turnaround against a bare LCM echo, as a third process sees them.
 // The free-running arm-plant publishes ARM_STATE at the loop rate. In turns, arm-controller answers each state
-// with an ARM_COMMAND, and `armctl lcm-echo` with the same bytes on ARM_BENCH_PONG. This process times both from
-// the kernel's receive stamps on its own socket (SO_TIMESTAMP, LCM's recv_utime), so its own scheduling stays
-// out of the figures. Turns alternate so that both responders meet the same moods of a shared machine.
+// with an ARM_COMMAND, the bare `armctl lcm-echo` with the same bytes on ARM_BENCH_PONG, and the same echo
+// through the nodes' event loop and LcmBus on ARM_BENCH_LOOP_PONG (what the loop costs, without a node's work).
+// This process times them from the kernel's receive stamps on its own socket (SO_TIMESTAMP, LCM's recv_utime),
+// so its own scheduling stays out of the figures. Turns alternate so that all meet the same moods of a shared
+// machine.
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <poll.h>
@@ -29,7 +31,6 @@ namespace {
 
 constexpr int kTurns = 2;                      // per responder
 constexpr int64_t kSettle_ns = 300'000'000;    // after the first answer, before the figures count
-constexpr int64_t kStartup_ns = 30'000'000'000;
 
 // The receive stamps of recent states by seq, and the turnaround of the first answer to each.
 class TurnaroundMeter {
@@ -76,18 +77,20 @@ struct Responder {
 
 class Observer {
  public:
-  Observer(const std::string& url, const Channels& channels, Responder& echo, Responder& controller)
+  Observer(const std::string& url, const Channels& channels, Responder& echo, Responder& loop_echo, Responder& controller)
       : bus_(url) {
     bus_.subscribe(channels.state, [&](const uint8_t* data, size_t size, int64_t recv_utime) {
       if (!decodeChecked(state_, data, size) || state_.seq < 0) return;
-      echo.meter.stateSeen(state_.seq, recv_utime);
-      controller.meter.stateSeen(state_.seq, recv_utime);
+      for (Responder* r : {&echo, &loop_echo, &controller}) r->meter.stateSeen(state_.seq, recv_utime);
     }, LcmBus::Delivery::Each);
     bus_.subscribe(channels.command, [&](const uint8_t* data, size_t size, int64_t recv_utime) {
       if (decodeChecked(command_, data, size)) controller.meter.answerSeen(command_.state_seq, recv_utime);
     }, LcmBus::Delivery::Each);
     bus_.subscribe(kPongChannel, [&](const uint8_t* data, size_t size, int64_t recv_utime) {
       if (decodeChecked(pong_, data, size)) echo.meter.answerSeen(pong_.seq, recv_utime);
+    }, LcmBus::Delivery::Each);
+    bus_.subscribe(kLoopPongChannel, [&](const uint8_t* data, size_t size, int64_t recv_utime) {
+      if (decodeChecked(pong_, data, size)) loop_echo.meter.answerSeen(pong_.seq, recv_utime);
     }, LcmBus::Delivery::Each);
   }
 
@@ -121,7 +124,7 @@ void takeTurn(Observer& observer, Responder& responder, const std::string& log_p
               const std::function<void()>& on_answering) {
   ChildProcess child(responder.argv, log_path);
   const int64_t answers_before = responder.meter.answers();
-  observer.spinUntil(monotonicNs() + kStartup_ns, [&] { return responder.meter.answers() > answers_before || !child.running(); });
+  observer.spinUntil(monotonicNs() + kStartupTimeout_ns, [&] { return responder.meter.answers() > answers_before || !child.running(); });
   if (responder.meter.answers() == answers_before) {
     throw std::runtime_error("armctl bench: " + responder.name + " did not answer the plant's states: " + child.describe());
   }
@@ -146,28 +149,31 @@ std::vector<StageResult> runTurnaround(const Options& options, const BenchOption
   Responder echo{"echo", {selfPath(), "lcm-echo", "--lcm-url", url, "--listen", channels.state}, {}};
   if (options.common.realtime) echo.argv.emplace_back("--realtime");  // as the controller runs
   if (options.common.rt_priority) echo.argv.insert(echo.argv.end(), {"--rt-priority", std::to_string(*options.common.rt_priority)});
+  Responder loop_echo{"loop_echo", echo.argv, {}};
+  loop_echo.argv.insert(loop_echo.argv.end(), {"--answer", kLoopPongChannel, "--event-loop"});
   Responder controller{"controller", {findBinary("arm-controller", "controller", bench.bin_dir)}, {}};
   controller.argv.insert(controller.argv.end(), common.begin(), common.end());
 
-  auto observer = std::make_unique<Observer>(url, channels, echo, controller);
+  auto observer = std::make_unique<Observer>(url, channels, echo, loop_echo, controller);
   ChildProcess plant(plant_argv, dir + "/turnaround-plant.log");
   Publisher<arm::pose_target_t> targets(observer->bus(), channels.pose_target);
-  const auto record_ns = static_cast<int64_t>(bench.duration_s * 1e9 / (2 * kTurns));
+  const auto record_ns = static_cast<int64_t>(bench.duration_s * 1e9 / (3 * kTurns));
   for (int turn = 0; turn < kTurns; ++turn) {
     const std::string suffix = "-" + std::to_string(turn + 1) + ".log";
     takeTurn(*observer, echo, dir + "/turnaround-echo" + suffix, record_ns, [] {});
+    takeTurn(*observer, loop_echo, dir + "/turnaround-loop-echo" + suffix, record_ns, [] {});
     // The controller turns move the arm, so that its answers cost what a move costs.
     takeTurn(*observer, controller, dir + "/turnaround-controller" + suffix, record_ns,
              [&] { targets.publish(benchTarget(static_cast<size_t>(turn))); });
     if (!plant.running()) throw std::runtime_error("armctl bench: " + plant.describe() + " ended during the run");
   }
   plant.stop();
-  std::vector<StageResult> results(2);
-  for (size_t i = 0; i < 2; ++i) {
-    const Responder& r = i == 0 ? echo : controller;
-    results[i].name = r.name;
-    results[i].turnaround = true;
-    r.meter.report(results[i]);
+  std::vector<StageResult> results;
+  for (const Responder* r : {&echo, &loop_echo, &controller}) {
+    StageResult& result = results.emplace_back();
+    result.name = r->name;
+    result.turnaround = true;
+    r->meter.report(result);
   }
   return results;
 }

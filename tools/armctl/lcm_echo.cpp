@@ -4,7 +4,10 @@
 
 #include <iostream>
 
+#include "arm_runtime/event_loop.hpp"
+#include "arm_runtime/lcm_bus.hpp"
 #include "arm_runtime/realtime.hpp"
+#include "arm_runtime/signals.hpp"
 #include "bench_processes.hpp"
 
 namespace arm::armctl::bench {
@@ -20,9 +23,26 @@ void answer(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* user) {
   lcm_publish(echo->lcm, echo->answer, rbuf->data, rbuf->data_size);
 }
 
+// What a node's loop does with a message, and nothing else: poll(), LcmBus, republish.
+int loopEcho(const Options& options, const EchoChannels& channels) {
+  const StopSignals signals;  // before LCM starts its thread
+  const SystemConfig config = resolveConfig(options.common);
+  applyRealtime(config.realtime);
+  LcmBus bus(benchUrl(options));
+  bus.subscribe(channels.listen, [&](const uint8_t* data, size_t size, int64_t) {
+    bus.publish(channels.answer, data, size);
+  }, LcmBus::Delivery::Each);
+  bus.setCatchUpAge(config.loop.catchUpAgeUs());
+  const LoopClock clock(systemClock());
+  EventLoop loop(clock);
+  loop.watch(bus, [&bus](int64_t) { bus.handleReady(); });
+  return loop.run(signals.fd());
+}
+
 }  // namespace
 
 int lcmEcho(const Options& options, const EchoChannels& channels) {
+  if (channels.event_loop) return loopEcho(options, channels);
   applyRealtime(resolveConfig(options.common).realtime);
   const std::string url = benchUrl(options);
   lcm_t* lcm = lcm_create(url.c_str());

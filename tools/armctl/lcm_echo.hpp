@@ -10,9 +10,12 @@ namespace arm::armctl::bench {
 inline constexpr const char* kPingChannel = "ARM_BENCH_PING";
 inline constexpr const char* kPongChannel = "ARM_BENCH_PONG";
 
+inline constexpr const char* kLoopPongChannel = "ARM_BENCH_LOOP_PONG";
+
 struct EchoChannels {
   std::string listen = kPingChannel;  // what it hears
   std::string answer = kPongChannel;  // where it sends the same bytes back
+  bool event_loop = false;            // through the nodes' EventLoop and LcmBus instead: their cost, without a node's work
 };
 
 // Republishes every message on `listen` to `answer`, until a signal ends the process.
