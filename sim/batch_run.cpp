@@ -22,42 +22,40 @@
 #include "plant_node.hpp"
 
 namespace arm::sim {
-namespace {
-
-// Every message on the arm's channels, stamped with the simulated clock, as lcm-logger would have logged it.
-class LogWriter {
- public:
-  LogWriter(const std::string& path, LcmBus& bus, const Channels& channels, const ClockSource& clock)
-      : log_(lcm_eventlog_create(path.c_str(), "w")), clock_(clock) {
-    if (log_ == nullptr) throw std::runtime_error("arm-sim: cannot write the LCM log " + path);
-    for (const std::string* channel : {&channels.state, &channels.command, &channels.pose_target, &channels.joint_target,
-                                       &channels.controller_status, &channels.plant_status}) {
-      bus.subscribe(*channel, [this, name = *channel](const uint8_t* data, size_t size, int64_t) { write(name, data, size); },
-                    LcmBus::Delivery::Each);
-    }
-  }
-  ~LogWriter() { lcm_eventlog_destroy(log_); }
-  LogWriter(const LogWriter&) = delete;
-  LogWriter& operator=(const LogWriter&) = delete;
-
- private:
-  void write(const std::string& channel, const uint8_t* data, size_t size) {
-    lcm_eventlog_event_t event{};
-    event.timestamp = clock_.wallUtime();
-    event.channellen = static_cast<int32_t>(channel.size());
-    event.datalen = static_cast<int32_t>(size);
-    event.channel = const_cast<char*>(channel.c_str());
-    event.data = const_cast<uint8_t*>(data);
-    if (lcm_eventlog_write_event(log_, &event) != 0) ++failures_;
-  }
-  lcm_eventlog_t* log_;
-  const ClockSource& clock_;
-  int64_t failures_ = 0;
-};
-
-}  // namespace
 
 struct BatchRun::Nodes {
+  // Every message on the arm's channels, stamped with the simulated clock, as lcm-logger would have logged it.
+  class LogWriter {
+   public:
+    LogWriter(const std::string& path, LcmBus& bus, const Channels& channels, const ClockSource& clock)
+        : log_(lcm_eventlog_create(path.c_str(), "w")), clock_(clock) {
+      if (log_ == nullptr) throw std::runtime_error("arm-sim: cannot write the LCM log " + path);
+      for (const std::string* channel : {&channels.state, &channels.command, &channels.pose_target, &channels.joint_target,
+                                         &channels.controller_status, &channels.plant_status}) {
+        bus.subscribe(*channel, [this, name = *channel](const uint8_t* data, size_t size, int64_t) { write(name, data, size); },
+                      LcmBus::Delivery::Each);
+      }
+    }
+    ~LogWriter() { lcm_eventlog_destroy(log_); }
+    LogWriter(const LogWriter&) = delete;
+    LogWriter& operator=(const LogWriter&) = delete;
+    int64_t failures() const { return failures_; }  // events the file did not take (a full disk, say)
+
+   private:
+    void write(const std::string& channel, const uint8_t* data, size_t size) {
+      lcm_eventlog_event_t event{};
+      event.timestamp = clock_.wallUtime();
+      event.channellen = static_cast<int32_t>(channel.size());
+      event.datalen = static_cast<int32_t>(size);
+      event.channel = const_cast<char*>(channel.c_str());
+      event.data = const_cast<uint8_t*>(data);
+      if (lcm_eventlog_write_event(log_, &event) != 0) ++failures_;
+    }
+    lcm_eventlog_t* log_;
+    const ClockSource& clock_;
+    int64_t failures_ = 0;
+  };
+
   Nodes(const SystemConfig& plant_config, const SystemConfig& controller_config, const std::string& log_path)
       : config(controller_config),
         channels(Channels::withPrefix(controller_config.lcm.channel_prefix)),
@@ -164,6 +162,7 @@ BatchRun::~BatchRun() = default;
 void BatchRun::tick() { nodes_->tick(); }
 void BatchRun::observe(Observer observer) { nodes_->observer = std::move(observer); }
 int64_t BatchRun::ticks() const { return nodes_->ticks; }
+int64_t BatchRun::logFailures() const { return nodes_->log ? nodes_->log->failures() : 0; }
 double BatchRun::simulatedS() const { return static_cast<double>(nodes_->ticks) * nodes_->config.loop.period_s(); }
 
 MoveOutcome BatchRun::run(const ScenarioMove& move) {
@@ -209,6 +208,7 @@ BatchResult runBatch(const SystemConfig& config, const std::vector<ScenarioMove>
       if (!m.as_expected) spdlog::warn("{}: {}", m.move, m.message);
     }
     result.ticks = run.ticks();
+    result.log_failures = run.logFailures();
     result.simulated_s = run.simulatedS();
   }
   result.wall_s = static_cast<double>(monotonicNs() - start) * 1e-9;

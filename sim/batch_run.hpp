@@ -30,6 +30,7 @@ struct BatchResult {
   int64_t ticks = 0;
   double simulated_s = 0;
   double wall_s = 0;
+  int64_t log_failures = 0;  // events the log file did not take: the log is incomplete
   bool allAsExpected() const;
 };
 
@@ -52,6 +53,7 @@ class BatchRun {
   void observe(Observer observer);
   int64_t ticks() const;
   double simulatedS() const;
+  int64_t logFailures() const;  // events the log file did not take
 
  private:
   struct Nodes;

@@ -35,6 +35,11 @@ int main(int argc, char** argv) {
                              "time; log {}\n",
                              as_expected, result.moves.size(), result.simulated_s, result.ticks, result.wall_s,
                              result.wall_s > 0 ? result.simulated_s / result.wall_s : 0.0, log_path);
+    if (result.log_failures > 0) {
+      std::cerr << "arm-sim: " << result.log_failures << " events could not be written to " << log_path
+                << ": the log is incomplete\n";
+      return 1;
+    }
     return result.allAsExpected() ? 0 : 1;
   });
 }
