@@ -357,8 +357,7 @@ int BridgeNode::run(int stop_fd, bool arm_on_start) {
   }
   EventLoop loop(clock_);
   loop.watch(can_.fd(), [this](int64_t now) { receiveFrames(now); });
-  // In its own loop a node answers a fresh message at once; a test driving the steps takes in all that waits.
-  bus_.setCatchUpAge(config_.loop.catchUpAgeUs());
+  // Its CAN tick sends the newest command: every command waiting is taken in first (the bus's catch-up age 0).
   loop.watch(bus_, [this](int64_t now) { handleLcm(now); });
   loop.every(tick_timer, [this](uint64_t, int64_t now) { onTick(now); });
   loop.every(status_timer, [this](uint64_t, int64_t now) { publishStatus(now); });

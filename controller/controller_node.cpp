@@ -288,15 +288,16 @@ int ControllerNode::run(int stop_fd) {
   EventLoop loop(clock_);
   // Before the states that woke it: a stopped controller sees its own silence first. While states come, the
   // status goes out after a command once it is due (answerNewestState); when they do not, a wake-up timed a
-  // fifth of its period later sends it, on the same absolute schedule. No timer of its own wakes the loop.
-  const int64_t late_ns = status_period_ns_ / 5;
+  // loop period later sends it, on the same absolute schedule. No timer of its own wakes the loop.
+  const auto late_ns = static_cast<int64_t>(std::llround(config_.loop.period_s() * 1e9));
   loop.onWake([this, late_ns](int64_t now) {
     const int fresh_ms = checkStateFresh(now);
     publishStatusIfDue(now, late_ns);
     const int status_ms = static_cast<int>((next_status_ns_ + late_ns - now + 999'999) / 1'000'000);
     return fresh_ms < 0 ? status_ms : std::min(fresh_ms, status_ms);
   });
-  // In its own loop a node answers a fresh message at once; a test driving the steps takes in all that waits.
+  // The states drive the controller: in its own loop a fresh one is answered at once (a test driving the steps
+  // takes in all that waits).
   bus_.setCatchUpAge(config_.loop.catchUpAgeUs());
   loop.watch(bus_, [this](int64_t now) { handleLcm(now); });
   const int status = loop.run(stop_fd);

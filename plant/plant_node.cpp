@@ -180,8 +180,9 @@ int PlantNode::run(int stop_fd) {
                options_.lockstep ? ", lockstep" : "", channels_.state, channels_.command);
   start(clock_.nowNs());
   EventLoop loop(clock_);
-  // In its own loop a node answers a fresh message at once; a test driving the steps takes in all that waits.
-  bus_.setCatchUpAge(config_.loop.catchUpAgeUs());
+  // In lockstep the commands drive the plant: a fresh one is acted on at once. Free-running, its tick applies
+  // the newest command, so every command waiting is taken in first (catch-up age 0).
+  if (options_.lockstep) bus_.setCatchUpAge(config_.loop.catchUpAgeUs());
   loop.watch(bus_, [this](int64_t now) { handleLcm(now); });
   loop.every(tick_timer, [this](uint64_t expirations, int64_t now) { onTick(expirations, now); });
   loop.every(status_timer, [this](uint64_t, int64_t now) { publishStatus(now); });

@@ -36,11 +36,14 @@ class MoveReader {
     return out;
   }
 
+  // Seconds of simulated time, up to a day: a scenario is a test, not a life.
   double seconds(const char* key, double fallback, bool zero_allowed) const {
+    constexpr double kMaxSeconds = 86400.0;
     if (!has(key)) return fallback;
     const std::optional<double> v = table_[key].value<double>();
-    if (!v || !std::isfinite(*v) || *v < 0 || (*v == 0 && !zero_allowed)) {
-      fail(fmt::format("{} must be a {} number of seconds", key, zero_allowed ? "non-negative" : "positive"));
+    if (!v || !std::isfinite(*v) || *v < 0 || (*v == 0 && !zero_allowed) || *v > kMaxSeconds) {
+      fail(fmt::format("{} must be a {} number of seconds, at most {:.0f}", key, zero_allowed ? "non-negative" : "positive",
+                       kMaxSeconds));
     }
     return *v;
   }

@@ -1,6 +1,5 @@
 #include "arm_runtime/arm_listener.hpp"
 
-#include <poll.h>
 
 #include <utility>
 
@@ -44,12 +43,6 @@ bool ArmListener::decode(Message& message, const uint8_t* data, size_t size) {
   return false;
 }
 
-bool ArmListener::spinOnce(int timeout_ms) {
-  pollfd fd{bus_.fileno(), POLLIN, 0};
-  const int ready = poll(&fd, 1, timeout_ms);
-  if (ready < 0) return false;
-  if (ready > 0) bus_.handleReady();
-  return true;
-}
+bool ArmListener::spinOnce(int timeout_ms) { return bus_.handleWithin(timeout_ms) >= 0; }
 
 }  // namespace arm

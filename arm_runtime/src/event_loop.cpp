@@ -18,10 +18,8 @@ void EventLoop::watch(int fd, Callback on_ready) {
 }
 
 void EventLoop::watch(LcmBus& bus, Callback on_ready) {
-  watch(bus.fileno(), [&bus, on_ready = std::move(on_ready)](int64_t now) {
-    bus.markReadable();
-    on_ready(now);
-  });
+  watch(bus.fileno(), std::move(on_ready));
+  buses_[static_cast<size_t>(watches_) - 1] = &bus;
 }
 
 int EventLoop::run(int stop_fd) {
@@ -38,7 +36,11 @@ int EventLoop::run(int stop_fd) {
     const int64_t now = clock_.nowNs();
     if (wake_hook_) wake_hook_(now);
     for (int i = 0; i < watches_; ++i) {
-      if (fds_[static_cast<size_t>(i) + 1].revents != 0) callbacks_[static_cast<size_t>(i)](now);
+      const auto w = static_cast<size_t>(i);
+      const short revents = fds_[w + 1].revents;
+      if (revents == 0) continue;
+      if (buses_[w] != nullptr && (revents & POLLIN) != 0) buses_[w]->markReadable();
+      callbacks_[w](now);
     }
   }
 }

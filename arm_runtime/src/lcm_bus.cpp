@@ -6,6 +6,7 @@
 
 #include "arm_runtime/clock.hpp"
 
+#include <cerrno>
 #include <stdexcept>
 #include <utility>
 
@@ -93,12 +94,24 @@ bool LcmBus::messageWaiting() const {
 }
 
 bool LcmBus::lookBehind() const {
-  // recv_utime is the kernel's receive stamp on the wall clock, read here from the vDSO: no system call.
-  return last_recv_utime_ == 0 || wallUtime() - last_recv_utime_ >= catch_up_age_us_;
+  // recv_utime is the kernel's receive stamp on the wall clock, read here from the vDSO: no system call. An
+  // age below zero is the wall clock stepped back: no telling, so look.
+  if (last_recv_utime_ == 0) return true;
+  const int64_t age_us = wallUtime() - last_recv_utime_;
+  return age_us < 0 || age_us >= catch_up_age_us_;
+}
+
+int LcmBus::handleWithin(int timeout_ms) {
+  pollfd ready{lcm_get_fileno(lcm_), POLLIN, 0};
+  const int n = ::poll(&ready, 1, timeout_ms);
+  if (n < 0) return errno == EINTR ? 0 : -1;
+  if (n == 0 || (ready.revents & POLLIN) == 0) return 0;
+  markReadable();
+  return handleReady();
 }
 
 int LcmBus::handleReady(int max_messages) {
-  if (max_messages <= 0) return 0;
+  if (max_messages <= 0) return 0;  // a mark stays true: nothing was read
   int handled = 0;
   // lcm_handle() reads LCM's notify pipe and blocks on an empty one, so it runs only on a readable fd. The cap
   // keeps a flood from starving the loop, which polls its other fds before it comes back here.

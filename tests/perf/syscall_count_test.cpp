@@ -1,9 +1,9 @@
 // The controller's system calls per tick, against a bare LCM echo's per message: `strace -c` counts them while
 // this test exchanges the same number of messages with each, one at a time as the plant does in lockstep. A
 // count is not a timing, so the bound is asserted: no more than the echo's count plus one, the one being the
-// poll() of the controller's event loop. Two things beside a tick's own calls are counted and shown, not
-// bounded: the status, three calls each at 20 Hz (its sendmsg, and its echo by multicast loopback into LCM's
-// receive thread: pselect6 and recvmsg), and futex, LCM's two threads meeting on its mutex, which comes and
+// poll() of the controller's event loop. Two things beside a tick's own calls are subtracted, and shown: the
+// status (sent at 1 Hz here; three calls each: its sendmsg, and its echo by multicast loopback into LCM's
+// receive thread, pselect6 and recvmsg), and futex, LCM's two threads meeting on its mutex, which comes and
 // goes from run to run in both processes.
 // A message the controller takes in late (a period after it came) costs one more call: the loop looks
 // for newer ones behind it. So that the other tests running beside this one on a shared machine do not make
@@ -98,8 +98,7 @@ class Exchanger {
           publisher_.publish(request_);  // the responder was not listening yet: the same request again
           sent = now;
         }
-        pollfd ready{bus_.fileno(), POLLIN, 0};
-        if (::poll(&ready, 1, 100) > 0) bus_.handleReady();
+        bus_.handleWithin(100);
       }
     }
     return true;
@@ -108,10 +107,7 @@ class Exchanger {
   // Takes in what came meanwhile (the statuses of a responder that is not being asked anything).
   void drain(std::chrono::milliseconds for_how_long) {
     const auto end = std::chrono::steady_clock::now() + for_how_long;
-    while (std::chrono::steady_clock::now() < end) {
-      pollfd ready{bus_.fileno(), POLLIN, 0};
-      if (::poll(&ready, 1, 10) > 0) bus_.handleReady();
-    }
+    while (std::chrono::steady_clock::now() < end) bus_.handleWithin(10);
   }
   int64_t statuses() const { return statuses_; }
 
@@ -185,7 +181,8 @@ TEST(SyscallCount, TheControllerMakesAtMostOneCallPerTickMoreThanABareLcmEcho) {
   const PerMessage echo_calls = syscallsPerExchange(echo, to_echo, dir, "echo");
 
   ArmSystem arm("syscall_count", 7897);
-  arm.startController({"--realtime"});
+  // The status is a per-second cost, not a tick's: at 1 Hz it stays out of the count (and is subtracted).
+  arm.startController({"--realtime", "--set", "controller.status_rate_hz = 1"});
   Exchanger to_controller(privateLcmUrl(7897), arm.channels().state, arm.channels().command,
                           [](const uint8_t* d, size_t n) -> int64_t {
                             arm::joint_command_t command;

@@ -63,6 +63,7 @@ TEST(Scenario, ABrokenScenarioNamesTheMoveAndTheKey) {
   EXPECT_NE(errorOf("[[move]]\njoints = [0, 0, 0]\nelbow = \"up\"\n").find("elbow belongs to a pose move"), std::string::npos);
   EXPECT_NE(errorOf("[[move]]\npose = [0.3, 0.1, 0]\nelbow = \"left\"\n").find("elbow must be one of"), std::string::npos);
   EXPECT_NE(errorOf("[[move]]\npose = [0.3, 0.1, 0]\ntimeout_s = 0\n").find("timeout_s must be a positive"), std::string::npos);
+  EXPECT_NE(errorOf("[[move]]\npose = [0.3, 0.1, 0]\ndwell_s = 1e300\n").find("at most 86400"), std::string::npos);
   EXPECT_NE(errorOf("[[move]]\npose = [0.3, 0.1, 0]\nexpect = \"maybe\"\n").find("expect must be"), std::string::npos);
   EXPECT_NE(errorOf("[[move]]\npose = [0.3, nan, 0]\n").find("finite"), std::string::npos);
   EXPECT_NE(errorOf("title = \"x\"\n").find("unknown key 'title'"), std::string::npos);

@@ -48,10 +48,7 @@ StageResult runBaseline(const Options& options, const BenchOptions& bench, const
     got_pong = true;
     meter.commandArrived(pong.seq, monotonicNs());
   });
-  std::vector<std::string> echo_args{selfPath(), "lcm-echo", "--lcm-url", url};
-  if (options.common.realtime) echo_args.emplace_back("--realtime");  // the baseline runs as the loop does
-  if (options.common.rt_priority) echo_args.insert(echo_args.end(), {"--rt-priority", std::to_string(*options.common.rt_priority)});
-  ChildProcess echo(echo_args, dir + "/lcm-echo.log");
+  ChildProcess echo(echoArgs(options, url), dir + "/lcm-echo.log");  // as the loop runs
   arm::joint_state_t ping = statePing();
   Publisher<arm::joint_state_t> publisher(bus, kPingChannel);
   // Until the echo answers (it takes a moment to start), slowly.

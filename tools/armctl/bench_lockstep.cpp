@@ -2,7 +2,6 @@
 // floor LCM sets for it: a bare echo and this process exchanging one message each way, back to back, which is
 // what a lockstep tick is with nodes that cost nothing.
 #include <arm/joint_state_t.hpp>
-#include <poll.h>
 
 #include <memory>
 #include <stdexcept>
@@ -23,7 +22,7 @@ namespace {
 
 
 // Round trips per second between this process and a bare echo, each sent when the last came back.
-double pingPongFloor(const std::string& url, double duration_s, const std::string& log_path) {
+double pingPongFloor(const Options& options, const std::string& url, double duration_s, const std::string& log_path) {
   LcmBus bus(url);
   arm::joint_state_t ping{};
   ping.num_joints = kNumJoints;
@@ -36,18 +35,14 @@ double pingPongFloor(const std::string& url, double duration_s, const std::strin
     if (decodeChecked(pong, data, size)) answered = pong.seq;
   }, LcmBus::Delivery::Each);
   Publisher<arm::joint_state_t> publisher(bus, kPingChannel);
-  ChildProcess echo({selfPath(), "lcm-echo", "--lcm-url", url}, log_path);
+  ChildProcess echo(echoArgs(options, url), log_path);
   // Until the echo answers, slowly; then as fast as the answers come.
   auto exchange = [&](int64_t seq, int timeout_ms) {
     ping.seq = seq;
     publisher.publish(ping);
     const int64_t deadline = monotonicNs() + int64_t{timeout_ms} * 1'000'000;
     while (answered < seq && monotonicNs() < deadline) {
-      pollfd ready{bus.fileno(), POLLIN, 0};
-      if (::poll(&ready, 1, timeout_ms) > 0) {
-        bus.markReadable();
-        bus.handleReady();
-      }
+      bus.handleWithin(timeout_ms);
     }
     return answered >= seq;
   };
@@ -74,7 +69,7 @@ StageResult runLockstep(const Options& options, const BenchOptions& bench, const
   const std::string url = benchUrl(options);
   const SystemConfig config = resolveConfig(options.common);
   const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
-  r.floor_round_trips_per_s = pingPongFloor(url, bench.duration_s / 2, dir + "/lockstep-echo.log");
+  r.floor_round_trips_per_s = pingPongFloor(options, url, bench.duration_s / 2, dir + "/lockstep-echo.log");
 
   std::vector<std::string> plant_argv{findBinary("arm-plant", "plant", bench.bin_dir), "--lockstep"};
   std::vector<std::string> controller_argv{findBinary("arm-controller", "controller", bench.bin_dir)};

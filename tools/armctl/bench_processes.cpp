@@ -32,6 +32,13 @@ std::vector<std::string> nodeArgs(const Options& options, const std::string& url
   return args;
 }
 
+std::vector<std::string> echoArgs(const Options& options, const std::string& url) {
+  std::vector<std::string> args{selfPath(), "lcm-echo", "--lcm-url", url};
+  if (options.common.realtime) args.emplace_back("--realtime");
+  if (options.common.rt_priority) args.insert(args.end(), {"--rt-priority", std::to_string(*options.common.rt_priority)});
+  return args;
+}
+
 std::string benchUrl(const Options& options) {
   return options.common.lcm_url ? *options.common.lcm_url : std::string("udpm://239.255.76.67:7681?ttl=0");
 }

@@ -17,6 +17,8 @@ std::string selfPath();
 std::string findBinary(const std::string& name, const std::string& folder, const std::string& bin_dir);
 // The flags every node gets: the URL, and the config, overrides and real-time settings armctl was given.
 std::vector<std::string> nodeArgs(const Options& options, const std::string& url);
+// `armctl lcm-echo` on the URL, under real time when the nodes are (--realtime, --rt-priority).
+std::vector<std::string> echoArgs(const Options& options, const std::string& url);
 // A private port by default, so the bench neither hears nor disturbs an arm running on LCM's default URL.
 std::string benchUrl(const Options& options);
 

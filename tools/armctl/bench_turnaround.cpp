@@ -7,7 +7,6 @@
 // machine.
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
-#include <poll.h>
 
 #include <array>
 #include <functional>
@@ -100,11 +99,7 @@ class Observer {
     while (!done()) {
       const int64_t left_ns = until_ns - monotonicNs();
       if (left_ns <= 0) return;
-      pollfd ready{bus_.fileno(), POLLIN, 0};
-      if (::poll(&ready, 1, static_cast<int>(left_ns / 1'000'000) + 1) > 0) {
-        bus_.markReadable();
-        bus_.handleReady();
-      }
+      bus_.handleWithin(static_cast<int>(left_ns / 1'000'000) + 1);
     }
   }
   void spinFor(int64_t duration_ns) {
@@ -146,9 +141,8 @@ std::vector<StageResult> runTurnaround(const Options& options, const BenchOption
   std::vector<std::string> plant_argv{findBinary("arm-plant", "plant", bench.bin_dir)};
   const std::vector<std::string> common = nodeArgs(options, url);
   plant_argv.insert(plant_argv.end(), common.begin(), common.end());
-  Responder echo{"echo", {selfPath(), "lcm-echo", "--lcm-url", url, "--listen", channels.state}, {}};
-  if (options.common.realtime) echo.argv.emplace_back("--realtime");  // as the controller runs
-  if (options.common.rt_priority) echo.argv.insert(echo.argv.end(), {"--rt-priority", std::to_string(*options.common.rt_priority)});
+  Responder echo{"echo", echoArgs(options, url), {}};  // under real time when the controller is
+  echo.argv.insert(echo.argv.end(), {"--listen", channels.state});
   Responder loop_echo{"loop_echo", echo.argv, {}};
   loop_echo.argv.insert(loop_echo.argv.end(), {"--answer", kLoopPongChannel, "--event-loop"});
   Responder controller{"controller", {findBinary("arm-controller", "controller", bench.bin_dir)}, {}};

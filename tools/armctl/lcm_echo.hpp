@@ -1,6 +1,7 @@
 #pragma once
 // `armctl lcm-echo`, hidden: armctl bench's floor. A bare LCM echo on the C API, lcm_handle() in a loop and a
 // handler that publishes what it got: no event loop, no decoding, nothing of ours between LCM's two calls.
+// With --event-loop, the same echo through the nodes' EventLoop and LcmBus: what they add, without a node.
 #include <string>
 
 #include "armctl.hpp"

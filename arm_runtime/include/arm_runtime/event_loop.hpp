@@ -27,7 +27,8 @@ class EventLoop {
 
   // Callbacks run in the order they were added. Set up before run(); nothing allocates while it runs.
   void watch(int fd, Callback on_ready);
-  // The bus's fd, marked readable before on_ready runs, so that its handleReady() need not poll it again.
+  // The bus's fd: when poll() saw it readable (POLLIN), the bus is told so before on_ready runs, so that its
+  // handleReady() need not poll it again.
   void watch(LcmBus& bus, Callback on_ready);
   // A periodic timer: on_tick(expirations, now) when at least one period has passed (more: ticks were missed).
   void every(PeriodicTimer& timer, std::function<void(uint64_t expirations, int64_t now_ns)> on_tick) {
@@ -44,6 +45,7 @@ class EventLoop {
   const LoopClock& clock_;
   std::array<pollfd, kMaxWatches + 1> fds_{};
   std::array<Callback, kMaxWatches> callbacks_;
+  std::array<LcmBus*, kMaxWatches> buses_{};  // the bus behind a watch, or null
   int watches_ = 0;
   WakeHook wake_hook_;
 };

@@ -47,6 +47,9 @@ class LcmBus {
   // Takes in waiting messages (at most max_messages; never blocks), then calls each Newest handler once with its
   // channel's newest. Returns how many messages were taken in; with max_messages 0, none (no system call).
   int handleReady(int max_messages = 256);
+  // For a tool's own loop: waits up to timeout_ms for a message, then takes in what waits. Returns how many it
+  // took in, or -1 when poll() failed.
+  int handleWithin(int timeout_ms);
 
   // Handlers that threw: each is caught at the bus (nothing unwinds through LCM's C frames), counted and
   // logged at most once a second, and its message dropped.
