@@ -1,17 +1,19 @@
 // armctl bench, stage "lockstep": how fast arm-plant --lockstep and arm-controller run through LCM, against the
-// floor LCM sets for it: a bare echo and this process exchanging one message each way, back to back, which is
-// what a lockstep tick is with nodes that cost nothing.
+// floor LCM sets for it: the bare echo and this process, both on LCM's C API alone, exchanging one message each
+// way back to back, which is what a lockstep tick is with nodes that cost nothing.
 #include <arm/joint_state_t.hpp>
+#include <lcm/lcm.h>
 
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "arm_runtime/arm_listener.hpp"
 #include "arm_runtime/channels.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/message_checks.hpp"
 #include "arm_subprocess/child_process.hpp"
 #include "bench_processes.hpp"
 #include "bench_stages.hpp"
@@ -20,45 +22,48 @@
 namespace arm::armctl::bench {
 namespace {
 
+struct PingPong {
+  lcm_t* lcm;
+  std::vector<uint8_t> ping;
+  int64_t answers = 0;
+};
 
-// Round trips per second between this process and a bare echo, each sent when the last came back.
+// Each answer sends the next ping from inside LCM's handler, as the echo answers from inside its own.
+void answered(const lcm_recv_buf_t* /*rbuf*/, const char* /*channel*/, void* user) {
+  auto* p = static_cast<PingPong*>(user);
+  ++p->answers;
+  lcm_publish(p->lcm, kPingChannel, p->ping.data(), static_cast<unsigned int>(p->ping.size()));
+}
+
+// Round trips per second between this process and the bare echo, both on LCM's C API alone, a message the size
+// of ARM_STATE each way, each sent when the last came back.
 double pingPongFloor(const Options& options, const std::string& url, double duration_s, const std::string& log_path) {
-  LcmBus bus(url);
-  arm::joint_state_t ping{};
-  ping.num_joints = kNumJoints;
-  ping.position.assign(kNumJoints, 0.1);
-  ping.velocity.assign(kNumJoints, 0.2);
-  ping.torque.assign(kNumJoints, 0.3);
-  arm::joint_state_t pong;
-  int64_t answered = -1;
-  bus.subscribe(kPongChannel, [&](const uint8_t* data, size_t size, int64_t) {
-    if (decodeChecked(pong, data, size)) answered = pong.seq;
-  }, LcmBus::Delivery::Each);
-  Publisher<arm::joint_state_t> publisher(bus, kPingChannel);
+  std::unique_ptr<lcm_t, void (*)(lcm_t*)> lcm(lcm_create(url.c_str()), lcm_destroy);
+  if (!lcm) throw std::runtime_error("armctl bench: LCM could not start on " + url);
+  arm::joint_state_t state{};
+  state.num_joints = kNumJoints;
+  state.position.assign(kNumJoints, 0.1);
+  state.velocity.assign(kNumJoints, 0.2);
+  state.torque.assign(kNumJoints, 0.3);
+  PingPong p{lcm.get(), std::vector<uint8_t>(static_cast<size_t>(state.getEncodedSize()))};
+  state.encode(p.ping.data(), 0, static_cast<int>(p.ping.size()));
+  lcm_subscribe(lcm.get(), kPongChannel, &answered, &p);
+  auto send = [&] { lcm_publish(lcm.get(), kPingChannel, p.ping.data(), static_cast<unsigned int>(p.ping.size())); };
   ChildProcess echo(echoArgs(options, url), log_path);
-  // Until the echo answers, slowly; then as fast as the answers come.
-  auto exchange = [&](int64_t seq, int timeout_ms) {
-    ping.seq = seq;
-    publisher.publish(ping);
-    const int64_t deadline = monotonicNs() + int64_t{timeout_ms} * 1'000'000;
-    while (answered < seq && monotonicNs() < deadline) {
-      bus.handleWithin(timeout_ms);
-    }
-    return answered >= seq;
-  };
-  int64_t seq = 0;
+  // Until the echo answers (it takes a moment to start), a ping every 100 ms.
   const int64_t startup_end = monotonicNs() + kStartupTimeout_ns;
-  while (!exchange(seq++, 100)) {
+  while (p.answers == 0) {
     if (!echo.running() || monotonicNs() > startup_end) throw std::runtime_error("armctl bench: no answer from " + echo.describe());
+    send();
+    lcm_handle_timeout(lcm.get(), 100);
   }
   const int64_t start = monotonicNs();
   const int64_t end = start + static_cast<int64_t>(duration_s * 1e9);
-  int64_t round_trips = 0;
+  const int64_t before = p.answers;
   while (monotonicNs() < end) {
-    if (!exchange(seq++, 1000)) continue;  // a lost datagram: the next seq goes out
-    ++round_trips;
+    if (lcm_handle_timeout(lcm.get(), 100) == 0) send();  // a lost datagram stopped the exchange: start it again
   }
-  return static_cast<double>(round_trips) / (static_cast<double>(monotonicNs() - start) * 1e-9);
+  return static_cast<double>(p.answers - before) / (static_cast<double>(monotonicNs() - start) * 1e-9);
 }
 
 }  // namespace
