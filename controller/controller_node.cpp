@@ -281,21 +281,26 @@ void ControllerNode::publishStatus(int64_t now_ns) {
   status_published_ = true;
 }
 
-int ControllerNode::run(int stop_fd) {
+void ControllerNode::startStatusSchedule(int64_t now_ns) {
   status_period_ns_ = static_cast<int64_t>(std::llround(1e9 / config_.controller.status_rate_hz));
-  next_status_ns_ = clock_.nowNs();
+  next_status_ns_ = now_ns;
+}
+
+int ControllerNode::onWake(int64_t now_ns) {
+  // Before the states that woke it: a stopped controller sees its own silence first. A status waits a loop
+  // period past due for a state to send it after; no timer of its own wakes the loop.
+  const int fresh_ms = checkStateFresh(now_ns);
+  const auto late_ns = static_cast<int64_t>(std::llround(config_.loop.period_s() * 1e9));
+  publishStatusIfDue(now_ns, late_ns);
+  const int status_ms = static_cast<int>((next_status_ns_ + late_ns - now_ns + 999'999) / 1'000'000);
+  return fresh_ms < 0 ? status_ms : std::min(fresh_ms, status_ms);
+}
+
+int ControllerNode::run(int stop_fd) {
+  startStatusSchedule(clock_.nowNs());
   spdlog::info("arm-controller: listening on {}, commanding on {}", channels_.state, channels_.command);
   EventLoop loop(clock_);
-  // Before the states that woke it: a stopped controller sees its own silence first. While states come, the
-  // status goes out after a command once it is due (answerNewestState); when they do not, a wake-up timed a
-  // loop period later sends it, on the same absolute schedule. No timer of its own wakes the loop.
-  const auto late_ns = static_cast<int64_t>(std::llround(config_.loop.period_s() * 1e9));
-  loop.onWake([this, late_ns](int64_t now) {
-    const int fresh_ms = checkStateFresh(now);
-    publishStatusIfDue(now, late_ns);
-    const int status_ms = static_cast<int>((next_status_ns_ + late_ns - now + 999'999) / 1'000'000);
-    return fresh_ms < 0 ? status_ms : std::min(fresh_ms, status_ms);
-  });
+  loop.onWake([this](int64_t now) { return onWake(now); });
   // The states drive the controller: in its own loop a fresh one is answered at once (a test driving the steps
   // takes in all that waits).
   bus_.setCatchUpAge(config_.loop.catchUpAgeUs());

@@ -29,6 +29,12 @@ class ControllerNode {
   // Faults when ARM_STATE has been silent past controller.state_timeout_ms. Returns the ms until it would.
   int checkStateFresh(int64_t now_ns);
   void publishStatus(int64_t now_ns);
+  // run()'s status schedule, from now_ns: a status every controller.status_rate_hz period, sent after a command
+  // once due (answerNewestState), or by onWake() a loop period later when no state comes.
+  void startStatusSchedule(int64_t now_ns);
+  // What each wake-up of run()'s loop does first: the freshness check and a status that is due. Returns how
+  // long the loop may wait at most, in ms.
+  int onWake(int64_t now_ns);
   const DropCounters& drops() const { return drops_.counters(); }
 
  private:
@@ -43,9 +49,9 @@ class ControllerNode {
   int64_t newest_target_utime_ = 0;
   ControllerMode displayedMode(int64_t now_ns) const;
   void publishStatusIfModeChanged();
-  // The status schedule of run()'s loop: due every status period, sent once it is `late_ns` past due.
+  // Sent once the status is `late_ns` past due.
   void publishStatusIfDue(int64_t now_ns, int64_t late_ns);
-  int64_t status_period_ns_ = 0;  // 0 while the steps are driven from outside: they publish statuses themselves
+  int64_t status_period_ns_ = 0;  // 0 until startStatusSchedule(): steps driven from outside publish statuses themselves
   int64_t next_status_ns_ = 0;
 
   SystemConfig config_;
