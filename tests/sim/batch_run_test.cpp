@@ -108,13 +108,22 @@ TEST(BatchRun, ThePhysicalArmUnderComputedTorqueReachesTheDemosTargets) {
   for (const MoveOutcome& m : r.moves) EXPECT_TRUE(m.as_expected) << m.move << ": " << m.message;
 }
 
-TEST(ArmSim, ExitsZeroWhenEveryMoveEndsAsExpectedAndSaysHowFast) {
+TEST(ArmSim, ExitsZeroWhenEveryMoveEndsAsExpectedAndItsLogIsWhatArmctlPlotDraws) {
   const std::string dir = arm::test::testDirectory("arm_sim_cli");
   const RunResult r = runCommand({ARM_SIM_BIN, ARM_DEMO_SCENARIO, "--log", dir + "/demo.lcmlog"}, std::chrono::seconds(120),
                                  dir + "/arm-sim.log");
   EXPECT_EQ(r.exit_status, 0) << r.output;
   EXPECT_NE(r.output.find("6/6 moves as expected"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("x real time"), std::string::npos) << r.output;
+  const RunResult plot = runCommand({ARM_ARMCTL_BIN, "plot", dir + "/demo.lcmlog", "-o", dir + "/demo.png"},
+                                    std::chrono::seconds(120), dir + "/plot.log");
+  EXPECT_EQ(plot.exit_status, 0) << plot.output;
+  // "(17497 ticks)" in arm-sim's line: one state a tick, each of them in the plot.
+  const auto open = r.output.find(" simulated (");
+  ASSERT_NE(open, std::string::npos) << r.output;
+  const std::string ticks = r.output.substr(open + 12, r.output.find(" ticks)", open) - open - 12);
+  EXPECT_NE(plot.output.find(ticks + " joint states"), std::string::npos) << ticks << " states: " << plot.output;
+  EXPECT_TRUE(std::ifstream(dir + "/demo.png").good()) << plot.output;
 }
 
 TEST(ArmSim, AnUnexpectedRejectionExits1AndABrokenScenario2) {
