@@ -60,6 +60,7 @@ struct BatchRun::Nodes {
       : config(controller_config),
         channels(Channels::withPrefix(controller_config.lcm.channel_prefix)),
         period_ns(static_cast<int64_t>(std::llround(controller_config.loop.period_s() * 1e9))),
+        plant_status_period_ns(static_cast<int64_t>(std::llround(1e9 / plant_config.plant.status_rate_hz))),
         bus("memq://"),
         log(log_path.empty() ? nullptr : std::make_unique<LogWriter>(log_path, bus, channels, clock)),
         plant(plant_config, PlantOptions{true}, bus, clock),
@@ -81,7 +82,8 @@ struct BatchRun::Nodes {
     // One message a call, whatever the machine's timing, so that every run takes the same steps.
     bus.setCatchUpAge(std::numeric_limits<int64_t>::max());
     plant.start(clock.monotonicNs());
-    controller.publishStatus(clock.monotonicNs());
+    controller.startStatusSchedule(clock.monotonicNs());  // the controller's own, as in its process
+    next_plant_status_ns = clock.monotonicNs() + plant_status_period_ns;
   }
 
   // What the processes' loops do in one period: the messages of one lockstep exchange, then the clock moves
@@ -99,15 +101,11 @@ struct BatchRun::Nodes {
     if (observer) observer(state, command);
     clock.advance(period_ns);
     const int64_t later = clock.monotonicNs();
-    controller.checkStateFresh(later);
+    controller.onWake(later);  // its freshness check, and its status when no state has sent it
     plant.onTick(1, later);
     if (later >= next_plant_status_ns) {
       plant.publishStatus(later);
-      next_plant_status_ns = later + static_cast<int64_t>(1e9 / config.plant.status_rate_hz);
-    }
-    if (later >= next_controller_status_ns) {
-      controller.publishStatus(later);
-      next_controller_status_ns = later + static_cast<int64_t>(1e9 / config.controller.status_rate_hz);
+      while (next_plant_status_ns <= later) next_plant_status_ns += plant_status_period_ns;
     }
   }
 
@@ -138,6 +136,7 @@ struct BatchRun::Nodes {
   SystemConfig config;
   Channels channels;
   int64_t period_ns;
+  int64_t plant_status_period_ns;
   ManualClock clock;
   LcmBus bus;
   std::unique_ptr<LogWriter> log;
@@ -152,7 +151,6 @@ struct BatchRun::Nodes {
   Observer observer;
   int64_t ticks = 0;
   int64_t next_plant_status_ns = 0;
-  int64_t next_controller_status_ns = 0;
 };
 
 BatchRun::BatchRun(const SystemConfig& plant, const SystemConfig& controller, const std::string& log_path)
