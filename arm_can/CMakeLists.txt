@@ -1,8 +1,9 @@
 # arm_can: the CAN bus and the motor-driver protocols, shared by arm-bridge and arm-plant --can:
-# pure codecs (ODrive CAN Simple), the MotorProtocol interface, SocketCAN, candump logs, bus load.
+# pure codecs (ODrive CAN Simple, MIT mode), the MotorProtocol interface, SocketCAN, candump logs, bus load.
 add_library(arm_can STATIC
   src/odrive_cansimple.cpp
   src/odrive_protocol.cpp
+  src/mit_mode.cpp
   src/socketcan_bus.cpp
   src/can_errors.cpp
   src/candump_log.cpp)
