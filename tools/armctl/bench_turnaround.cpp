@@ -31,7 +31,9 @@ namespace {
 constexpr int kTurns = 2;                      // per responder
 constexpr int64_t kSettle_ns = 300'000'000;    // after the first answer, before the figures count
 
-// The receive stamps of recent states by seq, and the turnaround of the first answer to each.
+// The receive stamps of recent states by seq, and the turnaround of the first answer to each. Not the plant's
+// RoundTripMeter: that one times only answers to the newest state, and an answer that comes after the next
+// state (the tail this stage is after) would go untimed.
 class TurnaroundMeter {
  public:
   void stateSeen(int64_t seq, int64_t recv_utime) {
