@@ -12,7 +12,6 @@
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <gtest/gtest.h>
-#include <poll.h>
 #include <sched.h>
 #include <signal.h>
 

@@ -55,8 +55,7 @@ StageResult runBaseline(const Options& options, const BenchOptions& bench, const
   for (int i = 0; i < 100 && !got_pong; ++i) {
     ping.seq = -2 - i;
     publisher.publish(ping);
-    pollfd p{bus.fileno(), POLLIN, 0};
-    if (poll(&p, 1, 100) > 0) bus.handleReady();
+    bus.handleWithin(100);
     if (!echo.running()) throw std::runtime_error("armctl bench: the echo process ended: " + echo.describe());
   }
   if (!got_pong) throw std::runtime_error("armctl bench: no answer from " + echo.describe());

@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <net/if.h>
-#include <poll.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/ioctl.h>
@@ -188,8 +187,7 @@ SelfTest lcmSelfTest(const std::string& url, int timeout_ms) {
       }
       next_publish += std::chrono::milliseconds(200);  // a lost datagram gets another chance
     }
-    pollfd pfd{bus->fileno(), POLLIN, 0};
-    if (::poll(&pfd, 1, 20) > 0) bus->handleReady();
+    bus->handleWithin(20);
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   result.ok = heard;
