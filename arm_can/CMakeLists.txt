@@ -4,6 +4,7 @@ add_library(arm_can STATIC
   src/odrive_cansimple.cpp
   src/odrive_protocol.cpp
   src/mit_mode.cpp
+  src/mit_protocol.cpp
   src/socketcan_bus.cpp
   src/can_errors.cpp
   src/candump_log.cpp)

@@ -32,4 +32,4 @@ target_include_directories(arm_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(arm_runtime
   PUBLIC arm::math arm::lcmtypes CLI11::CLI11 spdlog::spdlog PkgConfig::LCM
-  PRIVATE tomlplusplus::tomlplusplus arm_warnings)
+  PRIVATE tomlplusplus::tomlplusplus arm::can arm_warnings)

@@ -149,7 +149,7 @@ arm::joint_command_t sampleCommand() {
   m.utime = 1'700'000'000'000'000;
   m.seq = 12345;
   m.state_seq = 12345;
-  m.num_joints = 3;
+  arm::sizeForTheArm(m);
   m.torque = {1.0, 0.5, 0.05};
   return m;
 }

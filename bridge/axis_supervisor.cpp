@@ -8,6 +8,7 @@ namespace arm {
 
 AxisSupervisor::AxisSupervisor(const BridgeConfig& bridge, const CanConfig& can_config, const can::MotorProtocol& protocol)
     : protocol_(protocol),
+      mode_(protocol.feedbackMode()),
       heartbeat_timeout_ns_(msToNs(bridge.heartbeat_timeout_ms)),
       encoder_timeout_ns_(msToNs(bridge.encoder_timeout_ms)) {
   for (int i = 0; i < kNumJoints; ++i) {
@@ -53,6 +54,14 @@ bool AxisSupervisor::onFeedback(const can::DriveFeedback& feedback, int64_t now_
       axis->new_motion = true;
       axis->position_turns = feedback.position_turns;
       axis->velocity_turns_s = feedback.velocity_turns_s;
+      axis->has_measured_torque = feedback.has_torque;
+      axis->measured_torque_Nm = feedback.torque_Nm;
+      if (feedback.has_errors) setErrors(*axis, feedback.errors);
+      if (answersOnly()) {  // an answer is its only sign of life, and its mode is what it was told
+        axis->last_heartbeat_ns = now_ns;
+        axis->closed_loop = axis->motor_mode_requested;
+        axis->state_name = axis->closed_loop ? "MOTOR_MODE" : "REST";
+      }
       break;
     case can::DriveFeedback::Kind::Errors: setErrors(*axis, axis->errors | feedback.errors); break;
     case can::DriveFeedback::Kind::None: break;
@@ -64,11 +73,22 @@ void AxisSupervisor::restartArming() {
   for (AxisStatus& a : axes_) a.closed_loop = false;
 }
 
+void AxisSupervisor::armFramesSent(int i) { axis(i).motor_mode_requested = true; }
+
+void AxisSupervisor::disarmFramesSent(int i) {
+  AxisStatus& a = axis(i);
+  a.motor_mode_requested = false;
+  if (!answersOnly()) return;  // a streaming drive reports its own state
+  a.closed_loop = false;
+  if (a.last_motion_ns >= 0) a.state_name = "REST";
+}
+
 void AxisSupervisor::clearErrors() {
   for (AxisStatus& a : axes_) setErrors(a, 0);
 }
 
 bool AxisSupervisor::feedbackFresh(const AxisStatus& axis, int64_t now_ns) const {
+  if (answersOnly()) return axis.last_motion_ns >= 0 && now_ns - axis.last_motion_ns <= encoder_timeout_ns_;
   return axis.last_heartbeat_ns >= 0 && axis.last_motion_ns >= 0 &&
          now_ns - axis.last_heartbeat_ns <= heartbeat_timeout_ns_ && now_ns - axis.last_motion_ns <= encoder_timeout_ns_;
 }
@@ -78,6 +98,10 @@ std::optional<std::string> AxisSupervisor::fault(bool armed, int64_t now_ns) con
     const AxisStatus& a = axis(i);
     if (a.errors != 0) return name(i) + " reports axis error " + a.error_text;
     if (!armed) continue;
+    if (!feedbackFresh(a, now_ns) && answersOnly()) {
+      return name(i) + " went silent: no answer to the commands sent to it for more than " +
+             std::to_string(encoder_timeout_ns_ / 1'000'000) + " ms";
+    }
     if (!feedbackFresh(a, now_ns)) {
       const bool no_heartbeat = now_ns - a.last_heartbeat_ns > heartbeat_timeout_ns_;
       const int64_t timeout_ns = no_heartbeat ? heartbeat_timeout_ns_ : encoder_timeout_ns_;
@@ -119,6 +143,11 @@ JointVector AxisSupervisor::positions_rad() const {
   JointVector q;
   for (int i = 0; i < kNumJoints; ++i) q[i] = can::jointAngle(axis(i).mapping, axis(i).position_turns);
   return q;
+}
+
+double AxisSupervisor::jointTorque(int i) const {
+  const AxisStatus& a = axis(i);
+  return a.has_measured_torque ? can::jointTorque(a.mapping, a.measured_torque_Nm) : a.commanded_torque_Nm;
 }
 
 JointVector AxisSupervisor::velocities_rad_s() const {

@@ -1,7 +1,9 @@
 #pragma once
 // What the bridge knows of each motor driver, from its feedback frames, and the checks on it: an axis error,
-// a driver gone silent (no heartbeat, no encoder estimate), an axis that left closed-loop control, and
-// whether every axis has armed. Pure: the caller passes the time in and acts on the verdicts.
+// a driver gone silent (no heartbeat, no encoder estimate; for a drive that only answers, no answer), an axis
+// that left closed-loop control, and whether every axis has armed. A drive that only answers (MIT) reports no
+// state: it is in motor mode once it answers after the bridge told it to enter. Pure: the caller passes the time
+// in and acts on the verdicts.
 #include <array>
 #include <optional>
 #include <string>
@@ -26,6 +28,9 @@ struct AxisStatus {
   double position_turns = 0.0;
   double velocity_turns_s = 0.0;
   double commanded_torque_Nm = 0.0;  // joint side, last sent
+  bool has_measured_torque = false;  // the drive reports its torque (MIT)...
+  double measured_torque_Nm = 0.0;   // ...motor side
+  bool motor_mode_requested = false; // a drive that only answers: told to enter motor mode, not to leave it
   bool new_motion = false;           // an estimate arrived since the last ARM_STATE
 };
 
@@ -40,6 +45,10 @@ class AxisSupervisor {
   // Arming starts over: only a heartbeat after this counts as closed loop.
   void restartArming();
   void clearErrors();
+  // What the bridge sent an axis: for a drive that only answers, its mode follows from these.
+  void armFramesSent(int i);
+  void disarmFramesSent(int i);
+  bool answersOnly() const { return mode_ == can::FeedbackMode::Answers; }
 
   // Why the axes are not fit to be driven, or nothing. An armed bridge also needs fresh feedback and
   // closed-loop control on every axis; an arming one only the absence of errors.
@@ -51,6 +60,8 @@ class AxisSupervisor {
 
   JointVector positions_rad() const;
   JointVector velocities_rad_s() const;
+  // Joint side: what the drive reports it gives, or else what was last commanded.
+  double jointTorque(int i) const;
   AxisStatus& axis(int i) { return axes_[static_cast<size_t>(i)]; }
   const AxisStatus& axis(int i) const { return axes_[static_cast<size_t>(i)]; }
   std::string name(int i) const;
@@ -60,6 +71,7 @@ class AxisSupervisor {
   void setErrors(AxisStatus& axis, uint32_t errors);
 
   const can::MotorProtocol& protocol_;
+  can::FeedbackMode mode_;
   int64_t heartbeat_timeout_ns_;
   int64_t encoder_timeout_ns_;
   std::array<AxisStatus, kNumJoints> axes_;

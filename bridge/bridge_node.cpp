@@ -63,7 +63,7 @@ BridgeNode::BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can
       log_limiter_(kLogInterval_ns),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
   sizeForTheArm(state_msg_);
-  command_msg_.torque.reserve(kNumJoints);
+  sizeForTheArm(command_msg_);  // decoding into it then allocates nothing
   reserveStatus();
   // Every command is checked in order: a flood of bad ones cannot hide the controller's answer.
   bus_.subscribe(channels_.command, [this](const uint8_t* d, size_t n, int64_t) { onCommand(d, n); },
@@ -96,12 +96,13 @@ void BridgeNode::send(const can::CanFrame& frame, int64_t now_ns) {
 }
 
 void BridgeNode::sendArmFrames(int64_t now_ns, bool only_open_loop) {
-  can::CanFrame frames[4];
+  can::CanFrame frames[can::kMaxFramesPerStep];
   for (int i = 0; i < kNumJoints; ++i) {
     const AxisStatus& axis = axes_.axis(i);
     if (only_open_loop && axis.closed_loop) continue;
     const int n = protocol_->armFrames(axis.mapping.node_id, frames);
     for (int k = 0; k < n; ++k) send(frames[k], now_ns);
+    axes_.armFramesSent(i);
   }
 }
 
@@ -131,16 +132,22 @@ void BridgeNode::arm(int64_t now_ns) {
 
 void BridgeNode::clearErrorsAndStart(int64_t now_ns) {
   arm_deferred_ = false;
-  for (int i = 0; i < kNumJoints; ++i) send(protocol_->clearErrorsFrame(axes_.axis(i).mapping.node_id), now_ns);
+  can::CanFrame frames[can::kMaxFramesPerStep];
+  for (int i = 0; i < kNumJoints; ++i) {
+    const int n = protocol_->clearErrorsFrames(axes_.axis(i).mapping.node_id, frames);
+    for (int k = 0; k < n; ++k) send(frames[k], now_ns);
+  }
   axes_.clearErrors();
   start(now_ns);
 }
 
 void BridgeNode::sendEveryAxisIdle(int64_t now_ns) {
+  can::CanFrame frames[can::kMaxFramesPerStep];
   for (int i = 0; i < kNumJoints; ++i) {
     AxisStatus& axis = axes_.axis(i);
-    send(protocol_->torqueFrame(axis.mapping.node_id, 0.0), now_ns);
-    send(protocol_->disarmFrame(axis.mapping.node_id), now_ns);
+    const int n = protocol_->disarmFrames(axis.mapping.node_id, frames);
+    for (int k = 0; k < n; ++k) send(frames[k], now_ns);
+    axes_.disarmFramesSent(i);
     axis.commanded_torque_Nm = 0.0;
   }
   applied_command_seq_ = -1;
@@ -157,11 +164,39 @@ void BridgeNode::fault(int64_t now_ns, const std::string& why) {
   setState(BridgeState::Fault, why + "; every axis sent to IDLE. Recover with: armctl bridge arm", now_ns);
 }
 
-void BridgeNode::sendTorques(int64_t now_ns, bool zero) {
+can::MotorCommand BridgeNode::motorCommand(int i, const ActuatorCommand& c) const {
+  const can::AxisMapping& m = axes_.axis(i).mapping;
+  can::MotorCommand out;
+  out.torque_Nm = can::motorTorque(m, c.torque_Nm[i]);
+  if (!c.hasImpedance(i)) return out;  // the reference of a pure torque means nothing: it stays 0
+  out.position_turns = can::motorTurns(m, c.position_ref_rad[i]);
+  out.velocity_turns_s = can::motorVelocity(m, c.velocity_ref_rad_s[i]);
+  out.stiffness_Nm_turn = can::motorGain(m, c.stiffness_Nm_rad[i]);
+  out.damping_Nm_s_turn = can::motorGain(m, c.damping_Nm_s_rad[i]);
+  return out;
+}
+
+const char* BridgeNode::unexpressible(const ActuatorCommand& command, int64_t) {
+  can::CanFrame frames[can::kMaxFramesPerStep];
+  for (int i = 0; i < kNumJoints; ++i) {
+    const char* refusal = nullptr;
+    if (protocol_->commandFrames(axes_.axis(i).mapping.node_id, motorCommand(i, command), frames, refusal) == 0) {
+      return refusal != nullptr ? refusal : "the protocol gave no frame for it";
+    }
+  }
+  return nullptr;
+}
+
+void BridgeNode::sendCommands(int64_t now_ns, bool zero) {
+  static const ActuatorCommand kZero;
+  const ActuatorCommand& command = zero ? kZero : command_;
+  can::CanFrame frames[can::kMaxFramesPerStep];
   for (int i = 0; i < kNumJoints; ++i) {
     AxisStatus& axis = axes_.axis(i);
-    axis.commanded_torque_Nm = zero ? 0.0 : command_torque_[i];
-    send(protocol_->torqueFrame(axis.mapping.node_id, can::motorTorque(axis.mapping, axis.commanded_torque_Nm)), now_ns);
+    axis.commanded_torque_Nm = command.torque_Nm[i];
+    const char* refusal = nullptr;
+    const int n = protocol_->commandFrames(axis.mapping.node_id, motorCommand(i, command), frames, refusal);
+    for (int k = 0; k < n; ++k) send(frames[k], now_ns);
   }
   applied_command_seq_ = zero ? -1 : command_seq_;
 }
@@ -216,17 +251,22 @@ void BridgeNode::onTick(int64_t now_ns) {
   if (state_ == BridgeState::Arming) {
     // Zero torque to every axis while arming: it feeds the watchdogs of the axes already in closed loop, which
     // would otherwise expire (WATCHDOG_TIMER_EXPIRED) while another node is still arming or not answering.
-    sendTorques(now_ns, /*zero=*/true);
+    sendCommands(now_ns, /*zero=*/true);
   } else if (state_ == BridgeState::Armed) {
     // Silence of the followed controller since this arming counts: one heard before it does not disarm the
     // bridge at once, and commands refused (a foreign session, two controllers) do not keep it armed.
     const int64_t heard = last_followed_ns_;
+    const bool follow = gate_.tickAction() == GateAction::Apply && heard >= arming_started_ns_;
     if (heard >= arming_started_ns_ && now_ns - heard > msToNs(config_.bridge.idle_timeout_ms)) {
       disarm(now_ns, "no ARM_COMMAND for more than " + std::to_string(static_cast<int>(config_.bridge.idle_timeout_ms)) +
                          " ms: every axis sent to IDLE. Re-arm with: armctl bridge arm");
-    } else if (gate_.tickAction() != GateAction::Apply || heard < arming_started_ns_) {
-      sendTorques(now_ns, /*zero=*/true);  // also feeds the drives' watchdogs
+    } else if (!follow) {
+      sendCommands(now_ns, /*zero=*/true);  // also feeds the drives' watchdogs
+    } else if (axes_.answersOnly()) {
+      sendCommands(now_ns, /*zero=*/false);  // the newest command, once a tick: its answers are the next state
     }
+  } else if (axes_.answersOnly()) {
+    sendCommands(now_ns, /*zero=*/true);  // disarmed or faulted, still polled: a zero command moves nothing
   }
 }
 
@@ -245,7 +285,7 @@ void BridgeNode::publishStateIfComplete(int64_t now_ns) {
     const auto j = static_cast<size_t>(i);
     m.position[j] = q[i];
     m.velocity[j] = w[i];
-    m.torque[j] = axes_.axis(i).commanded_torque_Nm;
+    m.torque[j] = axes_.jointTorque(i);
   }
   round_trip_.statePublished(m.seq, now_ns);
   if (state_publisher_.publish(m)) ++states_published_;
@@ -264,7 +304,7 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
   const int64_t now = lcm_now_ns_;
   if (const auto reason = decodeAndCheck(command_msg_, data, size)) return drops_.drop(channels_.command, *reason, now);
   round_trip_.commandArrived(command_msg_.state_seq, now);
-  const GateDecision d = gate_.onCommand(command_msg_.seq, command_msg_.state_seq, toJointVector(command_msg_.torque),
+  const GateDecision d = gate_.onCommand(command_msg_.seq, command_msg_.state_seq, toActuatorCommand(command_msg_),
                                          axes_.positions_rad(), axes_.velocities_rad_s(), now);
   if (d.link_changed && gate_.state() == LinkState::Guarded) {
     spdlog::warn("{} already carries commands from a controller session that started before the bridge (they answer "
@@ -278,9 +318,19 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
   }
   if (d.action == GateAction::Apply || d.reason == GateReason::Late) last_followed_ns_ = now;
   if (d.action != GateAction::Apply) return;
-  command_torque_ = d.torque_Nm;
   command_seq_ = command_msg_.seq;
-  if (state_ == BridgeState::Armed) sendTorques(now, /*zero=*/false);
+  if (const char* why = unexpressible(d.command, now)) {
+    ++can_counters_.commands_unexpressible;
+    command_ = ActuatorCommand{};  // refused whole: zero torque, never part of it
+    int64_t suppressed = 0;
+    if (log_limiter_.allow(now, suppressed)) {
+      spdlog::warn("{} command refused, zero torque sent instead: {} ({} more since the last warning)",
+                   protocol_->name(), why, suppressed);
+    }
+  } else {
+    command_ = d.command;
+  }
+  if (state_ == BridgeState::Armed && !axes_.answersOnly()) sendCommands(now, /*zero=*/false);
 }
 
 void BridgeNode::onBridgeCommand(const uint8_t* data, size_t size) {

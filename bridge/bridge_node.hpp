@@ -1,9 +1,12 @@
 #pragma once
-// arm-bridge: LCM on one side, motor drivers on CAN on the other. Publishes ARM_STATE at the drives'
-// fixed rate, once per round of encoder estimates, turns each ARM_COMMAND that the command gate lets through
-// into limited torque frames, and guards the path: stale commands (zero torque, then IDLE), silent or failing
-// drivers (fault, the other axes to a safe state), error frames and bus-off. Recovery is explicit
-// (ARM_BRIDGE_COMMAND).
+// arm-bridge: LCM on one side, motor drivers on CAN on the other. Publishes ARM_STATE once per round of
+// feedback, turns each ARM_COMMAND that the command gate lets through into limited command frames (torque, and
+// the drive-side impedance where the protocol carries it), and guards the path: stale commands (zero torque,
+// then IDLE), silent or failing drivers (fault, the other axes to a safe state), error frames and bus-off.
+// Recovery is explicit (ARM_BRIDGE_COMMAND).
+// Drives that stream their feedback (ODrive) set the rate: a command goes out as soon as it arrives. Drives
+// that only answer (MIT) are polled: every tick sends each axis the newest command (or a zero command), and the
+// answers make the next state, so a command acts at the tick after the state it answers.
 #include <arm/bridge_command_t.hpp>
 #include <arm/bridge_status_t.hpp>
 #include <arm/joint_command_t.hpp>
@@ -37,6 +40,7 @@ struct CanCounters {
   int64_t send_failures = 0;
   int64_t error_frames = 0;
   int64_t malformed_frames = 0;
+  int64_t commands_unexpressible = 0;  // refused whole: a field the protocol cannot carry
 };
 
 class BridgeNode {
@@ -73,7 +77,10 @@ class BridgeNode {
   void onFrame(const can::CanFrame& frame, int64_t now_ns);
   void send(const can::CanFrame& frame, int64_t now_ns);
   void sendArmFrames(int64_t now_ns, bool only_open_loop);
-  void sendTorques(int64_t now_ns, bool zero);
+  void sendCommands(int64_t now_ns, bool zero);
+  // Why the protocol cannot carry this command to some axis, or nullptr.
+  const char* unexpressible(const ActuatorCommand& command, int64_t now_ns);
+  can::MotorCommand motorCommand(int axis, const ActuatorCommand& command) const;
   void fault(int64_t now_ns, const std::string& why);
   void sendEveryAxisIdle(int64_t now_ns);  // zero torque, then IDLE, to every axis
   void setState(BridgeState state, const std::string& message, int64_t now_ns);
@@ -103,7 +110,7 @@ class BridgeNode {
   int64_t lcm_now_ns_ = 0;  // the loop's clock while handleLcm() runs the LCM handlers
 
   CommandGate gate_;
-  JointVector command_torque_ = JointVector::Zero();  // the newest command let through, limited
+  ActuatorCommand command_;  // the newest command let through, limited
   int64_t command_seq_ = -1;
   int64_t last_followed_ns_ = -1;  // the newest command of the session followed (a late one too): the controller lives
   bool arm_deferred_ = false;  // an arm request waits for ARM_COMMAND to fall silent

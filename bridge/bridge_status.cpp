@@ -63,6 +63,7 @@ void BridgeNode::publishStatus(int64_t now_ns) {
   s.error_frames = can_counters_.error_frames;
   s.last_error_frame = last_error_frame_;
   s.malformed_frames = can_counters_.malformed_frames;
+  s.commands_unexpressible = can_counters_.commands_unexpressible;
   s.bus_load = load_.load(now_ns);
   s.bitrate_bps = config_.can.bitrate_bps;
   s.states_published = states_published_;

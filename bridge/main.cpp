@@ -1,4 +1,5 @@
 // arm-bridge: the CAN motor-driver bridge. The controller cannot tell it from arm-plant.
+#include <algorithm>
 #include <memory>
 
 #include "arm_can/socketcan_bus.hpp"
@@ -32,10 +33,15 @@ int main(int argc, char** argv) {
     std::unique_ptr<arm::can::CandumpLog> can_log;
     if (!can_log_path.empty()) can_log = std::make_unique<arm::can::CandumpLog>(can_log_path, config.can.interface);
     spdlog::info("arm-bridge: {}", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
-    auto protocol = arm::can::makeMotorProtocol(config.can.protocol);
+    auto protocol = arm::can::makeMotorProtocol(config.can);
     std::vector<arm::can::CanFilter> filters;
     for (const int node : config.can.node_ids) {
-      for (const auto& f : protocol->filters(static_cast<uint8_t>(node))) filters.push_back(f);
+      for (const auto& f : protocol->filters(static_cast<uint8_t>(node))) {
+        // One filter per id: the kernel delivers a frame once for every filter that passes it.
+        const bool known = std::any_of(filters.begin(), filters.end(),
+                                       [&](const arm::can::CanFilter& g) { return g.id == f.id && g.mask == f.mask; });
+        if (!known) filters.push_back(f);
+      }
     }
     arm::can::SocketCanBus can(config.can.interface, filters);
     arm::LcmBus bus(config.lcm.url);

@@ -34,8 +34,7 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const Cl
       controller_(motionControllerConfig(config)),
       command_publisher_(bus, channels_.command),
       status_publisher_(bus, channels_.controller_status) {
-  command_msg_.num_joints = kNumJoints;
-  command_msg_.torque.assign(kNumJoints, 0.0);
+  sizeForTheArm(command_msg_);
   state_msg_.position.reserve(kNumJoints);
   // Every state is checked, so that a flood of bad ones cannot hide a good one; the newest good one is
   // answered once the waiting messages are taken in.

@@ -1,6 +1,7 @@
 #pragma once
-// arm-plant --can IFACE: the same simulated arm, but its drivers are emulated ODrive axes on CAN
-// (arm-bridge talks to them as to the real arm). ARM_PLANT_STATUS still goes out on LCM.
+// arm-plant --can IFACE: the same simulated arm, but its drivers are emulated on CAN, as ODrive axes or as
+// MIT-mode drives (can.protocol); arm-bridge talks to them as to the real arm. ARM_PLANT_STATUS still goes out
+// on LCM.
 #include <arm/plant_status_t.hpp>
 
 #include "arm_can/can_bus.hpp"
@@ -9,7 +10,9 @@
 #include "arm_runtime/latency_histogram.hpp"
 #include "arm_runtime/lcm_bus.hpp"
 #include "arm_runtime/loop_clock.hpp"
-#include "drive_emulator.hpp"
+#include <memory>
+
+#include "emulated_drives.hpp"
 #include "simulated_arm.hpp"
 
 namespace arm {
@@ -32,6 +35,7 @@ class CanPlantNode {
   void onTick(uint64_t expirations, int64_t now_ns);
   void publishStatus(int64_t now_ns);
   const SimulatedArm& arm() const { return arm_; }
+  const EmulatedDrives& drives() const { return *drives_; }
 
  private:
   void step(int64_t now_ns);
@@ -44,7 +48,7 @@ class CanPlantNode {
   can::CanBus& can_;
   LoopClock clock_;
   SimulatedArm arm_;
-  DriveEmulator drives_;
+  std::unique_ptr<EmulatedDrives> drives_;
   Publisher<arm::plant_status_t> status_publisher_;
   arm::plant_status_t status_msg_;
 

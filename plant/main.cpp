@@ -42,7 +42,12 @@ int main(int argc, char** argv) {
       can_options.silence_joint = silence_joint - 1;
       can_options.lockstep = plant_options.lockstep;
       std::vector<arm::can::CanFilter> filters;
-      for (const int node : config.can.node_ids) filters.push_back({static_cast<uint32_t>(node) << 5, 0x7E0});
+      // The frames addressed to the emulated drives: ODrive's carry the node in the id's top 6 bits, MIT's are the id.
+      const bool mit = config.can.protocol == "mit";
+      for (const int node : config.can.node_ids) {
+        filters.push_back(mit ? arm::can::CanFilter{static_cast<uint32_t>(node), 0x7FF}
+                              : arm::can::CanFilter{static_cast<uint32_t>(node) << 5, 0x7E0});
+      }
       arm::can::SocketCanBus can(config.can.interface, filters);
       arm::CanPlantNode node(config, can_options, bus, can, arm::systemClock());
       status = node.run(signals.fd());

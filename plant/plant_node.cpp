@@ -36,7 +36,7 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
       gate_(gateConfig(config)),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
   sizeForTheArm(state_msg_);
-  command_msg_.torque.reserve(kNumJoints);
+  sizeForTheArm(command_msg_);  // decoding into it then allocates nothing
   message_ = "waiting for the first command on " + channels_.command + "; brakes hold the arm";
   // Every command is checked in order: a flood of bad ones cannot hide the controller's answer.
   bus_.subscribe(channels_.command, [this](const uint8_t* d, size_t n, int64_t) { onCommand(d, n); },
@@ -58,12 +58,12 @@ void PlantNode::onCommand(const uint8_t* data, size_t size) {
   if (const auto reason = decodeAndCheck(command_msg_, data, size)) return drops_.drop(channels_.command, *reason, now);
   round_trip_.commandArrived(command_msg_.state_seq, now);
   const JointState& measured = arm_.measured();
-  const GateDecision d = gate_.onCommand(command_msg_.seq, command_msg_.state_seq, toJointVector(command_msg_.torque),
+  const GateDecision d = gate_.onCommand(command_msg_.seq, command_msg_.state_seq, toActuatorCommand(command_msg_),
                                          measured.position_rad, measured.velocity_rad_s, now);
   if (d.link_changed) onLinkChanged(now);
   if (d.action != GateAction::Apply) return;
   command_seq_ = command_msg_.seq;
-  arm_.command(d.torque_Nm, command_msg_.state_seq);
+  arm_.command(d.command, command_msg_.state_seq);
   if (options_.lockstep && command_msg_.state_seq == seq_) {
     step(command_seq_);
     publishState(now);
@@ -134,11 +134,12 @@ void PlantNode::publishState(int64_t now_ns) {
   m.utime = start_utime_ + static_cast<int64_t>(std::llround(static_cast<double>(seq_) * config_.loop.period_s() * 1e6));
   m.command_seq = applied_command_seq_;
   const JointState& measured = arm_.measured();
+  const JointVector torque = arm_.appliedTorque();
   for (int i = 0; i < kNumJoints; ++i) {
     const auto j = static_cast<size_t>(i);
     m.position[j] = measured.position_rad[i];
     m.velocity[j] = measured.velocity_rad_s[i];
-    m.torque[j] = arm_.appliedTorque()[i];
+    m.torque[j] = torque[i];
   }
   round_trip_.statePublished(m.seq, now_ns);
   state_publisher_.publish(m);

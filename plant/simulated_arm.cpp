@@ -13,6 +13,7 @@ SimulatedArm::SimulatedArm(const SimulatedArmConfig& config)
       deviations_(config.deviations),
       period_ns_(std::llround(config.period_s * 1e9)),
       delay_ns_(std::llround(config.deviations.actuation_delay_us * 1e3)),
+      torque_limit_Nm_(config.torque_limit_Nm),
       rng_(static_cast<uint64_t>(config.deviations.noise_seed)) {
   // One pending command per tick of delay, and one for the tick in progress. The config allows at most
   // kMaxActuationDelayTicks; this guards hand-built configs.
@@ -39,10 +40,10 @@ std::string SimulatedArm::describe() const {
   return text + part;
 }
 
-void SimulatedArm::command(const JointVector& torque_Nm, int64_t answered_tick) {
+void SimulatedArm::command(const ActuatorCommand& command, int64_t answered_tick) {
   const int64_t effective = std::max(answered_tick * period_ns_ + delay_ns_, tick_ * period_ns_);
   if (queue_size_ == kQueueCapacity) {  // cannot happen within the checked delay; keep the newest anyway
-    active_ = queue_[queue_head_].torque_Nm;
+    active_ = queue_[queue_head_].command;
     queue_head_ = (queue_head_ + 1) % kQueueCapacity;
     --queue_size_;
   }
@@ -50,42 +51,48 @@ void SimulatedArm::command(const JointVector& torque_Nm, int64_t answered_tick) 
   if (queue_size_ > 0) {
     Pending& last = queue_[(queue_head_ + queue_size_ - 1) % kQueueCapacity];
     if (last.effective_ns >= effective) {
-      last.torque_Nm = torque_Nm;
+      last.command = command;
       return;
     }
   }
-  queue_[(queue_head_ + queue_size_) % kQueueCapacity] = {effective, torque_Nm};
+  queue_[(queue_head_ + queue_size_) % kQueueCapacity] = {effective, command};
   ++queue_size_;
   promoteUpTo(tick_ * period_ns_);
 }
 
 void SimulatedArm::release() {
   queue_size_ = 0;
-  active_.setZero();
+  active_ = ActuatorCommand{};
 }
 
 void SimulatedArm::promoteUpTo(int64_t now_ns) {
   while (queue_size_ > 0 && queue_[queue_head_].effective_ns <= now_ns) {
-    active_ = queue_[queue_head_].torque_Nm;
+    active_ = queue_[queue_head_].command;
     queue_head_ = (queue_head_ + 1) % kQueueCapacity;
     --queue_size_;
   }
 }
 
+JointVector SimulatedArm::effort(const ActuatorCommand& command, const JointState& state) const {
+  if (!command.hasImpedance()) return command.torque_Nm;  // guarded already: exact, no arithmetic
+  const JointVector tau = command.effortAt(state.position_rad, state.velocity_rad_s);
+  return tau.cwiseMax(-torque_limit_Nm_).cwiseMin(torque_limit_Nm_);
+}
+
 JointVector SimulatedArm::torqueOver(int64_t from_ns, int64_t to_ns) {
   promoteUpTo(from_ns);
-  if (queue_size_ == 0 || queue_[queue_head_].effective_ns >= to_ns) return active_;  // exact: no arithmetic
+  if (queue_size_ == 0 || queue_[queue_head_].effective_ns >= to_ns) return effort(active_, truth_);
   JointVector sum = JointVector::Zero();
   int64_t t = from_ns;
   while (queue_size_ > 0 && queue_[queue_head_].effective_ns < to_ns) {
     const Pending& next = queue_[queue_head_];
-    sum += active_ * static_cast<double>(next.effective_ns - t);
+    sum += effort(active_, truth_) * static_cast<double>(next.effective_ns - t);
     t = next.effective_ns;
-    active_ = next.torque_Nm;
+    active_ = next.command;
     queue_head_ = (queue_head_ + 1) % kQueueCapacity;
     --queue_size_;
   }
-  sum += active_ * static_cast<double>(to_ns - t);
+  sum += effort(active_, truth_) * static_cast<double>(to_ns - t);
   return sum / static_cast<double>(to_ns - from_ns);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The arm the plant simulates: the [dynamics] model, and what makes a real arm differ from its model
-// ([plant] deviations): a payload, actuation delay, encoder resolution and measurement noise.
+// ([plant] deviations): a payload, actuation delay, encoder resolution and measurement noise. Its actuators close a
+// command's drive-side impedance at every integrator substep, on the true state, as a drive does at its own rate.
 // Time is counted in ticks; tick k spans [k T, (k + 1) T]. Pure logic: no I/O, no allocation after construction.
 #include <array>
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "arm_math/actuator_command.hpp"
 #include "arm_math/dynamics_model.hpp"
 #include "arm_runtime/config.hpp"
 
@@ -19,10 +21,12 @@ struct SimulatedArmConfig {
   DynamicsConfig dynamics;
   PlantDeviations deviations;
   JointVector initial_position_rad = JointVector::Zero();
+  JointVector torque_limit_Nm = JointVector::Constant(20.0);  // what the actuators can give, impedance included
 };
 
 inline SimulatedArmConfig simulatedArmConfig(const SystemConfig& config) {
-  return {config.loop.period_s(), config.dynamics, config.plant.deviations, config.plant.initial_position_rad};
+  return {config.loop.period_s(), config.dynamics, config.plant.deviations, config.plant.initial_position_rad,
+          config.plant.torque_limit_Nm};
 }
 
 class SimulatedArm {
@@ -35,9 +39,12 @@ class SimulatedArm {
   std::string describe() const;
   const DynamicsModel& model() const { return *model_; }
 
-  // A torque command answering the state of tick `answered_tick`. It acts from answered_tick T + delay,
+  // A command answering the state of tick `answered_tick`. It acts from answered_tick T + delay,
   // but never before the tick now being simulated (a command that came late acts late).
-  void command(const JointVector& torque_Nm, int64_t answered_tick);
+  void command(const ActuatorCommand& command, int64_t answered_tick);
+  void command(const JointVector& torque_Nm, int64_t answered_tick) {
+    command(ActuatorCommand::pureTorque(torque_Nm), answered_tick);
+  }
   // No command in force from now on (a timeout, a conflict): zero torque, nothing pending.
   void release();
   // One tick under the torques in force; a command that takes effect inside the tick acts for its part of it.
@@ -48,14 +55,17 @@ class SimulatedArm {
   int64_t tick() const { return tick_; }
   const JointState& truth() const { return truth_; }
   const JointState& measured() const { return measured_; }   // what the encoders and the drives report
-  const JointVector& appliedTorque() const { return active_; } // in force now, at the end of the last tick
+  // The actuators' torque now, at the end of the last tick: the command in force, its impedance at the true state.
+  JointVector appliedTorque() const { return effort(active_, truth_); }
 
  private:
   struct Pending {
     int64_t effective_ns = 0;
-    JointVector torque_Nm = JointVector::Zero();
+    ActuatorCommand command;
   };
-  // The torque over [from_ns, to_ns], averaged over the commands that take effect inside it.
+  JointVector effort(const ActuatorCommand& command, const JointState& state) const;
+  // The torque over [from_ns, to_ns] from the state at its start, averaged over the commands that take effect
+  // inside it.
   JointVector torqueOver(int64_t from_ns, int64_t to_ns);
   void promoteUpTo(int64_t now_ns);
   void measure();
@@ -67,11 +77,12 @@ class SimulatedArm {
   int64_t period_ns_;
   int64_t delay_ns_;
   double encoder_step_rad_ = 0.0;  // 0: exact
+  JointVector torque_limit_Nm_;
 
   int64_t tick_ = 0;
   JointState truth_;
   JointState measured_;
-  JointVector active_ = JointVector::Zero();
+  ActuatorCommand active_;
   std::array<Pending, kQueueCapacity> queue_{};
   size_t queue_head_ = 0;
   size_t queue_size_ = 0;

@@ -76,6 +76,43 @@ CanFrame encodeCommand(uint8_t motor_id, const Command& c, const Ranges& r) {
   return f;
 }
 
+CanFrame encodeReply(uint32_t can_id, const Reply& reply, const Ranges& r, uint8_t dlc) {
+  // The firmware's (int) cast, then only the low bits go on the wire.
+  auto wrapped = [](double x, double lo, double hi, int bits) {
+    const double top = static_cast<double>((1u << bits) - 1u);
+    const auto v = static_cast<int64_t>((x - lo) * top / (hi - lo));
+    return static_cast<uint32_t>(v) & ((1u << bits) - 1u);
+  };
+  const uint32_t p = wrapped(reply.position_rad, -r.position_rad, r.position_rad, kPositionBits);
+  const uint32_t v = wrapped(reply.velocity_rad_s, -r.velocity_rad_s, r.velocity_rad_s, kFieldBits);
+  const uint32_t t = wrapped(reply.torque_Nm, -r.torque_Nm, r.torque_Nm, kFieldBits);
+  CanFrame f;
+  f.id = can_id;
+  f.len = dlc == 8 ? 8 : 6;
+  f.data = {reply.driver_id,
+            static_cast<uint8_t>(p >> 8),
+            static_cast<uint8_t>(p & 0xFF),
+            static_cast<uint8_t>(v >> 4),
+            static_cast<uint8_t>(((v & 0xF) << 4) | (t >> 8)),
+            static_cast<uint8_t>(t & 0xFF),
+            reply.temperature_raw.value_or(0),
+            reply.error_code.value_or(0)};
+  if (f.len == 6) f.data[6] = f.data[7] = 0;
+  return f;
+}
+
+std::optional<Command> decodeCommand(const CanFrame& f, const Ranges& r) {
+  if (f.rtr || f.error || f.len != 8 || isSpecialFrame(f)) return std::nullopt;
+  const auto& d = f.data;
+  Command c;
+  c.position_rad = fromUnsigned((uint32_t{d[0]} << 8) | d[1], -r.position_rad, r.position_rad, kPositionBits);
+  c.velocity_rad_s = fromUnsigned((uint32_t{d[2]} << 4) | (d[3] >> 4), -r.velocity_rad_s, r.velocity_rad_s, kFieldBits);
+  c.kp = fromUnsigned(((uint32_t{d[3]} & 0xF) << 8) | d[4], 0.0, r.kp_max, kFieldBits);
+  c.kd = fromUnsigned((uint32_t{d[5]} << 4) | (d[6] >> 4), 0.0, r.kd_max, kFieldBits);
+  c.torque_Nm = fromUnsigned(((uint32_t{d[6]} & 0xF) << 8) | d[7], -r.torque_Nm, r.torque_Nm, kFieldBits);
+  return c;
+}
+
 CanFrame zeroCommand(uint8_t motor_id, const Ranges& ranges) { return encodeCommand(motor_id, Command{}, ranges); }
 CanFrame enterMotorMode(uint8_t motor_id) { return special(motor_id, 0xFC); }
 CanFrame exitMotorMode(uint8_t motor_id) { return special(motor_id, 0xFD); }

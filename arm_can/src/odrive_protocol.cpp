@@ -1,6 +1,4 @@
 // MotorProtocol for ODrive CAN Simple, on top of the pure codec.
-#include <stdexcept>
-
 #include "arm_can/motor_protocol.hpp"
 #include "arm_can/odrive_cansimple.hpp"
 
@@ -10,6 +8,7 @@ namespace {
 class OdriveProtocol final : public MotorProtocol {
  public:
   const char* name() const override { return "odrive"; }
+  FeedbackMode feedbackMode() const override { return FeedbackMode::Streamed; }
 
   std::vector<CanFilter> filters(uint8_t node_id) const override {
     return {{odrive::frameId(node_id, static_cast<odrive::Cmd>(0)), 0x7E0}};  // every command of the node
@@ -23,15 +22,25 @@ class OdriveProtocol final : public MotorProtocol {
     return 3;
   }
 
-  CanFrame disarmFrame(uint8_t node_id) const override {
-    return odrive::encodeSetAxisState(node_id, odrive::AxisState::Idle);
+  int disarmFrames(uint8_t node_id, CanFrame* out) const override {
+    out[0] = odrive::encodeSetInputTorque(node_id, 0.0f);
+    out[1] = odrive::encodeSetAxisState(node_id, odrive::AxisState::Idle);
+    return 2;
   }
 
-  CanFrame torqueFrame(uint8_t node_id, double motor_torque_Nm) const override {
-    return odrive::encodeSetInputTorque(node_id, static_cast<float>(motor_torque_Nm));
+  int clearErrorsFrames(uint8_t node_id, CanFrame* out) const override {
+    out[0] = odrive::encodeClearErrors(node_id);
+    return 1;
   }
 
-  CanFrame clearErrorsFrame(uint8_t node_id) const override { return odrive::encodeClearErrors(node_id); }
+  int commandFrames(uint8_t node_id, const MotorCommand& command, CanFrame* out, const char*& refusal) const override {
+    if (command.hasImpedance()) {
+      refusal = "drive-side impedance over ODrive CAN Simple is not implemented in this bridge: it sends torque only";
+      return 0;
+    }
+    out[0] = odrive::encodeSetInputTorque(node_id, static_cast<float>(command.torque_Nm));
+    return 1;
+  }
 
   DecodeResult decode(const CanFrame& frame, DriveFeedback& feedback) const override {
     if (frame.error) return DecodeResult::NotOurs;
@@ -74,9 +83,6 @@ class OdriveProtocol final : public MotorProtocol {
 
 }  // namespace
 
-std::unique_ptr<MotorProtocol> makeMotorProtocol(const std::string& name) {
-  if (name == "odrive") return std::make_unique<OdriveProtocol>();
-  throw std::invalid_argument("unknown motor protocol '" + name + "': expected \"odrive\"");
-}
+std::unique_ptr<MotorProtocol> makeOdriveProtocol() { return std::make_unique<OdriveProtocol>(); }
 
 }  // namespace arm::can

@@ -101,23 +101,23 @@ GateDecision CommandGate::late() {
   return refuse(GateReason::Late);
 }
 
-GateDecision CommandGate::apply(GateReason reason, int64_t state_seq, const JointVector& torque_Nm, const JointVector& q,
+GateDecision CommandGate::apply(GateReason reason, int64_t state_seq, const ActuatorCommand& command, const JointVector& q,
                                 const JointVector& w) {
   if (isLate(state_seq)) return late();
   newest_answered_ = state_seq;
-  const GuardedTorque g = guardTorque(torque_Nm, config_.torque_limit_Nm, config_.joint_limits, q, w, config_.on_limit);
+  const GuardedCommand g = guardCommand(command, config_.torque_limit_Nm, config_.joint_limits, q, w, config_.on_limit);
   if (g.clamped) ++counters_.clamped;
   if (g.limited) ++counters_.limited;
   if (g.refused) ++counters_.refused;
   GateDecision d;
   d.action = GateAction::Apply;
   d.reason = reason;
-  d.torque_Nm = g.torque_Nm;
+  d.command = g.command;
   d.link_changed = changed_;
   return d;
 }
 
-GateDecision CommandGate::onCommand(int64_t seq, int64_t state_seq, const JointVector& torque_Nm, const JointVector& q,
+GateDecision CommandGate::onCommand(int64_t seq, int64_t state_seq, const ActuatorCommand& command, const JointVector& q,
                                     const JointVector& w, int64_t now_ns) {
   changed_ = false;
   ++counters_.received;
@@ -145,7 +145,7 @@ GateDecision CommandGate::onCommand(int64_t seq, int64_t state_seq, const JointV
     // A late answer (a replay, a command delayed in the network) opens no session: the brakes stay on.
     if (isLate(state_seq)) return late();
     startSession(seq, state_seq, now_ns);
-    return apply(GateReason::Fresh, state_seq, torque_Nm, q, w);
+    return apply(GateReason::Fresh, state_seq, command, q, w);
   }
   if (conflictSigns(seq, state_seq, over_answered, now_ns)) {
     ++counters_.conflicts;
@@ -161,7 +161,7 @@ GateDecision CommandGate::onCommand(int64_t seq, int64_t state_seq, const JointV
     last_seq_ = seq;
     last_state_seq_ = state_seq;
   }
-  return apply(reason, state_seq, torque_Nm, q, w);
+  return apply(reason, state_seq, command, q, w);
 }
 
 bool CommandGate::update(int64_t now_ns) {

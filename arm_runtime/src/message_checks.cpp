@@ -24,8 +24,15 @@ std::optional<DropReason> check(const arm::joint_state_t& state) {
 
 std::optional<DropReason> check(const arm::joint_command_t& command) {
   if (command.num_joints != kNumJoints) return DropReason::WrongSize;
-  if (!allFinite(command.torque)) return DropReason::NonFinite;
+  if (!allFinite(command.torque) || !allFinite(command.position_ref) || !allFinite(command.velocity_ref) ||
+      !allFinite(command.stiffness) || !allFinite(command.damping)) {
+    return DropReason::NonFinite;
+  }
   if (command.seq < 0 || command.state_seq < 0 || command.utime < 0) return DropReason::OutOfRange;
+  for (int i = 0; i < kNumJoints; ++i) {  // a negative gain pushes the joint away from its reference
+    const auto j = static_cast<size_t>(i);
+    if (command.stiffness[j] < 0.0 || command.damping[j] < 0.0) return DropReason::OutOfRange;
+  }
   return std::nullopt;
 }
 

@@ -118,7 +118,7 @@ TEST_F(BridgeTest, BadCommandsAreDroppedCountedAndSendNothing) {
   two_joints.utime = 0;
   two_joints.state_seq = -1;
   two_joints.seq = 1;
-  two_joints.num_joints = 2;
+  sizeForJoints(two_joints, 2);
   two_joints.torque = {1.0, 1.0};
   ASSERT_TRUE(command_publisher_.publish(two_joints));
   expectNothingSentFor("num_joints 2");
@@ -127,7 +127,7 @@ TEST_F(BridgeTest, BadCommandsAreDroppedCountedAndSendNothing) {
   nan_command.utime = 0;
   nan_command.state_seq = -1;
   nan_command.seq = 2;
-  nan_command.num_joints = 3;
+  sizeForTheArm(nan_command);
   nan_command.torque = {1.0, std::numeric_limits<double>::quiet_NaN(), 1.0};
   ASSERT_TRUE(command_publisher_.publish(nan_command));
   expectNothingSentFor("NaN");
@@ -146,7 +146,7 @@ TEST_F(BridgeTest, BadCommandsAreDroppedCountedAndSendNothing) {
   good.utime = 0;
   good.state_seq = -1;
   good.seq = 3;
-  good.num_joints = 3;
+  sizeForTheArm(good);
   good.torque = {1.0, 1.0, 1.0};
   std::vector<uint8_t> bytes(static_cast<size_t>(good.getEncodedSize()));
   ASSERT_EQ(good.encode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));

@@ -1,5 +1,5 @@
 // arm::BridgeNode in-process: LCM over "memq://", CAN over a fake bus. On the other endpoint the test plays
-// the motor drivers, either by hand with the codec or with the plant's ODrive emulator (arm::DriveEmulator)
+// the motor drivers, either by hand with the codec or with the plant's ODrive emulator (arm::OdriveEmulator)
 // stepping the seed model. Time is a number the test advances itself (1 ms per tick); nothing sleeps and
 // nothing reads the wall clock. Frame ids and bytes are worked out by hand: id = node << 5 | cmd, payloads
 // little-endian, floats IEEE 754 binary32.
@@ -23,7 +23,7 @@
 
 #include "arm_can/odrive_cansimple.hpp"
 #include "arm_math/seed_model.hpp"
-#include "drive_emulator.hpp"
+#include "odrive_emulator.hpp"
 #include "fake_can_bus.hpp"
 
 namespace arm::test {
@@ -73,7 +73,7 @@ class BridgeTest : public ::testing::Test {
         bridge_can_(network_.addEndpoint("bridge")),
         drive_can_(network_.addEndpoint("drives")),
         other_host_(network_.addEndpoint("another host")),
-        bridge_(config_, lcm_, bridge_can_, can::makeMotorProtocol("odrive"), nullptr, clock_),
+        bridge_(config_, lcm_, bridge_can_, can::makeMotorProtocol(config_.can), nullptr, clock_),
         drives_(config_.plant.can, config_.can, drive_can_),
         model_(config_.dynamics.seed),
         command_publisher_(lcm_, channels_.command),
@@ -142,7 +142,7 @@ class BridgeTest : public ::testing::Test {
     command.utime = 0;
     command.seq = ++command_seq_;
     command.state_seq = state_ ? state_->seq : -1;
-    command.num_joints = kNumJoints;
+    sizeForTheArm(command);
     command.torque = {torque[0], torque[1], torque[2]};
     ASSERT_TRUE(command_publisher_.publish(command));
   }
@@ -204,7 +204,7 @@ class BridgeTest : public ::testing::Test {
   FakeCanEndpoint& other_host_;
   ManualClock clock_;  // the bridge's utime stamps; its steps take now_ (the same origin)
   BridgeNode bridge_;
-  DriveEmulator drives_;
+  OdriveEmulator drives_;
   SeedModel model_;
   JointState plant_;
   Publisher<arm::joint_command_t> command_publisher_;

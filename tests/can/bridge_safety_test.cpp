@@ -12,7 +12,7 @@ void publishForeignCommand(Publisher<arm::joint_command_t>& publisher, int64_t s
   command.utime = 1;
   command.seq = seq;
   command.state_seq = state_seq;
-  command.num_joints = kNumJoints;
+  sizeForTheArm(command);
   command.torque = {1.0, 1.0, 1.0};
   ASSERT_TRUE(publisher.publish(command));
 }

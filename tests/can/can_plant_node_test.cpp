@@ -22,7 +22,7 @@ class CanPlantNodeTest : public ::testing::Test {
         plant_lcm_("memq://"),
         bridge_lcm_("memq://"),
         plant_(config_, options, plant_lcm_, plant_can_, clock_),
-        bridge_(config_, bridge_lcm_, bridge_can_, can::makeMotorProtocol("odrive"), nullptr, clock_) {
+        bridge_(config_, bridge_lcm_, bridge_can_, can::makeMotorProtocol(config_.can), nullptr, clock_) {
     plant_.start(clock_.monotonicNs());
   }
 

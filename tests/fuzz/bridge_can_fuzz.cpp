@@ -18,6 +18,7 @@
 
 #include "arm_can/odrive_cansimple.hpp"
 #include "arm_runtime/drop_reporter.hpp"
+#include "arm_runtime/message_checks.hpp"
 #include "arm_runtime/status_checks.hpp"
 #include "bridge_node.hpp"
 #include "fake_can_bus.hpp"
@@ -67,7 +68,7 @@ struct Harness {
   arm::can::testing::FakeCanNetwork network;
   arm::can::testing::FakeCanEndpoint& bridge_can = network.addEndpoint("bridge");
   arm::can::testing::FakeCanEndpoint& drives = network.addEndpoint("drives");
-  arm::BridgeNode bridge{config, lcm, bridge_can, arm::can::makeMotorProtocol("odrive"), nullptr, arm::systemClock()};
+  arm::BridgeNode bridge{config, lcm, bridge_can, arm::can::makeMotorProtocol(config.can), nullptr, arm::systemClock()};
   arm::Publisher<arm::joint_command_t> commands{lcm, channels.command};
   arm::joint_state_t state;
   arm::bridge_status_t status;
@@ -146,7 +147,7 @@ struct Harness {
         arm::joint_command_t command;
         command.seq = ++command_seq;
         command.state_seq = (s.byte() & 1) ? last_state_seq : static_cast<int64_t>(s.u32());
-        command.num_joints = arm::kNumJoints;
+        arm::sizeForTheArm(command);
         command.torque = {s.f64(), s.f64(), s.f64()};
         commands.publish(command);
         break;

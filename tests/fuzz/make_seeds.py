@@ -63,6 +63,7 @@ def control_messages():
 
     c = arm.joint_command_t()
     c.utime, c.seq, c.state_seq, c.num_joints, c.torque = 1000, 2, 1, 3, [1.0, -2.0, 0.5]
+    c.position_ref, c.velocity_ref, c.stiffness, c.damping = [0.1, 0.2, 0.3], [0.0, 0.5, 0.0], [40.0, 30.0, 1.0], [2.0, 1.5, 0.1]
     good = c.encode()
     hostile_variants("lcm_joint_command_t", good, 8 + 24)
     write("lcm_joint_command_t", "nan", good[:-8] + struct.pack(">d", NAN))

@@ -5,6 +5,8 @@
 
 #include <limits>
 
+#include "arm_runtime/message_checks.hpp"
+
 namespace arm::test {
 namespace {
 
@@ -56,7 +58,7 @@ arm::joint_command_t outOfRangeCommand() {
   c.utime = 1;
   c.seq = -1;
   c.state_seq = -1;
-  c.num_joints = 3;
+  sizeForTheArm(c);
   c.torque = {1.0, -1.0, 0.5};
   return c;
 }
@@ -69,8 +71,7 @@ arm::joint_command_t nanCommand() {
 
 arm::joint_command_t wrongSizeCommand() {
   arm::joint_command_t c = forgedCommand(0, 0);
-  c.num_joints = 2;
-  c.torque.resize(2);
+  sizeForJoints(c, 2);
   return c;
 }
 
@@ -79,8 +80,7 @@ arm::joint_command_t forgedCommand(int64_t seq, int64_t state_seq) {
   c.utime = 1;
   c.seq = seq;
   c.state_seq = state_seq;
-  c.num_joints = 3;
-  c.torque = {0.0, 0.0, 0.0};
+  sizeForTheArm(c);
   return c;
 }
 

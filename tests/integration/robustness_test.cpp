@@ -12,6 +12,7 @@
 
 #include "arm_math/kinematics.hpp"
 #include "arm_runtime/drop_reporter.hpp"
+#include "arm_runtime/message_checks.hpp"
 #include "arm_system.hpp"
 
 namespace arm::test {
@@ -51,7 +52,7 @@ arm::joint_command_t command(int32_t joints, double torque) {
   c.utime = 1;
   c.seq = 1;
   c.state_seq = 0;
-  c.num_joints = joints;
+  sizeForJoints(c, joints);
   c.torque.assign(static_cast<size_t>(joints), torque);
   return c;
 }

@@ -24,7 +24,7 @@
 #include "arm_system.hpp"
 #include "bridge_node.hpp"
 #include "controller_node.hpp"
-#include "drive_emulator.hpp"
+#include "odrive_emulator.hpp"
 #include "plant_node.hpp"
 #include "ring_can_bus.hpp"
 
@@ -181,8 +181,8 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
   LcmBus bus(config.lcm.url);
   can::testing::RingCanPair can;
   ManualClock clock;
-  BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol("odrive"), nullptr, clock);
-  DriveEmulator drives(config.plant.can, config.can, can.b);
+  BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol(config.can), nullptr, clock);
+  OdriveEmulator drives(config.plant.can, config.can, can.b);
   SeedModel model(config.dynamics.seed);
   JointState plant;
   ControllerNode controller(config, bus, clock);

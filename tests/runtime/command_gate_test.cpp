@@ -27,7 +27,7 @@ CommandGateConfig bridgeGate() {
 }
 
 GateDecision command(CommandGate& g, int64_t seq, int64_t state_seq, int64_t now_ns, const JointVector& torque = kTorque) {
-  return g.onCommand(seq, state_seq, torque, kAtRest, kAtRest, now_ns);
+  return g.onCommand(seq, state_seq, ActuatorCommand::pureTorque(torque), kAtRest, kAtRest, now_ns);
 }
 
 TEST(CommandGate, OneControllerAnsweringEveryStateIsAppliedWithItsTorqueLimited) {
@@ -40,7 +40,7 @@ TEST(CommandGate, OneControllerAnsweringEveryStateIsAppliedWithItsTorqueLimited)
     ASSERT_EQ(d.action, GateAction::Apply) << n;
     EXPECT_EQ(d.reason, GateReason::Fresh);
     EXPECT_EQ(d.link_changed, n == 0) << "the link becomes active with the first command only";
-    EXPECT_EQ(d.torque_Nm, kTorque) << "within the limits";
+    EXPECT_EQ(d.command.torque_Nm, kTorque) << "within the limits";
   }
   EXPECT_EQ(g.state(), LinkState::Active);
   EXPECT_EQ(g.tickAction(), GateAction::Apply);
@@ -57,7 +57,7 @@ TEST(CommandGate, ATorqueBeyondTheLimitIsCutAndCounted) {
   g.statePublished(0);
   const GateDecision d = command(g, 0, 0, 0, JointVector(25.0, -11.0, 0.75));
   ASSERT_EQ(d.action, GateAction::Apply);
-  EXPECT_EQ(d.torque_Nm, JointVector(10.0, -10.0, 0.5));
+  EXPECT_EQ(d.command.torque_Nm, JointVector(10.0, -10.0, 0.5));
   EXPECT_EQ(g.counters().clamped, 1);
 }
 
@@ -237,9 +237,9 @@ TEST(CommandGate, UnderTheRefusePolicyACommandPastAJointLimitBecomesZeroTorque) 
   c.joint_limits.max_rad = JointVector::Constant(0.5);
   CommandGate g(c);
   g.statePublished(0);
-  const GateDecision d = g.onCommand(0, 0, JointVector(1.0, 0.0, 0.0), JointVector(0.6, 0.0, 0.0), kAtRest, 0);
+  const GateDecision d = g.onCommand(0, 0, ActuatorCommand::pureTorque(JointVector(1.0, 0.0, 0.0)), JointVector(0.6, 0.0, 0.0), kAtRest, 0);
   ASSERT_EQ(d.action, GateAction::Apply);
-  EXPECT_EQ(d.torque_Nm, JointVector::Zero());
+  EXPECT_EQ(d.command.torque_Nm, JointVector::Zero());
   EXPECT_EQ(g.counters().refused, 1);
 }
 

@@ -72,6 +72,10 @@ inline arm::joint_command_t makeCommand(int n) {
   m.state_seq = -0x7EDCBA9876543210;
   m.num_joints = n;
   m.torque = ramp(n, -3.0);
+  m.position_ref = ramp(n, 0.25);
+  m.velocity_ref = ramp(n, -0.75);
+  m.stiffness = ramp(n, 40.0);  // positive: a valid gain
+  m.damping = ramp(n, 2.0);
   return m;
 }
 

@@ -56,6 +56,12 @@ TEST(Check, SeqAndUtimeOutOfRangeAreRefused) {
   command = validCommand();
   command.state_seq = -1;  // answers no state
   EXPECT_EQ(check(command), DropReason::OutOfRange);
+  command = validCommand();
+  command.stiffness[2] = -1.0;  // a negative stiffness pushes the joint away from its reference
+  EXPECT_EQ(check(command), DropReason::OutOfRange);
+  command = validCommand();
+  command.damping[0] = -0.1;
+  EXPECT_EQ(check(command), DropReason::OutOfRange);
 
   arm::joint_target_t joint = makeJointTarget(3);
   joint.utime = 0;  // 0 is "no target" in the controller's status
@@ -103,9 +109,13 @@ TEST(Check, NonFiniteInAnyArrayElementIsNonFinite) {
       arm::joint_state_t s3 = makeState(3);
       s3.torque[i] = bad;
       EXPECT_EQ(check(s3), DropReason::NonFinite);
-      arm::joint_command_t c = makeCommand(3);
-      c.torque[i] = bad;
-      EXPECT_EQ(check(c), DropReason::NonFinite);
+      for (auto field : {&arm::joint_command_t::torque, &arm::joint_command_t::position_ref,
+                         &arm::joint_command_t::velocity_ref, &arm::joint_command_t::stiffness,
+                         &arm::joint_command_t::damping}) {
+        arm::joint_command_t c = makeCommand(3);
+        (c.*field)[i] = bad;
+        EXPECT_EQ(check(c), DropReason::NonFinite);
+      }
       arm::joint_target_t t = makeJointTarget(3);
       t.position[i] = bad;
       EXPECT_EQ(check(t), DropReason::NonFinite);

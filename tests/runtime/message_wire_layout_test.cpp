@@ -68,6 +68,10 @@ TEST(DecodeChecked, RoundTripsEveryField) {
   EXPECT_EQ(dc.seq, c.seq);
   EXPECT_EQ(dc.state_seq, c.state_seq);
   EXPECT_EQ(dc.torque, c.torque);
+  EXPECT_EQ(dc.position_ref, c.position_ref);
+  EXPECT_EQ(dc.velocity_ref, c.velocity_ref);
+  EXPECT_EQ(dc.stiffness, c.stiffness);
+  EXPECT_EQ(dc.damping, c.damping);
 
   const arm::joint_target_t t = makeJointTarget(3);
   arm::joint_target_t dt;

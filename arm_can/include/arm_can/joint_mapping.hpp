@@ -44,5 +44,13 @@ inline double motorTorque(const AxisMapping& m, double joint_torque_Nm) {
 inline double jointTorque(const AxisMapping& m, double motor_torque_Nm) {
   return m.direction * m.gear_ratio * motor_torque_Nm;
 }
+// A joint stiffness K [N m/rad] seen from the motor, per turn: the gearbox divides the torque by the ratio and
+// multiplies the angle by it, so K / ratio^2 per motor radian. The direction cancels. Damping maps the same way.
+inline double motorGain(const AxisMapping& m, double joint_gain_per_rad) {
+  return joint_gain_per_rad * kRadPerTurn / (m.gear_ratio * m.gear_ratio);
+}
+inline double jointGain(const AxisMapping& m, double motor_gain_per_turn) {
+  return motor_gain_per_turn * m.gear_ratio * m.gear_ratio / kRadPerTurn;
+}
 
 }  // namespace arm::can

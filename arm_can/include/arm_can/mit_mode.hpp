@@ -51,10 +51,16 @@ CanFrame encodeCommand(uint8_t motor_id, const Command& command, const Ranges& r
 // The zero command: no stiffness, no damping, no torque. Sent before entering motor mode, as a drive
 // remembers its last command.
 CanFrame zeroCommand(uint8_t motor_id, const Ranges& ranges);
+// A command as the drive unpacks it: DLC 8 and not a special frame.
+std::optional<Command> decodeCommand(const CanFrame& frame, const Ranges& ranges);
 CanFrame enterMotorMode(uint8_t motor_id);
 CanFrame exitMotorMode(uint8_t motor_id);
 CanFrame setZero(uint8_t motor_id);
 bool isSpecialFrame(const CanFrame& frame);
+
+// What a drive sends (its emulator uses it): not clamped, so a value beyond its range wraps, as the firmware's
+// does. DLC 8 carries the temperature and error bytes, DLC 6 not.
+CanFrame encodeReply(uint32_t can_id, const Reply& reply, const Ranges& ranges, uint8_t dlc);
 
 // A reply is 6 bytes, or 8 with temperature and error; anything else (or a remote or error frame) is refused.
 // Values at the range ends wrap in the drive: decoded as they are, in range.

@@ -1,6 +1,7 @@
 #pragma once
 // The last line before the motors: a torque that would push a joint further past its angle or velocity
 // limit, or beyond the actuator's torque limit, is cut. The controller, the plant and the bridge all apply it.
+#include "arm_math/actuator_command.hpp"
 #include "arm_math/joint_limits.hpp"
 
 namespace arm {
@@ -18,5 +19,19 @@ struct GuardedTorque {
 // joint is at or beyond its upper angle limit or at +velocity_max; a negative one mirrors that.
 GuardedTorque guardTorque(const JointVector& requested_Nm, const JointVector& torque_limit_Nm, const JointLimits& limits,
                           const JointVector& q, const JointVector& w, LimitPolicy policy);
+
+struct GuardedCommand {
+  ActuatorCommand command;
+  bool clamped = false;
+  bool limited = false;
+  bool refused = false;
+};
+
+// The same guard for a command that may carry drive-side impedance. What it asks for now is its effort at (q, w).
+// The feed-forward torque is clamped to the limit (the drive clamps the sum), each reference angle into the joint's
+// limits, and a joint whose effort would push past an angle or velocity limit gets the guarded torque instead, its
+// impedance dropped for this tick. A pure-torque command comes out exactly as guardTorque() gives it.
+GuardedCommand guardCommand(const ActuatorCommand& requested, const JointVector& torque_limit_Nm,
+                            const JointLimits& limits, const JointVector& q, const JointVector& w, LimitPolicy policy);
 
 }  // namespace arm

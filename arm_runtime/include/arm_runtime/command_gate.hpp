@@ -46,7 +46,7 @@ const char* toString(GateReason reason);
 struct GateDecision {
   GateAction action = GateAction::Refuse;
   GateReason reason = GateReason::Fresh;
-  JointVector torque_Nm = JointVector::Zero();  // with Apply: the torque after the limits
+  ActuatorCommand command;  // with Apply: the command after the limits (torque_guard.hpp, guardCommand)
   bool link_changed = false;                    // the link's state changed: worth a status at once
 };
 
@@ -85,7 +85,7 @@ class CommandGate {
   // The node published a state (also the same seq again, in lockstep).
   void statePublished(int64_t state_seq);
   // A command that passed the message checks, with the joint state the limits are checked against.
-  GateDecision onCommand(int64_t seq, int64_t state_seq, const JointVector& torque_Nm, const JointVector& q,
+  GateDecision onCommand(int64_t seq, int64_t state_seq, const ActuatorCommand& command, const JointVector& q,
                          const JointVector& w, int64_t now_ns);
   // Every tick: ends a session, a conflict or a guard after silence. Returns true when the state changed now.
   bool update(int64_t now_ns);
@@ -125,7 +125,7 @@ class CommandGate {
   bool conflictSigns(int64_t seq, int64_t state_seq, bool over_answered, int64_t now_ns);
   bool isLate(int64_t state_seq) const;
   GateDecision late();
-  GateDecision apply(GateReason reason, int64_t state_seq, const JointVector& torque_Nm, const JointVector& q,
+  GateDecision apply(GateReason reason, int64_t state_seq, const ActuatorCommand& command, const JointVector& q,
                      const JointVector& w);
 
   CommandGateConfig config_;

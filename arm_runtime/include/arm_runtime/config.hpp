@@ -35,6 +35,20 @@ struct LoopConfig {
   int64_t catchUpAgeUs() const { return static_cast<int64_t>(1e6 / rate_hz); }
 };
 
+// [can.mit]: MIT-mode drives (CubeMars AK series, the Mini Cheetah controller). Each joint names its model, whose
+// ranges (arm_can/mit_mode.hpp, presets) are resolved into the arrays here, or "custom", whose ranges come from
+// [can.mit.custom]. The ranges must match the drive's firmware, or every value is scaled wrong.
+struct MitConfig {
+  std::array<std::string, kNumJoints> models{"AK80-9", "AK80-9", "AK80-9"};
+  JointVector position_rad = JointVector::Constant(12.5);  // p in [-position_rad, position_rad], output side
+  JointVector velocity_rad_s = JointVector::Constant(50.0);
+  JointVector torque_Nm = JointVector::Constant(18.0);
+  JointVector kp_max = JointVector::Constant(500.0);  // N m / rad
+  JointVector kd_max = JointVector::Constant(5.0);    // N m s / rad
+  bool reply_on_master = true;  // replies come on master_id (the Katz firmware), or on each motor's own id
+  int master_id = 0;
+};
+
 // How each joint maps to its motor driver on the CAN bus (shared by arm-bridge and the emulator).
 struct CanConfig {
   std::string interface = "vcan0";
@@ -45,6 +59,7 @@ struct CanConfig {
   std::array<int, kNumJoints> directions{1, 1, 1};  // +1 or -1: motor sense against the joint's
   JointVector zero_offsets_turns = JointVector::Zero();  // motor position at joint angle 0
   JointVector torque_limits_Nm = JointVector::Constant(20.0);  // joint side, enforced before sending
+  MitConfig mit;
 };
 
 struct BridgeConfig {
@@ -61,6 +76,8 @@ struct DriveEmulatorConfig {
   double heartbeat_rate_hz = 10.0;
   double encoder_rate_hz = 1000.0;
   double watchdog_timeout_ms = 100.0;  // ODrive's axis watchdog: disarm when the host goes silent
+  double mit_timeout_ms = 0.0;  // MIT drives: no command for this long zeroes kp, kd and torque; 0: off (as shipped)
+  int mit_reply_dlc = 8;        // 8: newer CubeMars firmware (temperature and error bytes); 6: the Katz firmware
 };
 
 inline constexpr int kMaxActuationDelayTicks = 50;  // plant.actuation_delay_us, in ticks of the loop

@@ -14,6 +14,7 @@
 #include <exception>
 #include <optional>
 
+#include "arm_math/actuator_command.hpp"
 #include "arm_math/types.hpp"
 
 namespace arm {
@@ -25,6 +26,15 @@ inline void sizeForTheArm(arm::joint_state_t& m) {
   m.velocity.assign(kNumJoints, 0.0);
   m.torque.assign(kNumJoints, 0.0);
 }
+
+// A command message with every array sized for `joints` joints and zero: pure torque, no drive-side impedance.
+// lcm-gen's encoder reads num_joints values from each array, so each one must be this long.
+inline void sizeForJoints(arm::joint_command_t& m, int joints) {
+  const auto n = static_cast<size_t>(joints < 0 ? 0 : joints);
+  m.num_joints = joints;
+  for (auto* values : {&m.torque, &m.position_ref, &m.velocity_ref, &m.stiffness, &m.damping}) values->assign(n, 0.0);
+}
+inline void sizeForTheArm(arm::joint_command_t& m) { sizeForJoints(m, kNumJoints); }
 
 enum class DropReason { Undecodable, WrongSize, NonFinite, OutOfRange, NotIncreasing };
 const char* toString(DropReason reason);
@@ -60,7 +70,7 @@ struct WireLayout<arm::joint_state_t> {
 template <>
 struct WireLayout<arm::joint_command_t> {
   static constexpr size_t kCountOffset = 8 + 3 * 8;      // after utime, seq, state_seq
-  static constexpr size_t kBytesPerJoint = 8;            // torque
+  static constexpr size_t kBytesPerJoint = 5 * 8;        // torque, position_ref, velocity_ref, stiffness, damping
 };
 template <>
 struct WireLayout<arm::joint_target_t> {
@@ -125,5 +135,22 @@ class StreamOrder {
 
 // Copies a checked message's array into a fixed-size vector.
 inline JointVector toJointVector(const std::vector<double>& values) { return {values[0], values[1], values[2]}; }
+
+// A checked command's torque and drive-side impedance.
+inline ActuatorCommand toActuatorCommand(const arm::joint_command_t& m) {
+  return {toJointVector(m.torque), toJointVector(m.position_ref), toJointVector(m.velocity_ref),
+          toJointVector(m.stiffness), toJointVector(m.damping)};
+}
+// Into a message sized for the arm (sizeForTheArm): no allocation.
+inline void fill(arm::joint_command_t& m, const ActuatorCommand& c) {
+  for (int i = 0; i < kNumJoints; ++i) {
+    const auto j = static_cast<size_t>(i);
+    m.torque[j] = c.torque_Nm[i];
+    m.position_ref[j] = c.position_ref_rad[i];
+    m.velocity_ref[j] = c.velocity_ref_rad_s[i];
+    m.stiffness[j] = c.stiffness_Nm_rad[i];
+    m.damping[j] = c.damping_Nm_s_rad[i];
+  }
+}
 
 }  // namespace arm

@@ -91,6 +91,21 @@ void TableReader::integers(const std::string& key, std::array<int, kNumJoints>& 
   }
 }
 
+void TableReader::texts(const std::string& key, std::array<std::string, kNumJoints>& out,
+                        bool (*accepts)(const std::string&), const std::string& expected) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  const auto* array = node->as_array();
+  const std::string what = "an array of " + std::to_string(kNumJoints) + " strings, each " + expected;
+  if (array == nullptr || array->size() != static_cast<size_t>(kNumJoints)) fail(name(key), *node, what);
+  for (int i = 0; i < kNumJoints; ++i) {
+    const toml::node& element = *array->get(static_cast<size_t>(i));
+    const auto* value = element.as_string();
+    if (value == nullptr || !accepts(value->get())) fail(name(key) + "[" + std::to_string(i) + "]", element, expected);
+    out[static_cast<size_t>(i)] = value->get();
+  }
+}
+
 void TableReader::flag(const std::string& key, bool& out) {
   const toml::node* node = find(key);
   if (node == nullptr) return;

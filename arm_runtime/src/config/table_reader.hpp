@@ -43,6 +43,8 @@ class TableReader {
   void joints(const std::string& key, std::array<double, kNumJoints>& out, const NumberRule& rule);
   void integers(const std::string& key, std::array<int, kNumJoints>& out, bool (*accepts)(int64_t),
                 const std::string& expected);
+  void texts(const std::string& key, std::array<std::string, kNumJoints>& out, bool (*accepts)(const std::string&),
+             const std::string& expected);
   void flag(const std::string& key, bool& out);
   void text(const std::string& key, std::string& out);
 

@@ -10,6 +10,7 @@
 #include "arm_can/odrive_cansimple.hpp"
 #include "arm_math/dynamics_model.hpp"
 #include "arm_runtime/config.hpp"
+#include "emulated_drives.hpp"
 
 namespace arm {
 
@@ -25,28 +26,38 @@ struct EmulatedAxis {
   bool torque_since_estimate = false;  // lockstep: a torque arrived since the last encoder estimate
 };
 
-class DriveEmulator {
+class OdriveEmulator final : public EmulatedDrives {
  public:
   // The drives' own settings ([plant.can]) and the joints' mapping to motors ([can]).
-  DriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can);
+  OdriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can);
 
   // Handles one frame from the bus.
-  void onFrame(const can::CanFrame& frame, int64_t now_ns);
+  const char* protocolName() const override { return "ODrive"; }
+  void onFrame(const can::CanFrame& frame, int64_t now_ns) override;
   // Runs the watchdogs; returns the joint torques the axes apply now.
   JointVector update(int64_t now_ns);
+  ActuatorCommand actuation(int64_t now_ns) override { return ActuatorCommand::pureTorque(update(now_ns)); }
   void sendEncoderEstimates(const JointState& state);
-  void sendHeartbeats();
-  void silence(int joint) { axes_[static_cast<size_t>(joint)].silent = true; }
+  void sendStreamedFeedback(const JointState& measured) override { sendEncoderEstimates(measured); }
+  void sendHeartbeats() override;
+  void sendAnswers(const JointState&) override {}
+  void silence(int joint) override { axes_[static_cast<size_t>(joint)].silent = true; }
+  bool silent(int joint) const override { return axis(joint).silent; }
+  int nodeId(int joint) const override { return axis(joint).mapping.node_id; }
+  int describeAxis(int joint, char* out, size_t room) const override;
+  bool commandRoundComplete() const override { return torqueRoundComplete(); }
+  bool stepsOnRounds() const override { return armedAxes() > 0; }
+  void stepped() override {}
   // Lockstep: every axis in closed loop has received a torque since the last encoder estimates, the
   // newest of them for the last such axis (the bridge sends a round in joint order, so a stray frame
   // cannot shift the rounds), and at least one axis is in closed loop.
   bool torqueRoundComplete() const;
-  int armedAxes() const;
+  int armedAxes() const override;
 
   const EmulatedAxis& axis(int joint) const { return axes_[static_cast<size_t>(joint)]; }
-  int64_t framesSent() const { return frames_sent_; }
-  int64_t framesReceived() const { return frames_received_; }
-  int64_t sendFailures() const { return send_failures_; }
+  int64_t framesSent() const override { return frames_sent_; }
+  int64_t framesReceived() const override { return frames_received_; }
+  int64_t sendFailures() const override { return send_failures_; }
 
  private:
   void send(const can::CanFrame& frame);

@@ -1,6 +1,6 @@
-// arm::DriveEmulator (arm-plant --can) alone on a fake bus: the test plays the host with the codec.
+// arm::OdriveEmulator (arm-plant --can) alone on a fake bus: the test plays the host with the codec.
 // Frame ids and bytes are worked out by hand: id = node << 5 | cmd, little-endian payloads.
-#include "drive_emulator.hpp"
+#include "odrive_emulator.hpp"
 
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ constexpr double kPi = std::numbers::pi;
 class DriveEmulatorTest : public ::testing::Test {
  protected:
   explicit DriveEmulatorTest(const std::string& toml = "")
-      : config_(parseConfig(toml, "drive_emulator_test.toml")),
+      : config_(parseConfig(toml, "odrive_emulator_test.toml")),
         host_(network_.addEndpoint("host")),
         drive_can_(network_.addEndpoint("drives")),
         drives_(config_.plant.can, config_.can, drive_can_) {}
@@ -67,7 +67,7 @@ class DriveEmulatorTest : public ::testing::Test {
   FakeCanNetwork network_;
   FakeCanEndpoint& host_;
   FakeCanEndpoint& drive_can_;
-  DriveEmulator drives_;
+  OdriveEmulator drives_;
   int64_t now_ = 10 * 1'000'000'000LL;
 };
 

@@ -1,6 +1,7 @@
-#include "drive_emulator.hpp"
+#include "odrive_emulator.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "arm_runtime/clock.hpp"
 
@@ -8,12 +9,12 @@ namespace arm {
 
 namespace odrive = can::odrive;
 
-DriveEmulator::DriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can)
+OdriveEmulator::OdriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can)
     : can_(can), watchdog_ns_(msToNs(drives.watchdog_timeout_ms)) {
   for (int i = 0; i < kNumJoints; ++i) axes_[static_cast<size_t>(i)].mapping = can::axisMapping(can_config, i);
 }
 
-void DriveEmulator::send(const can::CanFrame& frame) {
+void OdriveEmulator::send(const can::CanFrame& frame) {
   if (can_.send(frame)) {
     ++frames_sent_;
   } else {
@@ -21,14 +22,14 @@ void DriveEmulator::send(const can::CanFrame& frame) {
   }
 }
 
-void DriveEmulator::disarm(EmulatedAxis& axis, uint32_t reason) {
+void OdriveEmulator::disarm(EmulatedAxis& axis, uint32_t reason) {
   axis.errors |= reason;
   axis.disarm_reason = reason;
   axis.state = odrive::AxisState::Idle;
   axis.input_torque_Nm = 0.0;
 }
 
-void DriveEmulator::onFrame(const can::CanFrame& frame, int64_t now_ns) {
+void OdriveEmulator::onFrame(const can::CanFrame& frame, int64_t now_ns) {
   if (frame.error) return;
   EmulatedAxis* axis = nullptr;
   for (EmulatedAxis& a : axes_) {
@@ -73,7 +74,7 @@ void DriveEmulator::onFrame(const can::CanFrame& frame, int64_t now_ns) {
   axis->last_rx_ns = now_ns;
 }
 
-JointVector DriveEmulator::update(int64_t now_ns) {
+JointVector OdriveEmulator::update(int64_t now_ns) {
   JointVector torque = JointVector::Zero();
   for (int i = 0; i < kNumJoints; ++i) {
     EmulatedAxis& axis = axes_[static_cast<size_t>(i)];
@@ -89,7 +90,7 @@ JointVector DriveEmulator::update(int64_t now_ns) {
   return torque;
 }
 
-int DriveEmulator::armedAxes() const {
+int OdriveEmulator::armedAxes() const {
   int armed = 0;
   for (const EmulatedAxis& axis : axes_) {
     armed += axis.state == odrive::AxisState::ClosedLoopControl && !axis.silent ? 1 : 0;
@@ -97,7 +98,7 @@ int DriveEmulator::armedAxes() const {
   return armed;
 }
 
-bool DriveEmulator::torqueRoundComplete() const {
+bool OdriveEmulator::torqueRoundComplete() const {
   int last_armed = -1;
   for (int i = 0; i < kNumJoints; ++i) {
     const EmulatedAxis& axis = axes_[static_cast<size_t>(i)];
@@ -108,7 +109,7 @@ bool DriveEmulator::torqueRoundComplete() const {
   return last_armed >= 0 && last_torque_axis_ == last_armed;
 }
 
-void DriveEmulator::sendEncoderEstimates(const JointState& state) {
+void OdriveEmulator::sendEncoderEstimates(const JointState& state) {
   for (int i = 0; i < kNumJoints; ++i) {
     EmulatedAxis& axis = axes_[static_cast<size_t>(i)];
     axis.torque_since_estimate = false;
@@ -119,7 +120,15 @@ void DriveEmulator::sendEncoderEstimates(const JointState& state) {
   }
 }
 
-void DriveEmulator::sendHeartbeats() {
+int OdriveEmulator::describeAxis(int joint, char* out, size_t room) const {
+  const EmulatedAxis& a = axis(joint);
+  const bool errors = a.errors != 0;
+  return std::snprintf(out, room, "node %d %s%s%s%s%s", a.mapping.node_id, odrive::toString(a.state),
+                       errors ? " (" : "", errors ? odrive::describeErrors(a.errors).c_str() : "", errors ? ")" : "",
+                       a.silent ? " SILENT" : "");
+}
+
+void OdriveEmulator::sendHeartbeats() {
   for (const EmulatedAxis& axis : axes_) {
     if (axis.silent) continue;
     send(odrive::encodeHeartbeat(axis.mapping.node_id, {axis.errors, axis.state, 0, false}));

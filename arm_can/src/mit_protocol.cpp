@@ -1,0 +1,111 @@
+// MotorProtocol for MIT mode, on top of the pure codec (mit_mode.hpp). A drive answers every frame it is sent
+// and sends nothing else, so it has no heartbeat and no state of its own to report: the bridge polls every axis
+// every tick, and knows whether an axis is in motor mode from what it sent.
+#include <cmath>
+
+#include "arm_can/joint_mapping.hpp"
+#include "arm_can/motor_protocol.hpp"
+
+namespace arm::can {
+namespace {
+
+// The error codes of newer CubeMars firmware (DLC 8 replies), as TMotorCANControl lists them.
+const char* errorName(uint32_t code) {
+  switch (code) {
+    case 0: return "none";
+    case 1: return "OVER_TEMPERATURE";
+    case 2: return "OVER_CURRENT";
+    case 3: return "OVER_VOLTAGE";
+    case 4: return "UNDER_VOLTAGE";
+    case 5: return "ENCODER_FAULT";
+    case 6: return "PHASE_CURRENT_UNBALANCE";
+    default: return nullptr;
+  }
+}
+
+class MitProtocol final : public MotorProtocol {
+ public:
+  explicit MitProtocol(const MitBus& bus) : bus_(bus) {}
+
+  const char* name() const override { return "mit"; }
+  FeedbackMode feedbackMode() const override { return FeedbackMode::Answers; }
+
+  std::vector<CanFilter> filters(uint8_t node_id) const override {
+    return {{bus_.reply_on_master ? bus_.master_id : uint32_t{node_id}, 0x7FF}};
+  }
+
+  // A drive remembers its last command: a zero command first, so that entering motor mode gives no kick.
+  int armFrames(uint8_t node_id, CanFrame* out) const override {
+    out[0] = mit::zeroCommand(node_id, rangesOf(node_id));
+    out[1] = mit::enterMotorMode(node_id);
+    return 2;
+  }
+
+  int disarmFrames(uint8_t node_id, CanFrame* out) const override {
+    out[0] = mit::zeroCommand(node_id, rangesOf(node_id));
+    out[1] = mit::exitMotorMode(node_id);
+    return 2;
+  }
+
+  int clearErrorsFrames(uint8_t, CanFrame*) const override { return 0; }  // MIT mode has no such command
+
+  int commandFrames(uint8_t node_id, const MotorCommand& c, CanFrame* out, const char*&) const override {
+    // The drive works in radians of its output: turns of the mapping times 2 pi, gains per radian.
+    mit::Command command;
+    command.position_rad = c.position_turns * kRadPerTurn;
+    command.velocity_rad_s = c.velocity_turns_s * kRadPerTurn;
+    command.kp = c.stiffness_Nm_turn / kRadPerTurn;
+    command.kd = c.damping_Nm_s_turn / kRadPerTurn;
+    command.torque_Nm = c.torque_Nm;
+    out[0] = mit::encodeCommand(node_id, command, rangesOf(node_id));
+    return 1;
+  }
+
+  DecodeResult decode(const CanFrame& frame, DriveFeedback& feedback) const override {
+    if (frame.error || frame.rtr || frame.len == 0 || mit::isSpecialFrame(frame)) return DecodeResult::NotOurs;
+    if (bus_.reply_on_master ? frame.id != bus_.master_id : find(static_cast<uint8_t>(frame.id)) == nullptr) {
+      return DecodeResult::NotOurs;
+    }
+    const uint8_t driver = frame.data[0];
+    const MitBus::Motor* motor = find(driver);
+    // On the motor's own id, byte 0 repeats it; a command from another host to that motor has no such rule,
+    // and one whose first byte is the id cannot be told from a reply (a limit of that firmware's choice of id).
+    if (motor == nullptr || (!bus_.reply_on_master && frame.id != driver)) return DecodeResult::NotOurs;
+    feedback.node_id = driver;
+    const auto reply = mit::decodeReply(frame, motor->ranges);
+    if (!reply) return DecodeResult::Malformed;
+    feedback.kind = DriveFeedback::Kind::Motion;
+    feedback.position_turns = reply->position_rad / kRadPerTurn;
+    feedback.velocity_turns_s = reply->velocity_rad_s / kRadPerTurn;
+    feedback.has_torque = true;
+    feedback.torque_Nm = reply->torque_Nm;
+    feedback.has_errors = reply->error_code.has_value();
+    feedback.errors = reply->error_code.value_or(0);
+    return DecodeResult::Feedback;
+  }
+
+  std::string describeErrors(uint32_t errors) const override {
+    const char* known = errorName(errors);
+    return known != nullptr ? known : "error code " + std::to_string(errors);
+  }
+
+ private:
+  const MitBus::Motor* find(uint8_t id) const {
+    for (const MitBus::Motor& m : bus_.motors) {
+      if (m.id == id) return &m;
+    }
+    return nullptr;
+  }
+  mit::Ranges rangesOf(uint8_t id) const {
+    const MitBus::Motor* m = find(id);
+    return m != nullptr ? m->ranges : mit::Ranges{};
+  }
+
+  MitBus bus_;
+};
+
+}  // namespace
+
+std::unique_ptr<MotorProtocol> makeMitProtocol(const MitBus& bus) { return std::make_unique<MitProtocol>(bus); }
+
+}  // namespace arm::can
