@@ -1,0 +1,114 @@
+// arm::BridgeNode speaking MIT mode in-process: LCM over "memq://", CAN over a fake bus, and on the other endpoint
+// the plant's MIT drive emulator (arm::MitEmulator) stepping the seed model. Time is a number the test advances
+// (1 ms per tick); nothing sleeps. Each tick: the drives hear the bus and answer, then the bridge takes the
+// answers (a state), the test's controller answers the state, and the bridge's tick polls every axis.
+#pragma once
+#include <arm/bridge_status_t.hpp>
+#include <arm/joint_command_t.hpp>
+#include <arm/joint_state_t.hpp>
+#include <gtest/gtest.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "arm_can/mit_mode.hpp"
+#include "arm_math/seed_model.hpp"
+#include "arm_runtime/loop_clock.hpp"
+#include "bridge_node.hpp"
+#include "fake_can_bus.hpp"
+#include "mit_emulator.hpp"
+
+namespace arm::test {
+
+inline constexpr int64_t kMitMs = 1'000'000;
+inline const char* const kMitConfig = "[can]\nprotocol = \"mit\"\n";
+
+class MitBridgeTest : public ::testing::Test {
+ protected:
+  explicit MitBridgeTest(const std::string& toml = kMitConfig)
+      : config_(parseConfig(toml, "mit_bridge_test.toml")),
+        channels_(Channels::withPrefix(config_.lcm.channel_prefix)),
+        lcm_("memq://"),
+        bridge_can_(network_.addEndpoint("bridge")),
+        drive_can_(network_.addEndpoint("drives")),
+        bridge_(config_, lcm_, bridge_can_, can::makeMotorProtocol(config_.can), nullptr, clock_),
+        drives_(config_.plant.can, config_.can, drive_can_),
+        model_(config_.dynamics.seed),
+        command_publisher_(lcm_, channels_.command) {
+    lcm_.subscribe(channels_.bridge_status, [this](const uint8_t* data, size_t size, int64_t) {
+      arm::bridge_status_t message;
+      if (message.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) status_ = message;
+    });
+    lcm_.subscribe(channels_.state, [this](const uint8_t* data, size_t size, int64_t) {
+      arm::joint_state_t message;
+      if (message.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) {
+        state_ = message;
+        ++states_received_;
+      }
+    });
+  }
+
+  can::mit::Ranges ranges(int joint) const {
+    const MitConfig& m = config_.can.mit;
+    return {m.position_rad[joint], m.velocity_rad_s[joint], m.torque_Nm[joint], m.kp_max[joint], m.kd_max[joint]};
+  }
+
+  // One 1 ms tick; returns the frames the bridge sent in it.
+  std::vector<can::CanFrame> tick() {
+    can::CanFrame frame;
+    while (drive_can_.receive(frame)) drives_.onFrame(frame, now_);
+    drives_.sendAnswers(plant_);
+    const ActuatorCommand actuation = drives_.actuation(now_);
+    model_.step(plant_, actuation.effortAt(plant_.position_rad, plant_.velocity_rad_s));
+    bridge_.receiveFrames(now_);
+    bridge_.handleLcm(now_);
+    if (command_ && state_ && state_->seq != answered_seq_) {
+      answered_seq_ = state_->seq;
+      publish(*command_, state_->seq);
+    }
+    bridge_.handleLcm(now_);
+    bridge_.onTick(now_);
+    now_ += kMitMs;
+    return bridge_can_.takeSent();
+  }
+  void run(int ms) {
+    for (int i = 0; i < ms; ++i) tick();
+  }
+  void publish(const ActuatorCommand& c, int64_t state_seq) {
+    arm::joint_command_t m;
+    m.utime = 1;
+    m.seq = ++command_seq_;
+    m.state_seq = state_seq;
+    sizeForTheArm(m);
+    fill(m, c);
+    ASSERT_TRUE(command_publisher_.publish(m));
+  }
+  void armAndWait() {
+    bridge_.arm(now_);
+    for (int i = 0; i < 50 && bridge_.state() != BridgeState::Armed; ++i) tick();
+    ASSERT_EQ(bridge_.state(), BridgeState::Armed) << bridge_.message();
+  }
+
+  SystemConfig config_;
+  Channels channels_;
+  ManualClock clock_;
+  LcmBus lcm_;
+  can::testing::FakeCanNetwork network_;
+  can::testing::FakeCanEndpoint& bridge_can_;
+  can::testing::FakeCanEndpoint& drive_can_;
+  BridgeNode bridge_;
+  MitEmulator drives_;
+  SeedModel model_;
+  JointState plant_;
+  Publisher<arm::joint_command_t> command_publisher_;
+  int64_t now_ = 1'000 * kMitMs;
+  std::optional<ActuatorCommand> command_;  // the test's controller: answers every state with this
+  int64_t answered_seq_ = -1;
+  int64_t command_seq_ = 0;
+  std::optional<arm::joint_state_t> state_;
+  std::optional<arm::bridge_status_t> status_;
+  int states_received_ = 0;
+};
+
+}  // namespace arm::test
