@@ -57,3 +57,10 @@ set_tests_properties(vm.can_faults PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
 add_test(NAME vm.physical_arm_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/physical_arm_chain_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(vm.physical_arm_chain PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
   ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
+
+# Issue 15's MIT-mode chain over a real vcan0 (mit_chain_test.sh): the physical arm with can.protocol = "mit" and
+# the plant emulating MIT drives; the capture is decoded by an independent decoder (check_mit_candump.py), and a
+# silent motor must fault the bridge by name. About 3 minutes under emulation.
+add_test(NAME vm.mit_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mit_chain_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(vm.mit_chain PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
+  ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")

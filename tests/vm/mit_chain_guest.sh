@@ -1,0 +1,51 @@
+#!/bin/sh
+# Runs inside the VM (tools/vm/run-in-vm.sh), where vcan0 is a real SocketCAN bus: the physical arm
+# (config/physical-arm.toml) with can.protocol = "mit", arm-controller <-LCM-> arm-bridge <-CAN-> arm-plant --can
+# emulating MIT-mode drives in lockstep (they step once per round of the bridge's polls). The bus itself gives
+# a tick of delay here (a command goes out at the tick after the state it answers), so the plant adds none.
+# Writes its evidence to /out; the host checks it (mit_chain_test.sh) with an independent MIT decoder.
+set -u
+cfg=${ARM_CONFIG:-/etc/arm/physical-arm.toml}
+out=${ARM_OUT:-/out}
+mkdir -p "$out"
+mit='--set can.protocol="mit" --set plant.actuation_delay_us=0.0'
+# Slow-emulation watchdogs, as in physical_arm_chain_guest.sh: software emulation stalls processes for tens of ms.
+slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=500 \
+--set bridge.heartbeat_timeout_ms=1500 --set bridge.command_timeout_ms=200 --set bridge.idle_timeout_ms=1000"
+slow_controller="--set controller.state_timeout_ms=500"
+# shellcheck source=tests/vm/guest_helpers.sh
+. "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
+hanging='plant.initial_position_rad=[-1.5707963267948966, 0.0, 0.0]'  # at rest: resting drives give no torque
+
+log "1. MIT mode through the whole chain: arm, then a joint target and a pose target"
+candump -L vcan0 > "$out/candump.log" 2>&1 &
+dump=$!
+start plant arm-plant --config "$cfg" $slow $mit --can vcan0 --lockstep --set "$hanging"
+start bridge arm-bridge --config "$cfg" $slow $mit --can vcan0
+start controller arm-controller --config "$cfg" $slow_controller $mit
+wait_bridge idle 60
+took_state() {
+  armctl --config "$cfg" watch --count 1 > "$out/watch-before-arming.log" 2>&1 &&
+    grep -q '| idle ' "$out/watch-before-arming.log" && ! grep -q 'waiting for' "$out/watch-before-arming.log"
+}
+wait_until 60 "the controller takes a state (the resting drives are polled)" took_state
+armctl --config "$cfg" bridge arm > "$out/arm.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm.log")"
+wait_bridge armed 60
+grep -q '"protocol": "mit"' "$out/bridge-status-armed.json" || fail "the bridge does not speak mit"
+armctl --config "$cfg" move-joints 45 -60 30 --timeout 150 > "$out/move.log" 2>&1 || fail "move 1: $(cat "$out/move.log")"
+armctl --config "$cfg" move 0.30 0.10 30 --timeout 150 >> "$out/move.log" 2>&1 || fail "move 2: $(cat "$out/move.log")"
+armctl --config "$cfg" watch --count 1 > "$out/watch-reached.log" 2>&1
+armctl --config "$cfg" bridge status --json > "$out/bridge-status-moved.json"
+log "reached: $(grep '^reached' "$out/move.log" | tail -1)"
+stop_all
+kill "$dump"; wait "$dump" 2>/dev/null
+
+log "2. a motor goes silent: the bridge faults and names it"
+start plant arm-plant --config "$cfg" $slow $mit --can vcan0 --lockstep --set "$hanging" --silence-joint 2 --silence-after 6
+start bridge arm-bridge --config "$cfg" $slow $mit --can vcan0 --arm
+start controller arm-controller --config "$cfg" $slow_controller $mit
+wait_bridge armed 60
+wait_bridge fault 60
+stop_all
+log "done"
+exit 0

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The chain over a real vcan0 with can.protocol = "mit": boots a qemu VM and runs mit_chain_guest.sh, then checks
+# on the host that both moves reached, that the candump capture decodes as MIT frames with the enabling rule kept
+# (check_mit_candump.py, written from the protocol's facts alone, not from the C++ codec), and that a silent
+# motor faulted the bridge by name. Prints the bus load of MIT at the rate the emulation held.
+#   mit_chain_test.sh BUILD_DIR           in a VM (this machine's kernel has no CAN)
+#   mit_chain_test.sh BUILD_DIR --direct  on this machine's own vcan0 (tools/vcan.sh up), no VM
+# ARM_KEEP_OUT=DIR keeps the guest's evidence in DIR.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+build=$(cd "${1:?usage: mit_chain_test.sh BUILD_DIR [--direct]}" && pwd)
+mode=${2:-vm}
+if [ -n "${ARM_KEEP_OUT:-}" ]; then
+  out=$ARM_KEEP_OUT; mkdir -p "$out"
+else
+  out=$(mktemp -d)
+  trap 'rm -rf "$out"' EXIT
+fi
+
+# shellcheck source=tests/vm/run_chain_scenario.sh
+source "$here/run_chain_scenario.sh"
+run_chain_scenario mit_chain_guest.sh "$build" "$mode" physical-arm.toml
+
+fail() { echo "FAIL: $*"; exit 1; }
+[ "$(grep -c '^reached:' "$out/move.log")" -eq 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
+grep -q '| holding ' "$out/watch-reached.log" || fail "not holding after the moves: $(cat "$out/watch-reached.log")"
+echo "reached: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/watch-reached.log")"
+# The torque limits of config/physical-arm.toml, the largest of them, bound every command's torque.
+python3 "$here/check_mit_candump.py" "$out/candump.log" --motors 1,2,3 --torque-limit 10 \
+  --json "$out/candump-check.json" || fail "the candump capture: $(cat "$out/candump-check.json")"
+echo "candump capture, decoded as MIT frames:"
+sed 's/^/  /' "$out/candump-check.json" | head -40
+grep -q "node 2 (joint 2) went silent: no answer" "$out/bridge-status-fault.json" ||
+  fail "the silent motor's fault does not name it: $(cat "$out/bridge-status-fault.json")"
+echo "PASS: MIT mode over a real vcan0 reached both targets, decodes independently, and a silent motor faults by name"
