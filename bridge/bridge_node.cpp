@@ -59,6 +59,8 @@ BridgeNode::BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can
       status_publisher_(bus, channels_.bridge_status),
       axes_(config.bridge, config.can, *protocol_),
       gate_(gateConfig(config)),
+      period_ns_(std::llround(config.loop.period_s() * 1e9)),
+      answer_wait_ns_(msToNs(config.bridge.answer_wait_ms)),
       load_(config.can.bitrate_bps, kLoadWindow_ns),
       log_limiter_(kLogInterval_ns),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
@@ -201,6 +203,12 @@ void BridgeNode::sendCommands(int64_t now_ns, bool zero) {
   applied_command_seq_ = zero ? -1 : command_seq_;
 }
 
+void BridgeNode::sendRound(int64_t now_ns) {
+  sendCommands(now_ns, /*zero=*/false);
+  last_round_ns_ = now_ns;
+  command_unsent_ = false;
+}
+
 void BridgeNode::checkAxes(int64_t now_ns) {
   if (state_ != BridgeState::Armed && state_ != BridgeState::Arming) return;
   if (const auto why = axes_.fault(state_ == BridgeState::Armed, now_ns)) return fault(now_ns, *why);
@@ -262,8 +270,8 @@ void BridgeNode::onTick(int64_t now_ns) {
                          " ms: every axis sent to IDLE. Re-arm with: armctl bridge arm");
     } else if (!follow) {
       sendCommands(now_ns, /*zero=*/true);  // also feeds the drives' watchdogs
-    } else if (axes_.answersOnly()) {
-      sendCommands(now_ns, /*zero=*/false);  // the newest command, once a tick: its answers are the next state
+    } else if (axes_.answersOnly() && (command_unsent_ || now_ns - last_round_ns_ >= period_ns_ + answer_wait_ns_)) {
+      sendRound(now_ns);  // the answer held back to keep the period, or a poll: the controller is late
     }
   } else if (axes_.answersOnly()) {
     sendCommands(now_ns, /*zero=*/true);  // disarmed or faulted, still polled: a zero command moves nothing
@@ -330,7 +338,11 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
   } else {
     command_ = d.command;
   }
-  if (state_ == BridgeState::Armed && !axes_.answersOnly()) sendCommands(now, /*zero=*/false);
+  if (state_ != BridgeState::Armed) return;
+  if (!axes_.answersOnly()) return sendCommands(now, /*zero=*/false);
+  // Its answers make the next state: at once if a period has passed since the last round, else at the next tick.
+  command_unsent_ = true;
+  if (now - last_round_ns_ >= period_ns_) sendRound(now);
 }
 
 void BridgeNode::onBridgeCommand(const uint8_t* data, size_t size) {

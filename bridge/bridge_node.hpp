@@ -78,6 +78,7 @@ class BridgeNode {
   void send(const can::CanFrame& frame, int64_t now_ns);
   void sendArmFrames(int64_t now_ns, bool only_open_loop);
   void sendCommands(int64_t now_ns, bool zero);
+  void sendRound(int64_t now_ns);  // drives that only answer: the newest command to every axis, once a period
   // Why the protocol cannot carry this command to some axis, or nullptr.
   const char* unexpressible(const ActuatorCommand& command, int64_t now_ns);
   can::MotorCommand motorCommand(int axis, const ActuatorCommand& command) const;
@@ -114,6 +115,10 @@ class BridgeNode {
   int64_t command_seq_ = -1;
   int64_t last_followed_ns_ = -1;  // the newest command of the session followed (a late one too): the controller lives
   bool arm_deferred_ = false;  // an arm request waits for ARM_COMMAND to fall silent
+  int64_t period_ns_;
+  int64_t answer_wait_ns_;
+  int64_t last_round_ns_ = -1;   // drives that only answer: when the last round went out
+  bool command_unsent_ = false;  // a command answering the newest state, not yet sent
 
   arm::joint_state_t state_msg_;
   arm::joint_command_t command_msg_;

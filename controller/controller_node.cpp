@@ -77,14 +77,13 @@ void ControllerNode::answerNewestState() {
   state_is_new_ = false;
   // A repeated sample (the plant resending in lockstep) gets the same answer again.
   if (is_new || commands_sent_ == 0) {
-    const JointVector torque =
-        controller_.update(toJointVector(state_msg_.position), toJointVector(state_msg_.velocity),
-                           toJointVector(state_msg_.torque), state_msg_.command_seq >= 0,
-                           static_cast<double>(state_msg_.utime) * 1e-6);
+    controller_.update(toJointVector(state_msg_.position), toJointVector(state_msg_.velocity),
+                       toJointVector(state_msg_.torque), state_msg_.command_seq >= 0,
+                       static_cast<double>(state_msg_.utime) * 1e-6);
     command_msg_.utime = clock_.utimeAt(lcm_now_ns_);
     command_msg_.seq = command_seq_++;
     command_msg_.state_seq = state_msg_.seq;
-    for (int i = 0; i < kNumJoints; ++i) command_msg_.torque[static_cast<size_t>(i)] = torque[i];
+    fill(command_msg_, controller_.command());
     last_state_seq_ = state_msg_.seq;
   }
   if (command_publisher_.publish(command_msg_)) ++commands_sent_;

@@ -15,9 +15,9 @@ JointLaw::JointLaw(const MotionControllerConfig& config)
   }
 }
 
-JointVector JointLaw::update(const JointReference& ref, const JointVector& q, const JointVector& w, double dt_s) {
-  if (computed_torque_) return computed_torque_->update(ref, q, w, dt_s);
-  return lecture_.update(ref.position_rad, q, w, dt_s);
+ActuatorCommand JointLaw::update(const JointReference& ref, const JointVector& q, const JointVector& w, double dt_s) {
+  if (computed_torque_) return computed_torque_->updateCommand(ref, q, w, dt_s);
+  return ActuatorCommand::pureTorque(lecture_.update(ref.position_rad, q, w, dt_s));
 }
 
 void JointLaw::initialize(const JointVector& torque_Nm, const JointReference& ref, const JointVector& q,

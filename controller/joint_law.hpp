@@ -19,7 +19,9 @@ class JointLaw {
   bool usesFeedForward() const { return law_ == ControlLaw::ComputedTorque; }
   const JointVector& positionGain() const { return position_gain_; }
 
-  JointVector update(const JointReference& ref, const JointVector& q, const JointVector& w, double dt_s);
+  // The command for the actuators: pure torque, or with controller.computed_torque.drive_impedance the drives'
+  // share of the loop and the feed-forward.
+  ActuatorCommand update(const JointReference& ref, const JointVector& q, const JointVector& w, double dt_s);
   // Bumpless start: the next update for this state and reference, at zero velocity error, gives `torque_Nm`.
   void initialize(const JointVector& torque_Nm, const JointReference& ref, const JointVector& q, const JointVector& w);
 

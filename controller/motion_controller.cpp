@@ -61,8 +61,8 @@ JointVector MotionController::update(const JointVector& q, const JointVector& w,
     if (trajectory_t_s_ >= trajectory_.duration_s() && targetReached()) mode_ = ControllerMode::Holding;
   }
 
-  torque_ = law_.update(reference_, q_, w_, dt);
-  return torque_;
+  command_ = law_.update(reference_, q_, w_, dt);
+  return command_.torque_Nm;
 }
 
 bool MotionController::pathPoint(double t_s, const JointVector& near, JointVector& q) const {
@@ -119,9 +119,9 @@ JointVector MotionController::track(const JointVector& applied) {
     }
   }
   const JointVector& limit = config_.motion.joint_control.velocity.torque_max_Nm;
-  torque_ = applied.cwiseMax(-limit).cwiseMin(limit);
-  law_.initialize(torque_, reference_, q_, w_);
-  return torque_;
+  command_ = ActuatorCommand::pureTorque(applied.cwiseMax(-limit).cwiseMin(limit));
+  law_.initialize(command_.torque_Nm, reference_, q_, w_);
+  return command_.torque_Nm;
 }
 
 void MotionController::enterFault() {

@@ -53,7 +53,9 @@ class MotionController {
   const JointReference& reference() const { return reference_; }
   ControlLaw law() const { return law_.law(); }
   const JointVector& q() const { return q_; }
-  const JointVector& torque() const { return torque_; }
+  const JointVector& torque() const { return command_.torque_Nm; }  // feed-forward, with drive-side impedance
+  // The whole command of the last update: the torque and the drives' impedance, if the law delegates it.
+  const ActuatorCommand& command() const { return command_; }
   Pose2d toolPose() const { return forwardKinematics(config_.geometry, q_); }
   double trajectoryProgress() const { return progress_; }
   const ArmGeometry& geometry() const { return config_.geometry; }
@@ -82,7 +84,7 @@ class MotionController {
   JointVector q_ = JointVector::Zero();
   JointVector w_ = JointVector::Zero();
   JointReference reference_;  // position q_ref, and the trajectory's velocity and acceleration
-  JointVector torque_ = JointVector::Zero();
+  ActuatorCommand command_;
 
   ControllerMode mode_ = ControllerMode::Idle;
   TargetKind target_kind_ = TargetKind::None;

@@ -97,6 +97,22 @@ TEST_F(MitGearedBridgeTest, SendsTheNewestCommandWithItsImpedanceMappedThroughTh
   EXPECT_NEAR(applied.torque_Nm[0], 2.0, 2 * 36.0 / 4095);
 }
 
+TEST_F(MitBridgeTest, WaitsForTheControllersAnswerThenPollsWithTheCommandTheDrivesHad) {
+  armAndWait();
+  command_ = ActuatorCommand::pureTorque(JointVector(0.5, 0.0, 0.0));
+  run(5);
+  command_.reset();  // the controller misses a state
+  EXPECT_TRUE(tick().empty()) << "within bridge.answer_wait_ms past the period: no round yet";
+  const std::vector<CanFrame> poll = tick();
+  ASSERT_EQ(poll.size(), 3u) << "then a poll, so that the feedback goes on";
+  const auto j1 = mit::decodeCommand(framesTo(poll, 1).at(0), ranges(0));
+  ASSERT_TRUE(j1.has_value());
+  EXPECT_NEAR(j1->torque_Nm, 0.5, 36.0 / 4095) << "with the command the drives had";
+  command_ = ActuatorCommand::pureTorque(JointVector(0.25, 0.0, 0.0));
+  const std::vector<CanFrame> next = tick();
+  EXPECT_EQ(next.size(), 3u) << "an answer goes out as soon as it comes";
+}
+
 TEST_F(MitBridgeTest, ASilentMotorFaultsTheBridgeAndNamesIt) {
   armAndWait();
   command_ = ActuatorCommand::pureTorque(JointVector::Zero());

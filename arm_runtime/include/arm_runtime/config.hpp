@@ -69,6 +69,10 @@ struct BridgeConfig {
   double heartbeat_timeout_ms = 500.0;  // no heartbeat from a node for this long: fault (5 at 10 Hz)
   double startup_timeout_ms = 2000.0;  // every axis must reach closed loop within this
   double status_rate_hz = 10.0;
+  // Drives that only answer (MIT): a round of commands goes out once the controller has answered the last state,
+  // a period after the round before at the earliest; if its answer is this late past the period, the drives are
+  // polled with the command they had, so that their feedback never stops.
+  double answer_wait_ms = 1.0;
 };
 
 // The plant's emulation of the motor drivers (arm-plant --can).

@@ -9,6 +9,7 @@ void readBridge(TableReader bridge, BridgeConfig& out) {
   bridge.number("heartbeat_timeout_ms", out.heartbeat_timeout_ms, kPositive);
   bridge.number("startup_timeout_ms", out.startup_timeout_ms, kPositive);
   bridge.number("status_rate_hz", out.status_rate_hz, kPositive);
+  bridge.number("answer_wait_ms", out.answer_wait_ms, kNonNegative);
   bridge.rejectUnknownKeys();
 }
 

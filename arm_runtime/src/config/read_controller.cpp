@@ -17,6 +17,7 @@ void readComputedTorque(TableReader computed_torque, ComputedTorqueConfig& out) 
   computed_torque.joints("position_bandwidth_hz", out.position_bandwidth_hz, kPositive);
   computed_torque.joints("velocity_bandwidth_hz", out.velocity_bandwidth_hz, kPositive);
   computed_torque.joints("integral_bandwidth_hz", out.integral_bandwidth_hz, kPositive);
+  computed_torque.flag("drive_impedance", out.drive_impedance);
   computed_torque.rejectUnknownKeys();
 }
 
