@@ -179,12 +179,8 @@ can::MotorCommand BridgeNode::motorCommand(int i, const ActuatorCommand& c) cons
 }
 
 const char* BridgeNode::unexpressible(const ActuatorCommand& command, int64_t) {
-  can::CanFrame frames[can::kMaxFramesPerStep];
   for (int i = 0; i < kNumJoints; ++i) {
-    const char* refusal = nullptr;
-    if (protocol_->commandFrames(axes_.axis(i).mapping.node_id, motorCommand(i, command), frames, refusal) == 0) {
-      return refusal != nullptr ? refusal : "the protocol gave no frame for it";
-    }
+    if (const char* why = protocol_->cannotExpress(motorCommand(i, command))) return why;
   }
   return nullptr;
 }
@@ -196,8 +192,7 @@ void BridgeNode::sendCommands(int64_t now_ns, bool zero) {
   for (int i = 0; i < kNumJoints; ++i) {
     AxisStatus& axis = axes_.axis(i);
     axis.commanded_torque_Nm = command.torque_Nm[i];
-    const char* refusal = nullptr;
-    const int n = protocol_->commandFrames(axis.mapping.node_id, motorCommand(i, command), frames, refusal);
+    const int n = protocol_->commandFrames(axis.mapping.node_id, motorCommand(i, command), frames);
     for (int k = 0; k < n; ++k) send(frames[k], now_ns);
   }
   applied_command_seq_ = zero ? -1 : command_seq_;

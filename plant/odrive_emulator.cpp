@@ -46,6 +46,19 @@ void OdriveEmulator::onFrame(const can::CanFrame& frame, int64_t now_ns) {
         last_torque_axis_ = static_cast<int>(axis - axes_.data());
       }
       break;
+    case odrive::Cmd::SetInputPos:
+      if (const auto input = odrive::decodeSetInputPos(frame)) {
+        axis->input_pos = *input;
+        axis->torque_since_estimate = true;
+        last_torque_axis_ = static_cast<int>(axis - axes_.data());
+      }
+      break;
+    case odrive::Cmd::SetPosGain:
+      if (const auto gain = odrive::decodeSetPosGain(frame)) axis->pos_gain = *gain;
+      break;
+    case odrive::Cmd::SetVelGains:
+      if (const auto gains = odrive::decodeSetVelGains(frame)) axis->vel_gain = gains->vel_gain;
+      break;
     case odrive::Cmd::SetAxisState:
       if (const auto state = odrive::decodeSetAxisState(frame)) {
         if (*state == odrive::AxisState::ClosedLoopControl && axis->errors != 0) break;  // ODrive refuses to arm
@@ -74,8 +87,8 @@ void OdriveEmulator::onFrame(const can::CanFrame& frame, int64_t now_ns) {
   axis->last_rx_ns = now_ns;
 }
 
-JointVector OdriveEmulator::update(int64_t now_ns) {
-  JointVector torque = JointVector::Zero();
+ActuatorCommand OdriveEmulator::actuation(int64_t now_ns) {
+  ActuatorCommand out;
   for (int i = 0; i < kNumJoints; ++i) {
     EmulatedAxis& axis = axes_[static_cast<size_t>(i)];
     if (axis.state != odrive::AxisState::ClosedLoopControl) continue;
@@ -83,11 +96,19 @@ JointVector OdriveEmulator::update(int64_t now_ns) {
       disarm(axis, odrive::error::kWatchdogTimerExpired);
       continue;
     }
-    if (axis.control_mode == odrive::ControlMode::TorqueControl && !axis.silent) {
-      torque[i] = can::jointTorque(axis.mapping, axis.input_torque_Nm);
+    if (axis.silent) continue;
+    const can::AxisMapping& m = axis.mapping;
+    if (axis.control_mode == odrive::ControlMode::TorqueControl) {
+      out.torque_Nm[i] = can::jointTorque(m, axis.input_torque_Nm);
+    } else if (axis.control_mode == odrive::ControlMode::PositionControl) {
+      out.torque_Nm[i] = can::jointTorque(m, axis.input_pos.torque_ff_Nm);
+      out.position_ref_rad[i] = can::jointAngle(m, axis.input_pos.position_turns);
+      out.velocity_ref_rad_s[i] = can::jointVelocity(m, axis.input_pos.velocity_ff_turns_s);
+      out.stiffness_Nm_rad[i] = can::jointGain(m, axis.pos_gain * axis.vel_gain);
+      out.damping_Nm_s_rad[i] = can::jointGain(m, axis.vel_gain);
     }
   }
-  return torque;
+  return out;
 }
 
 int OdriveEmulator::armedAxes() const {

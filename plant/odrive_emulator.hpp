@@ -1,7 +1,9 @@
 #pragma once
 // The plant's motor drivers as ODrive axes on CAN (arm-plant --can): each axis keeps ODrive's state
-// machine (torque is ignored unless the axis is in closed-loop torque control), answers the frames
-// the bridge sends, and disarms with WATCHDOG_TIMER_EXPIRED when the host goes silent.
+// machine (nothing acts unless the axis is in closed-loop control), answers the frames the bridge sends, and
+// disarms with WATCHDOG_TIMER_EXPIRED when the host goes silent. In torque control it applies Set_Input_Torque; in
+// position control its cascade vel_gain (pos_gain (input_pos - pos) + vel_ff - vel) + torque_ff, closed by the
+// plant at its substeps (the gains start at 0 here, where a real ODrive has its configured ones).
 #include <array>
 #include <cstdint>
 
@@ -21,6 +23,9 @@ struct EmulatedAxis {
   uint32_t errors = 0;
   uint32_t disarm_reason = 0;
   double input_torque_Nm = 0.0;  // motor side
+  can::odrive::InputPos input_pos;  // position control's input, motor side
+  double pos_gain = 0.0;            // (rev/s) / rev
+  double vel_gain = 0.0;            // N m / (rev/s)
   int64_t last_rx_ns = -1;       // the watchdog is fed by every frame addressed to the axis
   bool silent = false;           // test aid: the driver stops sending and listening
   bool torque_since_estimate = false;  // lockstep: a torque arrived since the last encoder estimate
@@ -34,9 +39,9 @@ class OdriveEmulator final : public EmulatedDrives {
   // Handles one frame from the bus.
   const char* protocolName() const override { return "ODrive"; }
   void onFrame(const can::CanFrame& frame, int64_t now_ns) override;
-  // Runs the watchdogs; returns the joint torques the axes apply now.
-  JointVector update(int64_t now_ns);
-  ActuatorCommand actuation(int64_t now_ns) override { return ActuatorCommand::pureTorque(update(now_ns)); }
+  // Runs the watchdogs; returns the joint torques the axes apply now (the feed-forward, in position control).
+  JointVector update(int64_t now_ns) { return actuation(now_ns).torque_Nm; }
+  ActuatorCommand actuation(int64_t now_ns) override;
   void sendEncoderEstimates(const JointState& state);
   void sendStreamedFeedback(const JointState& measured) override { sendEncoderEstimates(measured); }
   void sendHeartbeats() override;

@@ -23,6 +23,9 @@ const char* errorName(uint32_t code) {
   }
 }
 
+// Half of one code's width for a field spanning +-range in `bits` bits.
+double halfStep(double range, int bits) { return range / static_cast<double>((1u << bits) - 1u); }
+
 class MitProtocol final : public MotorProtocol {
  public:
   explicit MitProtocol(const MitBus& bus) : bus_(bus) {}
@@ -35,7 +38,7 @@ class MitProtocol final : public MotorProtocol {
   }
 
   // A drive remembers its last command: a zero command first, so that entering motor mode gives no kick.
-  int armFrames(uint8_t node_id, CanFrame* out) const override {
+  int armFrames(uint8_t node_id, CanFrame* out) override {
     out[0] = mit::zeroCommand(node_id, rangesOf(node_id));
     out[1] = mit::enterMotorMode(node_id);
     return 2;
@@ -49,7 +52,9 @@ class MitProtocol final : public MotorProtocol {
 
   int clearErrorsFrames(uint8_t, CanFrame*) const override { return 0; }  // MIT mode has no such command
 
-  int commandFrames(uint8_t node_id, const MotorCommand& c, CanFrame* out, const char*&) const override {
+  const char* cannotExpress(const MotorCommand&) const override { return nullptr; }  // each field is clamped
+
+  int commandFrames(uint8_t node_id, const MotorCommand& c, CanFrame* out) override {
     // The drive works in radians of its output: turns of the mapping times 2 pi, gains per radian.
     mit::Command command;
     command.position_rad = c.position_turns * kRadPerTurn;
@@ -74,11 +79,14 @@ class MitProtocol final : public MotorProtocol {
     feedback.node_id = driver;
     const auto reply = mit::decodeReply(frame, motor->ranges);
     if (!reply) return DecodeResult::Malformed;
+    // The drive's encoder truncates, so a code is the bottom of its bin: the middle is half a step up. Without it
+    // a joint at rest reads -12 mrad/s on a +-50 rad/s range, never still.
+    const mit::Ranges& r = motor->ranges;
     feedback.kind = DriveFeedback::Kind::Motion;
-    feedback.position_turns = reply->position_rad / kRadPerTurn;
-    feedback.velocity_turns_s = reply->velocity_rad_s / kRadPerTurn;
+    feedback.position_turns = (reply->position_rad + halfStep(r.position_rad, 16)) / kRadPerTurn;
+    feedback.velocity_turns_s = (reply->velocity_rad_s + halfStep(r.velocity_rad_s, 12)) / kRadPerTurn;
     feedback.has_torque = true;
-    feedback.torque_Nm = reply->torque_Nm;
+    feedback.torque_Nm = reply->torque_Nm + halfStep(r.torque_Nm, 12);
     feedback.has_errors = reply->error_code.has_value();
     feedback.errors = reply->error_code.value_or(0);
     return DecodeResult::Feedback;

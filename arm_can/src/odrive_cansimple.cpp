@@ -3,6 +3,7 @@
 // Bytes are assembled with explicit shifts, so the host's byte order never matters.
 #include "arm_can/odrive_cansimple.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -58,6 +59,23 @@ constexpr uint8_t kSetAxisStateNeeds = 4;
 constexpr uint8_t kSetControllerModeNeeds = 8;
 constexpr uint8_t kSetInputTorqueNeeds = 4;
 constexpr uint8_t kClearErrorsNeeds = 1;
+constexpr uint8_t kSetInputPosNeeds = 8;
+constexpr uint8_t kSetPosGainNeeds = 4;
+constexpr uint8_t kSetVelGainsNeeds = 8;
+
+// A feed-forward in thousandths, as Set_Input_Pos carries it; the caller kept it within +-32.767.
+int16_t thousandths(float value) {
+  const double counts = std::clamp(std::round(static_cast<double>(value) * 1000.0), -32768.0, 32767.0);
+  return static_cast<int16_t>(counts);
+}
+void putI16(Data& data, std::size_t offset, int16_t value) {
+  const auto u = static_cast<uint16_t>(value);
+  data[offset] = static_cast<uint8_t>(u);
+  data[offset + 1] = static_cast<uint8_t>(u >> 8);
+}
+int16_t getI16(const Data& data, std::size_t offset) {
+  return static_cast<int16_t>(static_cast<uint16_t>(data[offset] | data[offset + 1] << 8));
+}
 
 struct ErrorName {
   uint32_t flag;
@@ -131,6 +149,27 @@ CanFrame encodeSetInputTorque(uint8_t node_id, float torque_Nm) {
   return frame;
 }
 
+CanFrame encodeSetInputPos(uint8_t node_id, const InputPos& input) {
+  CanFrame frame = makeFrame(node_id, Cmd::SetInputPos, dlc::kSetInputPos);
+  putF32(frame.data, 0, input.position_turns);                   // Input_Pos, f32 [rev]
+  putI16(frame.data, 4, thousandths(input.velocity_ff_turns_s));  // Vel_FF, i16 [0.001 rev/s]
+  putI16(frame.data, 6, thousandths(input.torque_ff_Nm));         // Torque_FF, i16 [0.001 N m]
+  return frame;
+}
+
+CanFrame encodeSetPosGain(uint8_t node_id, float pos_gain) {
+  CanFrame frame = makeFrame(node_id, Cmd::SetPosGain, dlc::kSetPosGain);
+  putF32(frame.data, 0, pos_gain);  // Pos_Gain, f32 [(rev/s)/rev]
+  return frame;
+}
+
+CanFrame encodeSetVelGains(uint8_t node_id, const VelGains& gains) {
+  CanFrame frame = makeFrame(node_id, Cmd::SetVelGains, dlc::kSetVelGains);
+  putF32(frame.data, 0, gains.vel_gain);             // Vel_Gain, f32 [N m/(rev/s)]
+  putF32(frame.data, 4, gains.vel_integrator_gain);  // Vel_Integrator_Gain, f32 [N m/rev]
+  return frame;
+}
+
 CanFrame encodeClearErrors(uint8_t node_id, bool identify) {
   CanFrame frame = makeFrame(node_id, Cmd::ClearErrors, dlc::kClearErrors);
   frame.data[0] = identify ? 1 : 0;  // Identify, u8
@@ -197,6 +236,27 @@ std::optional<AxisState> decodeSetAxisState(const CanFrame& frame) {
 std::optional<float> decodeSetInputTorque(const CanFrame& frame) {
   if (!isDataFrameOf(frame, Cmd::SetInputTorque, kSetInputTorqueNeeds)) return std::nullopt;
   return getFiniteF32(frame.data, 0);
+}
+
+std::optional<InputPos> decodeSetInputPos(const CanFrame& frame) {
+  if (!isDataFrameOf(frame, Cmd::SetInputPos, kSetInputPosNeeds)) return std::nullopt;
+  const auto position = getFiniteF32(frame.data, 0);
+  if (!position) return std::nullopt;
+  return InputPos{*position, static_cast<float>(getI16(frame.data, 4) * 0.001),
+                  static_cast<float>(getI16(frame.data, 6) * 0.001)};
+}
+
+std::optional<float> decodeSetPosGain(const CanFrame& frame) {
+  if (!isDataFrameOf(frame, Cmd::SetPosGain, kSetPosGainNeeds)) return std::nullopt;
+  return getFiniteF32(frame.data, 0);
+}
+
+std::optional<VelGains> decodeSetVelGains(const CanFrame& frame) {
+  if (!isDataFrameOf(frame, Cmd::SetVelGains, kSetVelGainsNeeds)) return std::nullopt;
+  const auto gain = getFiniteF32(frame.data, 0);
+  const auto integrator = getFiniteF32(frame.data, 4);
+  if (!gain || !integrator) return std::nullopt;
+  return VelGains{*gain, *integrator};
 }
 
 std::optional<std::pair<ControlMode, InputMode>> decodeSetControllerMode(const CanFrame& frame) {

@@ -1,9 +1,23 @@
-// MotorProtocol for ODrive CAN Simple, on top of the pure codec.
+// MotorProtocol for ODrive CAN Simple, on top of the pure codec. Pure torque goes in torque control
+// (Set_Input_Torque); a command with drive-side impedance switches the axis to position control, whose cascade
+//   torque = vel_gain (pos_gain (input_pos - pos) + vel_ff - vel) + torque_ff
+// is the impedance law with damping vel_gain and stiffness pos_gain vel_gain (the velocity integrator off).
+#include <array>
+#include <cmath>
+
 #include "arm_can/motor_protocol.hpp"
 #include "arm_can/odrive_cansimple.hpp"
 
 namespace arm::can {
 namespace {
+
+// A gain changes the drive's only when it moved this much: the model's inertia, and with it the gains, changes
+// a little every tick, and a gain frame each tick would double the bus load.
+constexpr double kGainDeadband = 0.02;
+
+bool differs(float sent, double wanted) {
+  return std::abs(wanted - sent) > kGainDeadband * std::max(std::abs(wanted), std::abs(static_cast<double>(sent)));
+}
 
 class OdriveProtocol final : public MotorProtocol {
  public:
@@ -14,11 +28,12 @@ class OdriveProtocol final : public MotorProtocol {
     return {{odrive::frameId(node_id, static_cast<odrive::Cmd>(0)), 0x7E0}};  // every command of the node
   }
 
-  int armFrames(uint8_t node_id, CanFrame* out) const override {
+  int armFrames(uint8_t node_id, CanFrame* out) override {
     out[0] = odrive::encodeSetControllerMode(node_id, odrive::ControlMode::TorqueControl,
                                              odrive::InputMode::Passthrough);
     out[1] = odrive::encodeSetInputTorque(node_id, 0.0f);
     out[2] = odrive::encodeSetAxisState(node_id, odrive::AxisState::ClosedLoopControl);
+    drive(node_id) = Drive{};  // in torque control, gains unknown
     return 3;
   }
 
@@ -33,13 +48,49 @@ class OdriveProtocol final : public MotorProtocol {
     return 1;
   }
 
-  int commandFrames(uint8_t node_id, const MotorCommand& command, CanFrame* out, const char*& refusal) const override {
-    if (command.hasImpedance()) {
-      refusal = "drive-side impedance over ODrive CAN Simple is not implemented in this bridge: it sends torque only";
-      return 0;
+  const char* cannotExpress(const MotorCommand& c) const override {
+    if (!c.hasImpedance()) return nullptr;
+    if (c.stiffness_Nm_turn > 0.0 && c.damping_Nm_s_turn <= 0.0) {
+      return "ODrive's position loop runs through its velocity loop: a stiffness needs a damping (vel_gain) too";
     }
-    out[0] = odrive::encodeSetInputTorque(node_id, static_cast<float>(command.torque_Nm));
-    return 1;
+    if (std::abs(c.velocity_turns_s) > odrive::kMaxFeedForward || std::abs(c.torque_Nm) > odrive::kMaxFeedForward) {
+      return "Set_Input_Pos carries its velocity and torque feed-forwards as int16 thousandths: +-32.767 at most";
+    }
+    return nullptr;
+  }
+
+  int commandFrames(uint8_t node_id, const MotorCommand& c, CanFrame* out) override {
+    Drive& d = drive(node_id);
+    int n = 0;
+    if (!c.hasImpedance()) {
+      if (d.position_control) {
+        out[n++] = odrive::encodeSetControllerMode(node_id, odrive::ControlMode::TorqueControl,
+                                                   odrive::InputMode::Passthrough);
+        d.position_control = false;
+      }
+      out[n++] = odrive::encodeSetInputTorque(node_id, static_cast<float>(c.torque_Nm));
+      return n;
+    }
+    const double vel_gain = c.damping_Nm_s_turn;
+    const double pos_gain = vel_gain > 0.0 ? c.stiffness_Nm_turn / vel_gain : 0.0;
+    // The input first, then the mode: the axis must not enter position control towards an old input_pos.
+    odrive::InputPos input{static_cast<float>(c.position_turns), static_cast<float>(c.velocity_turns_s),
+                           static_cast<float>(c.torque_Nm)};
+    if (!d.position_control || differs(d.vel_gain, vel_gain)) {
+      out[n++] = odrive::encodeSetVelGains(node_id, {static_cast<float>(vel_gain), 0.0f});
+      d.vel_gain = static_cast<float>(vel_gain);
+    }
+    if (!d.position_control || differs(d.pos_gain, pos_gain)) {
+      out[n++] = odrive::encodeSetPosGain(node_id, static_cast<float>(pos_gain));
+      d.pos_gain = static_cast<float>(pos_gain);
+    }
+    out[n++] = odrive::encodeSetInputPos(node_id, input);
+    if (!d.position_control) {
+      out[n++] = odrive::encodeSetControllerMode(node_id, odrive::ControlMode::PositionControl,
+                                                 odrive::InputMode::Passthrough);
+      d.position_control = true;
+    }
+    return n;
   }
 
   DecodeResult decode(const CanFrame& frame, DriveFeedback& feedback) const override {
@@ -79,6 +130,17 @@ class OdriveProtocol final : public MotorProtocol {
   }
 
   std::string describeErrors(uint32_t errors) const override { return odrive::describeErrors(errors); }
+
+ private:
+  // What each drive was last told, by node id.
+  struct Drive {
+    bool position_control = false;
+    float pos_gain = 0.0f;
+    float vel_gain = 0.0f;
+  };
+  Drive& drive(uint8_t node_id) { return drives_[node_id & odrive::kMaxNodeId]; }
+
+  std::array<Drive, odrive::kMaxNodeId + 1> drives_{};
 };
 
 }  // namespace

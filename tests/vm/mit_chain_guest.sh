@@ -11,7 +11,9 @@ mkdir -p "$out"
 # Joints 1 and 2 on AK80-9 and AK60-6 ranges; joint 3 (0.5 N m, 0.0002 kg m^2) on a custom +-1 N m torque range:
 # an 18 N m drive's 12-bit torque step (8.8 mN m) would be 44 rad/s^2 on that joint. The rounds wait for the
 # controller's answer up to 50 ms (emulation is slow), so the lockstep plant steps once per answered state.
+# The reached velocity tolerance is above the replies' velocity step (100 rad/s / 4095 = 24 mrad/s on AK80-9).
 mit='--set can.protocol="mit" --set plant.actuation_delay_us=0.0 --set bridge.answer_wait_ms=50.0
+--set controller.reached.velocity_rad_s=0.03
 --set can.mit.models=["AK80-9","AK60-6","custom"] --set can.mit.custom.torque_Nm=[18.0,18.0,1.0]'
 # Slow-emulation watchdogs, as in physical_arm_chain_guest.sh: software emulation stalls processes for tens of ms.
 slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=500 \

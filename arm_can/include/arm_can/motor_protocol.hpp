@@ -60,13 +60,15 @@ class MotorProtocol {
   virtual std::vector<CanFilter> filters(uint8_t node_id) const = 0;
   // Each writes at most kMaxFramesPerStep frames into `out` and returns how many.
   // Frames that put an axis under torque control, without a kick from an old command.
-  virtual int armFrames(uint8_t node_id, CanFrame* out) const = 0;
+  virtual int armFrames(uint8_t node_id, CanFrame* out) = 0;
   // Zero torque, then a safe, unpowered state.
   virtual int disarmFrames(uint8_t node_id, CanFrame* out) const = 0;
   virtual int clearErrorsFrames(uint8_t node_id, CanFrame* out) const = 0;
-  // The frames for one command (at most kMaxFramesPerStep; one, unless a mode or gain changes). Returns 0 and sets
-  // `refusal` when the protocol cannot express the command: nothing of it is sent.
-  virtual int commandFrames(uint8_t node_id, const MotorCommand& command, CanFrame* out, const char*& refusal) const = 0;
+  // Why the protocol cannot carry this command, or nullptr: a command it cannot carry is refused whole.
+  virtual const char* cannotExpress(const MotorCommand& command) const = 0;
+  // The frames for one command it can carry (at most kMaxFramesPerStep; one, unless a mode or a gain changes:
+  // a protocol may remember what each drive was last told).
+  virtual int commandFrames(uint8_t node_id, const MotorCommand& command, CanFrame* out) = 0;
   // Decodes a frame from a driver. Frames of other nodes, or host commands, are NotOurs.
   virtual DecodeResult decode(const CanFrame& frame, DriveFeedback& feedback) const = 0;
   virtual std::string describeErrors(uint32_t errors) const = 0;

@@ -17,8 +17,11 @@ enum class Cmd : uint8_t {
   SetAxisState = 0x007,
   GetEncoderEstimates = 0x009,
   SetControllerMode = 0x00B,
+  SetInputPos = 0x00C,
   SetInputTorque = 0x00E,
   ClearErrors = 0x018,
+  SetPosGain = 0x01A,
+  SetVelGains = 0x01B,
 };
 
 enum class AxisState : uint8_t {
@@ -80,6 +83,9 @@ inline constexpr uint8_t kSetAxisState = 4;         // one u32, as ODrive's exam
 inline constexpr uint8_t kEncoderEstimates = 8;     // DBC: 8
 inline constexpr uint8_t kSetControllerMode = 8;    // DBC: 8
 inline constexpr uint8_t kSetInputTorque = 4;       // one f32, as ODrive's ROS node sends it (the DBC declares 8)
+inline constexpr uint8_t kSetInputPos = 8;          // DBC: 8
+inline constexpr uint8_t kSetPosGain = 4;           // one f32
+inline constexpr uint8_t kSetVelGains = 8;          // DBC: 8
 inline constexpr uint8_t kClearErrors = 1;          // DBC: 1
 }  // namespace dlc
 
@@ -103,6 +109,20 @@ struct EncoderEstimates {
   float velocity_turns_s = 0.0f;
   bool operator==(const EncoderEstimates&) const = default;
 };
+// Set_Input_Pos: the position controller's input. Its feed-forwards travel as int16 in thousandths, so each
+// spans +-32.767 (kMaxFeedForward); the encoder refuses nothing: callers check the range first.
+struct InputPos {
+  float position_turns = 0.0f;
+  float velocity_ff_turns_s = 0.0f;  // 0.001 rev/s per count
+  float torque_ff_Nm = 0.0f;         // 0.001 N m per count
+  bool operator==(const InputPos&) const = default;
+};
+inline constexpr double kMaxFeedForward = 32.767;
+struct VelGains {
+  float vel_gain = 0.0f;             // N m / (rev/s)
+  float vel_integrator_gain = 0.0f;  // N m / rev
+  bool operator==(const VelGains&) const = default;
+};
 struct ErrorStatus {
   uint32_t active_errors = 0;
   uint32_t disarm_reason = 0;
@@ -115,6 +135,9 @@ CanFrame encodeGetErrorRequest(uint8_t node_id);  // RTR
 CanFrame encodeSetAxisState(uint8_t node_id, AxisState state);
 CanFrame encodeSetControllerMode(uint8_t node_id, ControlMode control, InputMode input);
 CanFrame encodeSetInputTorque(uint8_t node_id, float torque_Nm);
+CanFrame encodeSetInputPos(uint8_t node_id, const InputPos& input);
+CanFrame encodeSetPosGain(uint8_t node_id, float pos_gain);  // (rev/s) / rev
+CanFrame encodeSetVelGains(uint8_t node_id, const VelGains& gains);
 CanFrame encodeClearErrors(uint8_t node_id, bool identify = false);
 // Drive -> host.
 CanFrame encodeHeartbeat(uint8_t node_id, const Heartbeat& heartbeat);
@@ -128,6 +151,9 @@ std::optional<EncoderEstimates> decodeEncoderEstimates(const CanFrame& frame);
 std::optional<ErrorStatus> decodeErrorStatus(const CanFrame& frame);
 std::optional<AxisState> decodeSetAxisState(const CanFrame& frame);
 std::optional<float> decodeSetInputTorque(const CanFrame& frame);
+std::optional<InputPos> decodeSetInputPos(const CanFrame& frame);
+std::optional<float> decodeSetPosGain(const CanFrame& frame);
+std::optional<VelGains> decodeSetVelGains(const CanFrame& frame);
 std::optional<std::pair<ControlMode, InputMode>> decodeSetControllerMode(const CanFrame& frame);
 std::optional<bool> decodeClearErrors(const CanFrame& frame);  // the identify flag
 // The payload-less host -> drive messages, as a drive (or its emulator) recognises them.
