@@ -1,0 +1,112 @@
+// Drive-side impedance end to end, in-process, on both protocols: a controller's ARM_COMMAND with stiffness and
+// damping, through a real BridgeNode, frames on a fake CAN bus, the plant's emulated drives (ODrive's position
+// cascade, or MIT mode's law) and the simulated arm. The command holds a pose with the seed model's gravity fed
+// forward, so the arm must come to rest on the reference itself.
+#include <arm/joint_command_t.hpp>
+#include <arm/joint_state_t.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+
+#include "arm_can/motor_protocol.hpp"
+#include "bridge_node.hpp"
+#include "can_plant_node.hpp"
+#include "fake_can_bus.hpp"
+
+namespace arm::test {
+namespace {
+
+constexpr int64_t kMs = 1'000'000;
+
+class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
+ protected:
+  ImpedanceChainTest()
+      : config_(parseConfig(std::string("[can]\nprotocol = \"") + GetParam() + "\"\n", "impedance_chain_test.toml")),
+        plant_can_(network_.addEndpoint("plant")),
+        bridge_can_(network_.addEndpoint("bridge")),
+        plant_lcm_("memq://"),
+        bridge_lcm_("memq://"),
+        plant_(config_, CanPlantOptions{}, plant_lcm_, plant_can_, clock_),
+        bridge_(config_, bridge_lcm_, bridge_can_, can::makeMotorProtocol(config_.can), nullptr, clock_),
+        commands_(bridge_lcm_, Channels::withPrefix(config_.lcm.channel_prefix).command) {
+    bridge_lcm_.subscribe(Channels::withPrefix(config_.lcm.channel_prefix).state,
+                          [this](const uint8_t* d, size_t n, int64_t) {
+                            arm::joint_state_t s;
+                            if (s.decode(d, 0, static_cast<int>(n)) == static_cast<int>(n)) state_ = s;
+                          });
+    plant_.start(clock_.monotonicNs());
+  }
+
+  // The controller: holds q_ref with the drives' impedance and the seed model's gravity, M L g cos q_ref.
+  ActuatorCommand hold() const {
+    const SeedModelConfig& p = config_.dynamics.seed;
+    const JointVector mass(p.link2_mass_kg + p.link3_mass_kg + p.end_mass_kg, p.link3_mass_kg + p.end_mass_kg,
+                           p.end_mass_kg);
+    ActuatorCommand c;
+    c.position_ref_rad = q_ref_;
+    c.stiffness_Nm_rad = JointVector(40.0, 20.0, 2.0);
+    c.damping_Nm_s_rad = JointVector(4.0, 2.0, 0.2);
+    for (int i = 0; i < kNumJoints; ++i) {
+      const auto j = static_cast<size_t>(i);
+      c.torque_Nm[i] = mass[i] * p.link_lengths_m[j] * p.gravity_m_s2 * std::cos(q_ref_[i]);
+    }
+    return c;
+  }
+
+  void tick() {
+    clock_.advance(kMs);
+    const int64_t now = clock_.monotonicNs();
+    plant_.receiveFrames(now);
+    plant_.onTick(1, now);
+    bridge_.receiveFrames(now);
+    bridge_.handleLcm(now);  // the newest state...
+    if (state_ && state_->seq != answered_) {  // ...answered at once
+      answered_ = state_->seq;
+      arm::joint_command_t m;
+      m.utime = 1;
+      m.seq = ++seq_;
+      m.state_seq = state_->seq;
+      sizeForTheArm(m);
+      fill(m, hold());
+      ASSERT_TRUE(commands_.publish(m));
+      bridge_.handleLcm(now);
+    }
+    bridge_.onTick(now);
+  }
+
+  SystemConfig config_;
+  ManualClock clock_;
+  can::testing::FakeCanNetwork network_;
+  can::testing::FakeCanEndpoint& plant_can_;
+  can::testing::FakeCanEndpoint& bridge_can_;
+  LcmBus plant_lcm_;
+  LcmBus bridge_lcm_;
+  CanPlantNode plant_;
+  BridgeNode bridge_;
+  Publisher<arm::joint_command_t> commands_;
+  std::optional<arm::joint_state_t> state_;
+  int64_t answered_ = -1;
+  int64_t seq_ = 0;
+  JointVector q_ref_{0.5, -0.8, 0.3};
+};
+
+TEST_P(ImpedanceChainTest, TheDrivesHoldTheReferenceTheControllerSent) {
+  bridge_.arm(clock_.monotonicNs());
+  for (int i = 0; i < 2000 && bridge_.state() != BridgeState::Armed; ++i) tick();
+  ASSERT_EQ(bridge_.state(), BridgeState::Armed) << bridge_.message();
+  for (int i = 0; i < 4000; ++i) tick();
+  ASSERT_EQ(bridge_.state(), BridgeState::Armed) << bridge_.message();
+  const JointState& truth = plant_.arm().truth();
+  for (int j = 0; j < kNumJoints; ++j) {
+    // Within the codecs' resolution: MIT's 16-bit position and 12-bit torque steps over the stiffness.
+    EXPECT_NEAR(truth.position_rad[j], q_ref_[j], 5e-3) << GetParam() << ", joint " << j + 1;
+    EXPECT_NEAR(truth.velocity_rad_s[j], 0.0, 1e-3) << GetParam() << ", joint " << j + 1;
+  }
+  EXPECT_EQ(bridge_.gate().counters().received, seq_);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothProtocols, ImpedanceChainTest, ::testing::Values("odrive", "mit"));
+
+}  // namespace
+}  // namespace arm::test
