@@ -52,6 +52,18 @@ class MitProtocol final : public MotorProtocol {
 
   int clearErrorsFrames(uint8_t, CanFrame*) const override { return 0; }  // MIT mode has no such command
 
+  // A zero command: harmless in either mode, and every drive answers it.
+  int probeFrames(uint8_t node_id, CanFrame* out) const override {
+    out[0] = mit::zeroCommand(node_id, rangesOf(node_id));
+    return 1;
+  }
+  int readErrorsFrames(uint8_t node_id, CanFrame* out) const override { return probeFrames(node_id, out); }
+  int calibrationFrames(uint8_t, CanFrame*) const override { return 0; }  // done in the vendor's tool
+  int setZeroFrames(uint8_t node_id, CanFrame* out) const override {
+    out[0] = mit::setZero(node_id);
+    return 1;
+  }
+
   const char* cannotExpress(const MotorCommand&) const override { return nullptr; }  // each field is clamped
 
   int commandFrames(uint8_t node_id, const MotorCommand& c, CanFrame* out) override {
@@ -72,16 +84,15 @@ class MitProtocol final : public MotorProtocol {
       return DecodeResult::NotOurs;
     }
     const uint8_t driver = frame.data[0];
-    const MitBus::Motor* motor = find(driver);
     // On the motor's own id, byte 0 repeats it; a command from another host to that motor has no such rule,
     // and one whose first byte is the id cannot be told from a reply (a limit of that firmware's choice of id).
-    if (motor == nullptr || (!bus_.reply_on_master && frame.id != driver)) return DecodeResult::NotOurs;
+    if (!bus_.reply_on_master && frame.id != driver) return DecodeResult::NotOurs;
     feedback.node_id = driver;
-    const auto reply = mit::decodeReply(frame, motor->ranges);
+    const mit::Ranges r = rangesOf(driver);  // a motor that is none of ours (a scan) reads on default ranges
+    const auto reply = mit::decodeReply(frame, r);
     if (!reply) return DecodeResult::Malformed;
     // The drive's encoder truncates, so a code is the bottom of its bin: the middle is half a step up. Without it
     // a joint at rest reads -12 mrad/s on a +-50 rad/s range, never still.
-    const mit::Ranges& r = motor->ranges;
     feedback.kind = DriveFeedback::Kind::Motion;
     feedback.position_turns = (reply->position_rad + halfStep(r.position_rad, 16)) / kRadPerTurn;
     feedback.velocity_turns_s = (reply->velocity_rad_s + halfStep(r.velocity_rad_s, 12)) / kRadPerTurn;

@@ -25,8 +25,20 @@ class OdriveProtocol final : public MotorProtocol {
   FeedbackMode feedbackMode() const override { return FeedbackMode::Streamed; }
 
   std::vector<CanFilter> filters(uint8_t node_id) const override {
-    return {{odrive::frameId(node_id, static_cast<odrive::Cmd>(0)), 0x7E0}};  // every command of the node
+    return {{odrive::frameId(node_id, static_cast<odrive::Cmd>(0)), 0x7E0},  // every command of the node
+            {static_cast<uint32_t>(odrive::Cmd::Heartbeat), 0x01F}};           // every node's heartbeat (scan)
   }
+
+  int probeFrames(uint8_t, CanFrame*) const override { return 0; }  // heartbeats come at 10 Hz on their own
+  int readErrorsFrames(uint8_t node_id, CanFrame* out) const override {
+    out[0] = odrive::encodeGetErrorRequest(node_id);
+    return 1;
+  }
+  int calibrationFrames(uint8_t node_id, CanFrame* out) const override {
+    out[0] = odrive::encodeSetAxisState(node_id, odrive::AxisState::FullCalibrationSequence);
+    return 1;
+  }
+  int setZeroFrames(uint8_t, CanFrame*) const override { return 0; }  // an encoder offset is ODrive's own config
 
   int armFrames(uint8_t node_id, CanFrame* out) override {
     out[0] = odrive::encodeSetControllerMode(node_id, odrive::ControlMode::TorqueControl,

@@ -104,7 +104,7 @@ bool decodeChecked(arm::bridge_status_t& message, const uint8_t* data, size_t si
 
 bool decodeChecked(arm::bridge_command_t& message, const uint8_t* data, size_t size) {
   WireWalk walk(data, size);
-  walk.skip(kI64).string();  // utime, action
+  walk.skip(kI64).string().skip(kI32);  // utime, action, joint
   return decodeWalked(message, walk, data, size);
 }
 

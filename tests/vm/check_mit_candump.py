@@ -57,6 +57,7 @@ def check(lines, a):
     cmd_times = {m: [] for m in motors}
     spans = {m: {} for m in motors}
     errors = {m: {} for m in motors}
+    with_gains = {m: 0 for m in motors}  # commands that hand the drive a stiffness (drive-side impedance)
     max_torque = 0.0
     for number, line in enumerate(lines, 1):
         line = line.strip()
@@ -111,6 +112,7 @@ def check(lines, a):
         if kind == "command":
             raw, (_, _, kp, kd, torque) = decode_command(data, r)
             cmd_times[motor].append(t)
+            with_gains[motor] += raw[2] > 0
             armed[motor] = raw[2] == raw[3] == 0 and abs(raw[4] - T_ZERO) <= 1
             max_torque = max(max_torque, abs(torque))
             if abs(torque) > a.torque_limit + quantum:
@@ -151,7 +153,7 @@ def check(lines, a):
             "reply_dlc": reply_dlc, "unanswered_host_frames": pending, "bus_load_busiest_second": busiest,
             "bus_load_mean": mean, "command_rate_hz": rates, "max_command_torque_Nm": max_torque,
             "reply_ranges": {m: {k: list(v) for k, v in s.items()} for m, s in spans.items()},
-            "reply_error_codes": errors, "problems": problems}
+            "reply_error_codes": errors, "commands_with_stiffness": with_gains, "problems": problems}
 
 
 def summary(res):

@@ -13,7 +13,7 @@ mkdir -p "$out"
 # controller's answer up to 50 ms (emulation is slow), so the lockstep plant steps once per answered state.
 # The reached velocity tolerance is above the replies' velocity step (100 rad/s / 4095 = 24 mrad/s on AK80-9).
 mit='--set can.protocol="mit" --set plant.actuation_delay_us=0.0 --set bridge.answer_wait_ms=50.0
---set controller.reached.velocity_rad_s=0.03
+--set controller.reached.velocity_tolerance_rad_s=0.03
 --set can.mit.models=["AK80-9","AK60-6","custom"] --set can.mit.custom.torque_Nm=[18.0,18.0,1.0]'
 # Slow-emulation watchdogs, as in physical_arm_chain_guest.sh: software emulation stalls processes for tens of ms.
 slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=500 \
@@ -43,6 +43,18 @@ armctl --config "$cfg" move 0.30 0.10 30 --timeout 150 >> "$out/move.log" 2>&1 |
 armctl --config "$cfg" watch --count 1 > "$out/watch-reached.log" 2>&1
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-moved.json"
 log "reached: $(grep '^reached' "$out/move.log" | tail -1)"
+
+log "1b. the controller hands its PD to the drives (drive_impedance): a pose target on MIT's own law"
+kill "$pid_controller"; wait "$pid_controller" 2>/dev/null
+start controller2 arm-controller --config "$cfg" $slow_controller $mit --set controller.computed_torque.drive_impedance=true
+# The bridge has gone to zero torque, and perhaps disarmed, while no controller ran: re-armed explicitly.
+wait_until 60 "the new controller takes a state" took_state
+armctl --config "$cfg" bridge arm > "$out/arm2.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm2.log")"
+wait_bridge armed 60
+armctl --config "$cfg" move 0.15 0.25 90 --timeout 150 > "$out/move-impedance.log" 2>&1 ||
+  fail "the move with drive impedance: $(cat "$out/move-impedance.log")"
+armctl --config "$cfg" watch --count 1 > "$out/watch-impedance.log" 2>&1
+log "reached: $(grep '^reached' "$out/move-impedance.log" | tail -1)"
 stop_all
 kill "$dump"; wait "$dump" 2>/dev/null
 

@@ -26,11 +26,19 @@ fail() { echo "FAIL: $*"; exit 1; }
 [ "$(grep -c '^reached:' "$out/move.log")" -eq 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
 grep -q '| holding ' "$out/watch-reached.log" || fail "not holding after the moves: $(cat "$out/watch-reached.log")"
 echo "reached: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/watch-reached.log")"
+grep -q '^reached:' "$out/move-impedance.log" || fail "the move with drive impedance: $(cat "$out/move-impedance.log")"
+grep -q '| holding ' "$out/watch-impedance.log" || fail "not holding with drive impedance: $(cat "$out/watch-impedance.log")"
+echo "reached with drive impedance: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/watch-impedance.log")"
 # The torque limits of config/physical-arm.toml, the largest of them, bound every command's torque.
 python3 "$here/check_mit_candump.py" "$out/candump.log" --motors 1,2,3 --torque-limit 10 \
   --json "$out/candump-check.json" || fail "the candump capture: $(cat "$out/candump-check.json")"
 echo "candump capture, decoded as MIT frames:"
 sed 's/^/  /' "$out/candump-check.json" | head -40
+python3 - "$out/candump-check.json" <<'PY' || fail "no command carried a stiffness: the drives never got the impedance"
+import json, sys
+counts = json.load(open(sys.argv[1]))["commands_with_stiffness"]
+sys.exit(0 if all(int(n) > 100 for n in counts.values()) else 1)
+PY
 grep -q "node 2 (joint 2) went silent: no answer" "$out/bridge-status-fault.json" ||
   fail "the silent motor's fault does not name it: $(cat "$out/bridge-status-fault.json")"
 echo "PASS: MIT mode over a real vcan0 reached both targets, decodes independently, and a silent motor faults by name"

@@ -69,7 +69,15 @@ class MotorProtocol {
   // The frames for one command it can carry (at most kMaxFramesPerStep; one, unless a mode or a gain changes:
   // a protocol may remember what each drive was last told).
   virtual int commandFrames(uint8_t node_id, const MotorCommand& command, CanFrame* out) = 0;
-  // Decodes a frame from a driver. Frames of other nodes, or host commands, are NotOurs.
+  // Bring-up, with the axes disarmed. Each returns 0 frames where the protocol has no such step.
+  // A frame that makes a node answer, if it is there (scan); a drive that reports on its own needs none.
+  virtual int probeFrames(uint8_t node_id, CanFrame* out) const = 0;
+  // A request for the axis's errors (its answer decodes as Errors or as a Motion frame that carries them).
+  virtual int readErrorsFrames(uint8_t node_id, CanFrame* out) const = 0;
+  virtual int calibrationFrames(uint8_t node_id, CanFrame* out) const = 0;  // the drive's own calibration
+  virtual int setZeroFrames(uint8_t node_id, CanFrame* out) const = 0;      // its zero at its present position
+  // Decodes a frame from a driver. Host commands are NotOurs; a driver that is none of the bridge's axes decodes
+  // too (a scan lists it), and the caller ignores it.
   virtual DecodeResult decode(const CanFrame& frame, DriveFeedback& feedback) const = 0;
   virtual std::string describeErrors(uint32_t errors) const = 0;
 };
