@@ -42,6 +42,7 @@ const AxisStatus* AxisSupervisor::find(uint8_t node_id) const {
 bool AxisSupervisor::onFeedback(const can::DriveFeedback& feedback, int64_t now_ns) {
   auto* axis = const_cast<AxisStatus*>(find(feedback.node_id));  // the one lookup; this member may change it
   if (axis == nullptr) return false;
+  axis->last_feedback_ns = now_ns;
   switch (feedback.kind) {
     case can::DriveFeedback::Kind::Status:
       axis->last_heartbeat_ns = now_ns;

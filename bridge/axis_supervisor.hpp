@@ -19,6 +19,7 @@ struct AxisStatus {
   can::AxisMapping mapping;
   int64_t last_heartbeat_ns = -1;
   int64_t last_motion_ns = -1;
+  int64_t last_feedback_ns = -1;  // any frame from the drive
   bool closed_loop = false;
   uint32_t errors = 0;
   std::string error_text = "none";  // the protocol's words for `errors`, made when they change, not per status

@@ -12,6 +12,7 @@
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -71,10 +72,19 @@ class BridgeNode {
   bool guarded() const { return gate_.state() == LinkState::Guarded; }
   void disarm(int64_t now_ns, const std::string& why);
 
+  // Bring-up, with the bridge disarmed (refused otherwise, saying why): the nodes on the bus, each axis's errors,
+  // ODrive's calibration of one joint, an MIT joint's zero. The outcome goes into the status's message.
+  void scan(int64_t now_ns);
+  void readErrors(int64_t now_ns);
+  void calibrate(int joint, int64_t now_ns);
+  void setZero(int joint, int64_t now_ns);
+
  private:
   void onCommand(const uint8_t* data, size_t size);
   void onBridgeCommand(const uint8_t* data, size_t size);
   void onFrame(const can::CanFrame& frame, int64_t now_ns);
+  bool refuseWhileArmed(const std::string& action, int64_t now_ns);
+  void finishBringUp(int64_t now_ns);
   void send(const can::CanFrame& frame, int64_t now_ns);
   void sendArmFrames(int64_t now_ns, bool only_open_loop);
   void sendCommands(int64_t now_ns, bool zero);
@@ -118,6 +128,10 @@ class BridgeNode {
   int64_t period_ns_;
   int64_t answer_wait_ns_;
   int64_t last_round_ns_ = -1;   // drives that only answer: when the last round went out
+  enum class BringUp { None, Scan, Errors };
+  BringUp bring_up_ = BringUp::None;  // a step that listens for a while
+  int64_t bring_up_started_ns_ = 0;
+  std::array<bool, 128> heard_{};     // scan: the node ids that sent something
   bool command_unsent_ = false;  // a command answering the newest state, not yet sent
 
   arm::joint_state_t state_msg_;

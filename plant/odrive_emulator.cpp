@@ -62,6 +62,12 @@ void OdriveEmulator::onFrame(const can::CanFrame& frame, int64_t now_ns) {
     case odrive::Cmd::SetAxisState:
       if (const auto state = odrive::decodeSetAxisState(frame)) {
         if (*state == odrive::AxisState::ClosedLoopControl && axis->errors != 0) break;  // ODrive refuses to arm
+        if (*state == odrive::AxisState::FullCalibrationSequence) {
+          if (axis->errors != 0 || axis->state == odrive::AxisState::ClosedLoopControl) break;
+          axis->state = *state;
+          axis->calibrated_at_ns = now_ns + kCalibration_ns;
+          break;
+        }
         axis->state = *state == odrive::AxisState::ClosedLoopControl ? *state : odrive::AxisState::Idle;
         axis->input_torque_Nm = 0.0;
       }
@@ -91,6 +97,9 @@ ActuatorCommand OdriveEmulator::actuation(int64_t now_ns) {
   ActuatorCommand out;
   for (int i = 0; i < kNumJoints; ++i) {
     EmulatedAxis& axis = axes_[static_cast<size_t>(i)];
+    if (axis.state == odrive::AxisState::FullCalibrationSequence && now_ns >= axis.calibrated_at_ns) {
+      axis.state = odrive::AxisState::Idle;  // done: ODrive goes back to IDLE
+    }
     if (axis.state != odrive::AxisState::ClosedLoopControl) continue;
     if (axis.last_rx_ns < 0 || now_ns - axis.last_rx_ns > watchdog_ns_) {
       disarm(axis, odrive::error::kWatchdogTimerExpired);

@@ -27,12 +27,14 @@ struct EmulatedAxis {
   double pos_gain = 0.0;            // (rev/s) / rev
   double vel_gain = 0.0;            // N m / (rev/s)
   int64_t last_rx_ns = -1;       // the watchdog is fed by every frame addressed to the axis
+  int64_t calibrated_at_ns = -1;  // a full calibration sequence in progress ends then
   bool silent = false;           // test aid: the driver stops sending and listening
   bool torque_since_estimate = false;  // lockstep: a torque arrived since the last encoder estimate
 };
 
 class OdriveEmulator final : public EmulatedDrives {
  public:
+  static constexpr int64_t kCalibration_ns = 2'000'000'000;  // a real one takes 10-20 s; the emulator's is shorter
   // The drives' own settings ([plant.can]) and the joints' mapping to motors ([can]).
   OdriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can);
 

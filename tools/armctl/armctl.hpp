@@ -24,7 +24,8 @@ struct Options {
   double timeout_s = 30.0;
   int count = 0;             // watch: lines to print, 0 = until Ctrl-C
   double interval_s = 0.2;   // watch: seconds between lines
-  std::string action;        // bridge: arm, disarm or status
+  std::string action;        // bridge: arm, disarm, status, or a bring-up step (scan, errors, calibrate, set-zero)
+  int bridge_joint = 0;      // bridge calibrate, set-zero: the joint, 1 to 3
   std::string log_path;      // log2csv, plot: the LCM log to read
   std::string output_path;   // log2csv: CSV file ("" or "-": stdout); plot: PNG file ("": LOG with .png)
   std::string title;         // plot: title ("": the log's name, samples and duration)

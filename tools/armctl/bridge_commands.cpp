@@ -1,4 +1,5 @@
-// armctl bridge arm | disarm | status: the operator's side of arm-bridge's explicit recovery.
+// armctl bridge arm | disarm | status: the operator's side of arm-bridge's explicit recovery; and the bring-up
+// steps (scan, errors, calibrate JOINT, set-zero JOINT), which the bridge refuses while armed.
 #include <arm/bridge_command_t.hpp>
 #include <fmt/format.h>
 
@@ -14,6 +15,67 @@ namespace {
 
 constexpr int64_t kWaitForStatus_ns = 3'000'000'000;
 constexpr int64_t kResend_ns = 300'000'000;
+constexpr int64_t kCalibrationTimeout_ns = 60'000'000'000;
+constexpr int64_t kZeroPause_ns = 1'500'000'000;  // MIT drives stop answering for about a second after set zero
+
+bool startsWith(const std::string& text, const char* prefix) { return text.rfind(prefix, 0) == 0; }
+
+// Spins until `done` holds for the newest status, or the deadline; returns whether it held.
+template <class Done>
+bool waitForStatus(ArmListener& listener, int64_t timeout_ns, Done done) {
+  const int64_t deadline = monotonicNs() + timeout_ns;
+  while (monotonicNs() < deadline) {
+    listener.spinOnce(20);
+    if (listener.hasBridgeStatus() && done(listener.bridgeStatus())) return true;
+  }
+  return false;
+}
+
+// After the bridge acknowledged a bring-up step: its outcome, as the status's message says it.
+int followBringUp(const Options& options, ArmListener& listener) {
+  const arm::bridge_status_t& s = listener.bridgeStatus();
+  if (startsWith(s.message, "refused:")) {
+    std::cout << s.message << "\n";
+    return kExitRejected;
+  }
+  const auto j = static_cast<size_t>(options.bridge_joint - 1);
+  if (options.action == "scan" || options.action == "errors") {
+    const char* outcome = options.action == "scan" ? "scan: nodes heard" : "errors: node";
+    if (!waitForStatus(listener, kWaitForStatus_ns, [&](const auto& st) { return startsWith(st.message, outcome); })) {
+      std::cout << "arm-bridge did not finish '" << options.action << "' within 3 s\n";
+      return kExitTimeout;
+    }
+    std::cout << listener.bridgeStatus().message << "\n";
+    return 0;
+  }
+  if (options.action == "calibrate") {
+    std::cout << s.message << "\n";
+    const bool started = waitForStatus(listener, kWaitForStatus_ns, [&](const auto& st) {
+      return st.axis_state.size() > j && st.axis_state[j] == "FULL_CALIBRATION_SEQUENCE";
+    });
+    if (!started) {
+      std::cout << "joint " << options.bridge_joint << " did not start calibrating: " << s.axis_state[j] << ", errors "
+                << s.axis_error_text[j] << "\n";
+      return kExitRejected;
+    }
+    const bool done = waitForStatus(listener, kCalibrationTimeout_ns, [&](const auto& st) {
+      return st.axis_state[j] != "FULL_CALIBRATION_SEQUENCE";
+    });
+    const arm::bridge_status_t& after = listener.bridgeStatus();
+    std::cout << fmt::format("joint {}: {}, errors {}\n", options.bridge_joint, after.axis_state[j],
+                             after.axis_error_text[j]);
+    return done && after.axis_error[j] == 0 ? 0 : kExitRejected;
+  }
+  // set-zero: the drive pauses, then answers again from its new zero.
+  std::cout << s.message << "\n";
+  waitForStatus(listener, kZeroPause_ns, [](const auto&) { return false; });
+  const bool back = waitForStatus(listener, kWaitForStatus_ns, [&](const auto& st) {
+    return st.feedback_age_us.size() > j && st.feedback_age_us[j] >= 0 && st.feedback_age_us[j] < 100'000;
+  });
+  std::cout << (back ? fmt::format("joint {} answers again from its new zero\n", options.bridge_joint)
+                     : fmt::format("joint {} has not answered since\n", options.bridge_joint));
+  return back ? 0 : kExitTimeout;
+}
 
 void printStatus(const arm::bridge_status_t& s, bool json) {
   if (json) {
@@ -61,6 +123,11 @@ int bridge(const Options& options) {
     arm::bridge_command_t command;
     command.utime = wallUtime();
     command.action = options.action;
+    command.joint = options.bridge_joint;
+    if ((options.action == "calibrate" || options.action == "set-zero") && options.bridge_joint == 0) {
+      std::cout << "armctl bridge " << options.action << " needs the joint: 1, 2 or 3\n";
+      return 2;  // a usage error, as CLI11 gives
+    }
     Publisher<arm::bridge_command_t> publisher(bus, channels.bridge_command);
     int64_t last_send = 0;
     while (monotonicNs() < deadline &&
@@ -77,6 +144,7 @@ int bridge(const Options& options) {
       return kExitTimeout;
     }
     std::cout << "arm-bridge acted on '" << options.action << "'\n";
+    if (options.action != "arm" && options.action != "disarm") return followBringUp(options, listener);
   }
   if (listener.hasBridgeStatus()) {
     printStatus(listener.bridgeStatus(), options.json);

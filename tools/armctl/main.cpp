@@ -59,10 +59,14 @@ int main(int argc, char** argv) {
   doctor->add_flag("--can", o.can, "Also check the CAN interface (can.interface) for arm-bridge or arm-plant --can");
 
   auto* bridge = app.add_subcommand("bridge", "arm-bridge: 'arm' clears errors and re-arms every axis, 'disarm' "
-                                    "sends every axis to IDLE, 'status' prints the bridge's status; exit 1 on fault");
-  bridge->add_option("ACTION", o.action, "arm, disarm or status")
+                                    "sends every axis to IDLE, 'status' prints the bridge's status; exit 1 on fault. "
+                                    "Bring-up steps, refused while armed: 'scan' lists the nodes on the bus, 'errors' "
+                                    "reads each axis's errors, 'calibrate JOINT' runs ODrive's full calibration, "
+                                    "'set-zero JOINT' sets an MIT joint's zero at its present position");
+  bridge->add_option("ACTION", o.action, "arm, disarm, status, scan, errors, calibrate or set-zero")
       ->required()
-      ->check(CLI::IsMember({"arm", "disarm", "status"}));
+      ->check(CLI::IsMember({"arm", "disarm", "status", "scan", "errors", "calibrate", "set-zero"}));
+  bridge->add_option("JOINT", o.bridge_joint, "calibrate, set-zero: the joint, 1 to 3")->check(CLI::Range(1, 3));
   bridge->add_flag("--json", o.json, "JSON output (status)");
   arm::armctl::BenchOptions bench;
   arm::armctl::addBenchCommands(app, bench);
