@@ -4,6 +4,11 @@ add_library(armctl_doctor STATIC armctl/doctor_checks.cpp armctl/doctor_parsing.
 target_include_directories(armctl_doctor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
 target_link_libraries(armctl_doctor PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohmann_json arm_warnings)
 
+# armctl bridge jog's law, a library of its own so that a test drives it against the simulated arm.
+add_library(armctl_jog STATIC armctl/jog_law.cpp)
+target_include_directories(armctl_jog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
+target_link_libraries(armctl_jog PUBLIC arm::runtime PRIVATE arm_warnings)
+
 add_executable(armctl
   armctl/main.cpp
   armctl/kinematics_commands.cpp
@@ -11,6 +16,7 @@ add_executable(armctl
   armctl/motion_commands.cpp
   armctl/watch_command.cpp
   armctl/bridge_commands.cpp
+  armctl/jog_command.cpp
   armctl/log_reader.cpp
   armctl/run_log.cpp
   armctl/log2csv_command.cpp
@@ -29,6 +35,6 @@ target_link_libraries(armctl PRIVATE arm::runtime arm::subprocess nlohmann_json:
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")
 target_sources(armctl PRIVATE armctl/doctor_command.cpp armctl/doctor_readings.cpp)
-target_link_libraries(armctl PRIVATE armctl_doctor)
+target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog)
 install(TARGETS armctl RUNTIME DESTINATION bin)
 install(PROGRAMS lcm-spy.sh DESTINATION bin RENAME arm-lcm-spy)

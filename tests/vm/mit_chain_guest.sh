@@ -55,8 +55,27 @@ armctl --config "$cfg" move 0.15 0.25 90 --timeout 150 > "$out/move-impedance.lo
   fail "the move with drive impedance: $(cat "$out/move-impedance.log")"
 armctl --config "$cfg" watch --count 1 > "$out/watch-impedance.log" 2>&1
 log "reached: $(grep '^reached' "$out/move-impedance.log" | tail -1)"
-stop_all
+
+# The capture the host decodes ends here: the scan probes ids that are no motor of the arm's.
 kill "$dump"; wait "$dump" 2>/dev/null
+
+log "1c. bring-up steps: refused while armed; then scan, errors, a jog of joint 3, its zero"
+armctl --config "$cfg" bridge scan > "$out/scan-armed.log" 2>&1 && fail "scan while armed was not refused"
+grep -q "^refused: 'scan' is a bring-up step" "$out/scan-armed.log" || fail "scan while armed: $(cat "$out/scan-armed.log")"
+kill "$pid_controller2"; wait "$pid_controller2" 2>/dev/null
+armctl --config "$cfg" bridge disarm > "$out/disarm.log" 2>&1
+wait_bridge idle 30
+armctl --config "$cfg" bridge scan > "$out/scan.log" 2>&1 || fail "scan: $(cat "$out/scan.log")"
+grep -q "nodes heard on vcan0: 1, 2, 3; configured and silent: none" "$out/scan.log" || fail "scan: $(cat "$out/scan.log")"
+armctl --config "$cfg" bridge errors > "$out/errors.log" 2>&1 || fail "errors: $(cat "$out/errors.log")"
+grep -q "node 3 (joint 3) REST, errors none" "$out/errors.log" || fail "errors: $(cat "$out/errors.log")"
+armctl --config "$cfg" bridge jog 3 --by 10 --torque-limit 0.3 > "$out/jog.log" 2>&1 || fail "jog: $(cat "$out/jog.log")"
+log "jog: $(grep '^arrived' "$out/jog.log")"
+armctl --config "$cfg" bridge set-zero 3 > "$out/set-zero.log" 2>&1 || fail "set-zero: $(cat "$out/set-zero.log")"
+grep -q "answers again from its new zero" "$out/set-zero.log" || fail "set-zero: $(cat "$out/set-zero.log")"
+armctl --config "$cfg" bridge calibrate 1 > "$out/calibrate.log" 2>&1 && fail "calibrate on MIT was not refused"
+grep -q "^refused: mit drives are not calibrated over CAN" "$out/calibrate.log" || fail "calibrate: $(cat "$out/calibrate.log")"
+stop_all
 
 log "2. a motor goes silent: the bridge faults and names it"
 start plant arm-plant --config "$cfg" $slow $mit --can vcan0 --lockstep --set "$hanging" --silence-joint 2 --silence-after 6

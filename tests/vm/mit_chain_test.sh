@@ -39,6 +39,8 @@ import json, sys
 counts = json.load(open(sys.argv[1]))["commands_with_stiffness"]
 sys.exit(0 if all(int(n) > 100 for n in counts.values()) else 1)
 PY
+echo "bring-up: $(cat "$out/scan.log" | tail -1)"
+echo "bring-up: $(grep '^arrived' "$out/jog.log")"
 grep -q "node 2 (joint 2) went silent: no answer" "$out/bridge-status-fault.json" ||
   fail "the silent motor's fault does not name it: $(cat "$out/bridge-status-fault.json")"
 echo "PASS: MIT mode over a real vcan0 reached both targets, decodes independently, and a silent motor faults by name"

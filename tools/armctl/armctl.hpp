@@ -25,7 +25,10 @@ struct Options {
   int count = 0;             // watch: lines to print, 0 = until Ctrl-C
   double interval_s = 0.2;   // watch: seconds between lines
   std::string action;        // bridge: arm, disarm, status, or a bring-up step (scan, errors, calibrate, set-zero)
-  int bridge_joint = 0;      // bridge calibrate, set-zero: the joint, 1 to 3
+  int bridge_joint = 0;      // bridge calibrate, set-zero, jog: the joint, 1 to 3
+  double jog_by = 0.0;             // bridge jog: the angle to move the joint by (deg, rad with --rad)
+  double jog_speed = 5.0;          // bridge jog: deg/s (rad/s with --rad)
+  double jog_torque_limit_Nm = 0.5;
   std::string log_path;      // log2csv, plot: the LCM log to read
   std::string output_path;   // log2csv: CSV file ("" or "-": stdout); plot: PNG file ("": LOG with .png)
   std::string title;         // plot: title ("": the log's name, samples and duration)
@@ -39,6 +42,7 @@ int moveJoints(const Options& options);
 int watch(const Options& options);
 int doctor(const Options& options);
 int bridge(const Options& options);
+int jog(const Options& options);  // armctl bridge jog
 int log2csv(const Options& options);
 int plot(const Options& options);
 

@@ -62,11 +62,19 @@ int main(int argc, char** argv) {
                                     "sends every axis to IDLE, 'status' prints the bridge's status; exit 1 on fault. "
                                     "Bring-up steps, refused while armed: 'scan' lists the nodes on the bus, 'errors' "
                                     "reads each axis's errors, 'calibrate JOINT' runs ODrive's full calibration, "
-                                    "'set-zero JOINT' sets an MIT joint's zero at its present position");
-  bridge->add_option("ACTION", o.action, "arm, disarm, status, scan, errors, calibrate or set-zero")
+                                    "'set-zero JOINT' sets an MIT joint's zero at its present position, 'jog JOINT "
+                                    "--by ANGLE' arms the bridge, moves one joint slowly under a small torque limit "
+                                    "with the others held, then disarms it (support the arm: it is unpowered then)");
+  bridge->add_option("ACTION", o.action, "arm, disarm, status, scan, errors, calibrate, set-zero or jog")
       ->required()
-      ->check(CLI::IsMember({"arm", "disarm", "status", "scan", "errors", "calibrate", "set-zero"}));
-  bridge->add_option("JOINT", o.bridge_joint, "calibrate, set-zero: the joint, 1 to 3")->check(CLI::Range(1, 3));
+      ->check(CLI::IsMember({"arm", "disarm", "status", "scan", "errors", "calibrate", "set-zero", "jog"}));
+  bridge->add_option("JOINT", o.bridge_joint, "calibrate, set-zero, jog: the joint, 1 to 3")->check(CLI::Range(1, 3));
+  bridge->add_option("--by", o.jog_by, "jog: the angle to move the joint by, in degrees (radians with --rad)");
+  bridge->add_option("--speed", o.jog_speed, "jog: its speed, deg/s (rad/s with --rad); default 5 deg/s")
+      ->check(CLI::PositiveNumber);
+  bridge->add_option("--torque-limit", o.jog_torque_limit_Nm, "jog: the jogged joint's torque limit [N m]; default 0.5")
+      ->check(CLI::PositiveNumber);
+  bridge->add_flag("--rad", o.rad, "jog: --by and --speed in radians");
   bridge->add_flag("--json", o.json, "JSON output (status)");
   arm::armctl::BenchOptions bench;
   arm::armctl::addBenchCommands(app, bench);
@@ -89,7 +97,7 @@ int main(int argc, char** argv) {
     if (*fk) return arm::armctl::fk(o);
     if (*dynamics) return arm::armctl::dynamics(o);
     if (*doctor) return arm::armctl::doctor(o);
-    if (*bridge) return arm::armctl::bridge(o);
+    if (*bridge) return o.action == "jog" ? arm::armctl::jog(o) : arm::armctl::bridge(o);
     if (*log2csv) return arm::armctl::log2csv(o);
     if (*plot) return arm::armctl::plot(o);
     if (const auto status = arm::armctl::runBenchCommands(o, bench)) return *status;
