@@ -16,7 +16,9 @@ namespace arm {
 namespace {
 
 std::unique_ptr<EmulatedDrives> makeDrives(const SystemConfig& config, can::CanBus& can) {
-  if (config.can.protocol == "mit") return std::make_unique<MitEmulator>(config.plant.can, config.can, can);
+  if (config.can.protocol == "mit") {
+    return std::make_unique<MitEmulator>(config.plant.can, config.can, can, config.plant.torque_limit_Nm);
+  }
   return std::make_unique<OdriveEmulator>(config.plant.can, config.can, can);
 }
 

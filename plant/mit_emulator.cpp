@@ -9,12 +9,14 @@ namespace arm {
 
 namespace mit = can::mit;
 
-MitEmulator::MitEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can)
+MitEmulator::MitEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can,
+                         const JointVector& torque_limit_Nm)
     : can_(can),
       timeout_ns_(msToNs(drives.mit_timeout_ms)),
       reply_id_master_(static_cast<uint32_t>(can_config.mit.master_id)),
       reply_on_master_(can_config.mit.reply_on_master),
-      reply_dlc_(static_cast<uint8_t>(drives.mit_reply_dlc)) {
+      reply_dlc_(static_cast<uint8_t>(drives.mit_reply_dlc)),
+      torque_limit_Nm_(torque_limit_Nm) {
   for (int i = 0; i < kNumJoints; ++i) {
     MitAxis& a = axes_[static_cast<size_t>(i)];
     a.mapping = can::axisMapping(can_config, i);
@@ -92,7 +94,8 @@ void MitEmulator::sendAnswers(const JointState& measured) {
       const mit::Command& c = a.command;
       const double tau = c.kp * (c.position_rad - reply.position_rad) + c.kd * (c.velocity_rad_s - reply.velocity_rad_s) +
                          c.torque_Nm;
-      reply.torque_Nm = std::clamp(tau, -a.ranges.torque_Nm, a.ranges.torque_Nm);
+      const double limit = std::min(a.ranges.torque_Nm, std::abs(can::motorTorque(a.mapping, torque_limit_Nm_[i])));
+      reply.torque_Nm = std::clamp(tau, -limit, limit);
     }
     reply.temperature_raw = 25;
     reply.error_code = 0;

@@ -35,7 +35,9 @@ class MitEmulator final : public EmulatedDrives {
  public:
   static constexpr int64_t kSetZeroPause_ns = 1'000'000'000;  // CubeMars units stop answering for about a second
 
-  MitEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can);
+  // `torque_limit_Nm` is what the simulated actuators give at most (joint side): a reply reports the torque applied.
+  MitEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can,
+              const JointVector& torque_limit_Nm = JointVector::Constant(1e9));
 
   const char* protocolName() const override { return "MIT-mode"; }
   void onFrame(const can::CanFrame& frame, int64_t now_ns) override;
@@ -64,6 +66,7 @@ class MitEmulator final : public EmulatedDrives {
   uint32_t reply_id_master_;
   bool reply_on_master_;
   uint8_t reply_dlc_;
+  JointVector torque_limit_Nm_;
   std::array<MitAxis, kNumJoints> axes_;
   int64_t frames_sent_ = 0;
   int64_t frames_received_ = 0;

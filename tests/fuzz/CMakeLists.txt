@@ -38,7 +38,10 @@ foreach(message joint_state_t joint_command_t joint_target_t pose_target_t
 endforeach()
 
 arm_add_fuzz_target(bridge_can SOURCES bridge_can_fuzz.cpp LIBRARIES arm_bridge_core arm::can arm::runtime)
+arm_add_fuzz_target(bridge_can_mit SOURCES bridge_can_fuzz.cpp LIBRARIES arm_bridge_core arm::can arm::runtime
+  DEFINITIONS ARM_FUZZ_MIT)
 target_include_directories(fuzz_input_bridge_can PRIVATE ${PROJECT_SOURCE_DIR}/tests/can)
+target_include_directories(fuzz_input_bridge_can_mit PRIVATE ${PROJECT_SOURCE_DIR}/tests/can)
 if(ARM_FUZZ)
   get_property(fuzz_targets GLOBAL PROPERTY ARM_FUZZ_TARGETS)
   add_custom_target(fuzz_targets DEPENDS ${fuzz_targets})

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <optional>
 
+#include "arm_can/mit_mode.hpp"
 #include "arm_can/odrive_cansimple.hpp"
 #include "arm_runtime/drop_reporter.hpp"
 #include "arm_runtime/message_checks.hpp"
@@ -61,8 +62,17 @@ class Script {
   size_t pos_ = 0;
 };
 
+// The same script drives the bridge over ODrive CAN Simple, or with ARM_FUZZ_MIT over MIT-mode drives.
+#ifdef ARM_FUZZ_MIT
+constexpr bool kMit = true;
+constexpr const char* kConfig = "[can]\nprotocol = \"mit\"\n";
+#else
+constexpr bool kMit = false;
+constexpr const char* kConfig = "";
+#endif
+
 struct Harness {
-  arm::SystemConfig config = arm::parseConfig("", "fuzz.toml");
+  arm::SystemConfig config = arm::parseConfig(kConfig, "fuzz.toml");
   arm::Channels channels = arm::Channels::withPrefix(config.lcm.channel_prefix);
   arm::LcmBus lcm{"memq://"};
   arm::can::testing::FakeCanNetwork network;
@@ -88,10 +98,30 @@ struct Harness {
     });
   }
 
+  // MIT: every command within the motor's torque limit and ranges, and no torque nor gain unless armed.
+  void checkSentMit(const CanFrame& frame, bool armed_during_step) {
+    for (int i = 0; i < arm::kNumJoints; ++i) {
+      const arm::can::AxisMapping& m = bridge.axis(i).mapping;
+      if (frame.id != m.node_id) continue;
+      const arm::MitConfig& r = config.can.mit;
+      const arm::can::mit::Ranges ranges{r.position_rad[i], r.velocity_rad_s[i], r.torque_Nm[i], r.kp_max[i], r.kd_max[i]};
+      const auto c = arm::can::mit::decodeCommand(frame, ranges);
+      if (!c) return;  // a special frame
+      const double step = 2 * ranges.torque_Nm / 4095;
+      const double limit = std::abs(arm::can::motorTorque(m, m.torque_limit_Nm));
+      ARM_FUZZ_REQUIRE(std::abs(c->torque_Nm) <= limit + step);
+      ARM_FUZZ_REQUIRE(armed_during_step || (c->kp == 0.0 && c->kd == 0.0 && std::abs(c->torque_Nm) <= step));
+    }
+  }
+
   // Frames the bridge put on the bus since the last call: torques finite, within limits, zero unless armed.
   void checkSent(bool armed_during_step) {
     CanFrame frame;
     while (drives.receive(frame)) {
+      if (kMit) {
+        checkSentMit(frame, armed_during_step);
+        continue;
+      }
       const auto torque = odrive::decodeSetInputTorque(frame);
       if (!torque) continue;
       for (int i = 0; i < arm::kNumJoints; ++i) {
@@ -121,6 +151,10 @@ struct Harness {
         frame.id = odrive::frameId(node_cmd >> 6, static_cast<odrive::Cmd>(node_cmd & 0x1F));
         frame.rtr = (node_cmd & 0x20) != 0;
         s.fill(frame);
+        if (kMit) {  // MIT: a reply on the master id from that node, or a frame on the motor's own id
+          frame.id = (node_cmd & 0x10) != 0 ? uint32_t{node_cmd >> 6} : 0u;
+          if (frame.id == 0) frame.data[0] = static_cast<uint8_t>(node_cmd >> 6);
+        }
         drives.send(frame);
         bridge.receiveFrames(now);
         break;

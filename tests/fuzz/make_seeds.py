@@ -169,6 +169,28 @@ def can_scripts():
           b"\0" * 8 + tick())
 
 
+# ---- CAN scripts for bridge_can_mit: the same format, MIT frames --------------------------------------------------
+
+def any_frame(can_id, data, rtr=False):
+    return bytes([0]) + struct.pack(">I", can_id) + bytes([1 if rtr else 0, len(data)]) + data.ljust(8, b"\0")
+
+
+def mit_scripts():
+    replies = b"".join(any_frame(0, bytes([n, 0x80, 0x00, 0x80, 0x08, 0x00, 25, 0])) for n in (1, 2, 3))
+    armed = replies + tick() + replies + tick()
+    write("bridge_can_mit", "arm_and_command", armed + command(1.0, -2.0, 0.5) + replies + tick() +
+          command(1e9, -1e9, 0.0) + replies + tick())
+    write("bridge_can_mit", "silent_then_rearm", armed + tick(255) + bytes([4, 1]) + armed)
+    write("bridge_can_mit", "malformed", armed + any_frame(0, b"\1\2\3") + any_frame(0, bytes([2] + [0xFF] * 6)) +
+          any_frame(0, bytes([9, 0, 0, 0, 0, 0])) + any_frame(0, b"\xff" * 7 + b"\xfc") + tick())
+    write("bridge_can_mit", "error_code", armed + any_frame(0, bytes([2, 0x80, 0, 0x80, 8, 0, 90, 1])) + tick())
+    write("bridge_can_mit", "wrapped", armed + any_frame(0, bytes([1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 25, 0])) +
+          any_frame(0, bytes([1, 0, 0, 0, 0, 0, 25, 0])) + tick())
+    write("bridge_can_mit", "six_bytes_and_bus_down", armed + any_frame(0, bytes([3, 0x80, 0, 0x80, 8, 0])) +
+          bytes([6, 1]) + command(1.0, 1.0, 1.0) + tick() + bytes([6, 0]) + tick() + bytes([4, 1]) + armed)
+
+
 control_messages()
 status_messages()
 can_scripts()
+mit_scripts()

@@ -51,7 +51,10 @@ start controller2 arm-controller --config "$cfg" $slow_controller $mit --set con
 wait_until 60 "the new controller takes a state" took_state
 armctl --config "$cfg" bridge arm > "$out/arm2.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm2.log")"
 wait_bridge armed 60
-armctl --config "$cfg" move 0.15 0.25 90 --timeout 150 > "$out/move-impedance.log" 2>&1 ||
+# The arm fell while no controller ran, to wherever: a joint move first, then the pose target from there.
+armctl --config "$cfg" move-joints 45 -60 30 --timeout 150 > "$out/move-impedance.log" 2>&1 ||
+  fail "the joint move with drive impedance: $(cat "$out/move-impedance.log")"
+armctl --config "$cfg" move 0.15 0.25 90 --timeout 150 >> "$out/move-impedance.log" 2>&1 ||
   fail "the move with drive impedance: $(cat "$out/move-impedance.log")"
 armctl --config "$cfg" watch --count 1 > "$out/watch-impedance.log" 2>&1
 log "reached: $(grep '^reached' "$out/move-impedance.log" | tail -1)"
@@ -59,12 +62,14 @@ log "reached: $(grep '^reached' "$out/move-impedance.log" | tail -1)"
 # The capture the host decodes ends here: the scan probes ids that are no motor of the arm's.
 kill "$dump"; wait "$dump" 2>/dev/null
 
-log "1c. bring-up steps: refused while armed; then scan, errors, a jog of joint 3, its zero"
 armctl --config "$cfg" bridge scan > "$out/scan-armed.log" 2>&1 && fail "scan while armed was not refused"
 grep -q "^refused: 'scan' is a bring-up step" "$out/scan-armed.log" || fail "scan while armed: $(cat "$out/scan-armed.log")"
-kill "$pid_controller2"; wait "$pid_controller2" 2>/dev/null
-armctl --config "$cfg" bridge disarm > "$out/disarm.log" 2>&1
-wait_bridge idle 30
+stop_all
+
+log "1c. bring-up on a freshly powered arm, hanging at rest: scan, errors, a jog of joint 3, its zero"
+start plant arm-plant --config "$cfg" $slow $mit --can vcan0 --lockstep --set "$hanging"
+start bridge arm-bridge --config "$cfg" $slow $mit --can vcan0
+wait_bridge idle 60
 armctl --config "$cfg" bridge scan > "$out/scan.log" 2>&1 || fail "scan: $(cat "$out/scan.log")"
 grep -q "nodes heard on vcan0: 1, 2, 3; configured and silent: none" "$out/scan.log" || fail "scan: $(cat "$out/scan.log")"
 armctl --config "$cfg" bridge errors > "$out/errors.log" 2>&1 || fail "errors: $(cat "$out/errors.log")"

@@ -26,7 +26,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 [ "$(grep -c '^reached:' "$out/move.log")" -eq 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
 grep -q '| holding ' "$out/watch-reached.log" || fail "not holding after the moves: $(cat "$out/watch-reached.log")"
 echo "reached: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/watch-reached.log")"
-grep -q '^reached:' "$out/move-impedance.log" || fail "the move with drive impedance: $(cat "$out/move-impedance.log")"
+[ "$(grep -c '^reached:' "$out/move-impedance.log")" -eq 2 ] || fail "the move with drive impedance: $(cat "$out/move-impedance.log")"
 grep -q '| holding ' "$out/watch-impedance.log" || fail "not holding with drive impedance: $(cat "$out/watch-impedance.log")"
 echo "reached with drive impedance: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/watch-impedance.log")"
 # The torque limits of config/physical-arm.toml, the largest of them, bound every command's torque.
