@@ -19,9 +19,6 @@ constexpr int64_t kRearmInterval_ns = 200'000'000;  // arming requests are repea
 constexpr int64_t kLogInterval_ns = 1'000'000'000;
 constexpr int64_t kLoadWindow_ns = 1'000'000'000;
 constexpr int kMaxFramesPerWake = 256;
-constexpr int64_t kScan_ns = 500'000'000;        // five heartbeats of an ODrive at 10 Hz
-constexpr int64_t kReadErrors_ns = 200'000'000;
-constexpr int kScanIds = 64;                      // ids 0 to 63, as can.node_ids allows
 
 CommandGateConfig gateConfig(const SystemConfig& config) {
   CommandGateConfig gate;
@@ -342,94 +339,6 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
   // Its answers make the next state: at once if a period has passed since the last round, else at the next tick.
   command_unsent_ = true;
   if (now - last_round_ns_ >= period_ns_) sendRound(now);
-}
-
-bool BridgeNode::refuseWhileArmed(const std::string& action, int64_t now_ns) {
-  if (state_ != BridgeState::Armed && state_ != BridgeState::Arming) return false;
-  setState(state_, "refused: '" + action + "' is a bring-up step and needs the bridge disarmed (armctl bridge disarm)",
-           now_ns);
-  return true;
-}
-
-void BridgeNode::scan(int64_t now_ns) {
-  if (refuseWhileArmed("scan", now_ns)) return;
-  heard_.fill(false);
-  bring_up_ = BringUp::Scan;
-  bring_up_started_ns_ = now_ns;
-  can::CanFrame frames[can::kMaxFramesPerStep];
-  for (int id = 1; id < kScanIds; ++id) {
-    const int n = protocol_->probeFrames(static_cast<uint8_t>(id), frames);
-    for (int k = 0; k < n; ++k) send(frames[k], now_ns);
-  }
-  setState(state_, "scan: listening for the nodes on " + config_.can.interface, now_ns);
-}
-
-void BridgeNode::readErrors(int64_t now_ns) {
-  if (refuseWhileArmed("errors", now_ns)) return;
-  bring_up_ = BringUp::Errors;
-  bring_up_started_ns_ = now_ns;
-  can::CanFrame frames[can::kMaxFramesPerStep];
-  for (int i = 0; i < kNumJoints; ++i) {
-    const int n = protocol_->readErrorsFrames(axes_.axis(i).mapping.node_id, frames);
-    for (int k = 0; k < n; ++k) send(frames[k], now_ns);
-  }
-  setState(state_, "errors: asking every axis", now_ns);
-}
-
-void BridgeNode::calibrate(int joint, int64_t now_ns) {
-  if (refuseWhileArmed("calibrate", now_ns)) return;
-  if (joint < 1 || joint > kNumJoints) return setState(state_, "refused: calibrate needs a joint, 1 to 3", now_ns);
-  can::CanFrame frames[can::kMaxFramesPerStep];
-  const int n = protocol_->calibrationFrames(axes_.axis(joint - 1).mapping.node_id, frames);
-  if (n == 0) {
-    return setState(state_, std::string("refused: ") + protocol_->name() +
-                                " drives are not calibrated over CAN (MIT: in the vendor's tool)", now_ns);
-  }
-  for (int k = 0; k < n; ++k) send(frames[k], now_ns);
-  setState(state_, "calibrate: " + axes_.name(joint - 1) + " runs its full calibration sequence (the motor turns); "
-                       "it reports IDLE when done", now_ns);
-}
-
-void BridgeNode::setZero(int joint, int64_t now_ns) {
-  if (refuseWhileArmed("set-zero", now_ns)) return;
-  if (joint < 1 || joint > kNumJoints) return setState(state_, "refused: set-zero needs a joint, 1 to 3", now_ns);
-  can::CanFrame frames[can::kMaxFramesPerStep];
-  const int n = protocol_->setZeroFrames(axes_.axis(joint - 1).mapping.node_id, frames);
-  if (n == 0) {
-    return setState(state_, std::string("refused: ") + protocol_->name() +
-                                " keeps its zero in its own config (ODrive: odrivetool), not over this bridge", now_ns);
-  }
-  for (int k = 0; k < n; ++k) send(frames[k], now_ns);
-  setState(state_, "set-zero: " + axes_.name(joint - 1) + " takes its present position as zero; it stops "
-                       "answering for about a second", now_ns);
-}
-
-void BridgeNode::finishBringUp(int64_t now_ns) {
-  const int64_t took = bring_up_ == BringUp::Scan ? kScan_ns : kReadErrors_ns;
-  if (bring_up_ == BringUp::None || now_ns - bring_up_started_ns_ < took) return;
-  std::string text;
-  if (bring_up_ == BringUp::Scan) {
-    std::string heard, missing;
-    for (int id = 0; id < static_cast<int>(heard_.size()); ++id) {
-      if (heard_[static_cast<size_t>(id)]) heard += (heard.empty() ? "" : ", ") + std::to_string(id);
-    }
-    for (int i = 0; i < kNumJoints; ++i) {
-      const int id = axes_.axis(i).mapping.node_id;
-      if (!heard_[static_cast<size_t>(id)]) missing += (missing.empty() ? "" : ", ") + std::to_string(id);
-    }
-    text = "scan: nodes heard on " + config_.can.interface + ": " + (heard.empty() ? "none" : heard) +
-           "; configured and silent: " + (missing.empty() ? "none" : missing);
-  } else {
-    text = "errors:";
-    for (int i = 0; i < kNumJoints; ++i) {
-      const AxisStatus& a = axes_.axis(i);
-      text += (i > 0 ? ";" : "") + std::string(" ") + axes_.name(i) + " " +
-              (a.last_feedback_ns < bring_up_started_ns_ ? std::string("did not answer")
-                                                         : std::string(a.state_name) + ", errors " + a.error_text);
-    }
-  }
-  bring_up_ = BringUp::None;
-  setState(state_, text, now_ns);
 }
 
 void BridgeNode::onBridgeCommand(const uint8_t* data, size_t size) {

@@ -84,6 +84,9 @@ class BridgeNode {
   void onBridgeCommand(const uint8_t* data, size_t size);
   void onFrame(const can::CanFrame& frame, int64_t now_ns);
   bool refuseWhileArmed(const std::string& action, int64_t now_ns);
+  // A bring-up step on one joint: the protocol's frames for it, or its refusal when it has none.
+  void jointStep(const std::string& action, int joint, int (can::MotorProtocol::*frames_of)(uint8_t, can::CanFrame*) const,
+                 const std::string& unsupported, const std::string& started, int64_t now_ns);
   void finishBringUp(int64_t now_ns);
   void send(const can::CanFrame& frame, int64_t now_ns);
   void sendArmFrames(int64_t now_ns, bool only_open_loop);

@@ -137,13 +137,15 @@ class BridgeTest : public ::testing::Test {
     for (int i = 0; i < ms; ++i) tick();
   }
 
-  void publishCommand(const JointVector& torque) {
+  void publishCommand(const JointVector& torque) { publishCommand(ActuatorCommand::pureTorque(torque)); }
+  // A command answering the newest state, with drive-side impedance if it carries one.
+  void publishCommand(const ActuatorCommand& c) {
     arm::joint_command_t command;
     command.utime = 0;
     command.seq = ++command_seq_;
     command.state_seq = state_ ? state_->seq : -1;
     sizeForTheArm(command);
-    command.torque = {torque[0], torque[1], torque[2]};
+    fill(command, c);
     ASSERT_TRUE(command_publisher_.publish(command));
   }
   void publishBridgeCommand(const std::string& action) {

@@ -10,15 +10,6 @@ class BridgeImpedanceTest : public BridgeTest {
  protected:
   BridgeImpedanceTest() : BridgeTest("[can]\ngear_ratios = [2.0, 1.0, 1.0]\n", /*emulate=*/false) {}
 
-  void publishAnswer(const ActuatorCommand& c) {
-    arm::joint_command_t m;
-    m.utime = 1;
-    m.seq = ++command_seq_;
-    m.state_seq = state_ ? state_->seq : -1;
-    sizeForTheArm(m);
-    fill(m, c);
-    ASSERT_TRUE(command_publisher_.publish(m));
-  }
   // Joint 1 (gear 2): K 80 N m/rad and D 4 N m s/rad are, per motor turn, 80 2 pi / 4 and 4 2 pi / 4.
   static ActuatorCommand joint1Impedance() {
     ActuatorCommand c;
@@ -34,7 +25,7 @@ class BridgeImpedanceTest : public BridgeTest {
 TEST_F(BridgeImpedanceTest, AnImpedanceGoesOutAsOdrivesPositionCascadeAndItsGainsOnlyWhenTheyChange) {
   armByHand();
   tickWithFeedback();
-  publishAnswer(joint1Impedance());
+  publishCommand(joint1Impedance());
   bridge_can_.clearSent();
   bridge_.handleLcm(now_);
   const std::vector<CanFrame> sent = bridge_can_.takeSent();
@@ -61,7 +52,7 @@ TEST_F(BridgeImpedanceTest, AnImpedanceGoesOutAsOdrivesPositionCascadeAndItsGain
   ActuatorCommand next = joint1Impedance();
   next.stiffness_Nm_rad[0] *= 1.01;  // within the 2 % deadband
   tickWithFeedback();
-  publishAnswer(next);
+  publishCommand(next);
   bridge_.handleLcm(now_);
   const std::vector<CanFrame> steady = bridge_can_.takeSent();
   EXPECT_EQ(framesOf(steady, 1, odrive::Cmd::SetInputPos).size(), 1u);
@@ -69,7 +60,7 @@ TEST_F(BridgeImpedanceTest, AnImpedanceGoesOutAsOdrivesPositionCascadeAndItsGain
   EXPECT_TRUE(framesOf(steady, 1, odrive::Cmd::SetControllerMode).empty());
 
   tickWithFeedback();
-  publishAnswer(ActuatorCommand::pureTorque(JointVector(2.0, 0.0, 0.0)));
+  publishCommand(ActuatorCommand::pureTorque(JointVector(2.0, 0.0, 0.0)));
   bridge_.handleLcm(now_);
   const std::vector<CanFrame> back = bridge_can_.takeSent();
   const auto torque_mode = framesOf(back, 1, odrive::Cmd::SetControllerMode);
@@ -84,7 +75,7 @@ TEST_F(BridgeImpedanceTest, WhatOdriveCannotCarryIsRefusedWholeCountedAndZeroTor
   ActuatorCommand stiff_only = joint1Impedance();
   stiff_only.damping_Nm_s_rad[0] = 0.0;  // ODrive's position loop acts through its velocity loop
   stiff_only.torque_Nm[2] = 1.0;
-  publishAnswer(stiff_only);
+  publishCommand(stiff_only);
   bridge_can_.clearSent();
   bridge_.handleLcm(now_);
   const std::vector<CanFrame> sent = bridge_can_.takeSent();
@@ -97,7 +88,7 @@ TEST_F(BridgeImpedanceTest, WhatOdriveCannotCarryIsRefusedWholeCountedAndZeroTor
   tickWithFeedback();
   ActuatorCommand too_fast = joint1Impedance();
   too_fast.velocity_ref_rad_s[0] = 120.0;  // 38 motor turns/s: beyond int16 thousandths
-  publishAnswer(too_fast);
+  publishCommand(too_fast);
   bridge_.handleLcm(now_);
   EXPECT_EQ(status().commands_unexpressible, 2);
 }
