@@ -178,9 +178,9 @@ can::MotorCommand BridgeNode::motorCommand(int i, const ActuatorCommand& c) cons
   return out;
 }
 
-const char* BridgeNode::unexpressible(const ActuatorCommand& command, int64_t) {
+const char* BridgeNode::unexpressible(const ActuatorCommand& command) const {
   for (int i = 0; i < kNumJoints; ++i) {
-    if (const char* why = protocol_->cannotExpress(motorCommand(i, command))) return why;
+    if (const char* why = protocol_->cannotExpress(axes_.axis(i).mapping.node_id, motorCommand(i, command))) return why;
   }
   return nullptr;
 }
@@ -199,7 +199,11 @@ void BridgeNode::sendCommands(int64_t now_ns, bool zero) {
 }
 
 void BridgeNode::sendRound(int64_t now_ns) {
-  sendCommands(now_ns, /*zero=*/false);
+  // A poll resends the command the drives had, checked again at the newest state; once it is older than the
+  // command timeout, zero (every answer late: the controller is as good as silent).
+  const bool stale = now_ns - command_applied_ns_ > msToNs(config_.bridge.command_timeout_ms);
+  if (!stale && command_.hasImpedance()) command_ = gate_.guard(command_, axes_.positions_rad(), axes_.velocities_rad_s());
+  sendCommands(now_ns, /*zero=*/stale);
   last_round_ns_ = now_ns;
   command_unsent_ = false;
 }
@@ -261,10 +265,12 @@ void BridgeNode::onTick(int64_t now_ns) {
     // bridge at once, and commands refused (a foreign session, two controllers) do not keep it armed.
     const int64_t heard = last_followed_ns_;
     const bool follow = gate_.tickAction() == GateAction::Apply && heard >= arming_started_ns_;
+    // Answers that all come late keep the link alive but apply nothing: the last one applied ages out.
+    const bool stale = now_ns - command_applied_ns_ > msToNs(config_.bridge.command_timeout_ms);
     if (heard >= arming_started_ns_ && now_ns - heard > msToNs(config_.bridge.idle_timeout_ms)) {
       disarm(now_ns, "no ARM_COMMAND for more than " + std::to_string(static_cast<int>(config_.bridge.idle_timeout_ms)) +
                          " ms: every axis sent to IDLE. Re-arm with: armctl bridge arm");
-    } else if (!follow) {
+    } else if (!follow || (stale && !axes_.answersOnly())) {
       sendCommands(now_ns, /*zero=*/true);  // also feeds the drives' watchdogs
     } else if (axes_.answersOnly() && (command_unsent_ || now_ns - last_round_ns_ >= period_ns_ + answer_wait_ns_)) {
       sendRound(now_ns);  // the answer held back to keep the period, or a poll: the controller is late
@@ -322,10 +328,10 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
   }
   if (d.action == GateAction::Apply || d.reason == GateReason::Late) last_followed_ns_ = now;
   if (d.action != GateAction::Apply) return;
-  command_seq_ = command_msg_.seq;
-  if (const char* why = unexpressible(d.command, now)) {
+  if (const char* why = unexpressible(d.command)) {
     ++can_counters_.commands_unexpressible;
     command_ = ActuatorCommand{};  // refused whole: zero torque, never part of it
+    command_seq_ = -1;             // and the state says no command is followed
     int64_t suppressed = 0;
     if (log_limiter_.allow(now, suppressed)) {
       spdlog::warn("{} command refused, zero torque sent instead: {} ({} more since the last warning)",
@@ -333,6 +339,8 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
     }
   } else {
     command_ = d.command;
+    command_seq_ = command_msg_.seq;
+    command_applied_ns_ = now;
   }
   if (state_ != BridgeState::Armed) return;
   if (!axes_.answersOnly()) return sendCommands(now, /*zero=*/false);

@@ -93,7 +93,7 @@ class BridgeNode {
   void sendCommands(int64_t now_ns, bool zero);
   void sendRound(int64_t now_ns);  // drives that only answer: the newest command to every axis, once a period
   // Why the protocol cannot carry this command to some axis, or nullptr.
-  const char* unexpressible(const ActuatorCommand& command, int64_t now_ns);
+  const char* unexpressible(const ActuatorCommand& command) const;
   can::MotorCommand motorCommand(int axis, const ActuatorCommand& command) const;
   void fault(int64_t now_ns, const std::string& why);
   void sendEveryAxisIdle(int64_t now_ns);  // zero torque, then IDLE, to every axis
@@ -125,6 +125,7 @@ class BridgeNode {
 
   CommandGate gate_;
   ActuatorCommand command_;  // the newest command let through, limited
+  int64_t command_applied_ns_ = -1;  // when it was: a poll resends it only while it is younger than command_timeout
   int64_t command_seq_ = -1;
   int64_t last_followed_ns_ = -1;  // the newest command of the session followed (a late one too): the controller lives
   bool arm_deferred_ = false;  // an arm request waits for ARM_COMMAND to fall silent

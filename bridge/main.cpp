@@ -9,6 +9,7 @@
 #include "arm_runtime/process_cli.hpp"
 #include "arm_runtime/realtime.hpp"
 #include "arm_runtime/signals.hpp"
+#include "arm_can/make_motor_protocol.hpp"
 #include "bridge_node.hpp"
 
 int main(int argc, char** argv) {

@@ -3,8 +3,9 @@
 // every tick, and knows whether an axis is in motor mode from what it sent.
 #include <cmath>
 
+#include "arm_can/mit_protocol.hpp"
+
 #include "arm_can/joint_mapping.hpp"
-#include "arm_can/motor_protocol.hpp"
 
 namespace arm::can {
 namespace {
@@ -37,11 +38,13 @@ class MitProtocol final : public MotorProtocol {
     return {{bus_.reply_on_master ? bus_.master_id : uint32_t{node_id}, 0x7FF}};
   }
 
-  // A drive remembers its last command: a zero command first, so that entering motor mode gives no kick.
+  // A drive remembers its last command: a zero command first, so that entering motor mode gives no kick where the
+  // firmware unpacks commands at rest (CubeMars), and one after, where it unpacks them only in motor mode (Katz).
   int armFrames(uint8_t node_id, CanFrame* out) override {
     out[0] = mit::zeroCommand(node_id, rangesOf(node_id));
     out[1] = mit::enterMotorMode(node_id);
-    return 2;
+    out[2] = mit::zeroCommand(node_id, rangesOf(node_id));
+    return 3;
   }
 
   int disarmFrames(uint8_t node_id, CanFrame* out) const override {
@@ -64,17 +67,21 @@ class MitProtocol final : public MotorProtocol {
     return 1;
   }
 
-  const char* cannotExpress(const MotorCommand&) const override { return nullptr; }  // each field is clamped
+  // A field beyond the drive's range would be clamped by the encoder, changing the command: refused instead. The
+  // torque's own limit (can.torque_limit_Nm) is the gate's; here only the drive's range counts.
+  const char* cannotExpress(uint8_t node_id, const MotorCommand& c) const override {
+    const mit::Command d = toDrive(c);
+    const mit::Ranges r = rangesOf(node_id);
+    if (d.kp > r.kp_max) return "the stiffness is beyond the MIT drive's kp range (can.mit: its model, or custom ranges)";
+    if (d.kd > r.kd_max) return "the damping is beyond the MIT drive's kd range (can.mit: its model, or custom ranges)";
+    if (std::abs(d.position_rad) > r.position_rad) return "the reference is beyond the MIT drive's position range";
+    if (std::abs(d.velocity_rad_s) > r.velocity_rad_s) return "the velocity reference is beyond the MIT drive's range";
+    if (std::abs(d.torque_Nm) > r.torque_Nm) return "the torque is beyond the MIT drive's torque range";
+    return nullptr;
+  }
 
   int commandFrames(uint8_t node_id, const MotorCommand& c, CanFrame* out) override {
-    // The drive works in radians of its output: turns of the mapping times 2 pi, gains per radian.
-    mit::Command command;
-    command.position_rad = c.position_turns * kRadPerTurn;
-    command.velocity_rad_s = c.velocity_turns_s * kRadPerTurn;
-    command.kp = c.stiffness_Nm_turn / kRadPerTurn;
-    command.kd = c.damping_Nm_s_turn / kRadPerTurn;
-    command.torque_Nm = c.torque_Nm;
-    out[0] = mit::encodeCommand(node_id, command, rangesOf(node_id));
+    out[0] = mit::encodeCommand(node_id, toDrive(c), rangesOf(node_id));
     return 1;
   }
 
@@ -114,6 +121,16 @@ class MitProtocol final : public MotorProtocol {
       if (m.id == id) return &m;
     }
     return nullptr;
+  }
+  // The drive works in radians of its output: turns of the mapping times 2 pi, gains per radian.
+  static mit::Command toDrive(const MotorCommand& c) {
+    mit::Command d;
+    d.position_rad = c.position_turns * kRadPerTurn;
+    d.velocity_rad_s = c.velocity_turns_s * kRadPerTurn;
+    d.kp = c.stiffness_Nm_turn / kRadPerTurn;
+    d.kd = c.damping_Nm_s_turn / kRadPerTurn;
+    d.torque_Nm = c.torque_Nm;
+    return d;
   }
   mit::Ranges rangesOf(uint8_t id) const {
     const MitBus::Motor* m = find(id);

@@ -60,7 +60,7 @@ class OdriveProtocol final : public MotorProtocol {
     return 1;
   }
 
-  const char* cannotExpress(const MotorCommand& c) const override {
+  const char* cannotExpress(uint8_t, const MotorCommand& c) const override {
     if (!c.hasImpedance()) return nullptr;
     if (c.stiffness_Nm_turn > 0.0 && c.damping_Nm_s_turn <= 0.0) {
       return "ODrive's position loop runs through its velocity loop: a stiffness needs a damping (vel_gain) too";

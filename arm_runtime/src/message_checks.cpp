@@ -29,9 +29,17 @@ std::optional<DropReason> check(const arm::joint_command_t& command) {
     return DropReason::NonFinite;
   }
   if (command.seq < 0 || command.state_seq < 0 || command.utime < 0) return DropReason::OutOfRange;
-  for (int i = 0; i < kNumJoints; ++i) {  // a negative gain pushes the joint away from its reference
+  // A negative gain pushes the joint away from its reference. Bounds far beyond any drive keep the effort's
+  // arithmetic finite: 1e7 N m/rad times 1e4 rad.
+  constexpr double kMaxGain = 1e7;
+  constexpr double kMaxReference = 1e4;
+  for (int i = 0; i < kNumJoints; ++i) {
     const auto j = static_cast<size_t>(i);
     if (command.stiffness[j] < 0.0 || command.damping[j] < 0.0) return DropReason::OutOfRange;
+    if (command.stiffness[j] > kMaxGain || command.damping[j] > kMaxGain) return DropReason::OutOfRange;
+    if (std::abs(command.position_ref[j]) > kMaxReference || std::abs(command.velocity_ref[j]) > kMaxReference) {
+      return DropReason::OutOfRange;
+    }
   }
   return std::nullopt;
 }

@@ -4,6 +4,7 @@
 // nothing reads the wall clock. Frame ids and bytes are worked out by hand: id = node << 5 | cmd, payloads
 // little-endian, floats IEEE 754 binary32.
 #pragma once
+#include "arm_can/make_motor_protocol.hpp"
 #include "bridge_node.hpp"
 
 #include <arm/bridge_command_t.hpp>

@@ -8,7 +8,9 @@ namespace {
 
 class BridgeImpedanceTest : public BridgeTest {
  protected:
-  BridgeImpedanceTest() : BridgeTest("[can]\ngear_ratios = [2.0, 1.0, 1.0]\n", /*emulate=*/false) {}
+  // The torque limit leaves the impedance's effort at rest (K pi/4 = 63 N m) unscaled.
+  BridgeImpedanceTest()
+      : BridgeTest("[can]\ngear_ratios = [2.0, 1.0, 1.0]\ntorque_limit_Nm = [100.0, 20.0, 20.0]\n", /*emulate=*/false) {}
 
   // Joint 1 (gear 2): K 80 N m/rad and D 4 N m s/rad are, per motor turn, 80 2 pi / 4 and 4 2 pi / 4.
   static ActuatorCommand joint1Impedance() {

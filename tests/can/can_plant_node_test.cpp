@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "arm_can/motor_protocol.hpp"
+#include "arm_can/make_motor_protocol.hpp"
 #include "bridge_node.hpp"
 #include "fake_can_bus.hpp"
 

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <optional>
 
-#include "arm_can/motor_protocol.hpp"
+#include "arm_can/make_motor_protocol.hpp"
 #include "bridge_node.hpp"
 #include "can_plant_node.hpp"
 #include "fake_can_bus.hpp"

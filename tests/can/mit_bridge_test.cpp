@@ -61,6 +61,7 @@ class MitGearedBridgeTest : public MitBridgeTest {
   MitGearedBridgeTest()
       : MitBridgeTest(std::string(kMitConfig) +
                       "gear_ratios = [2.0, 1.0, 1.0]\ndirections = [-1, 1, 1]\n"
+                      "torque_limit_Nm = [60.0, 20.0, 20.0]\n"  // the impedance's effort within it, unscaled
                       "[can.mit]\nmodels = [\"AK80-9\", \"AK60-6\", \"AK80-9\"]\n") {}
 };
 

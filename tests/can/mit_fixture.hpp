@@ -15,6 +15,7 @@
 #include "arm_can/mit_mode.hpp"
 #include "arm_math/seed_model.hpp"
 #include "arm_runtime/loop_clock.hpp"
+#include "arm_can/make_motor_protocol.hpp"
 #include "bridge_node.hpp"
 #include "fake_can_bus.hpp"
 #include "mit_emulator.hpp"

@@ -21,6 +21,7 @@
 #include "arm_runtime/drop_reporter.hpp"
 #include "arm_runtime/message_checks.hpp"
 #include "arm_runtime/status_checks.hpp"
+#include "arm_can/make_motor_protocol.hpp"
 #include "bridge_node.hpp"
 #include "fake_can_bus.hpp"
 #include "fuzz_check.hpp"

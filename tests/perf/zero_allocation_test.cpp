@@ -22,6 +22,7 @@
 #include "arm_runtime/loop_clock.hpp"
 #include "arm_runtime/logging.hpp"
 #include "arm_system.hpp"
+#include "arm_can/make_motor_protocol.hpp"
 #include "bridge_node.hpp"
 #include "controller_node.hpp"
 #include "odrive_emulator.hpp"

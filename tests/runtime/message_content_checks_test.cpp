@@ -62,6 +62,12 @@ TEST(Check, SeqAndUtimeOutOfRangeAreRefused) {
   command = validCommand();
   command.damping[0] = -0.1;
   EXPECT_EQ(check(command), DropReason::OutOfRange);
+  command = validCommand();
+  command.stiffness[1] = 1e300;  // finite, but its effort would not be
+  EXPECT_EQ(check(command), DropReason::OutOfRange);
+  command = validCommand();
+  command.velocity_ref[2] = -1e10;
+  EXPECT_EQ(check(command), DropReason::OutOfRange);
 
   arm::joint_target_t joint = makeJointTarget(3);
   joint.utime = 0;  // 0 is "no target" in the controller's status

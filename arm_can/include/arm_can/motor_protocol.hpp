@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "arm_can/can_frame.hpp"
-#include "arm_can/mit_mode.hpp"
 #include "arm_can/socketcan_bus.hpp"
 
 namespace arm::can {
@@ -64,8 +63,8 @@ class MotorProtocol {
   // Zero torque, then a safe, unpowered state.
   virtual int disarmFrames(uint8_t node_id, CanFrame* out) const = 0;
   virtual int clearErrorsFrames(uint8_t node_id, CanFrame* out) const = 0;
-  // Why the protocol cannot carry this command, or nullptr: a command it cannot carry is refused whole.
-  virtual const char* cannotExpress(const MotorCommand& command) const = 0;
+  // Why the protocol cannot carry this command to this node, or nullptr: such a command is refused whole.
+  virtual const char* cannotExpress(uint8_t node_id, const MotorCommand& command) const = 0;
   // The frames for one command it can carry (at most kMaxFramesPerStep; one, unless a mode or a gain changes:
   // a protocol may remember what each drive was last told).
   virtual int commandFrames(uint8_t node_id, const MotorCommand& command, CanFrame* out) = 0;
@@ -82,40 +81,6 @@ class MotorProtocol {
   virtual std::string describeErrors(uint32_t errors) const = 0;
 };
 
-std::unique_ptr<MotorProtocol> makeOdriveProtocol();
-
-// MIT mode: each motor's id and the ranges its firmware maps onto, and which id the replies come on.
-struct MitBus {
-  struct Motor {
-    uint8_t id = 1;
-    mit::Ranges ranges;
-  };
-  std::vector<Motor> motors;
-  bool reply_on_master = true;  // on master_id (the Katz firmware), or on the motor's own id
-  uint8_t master_id = 0;
-};
-std::unique_ptr<MotorProtocol> makeMitProtocol(const MitBus& bus);
-
-// MIT mode's bus from the [can] section of the config (arm::CanConfig; a template so that this library does not
-// depend on the config's).
-template <class CanConfig>
-MitBus mitBus(const CanConfig& can) {
-  MitBus bus;
-  for (size_t j = 0; j < can.node_ids.size(); ++j) {
-    const auto i = static_cast<int>(j);
-    const auto& m = can.mit;
-    bus.motors.push_back({static_cast<uint8_t>(can.node_ids[j]),
-                          {m.position_rad[i], m.velocity_rad_s[i], m.torque_Nm[i], m.kp_max[i], m.kd_max[i]}});
-  }
-  bus.reply_on_master = can.mit.reply_on_master;
-  bus.master_id = static_cast<uint8_t>(can.mit.master_id);
-  return bus;
-}
-
-// The protocol the config names (can.protocol, checked when the config was read).
-template <class CanConfig>
-std::unique_ptr<MotorProtocol> makeMotorProtocol(const CanConfig& can) {
-  return can.protocol == "mit" ? makeMitProtocol(mitBus(can)) : makeOdriveProtocol();
-}
+std::unique_ptr<MotorProtocol> makeOdriveProtocol();  // MIT mode's: mit_protocol.hpp; from the config: make_motor_protocol.hpp
 
 }  // namespace arm::can

@@ -27,10 +27,11 @@ struct GuardedCommand {
   bool refused = false;
 };
 
-// The same guard for a command that may carry drive-side impedance. What it asks for now is its effort at (q, w).
-// The feed-forward torque is clamped to the limit (the drive clamps the sum), each reference angle into the joint's
-// limits, and a joint whose effort would push past an angle or velocity limit gets the guarded torque instead, its
-// impedance dropped for this tick. A pure-torque command comes out exactly as guardTorque() gives it.
+// The same guard for a command that may carry drive-side impedance. Its feed-forward is clamped to the limit and
+// each reference angle into the joint's limits; what it asks for now is then its effort at (q, w). A joint whose
+// effort is beyond the torque limit gets its stiffness and damping scaled down until the effort is the limit; one
+// whose effort would push past an angle or velocity limit gets zero torque, its impedance dropped for this tick. A
+// pure-torque command comes out exactly as guardTorque() gives it.
 GuardedCommand guardCommand(const ActuatorCommand& requested, const JointVector& torque_limit_Nm,
                             const JointLimits& limits, const JointVector& q, const JointVector& w, LimitPolicy policy);
 

@@ -91,6 +91,10 @@ class CommandGate {
   bool update(int64_t now_ns);
   // What the actuators do this tick, from the link's state.
   GateAction tickAction() const;
+  // A command already let through, checked again against the limits at a newer state (nothing counted).
+  ActuatorCommand guard(const ActuatorCommand& command, const JointVector& q, const JointVector& w) const {
+    return guardCommand(command, config_.torque_limit_Nm, config_.joint_limits, q, w, config_.on_limit).command;
+  }
 
   LinkState state() const { return state_; }
   LinkState previousState() const { return previous_; }  // before the last change
