@@ -87,14 +87,15 @@ void BridgeNode::setState(BridgeState state, const std::string& message, int64_t
   }
 }
 
-void BridgeNode::send(const can::CanFrame& frame, int64_t now_ns) {
+bool BridgeNode::send(const can::CanFrame& frame, int64_t now_ns) {
   if (!can_.send(frame)) {
     ++can_counters_.send_failures;
-    return;
+    return false;
   }
   ++can_counters_.frames_sent;
   load_.count(frame, now_ns);
   if (can_log_ != nullptr) can_log_->write(frame, clock_.utimeAt(now_ns));
+  return true;
 }
 
 void BridgeNode::sendArmFrames(int64_t now_ns, bool only_open_loop) {
@@ -193,7 +194,9 @@ void BridgeNode::sendCommands(int64_t now_ns, bool zero) {
     AxisStatus& axis = axes_.axis(i);
     axis.commanded_torque_Nm = command.torque_Nm[i];
     const int n = protocol_->commandFrames(axis.mapping.node_id, motorCommand(i, command), frames);
-    for (int k = 0; k < n; ++k) send(frames[k], now_ns);
+    bool all_sent = true;
+    for (int k = 0; k < n; ++k) all_sent = send(frames[k], now_ns) && all_sent;
+    if (!all_sent) protocol_->frameLost(axis.mapping.node_id);
   }
   applied_command_seq_ = zero ? -1 : command_seq_;
 }

@@ -88,7 +88,7 @@ class BridgeNode {
   void jointStep(const std::string& action, int joint, int (can::MotorProtocol::*frames_of)(uint8_t, can::CanFrame*) const,
                  const std::string& unsupported, const std::string& started, int64_t now_ns);
   void finishBringUp(int64_t now_ns);
-  void send(const can::CanFrame& frame, int64_t now_ns);
+  bool send(const can::CanFrame& frame, int64_t now_ns);  // false when the interface refused it
   void sendArmFrames(int64_t now_ns, bool only_open_loop);
   void sendCommands(int64_t now_ns, bool zero);
   void sendRound(int64_t now_ns);  // drives that only answer: the newest command to every axis, once a period

@@ -74,8 +74,10 @@ class OdriveProtocol final : public MotorProtocol {
   int commandFrames(uint8_t node_id, const MotorCommand& c, CanFrame* out) override {
     Drive& d = drive(node_id);
     int n = 0;
+    const bool unknown = !d.known;
+    d.known = true;
     if (!c.hasImpedance()) {
-      if (d.position_control) {
+      if (d.position_control || unknown) {
         out[n++] = odrive::encodeSetControllerMode(node_id, odrive::ControlMode::TorqueControl,
                                                    odrive::InputMode::Passthrough);
         d.position_control = false;
@@ -88,6 +90,7 @@ class OdriveProtocol final : public MotorProtocol {
     // The input first, then the mode: the axis must not enter position control towards an old input_pos.
     odrive::InputPos input{static_cast<float>(c.position_turns), static_cast<float>(c.velocity_turns_s),
                            static_cast<float>(c.torque_Nm)};
+    if (unknown) d.position_control = false;  // say the mode and both gains again
     if (!d.position_control || differs(d.vel_gain, vel_gain)) {
       out[n++] = odrive::encodeSetVelGains(node_id, {static_cast<float>(vel_gain), 0.0f});
       d.vel_gain = static_cast<float>(vel_gain);
@@ -143,9 +146,12 @@ class OdriveProtocol final : public MotorProtocol {
 
   std::string describeErrors(uint32_t errors) const override { return odrive::describeErrors(errors); }
 
+  void frameLost(uint8_t node_id) override { drive(node_id).known = false; }
+
  private:
   // What each drive was last told, by node id.
   struct Drive {
+    bool known = true;  // false after a frame to it was lost
     bool position_control = false;
     float pos_gain = 0.0f;
     float vel_gain = 0.0f;

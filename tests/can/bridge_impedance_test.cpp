@@ -71,6 +71,24 @@ TEST_F(BridgeImpedanceTest, AnImpedanceGoesOutAsOdrivesPositionCascadeAndItsGain
   EXPECT_EQ(framesOf(back, 1, odrive::Cmd::SetInputTorque).size(), 1u);
 }
 
+TEST_F(BridgeImpedanceTest, AFrameTheInterfaceRefusedMakesTheNextCommandSayTheModeAndGainsAgain) {
+  armByHand();
+  tickWithFeedback();
+  publishCommand(joint1Impedance());
+  network_.setDown(true);  // ENOBUFS: every frame refused
+  bridge_.handleLcm(now_);
+  network_.setDown(false);
+  tickWithFeedback();
+  publishCommand(joint1Impedance());
+  bridge_can_.clearSent();
+  bridge_.handleLcm(now_);
+  const std::vector<CanFrame> sent = bridge_can_.takeSent();
+  EXPECT_EQ(framesOf(sent, 1, odrive::Cmd::SetVelGains).size(), 1u) << "the gains were never heard";
+  EXPECT_EQ(framesOf(sent, 1, odrive::Cmd::SetPosGain).size(), 1u);
+  EXPECT_EQ(framesOf(sent, 1, odrive::Cmd::SetControllerMode).size(), 1u) << "nor the mode";
+  EXPECT_EQ(framesOf(sent, 2, odrive::Cmd::SetControllerMode).size(), 1u) << "joint 2's torque mode is said again";
+}
+
 TEST_F(BridgeImpedanceTest, WhatOdriveCannotCarryIsRefusedWholeCountedAndZeroTorqueSent) {
   armByHand();
   tickWithFeedback();

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "arm_math/angles.hpp"
 #include "batch_run.hpp"
@@ -25,6 +27,7 @@ constexpr double kAtRest_rad_s = 0.01;
 constexpr int kMaxDelayTicks = 40;
 
 struct DelayRun {
+  std::vector<JointVector> path;  // every state, the move and the hold
   bool reached = false;
   double error_rad = 0.0;  // after the second of holding, the worst joint
   double speed_rad_s = 0.0;  // the fastest joint over that second: a limit cycle never comes to rest
@@ -43,13 +46,16 @@ DelayRun runWithDelay(int delay_ticks, bool drive_impedance) {
   move.q_rad = kTarget;
   move.timeout_s = 20.0;
   DelayRun run;
-  run.reached = batch.run(move).reached;
   JointVector q = JointVector::Zero();
+  bool holding = false;
   batch.observe([&](const arm::joint_state_t& state, const arm::joint_command_t&) {
     q = JointVector(state.position[0], state.position[1], state.position[2]);
+    run.path.push_back(q);
     const JointVector w(state.velocity[0], state.velocity[1], state.velocity[2]);
-    run.speed_rad_s = std::max(run.speed_rad_s, w.cwiseAbs().maxCoeff());
+    if (holding) run.speed_rad_s = std::max(run.speed_rad_s, w.cwiseAbs().maxCoeff());
   });
+  run.reached = batch.run(move).reached;
+  holding = true;
   for (int i = 0; i < 1000; ++i) batch.tick();
   run.error_rad = (q - kTarget).cwiseAbs().maxCoeff();
   return run;
@@ -78,13 +84,20 @@ TEST(DriveImpedance, ToleratesAtLeastTwiceTheDelayThatTorqueAloneTolerates) {
   EXPECT_GE(with_impedance, 2 * torque_only);
 }
 
-TEST(DriveImpedance, WithoutDelayTheDrivesShareGivesTheSameMoveAsTorqueAlone) {
+TEST(DriveImpedance, WithoutDelayTheDrivesShareStaysNearThePathOfTorqueAlone) {
   spdlog::set_level(spdlog::level::warn);
   const DelayRun torque = runWithDelay(0, false);
   const DelayRun impedance = runWithDelay(0, true);
   ASSERT_TRUE(torque.tolerated() && impedance.tolerated());
-  // Not bit for bit: the drives close their part at each substep, the controller once a tick.
-  EXPECT_NEAR(impedance.error_rad, torque.error_rad, kHeldTolerance_rad);
+  // Not bit for bit: the drives close their part at each substep, the controller once a tick, and the PD's coupling
+  // through the off-diagonal inertia is the integrator's to take up, so the drives' share lags more while the arm
+  // accelerates (4.1 degrees at most on this move, measured), and both end on the target.
+  const size_t n = std::min(torque.path.size(), impedance.path.size());
+  ASSERT_GT(n, 1000u);
+  double worst = 0.0;
+  for (size_t k = 0; k < n; ++k) worst = std::max(worst, (torque.path[k] - impedance.path[k]).cwiseAbs().maxCoeff());
+  std::printf("no delay: the two paths differ by %.4f deg at most over %zu states\n", radToDeg(worst), n);
+  EXPECT_LT(worst, degToRad(5.0));
 }
 
 }  // namespace

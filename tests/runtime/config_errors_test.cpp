@@ -159,6 +159,12 @@ TEST(ConfigErrors, NameTheKeyAndTheValue) {
       // The elbow is one of three words.
       {"[controller]\nelbow = \"sideways\"", {"'controller.elbow'", "\"sideways\"", "up", "down", "nearest"}},
       {"[controller]\nelbow = \"Up\"", {"'controller.elbow'", "\"Up\""}},
+      // MIT mode: a model that is no preset, a reply id that is a motor's, a joint that maps past the drive's range.
+      {"[can]\nprotocol = \"mit\"\n[can.mit]\nmodels = [\"AK80-9\", \"AK99\", \"custom\"]",
+       {"'can.mit.models[1]'", "\"AK99\"", "\"AK60-6\"", "\"custom\""}},
+      {"[can]\nprotocol = \"mit\"\nnode_ids = [0, 1, 2]", {"'can.node_ids'", "joint 1", "can.mit.master_id"}},
+      {"[can]\nprotocol = \"mit\"\ngear_ratios = [1.0, 5.0, 1.0]", {"joint 2", "15.7", "12.5", "wrap"}},
+      {"[plant.can]\nmit_reply_dlc = 7", {"'plant.can.mit_reply_dlc'", "7", "6 or 8"}},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.text);

@@ -45,9 +45,9 @@ def decode_reply(d, r):
 
 
 def check(lines, a):
-    motors, r = a.motor_set, a.range_values
-    T = r[2]
-    quantum = 2 * T / 4095
+    motors = a.motor_set
+    ranges = {m: a.motor_ranges.get(m, a.range_values) for m in motors}  # each motor's firmware ranges
+    limits = {m: a.motor_limits.get(m, a.torque_limit) for m in motors}
     problems, frames = [], []  # frames: (time, bits)
     counts = {m: dict.fromkeys(KINDS, 0) for m in motors}
     unknown, reply_dlc = 0, {6: 0, 8: 0}
@@ -101,7 +101,7 @@ def check(lines, a):
                 problems.append(f"line {number}: reply from motor {motor} with no host frame to it outstanding")
             else:
                 pending[motor] -= 1
-            for key, x in zip(("p_rad", "v_rad_s", "t_Nm"), decode_reply(data, r)):
+            for key, x in zip(("p_rad", "v_rad_s", "t_Nm"), decode_reply(data, ranges[motor])):
                 lo, hi = spans[motor].get(key, (x, x))
                 spans[motor][key] = (min(lo, x), max(hi, x))
             if len(data) == 8 and data[7]:
@@ -110,14 +110,16 @@ def check(lines, a):
         pending[motor] += 1
         last_was_host[motor] = True
         if kind == "command":
+            r = ranges[motor]
+            quantum = 2 * r[2] / 4095
             raw, (_, _, kp, kd, torque) = decode_command(data, r)
             cmd_times[motor].append(t)
             with_gains[motor] += raw[2] > 0
             armed[motor] = raw[2] == raw[3] == 0 and abs(raw[4] - T_ZERO) <= 1
             max_torque = max(max_torque, abs(torque))
-            if abs(torque) > a.torque_limit + quantum:
+            if abs(torque) > limits[motor] + quantum:
                 problems.append(f"line {number}: motor {motor} commanded {torque:.3f} N m, beyond the limit")
-            if kp > a.kp_limit * (1 + 1e-9) or kd > a.kd_limit * (1 + 1e-9):
+            if kp > (a.kp_limit or r[3]) * (1 + 1e-9) or kd > (a.kd_limit or r[4]) * (1 + 1e-9):
                 problems.append(f"line {number}: motor {motor} commanded kp {kp:.3f} kd {kd:.4f}, beyond the limit")
         elif kind == "enter" and not armed[motor]:
             problems.append(f"line {number}: motor {motor} enters motor mode without a zero command "
@@ -180,6 +182,9 @@ def parse(argv):
     p.add_argument("--master-id", type=lambda s: int(s, 0), default=0)
     p.add_argument("--reply-on-motor-id", action="store_true")
     p.add_argument("--ranges", default="12.5,50,18,500,5", help="P,V,T,KP,KD (AK80-9 by default)")
+    p.add_argument("--motor-ranges", action="append", default=[], metavar="ID:P,V,T,KP,KD",
+                   help="one motor's ranges, where they differ from --ranges (repeatable)")
+    p.add_argument("--torque-limits", help="each motor's torque limit, in --motors order (else --torque-limit)")
     p.add_argument("--bitrate", type=float, default=1e6)
     p.add_argument("--torque-limit", type=float, default=18.0)
     p.add_argument("--kp-limit", type=float, help="default KP")
@@ -192,16 +197,22 @@ def parse(argv):
     try:
         a.motor_set = {int(n, 0) for n in a.motors.split(",")}
         a.range_values = tuple(float(x) for x in a.ranges.split(","))
+        specs, a.motor_ranges = a.motor_ranges, {}
+        for spec in specs:
+            motor, values = spec.split(":")
+            a.motor_ranges[int(motor, 0)] = tuple(float(x) for x in values.split(","))
+        order = [int(n, 0) for n in a.motors.split(",")]
+        a.motor_limits = dict(zip(order, (float(x) for x in a.torque_limits.split(",")))) if a.torque_limits else {}
     except ValueError as e:
         p.error(str(e))
+    if any(len(v) != 5 or min(v) <= 0 for v in a.motor_ranges.values()):
+        p.error("--motor-ranges needs ID:P,V,T,KP,KD with five positive numbers")
     if len(a.range_values) != 5 or min(a.range_values) <= 0:
         p.error("--ranges needs five positive numbers P,V,T,KP,KD")
     if not a.reply_on_motor_id and a.master_id in a.motor_set:
         p.error("--master-id equals a motor id: use --reply-on-motor-id")
     if a.log is None and not a.self_test:
         p.error("LOG is required")
-    a.kp_limit = a.range_values[3] if a.kp_limit is None else a.kp_limit
-    a.kd_limit = a.range_values[4] if a.kd_limit is None else a.kd_limit
     return a
 
 

@@ -8,13 +8,16 @@ set -u
 cfg=${ARM_CONFIG:-/etc/arm/physical-arm.toml}
 out=${ARM_OUT:-/out}
 mkdir -p "$out"
-# Joints 1 and 2 on AK80-9 and AK60-6 ranges; joint 3 (0.5 N m, 0.0002 kg m^2) on a custom +-1 N m torque range:
-# an 18 N m drive's 12-bit torque step (8.8 mN m) would be 44 rad/s^2 on that joint. The rounds wait for the
-# controller's answer up to 50 ms (emulation is slow), so the lockstep plant steps once per answered state.
+# Custom ranges sized to the arm: the torque of an AK80-9 (18 N m), an AK60-6 (15) and, for joint 3 (0.5 N m,
+# 0.0002 kg m^2), +-1 N m: an 18 N m drive's 12-bit step (8.8 mN m) would be 44 rad/s^2 there. Drive impedance asks
+# joint 1 for a damping of about 24 N m s/rad (M_11 kv), beyond an AK80-9's kd range of 5, which the bridge refuses:
+# the kp and kd ranges are widened to carry it. The rounds wait for the controller's answer up to 50 ms (emulation
+# is slow), so the lockstep plant steps once per answered state.
 # The reached velocity tolerance is above the replies' velocity step (100 rad/s / 4095 = 24 mrad/s on AK80-9).
 mit='--set can.protocol="mit" --set plant.actuation_delay_us=0.0 --set bridge.answer_wait_ms=50.0
 --set controller.reached.velocity_tolerance_rad_s=0.03
---set can.mit.models=["AK80-9","AK60-6","custom"] --set can.mit.custom.torque_Nm=[18.0,18.0,1.0]'
+--set can.mit.models=["custom","custom","custom"] --set can.mit.custom.torque_Nm=[18.0,15.0,1.0]
+--set can.mit.custom.kp_max=[1000.0,500.0,500.0] --set can.mit.custom.kd_max=[50.0,10.0,5.0]'
 # Slow-emulation watchdogs, as in physical_arm_chain_guest.sh: software emulation stalls processes for tens of ms.
 slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=500 \
 --set bridge.heartbeat_timeout_ms=1500 --set bridge.command_timeout_ms=200 --set bridge.idle_timeout_ms=1000"
@@ -57,6 +60,7 @@ armctl --config "$cfg" move-joints 45 -60 30 --timeout 150 > "$out/move-impedanc
 armctl --config "$cfg" move 0.15 0.25 90 --timeout 150 >> "$out/move-impedance.log" 2>&1 ||
   fail "the move with drive impedance: $(cat "$out/move-impedance.log")"
 armctl --config "$cfg" watch --count 1 > "$out/watch-impedance.log" 2>&1
+armctl --config "$cfg" bridge status --json > "$out/bridge-status-impedance.json"
 log "reached: $(grep '^reached' "$out/move-impedance.log" | tail -1)"
 
 # The capture the host decodes ends here: the scan probes ids that are no motor of the arm's.

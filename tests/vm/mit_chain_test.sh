@@ -29,11 +29,14 @@ echo "reached: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$ou
 [ "$(grep -c '^reached:' "$out/move-impedance.log")" -eq 2 ] || fail "the move with drive impedance: $(cat "$out/move-impedance.log")"
 grep -q '| holding ' "$out/watch-impedance.log" || fail "not holding with drive impedance: $(cat "$out/watch-impedance.log")"
 echo "reached with drive impedance: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/watch-impedance.log")"
-# The torque limits of config/physical-arm.toml, the largest of them, bound every command's torque.
-python3 "$here/check_mit_candump.py" "$out/candump.log" --motors 1,2,3 --torque-limit 10 \
+# Decoded with the guest's ranges (mit_chain_guest.sh), each command within its joint's torque limit.
+python3 "$here/check_mit_candump.py" "$out/candump.log" --motors 1,2,3 --torque-limits 10,5,0.5 \
+  --motor-ranges 1:12.5,50,18,1000,50 --motor-ranges 2:12.5,50,15,500,10 --motor-ranges 3:12.5,50,1,500,5 \
   --json "$out/candump-check.json" || fail "the candump capture: $(cat "$out/candump-check.json")"
 echo "candump capture, decoded as MIT frames:"
 sed 's/^/  /' "$out/candump-check.json" | head -40
+grep -q '"commands_unexpressible": 0' "$out/bridge-status-impedance.json" ||
+  fail "the bridge refused commands it could not carry: $(cat "$out/bridge-status-impedance.json")"
 python3 - "$out/candump-check.json" <<'PY' || fail "no command carried a stiffness: the drives never got the impedance"
 import json, sys
 counts = json.load(open(sys.argv[1]))["commands_with_stiffness"]

@@ -68,6 +68,9 @@ class MotorProtocol {
   // The frames for one command it can carry (at most kMaxFramesPerStep; one, unless a mode or a gain changes:
   // a protocol may remember what each drive was last told).
   virtual int commandFrames(uint8_t node_id, const MotorCommand& command, CanFrame* out) = 0;
+  // A frame to this node did not go out (the interface refused it): what the protocol remembers of the drive is
+  // unknown, and the next command says it all again.
+  virtual void frameLost(uint8_t node_id) { (void)node_id; }
   // Bring-up, with the axes disarmed. Each returns 0 frames where the protocol has no such step.
   // A frame that makes a node answer, if it is there (scan); a drive that reports on its own needs none.
   virtual int probeFrames(uint8_t node_id, CanFrame* out) const = 0;

@@ -1,4 +1,6 @@
 // The checks that span several keys, and those that need the whole arm (a model built from many keys).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "arm_math/angles.hpp"
@@ -96,6 +98,24 @@ void checkStateTimeout(const ControllerConfig& controller, const PlantConfig& pl
   }
 }
 
+// An MIT drive's position spans +-position_rad of its output and wraps beyond: every joint angle the limits allow
+// must map inside it, through the joint's gear and zero offset.
+void checkMitPositionRange(const CanConfig& can, const JointLimits& limits) {
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double zero_rad = can.zero_offsets_turns[i] * kTwoPi;
+    const double a = zero_rad + can.directions[static_cast<size_t>(i)] * can.gear_ratios[i] * limits.min_rad[i];
+    const double b = zero_rad + can.directions[static_cast<size_t>(i)] * can.gear_ratios[i] * limits.max_rad[i];
+    const double reach = std::max(std::abs(a), std::abs(b));
+    if (reach > can.mit.position_rad[i]) {
+      throw ConfigError("config keys 'can.mit' and 'arm.joint_min_rad' / 'arm.joint_max_rad': joint " +
+                        std::to_string(i + 1) + " reaches " + text(reach) + " rad of its MIT drive (gear " +
+                        text(can.gear_ratios[i]) + ", zero offset " + text(can.zero_offsets_turns[i]) +
+                        " turns), beyond its +-" + text(can.mit.position_rad[i]) +
+                        " rad position range: the drive's replies would wrap");
+    }
+  }
+}
+
 }  // namespace
 
 void validate(const SystemConfig& config) {
@@ -105,6 +125,7 @@ void validate(const SystemConfig& config) {
   if (config.dynamics.model == DynamicsModelKind::Seed) checkSeed(config.dynamics.seed);
   checkActuationDelay(config.plant.deviations, config.loop);
   checkStateTimeout(config.controller, config.plant);
+  if (config.can.protocol == "mit") checkMitPositionRange(config.can, config.limits);
 }
 
 }  // namespace arm
