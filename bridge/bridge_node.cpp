@@ -396,7 +396,7 @@ void BridgeNode::onFrame(const can::CanFrame& frame, int64_t now_ns) {
   can::DriveFeedback feedback;
   const can::DecodeResult result = protocol_->decode(frame, feedback);
   if (result == can::DecodeResult::NotOurs) return;
-  if (bring_up_ == BringUp::Scan) heard_[feedback.node_id & 0x7F] = true;
+  if (bring_up_ == BringUp::Scan) heard_[feedback.node_id] = true;
   if (result == can::DecodeResult::Malformed) {
     if (axes_.find(feedback.node_id) == nullptr) return;
     ++can_counters_.malformed_frames;

@@ -135,7 +135,7 @@ class BridgeNode {
   enum class BringUp { None, Scan, Errors };
   BringUp bring_up_ = BringUp::None;  // a step that listens for a while
   int64_t bring_up_started_ns_ = 0;
-  std::array<bool, 128> heard_{};     // scan: the node ids that sent something
+  std::array<bool, 256> heard_{};     // scan: the node ids that sent something (an MIT reply's byte 0)
   bool command_unsent_ = false;  // a command answering the newest state, not yet sent
 
   arm::joint_state_t state_msg_;
