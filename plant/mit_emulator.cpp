@@ -98,7 +98,7 @@ void MitEmulator::sendAnswers(const JointState& measured) {
       reply.torque_Nm = std::clamp(tau, -limit, limit);
     }
     reply.temperature_raw = 25;
-    reply.error_code = 0;
+    reply.error_code = a.error_code;
     const uint32_t id = reply_on_master_ ? reply_id_master_ : a.mapping.node_id;
     if (can_.send(mit::encodeReply(id, reply, a.ranges, reply_dlc_))) {
       ++frames_sent_;

@@ -27,6 +27,7 @@ struct MitAxis {
   bool zero_due = false;            // set zero: taken at the next answer, from the position then
   bool command_since_step = false;  // lockstep: a frame came since the last step
   bool silent = false;              // test aid: the drive stops answering and listening
+  uint8_t error_code = 0;           // test aid: what its replies report in their error byte (DLC 8)
   int64_t commands_received = 0;
   int64_t mode_entries = 0;
 };
@@ -51,6 +52,7 @@ class MitEmulator final : public EmulatedDrives {
   int armedAxes() const override;
 
   void silence(int joint) override { axes_[static_cast<size_t>(joint)].silent = true; }
+  void reportError(int joint, uint8_t code) { axes_[static_cast<size_t>(joint)].error_code = code; }  // test aid
   bool silent(int joint) const override { return axis(joint).silent; }
   int nodeId(int joint) const override { return axis(joint).mapping.node_id; }
   int describeAxis(int joint, char* out, size_t room) const override;

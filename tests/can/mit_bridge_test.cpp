@@ -114,6 +114,18 @@ TEST_F(MitBridgeTest, WaitsForTheControllersAnswerThenPollsWithTheCommandTheDriv
   EXPECT_EQ(next.size(), 3u) << "an answer goes out as soon as it comes";
 }
 
+TEST_F(MitBridgeTest, AnErrorCodeInAReplyFaultsTheBridgeWithItsName) {
+  armAndWait();
+  command_ = ActuatorCommand::pureTorque(JointVector::Zero());
+  run(5);
+  drives_.reportError(2, 1);  // over-temperature, in every reply of newer CubeMars firmware
+  run(2);
+  ASSERT_EQ(bridge_.state(), BridgeState::Fault);
+  EXPECT_NE(bridge_.message().find("node 3 (joint 3) reports axis error OVER_TEMPERATURE"), std::string::npos)
+      << bridge_.message();
+  EXPECT_FALSE(drives_.axis(0).motor_mode) << "every motor leaves motor mode";
+}
+
 TEST_F(MitBridgeTest, ASilentMotorFaultsTheBridgeAndNamesIt) {
   armAndWait();
   command_ = ActuatorCommand::pureTorque(JointVector::Zero());

@@ -5,6 +5,7 @@
 #include <arm/bridge_status_t.hpp>
 #include <arm/joint_command_t.hpp>
 #include <arm/plant_status_t.hpp>
+#include <arm/joint_target_t.hpp>
 #include <arm/pose_target_t.hpp>
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -16,6 +17,7 @@
 
 #include "allocation_counter.hpp"
 #include "arm_can/odrive_cansimple.hpp"
+#include "arm_math/dynamics_config.hpp"
 #include "arm_math/seed_model.hpp"
 #include "arm_runtime/arm_listener.hpp"
 #include "arm_runtime/clock.hpp"
@@ -25,6 +27,7 @@
 #include "arm_can/make_motor_protocol.hpp"
 #include "bridge_node.hpp"
 #include "controller_node.hpp"
+#include "mit_emulator.hpp"
 #include "odrive_emulator.hpp"
 #include "plant_node.hpp"
 #include "ring_can_bus.hpp"
@@ -78,6 +81,14 @@ void sendPoseTarget(LcmBus& bus, const Channels& channels, double x, double y, d
   target.alpha = alpha;
   target.elbow = arm::pose_target_t::ELBOW_DEFAULT;
   Publisher<arm::pose_target_t>(bus, channels.pose_target).publish(target);
+}
+
+void sendJointTarget(LcmBus& bus, const Channels& channels, const JointVector& q) {
+  arm::joint_target_t target{};
+  target.utime = 1;
+  target.num_joints = kNumJoints;
+  target.position = {q[0], q[1], q[2]};
+  Publisher<arm::joint_target_t>(bus, channels.joint_target).publish(target);
 }
 
 SystemConfig configOn(int port, const std::string& file = "") {
@@ -292,6 +303,76 @@ TEST(ZeroAllocation, TheCounterKeepsTheLargestAllocationOfEachScope) {
   EXPECT_EQ(outer.largest(), 5000u);
   const CountAllocations later;
   EXPECT_EQ(later.largest(), 0u);
+}
+
+// The same over MIT-mode drives, with the controller handing its PD to them (drive-side impedance): the rounds of
+// polls and answers, the impedance commands through the gate and the codec, the emulator's law.
+TEST(ZeroAllocation, BridgeOverMitDrivesWithDriveImpedanceAllocatesNothingOnceWarm) {
+  SystemConfig config = loadConfigFile(ARM_PHYSICAL_CONFIG,
+                          {"can.protocol = \"mit\"", "controller.computed_torque.drive_impedance = true",
+                           "can.mit.models = [\"custom\", \"custom\", \"custom\"]",
+                           "can.mit.custom.kp_max = [1000.0, 500.0, 500.0]", "can.mit.custom.kd_max = [50.0, 10.0, 5.0]",
+                           "plant.actuation_delay_us = 0.0"});
+  config.lcm.url = test::privateLcmUrl(7898);
+  const Channels channels = Channels::withPrefix("");
+  LcmBus bus(config.lcm.url);
+  can::testing::RingCanPair can;
+  ManualClock clock;
+  BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol(config.can), nullptr, clock);
+  MitEmulator drives(config.plant.can, config.can, can.b, config.plant.torque_limit_Nm);
+  const std::unique_ptr<DynamicsModel> model = makeDynamicsModel(config.dynamics);
+  JointState plant;
+  plant.position_rad = JointVector(-1.5707963267948966, 0.0, 0.0);  // hanging at rest
+  ControllerNode controller(config, bus, clock);
+  CommandWatch commands(bus, channels);
+
+  int64_t now = clock.monotonicNs();
+  int64_t ticks = 0;
+  auto tick = [&]() -> bool {
+    clock.advance(1'000'000);
+    now = clock.monotonicNs();
+    can::CanFrame frame;
+    while (can.b.receive(frame)) drives.onFrame(frame, now);
+    drives.sendAnswers(plant);
+    const ActuatorCommand actuation = drives.actuation(now);
+    model->step(plant, actuation.effortAt(plant.position_rad, plant.velocity_rad_s)
+                           .cwiseMax(-config.plant.torque_limit_Nm).cwiseMin(config.plant.torque_limit_Nm));
+    const int64_t expected = commands.seen + 1;
+    bridge.receiveFrames(now);
+    const bool answered = pumpUntil({&bus}, [&] {
+      bridge.handleLcm(now);
+      controller.handleLcm(now);
+    }, [&] { return commands.seen >= expected; });
+    bridge.handleLcm(now);
+    bridge.onTick(now);
+    if (++ticks % kStatusEveryTicks == 0) {
+      bridge.publishStatus(now);
+      controller.publishStatus(now);
+    }
+    return answered;
+  };
+
+  bridge.arm(now);
+  for (int i = 0; i < kWarmupTicks; ++i) {
+    ASSERT_TRUE(tick()) << "no command answered tick " << i << " of the warm-up; bridge: " << bridge.message();
+    if (i == 100) sendJointTarget(bus, channels, JointVector(0.8, -1.0, 0.5));
+  }
+  ASSERT_EQ(bridge.state(), BridgeState::Armed) << bridge.message();
+  int64_t allocations = 0;
+  {
+    CountAllocations counter;
+    for (int i = 0; i < kCountedTicks; ++i) {
+      if (!tick()) break;
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of the bridge over MIT drives";
+  EXPECT_EQ(bridge.state(), BridgeState::Armed) << bridge.message();
+  ArmListener listener(bus, channels);
+  bridge.publishStatus(now);
+  ASSERT_TRUE(pumpUntil({&bus}, [&] { listener.spinOnce(0); }, [&] { return listener.hasBridgeStatus(); }));
+  EXPECT_EQ(listener.bridgeStatus().commands_unexpressible, 0);
+  EXPECT_GT(listener.bridgeStatus().commands_received, kWarmupTicks);
 }
 
 }  // namespace
