@@ -83,6 +83,16 @@ void sendPoseTarget(LcmBus& bus, const Channels& channels, double x, double y, d
   Publisher<arm::pose_target_t>(bus, channels.pose_target).publish(target);
 }
 
+// Heap allocations over kCountedTicks calls of `tick`, stopping at the first that goes unanswered.
+template <class Tick>
+int64_t allocationsOver(Tick&& tick) {
+  CountAllocations counter;
+  for (int i = 0; i < kCountedTicks; ++i) {
+    if (!tick()) break;
+  }
+  return counter.count();
+}
+
 void sendJointTarget(LcmBus& bus, const Channels& channels, const JointVector& q) {
   arm::joint_target_t target{};
   target.utime = 1;
@@ -152,14 +162,7 @@ void expectNoAllocationInTheLoops(PlantAndController& loop) {
     // A pose target before the counted ticks: they cover the move (IK every tick), its end and the holding.
     if (i == 100) sendPoseTarget(loop.bus(), loop.channels(), 0.3, 0.1, 0.5236);
   }
-  int64_t allocations = 0;
-  {
-    CountAllocations counter;
-    for (int i = 0; i < kCountedTicks; ++i) {
-      if (!loop.tick()) break;
-    }
-    allocations = counter.count();
-  }
+  const int64_t allocations = allocationsOver([&] { return loop.tick(); });
   EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of the plant and controller loops";
 
   // The ticks did what a loop does: the controller moved the arm to the target and holds it.
@@ -235,14 +238,7 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
     if (i == 100) sendPoseTarget(bus, channels, 0.3, 0.1, 0.5236);
   }
   ASSERT_EQ(bridge.state(), BridgeState::Armed) << bridge.message();
-  int64_t allocations = 0;
-  {
-    CountAllocations counter;
-    for (int i = 0; i < kCountedTicks; ++i) {
-      if (!tick()) break;
-    }
-    allocations = counter.count();
-  }
+  const int64_t allocations = allocationsOver(tick);
   EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of the bridge and emulator loops";
   EXPECT_EQ(bridge.state(), BridgeState::Armed) << bridge.message();
 
@@ -252,14 +248,7 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
   for (int i = 0; i < 200; ++i) ASSERT_TRUE(tick()) << "no command answered tick " << i << " after the e-stop";
   ASSERT_EQ(bridge.state(), BridgeState::Fault) << bridge.message();
   ASSERT_NE(bridge.axis(1).errors, 0u);
-  int64_t fault_allocations = 0;
-  {
-    CountAllocations counter;
-    for (int i = 0; i < kCountedTicks; ++i) {
-      if (!tick()) break;
-    }
-    fault_allocations = counter.count();
-  }
+  const int64_t fault_allocations = allocationsOver(tick);
   EXPECT_EQ(fault_allocations, 0) << "heap allocations in " << kCountedTicks << " ticks with an axis in error";
   ArmListener listener(bus, channels);
   bridge.publishStatus(now);
@@ -358,14 +347,7 @@ TEST(ZeroAllocation, BridgeOverMitDrivesWithDriveImpedanceAllocatesNothingOnceWa
     if (i == 100) sendJointTarget(bus, channels, JointVector(0.8, -1.0, 0.5));
   }
   ASSERT_EQ(bridge.state(), BridgeState::Armed) << bridge.message();
-  int64_t allocations = 0;
-  {
-    CountAllocations counter;
-    for (int i = 0; i < kCountedTicks; ++i) {
-      if (!tick()) break;
-    }
-    allocations = counter.count();
-  }
+  const int64_t allocations = allocationsOver(tick);
   EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of the bridge over MIT drives";
   EXPECT_EQ(bridge.state(), BridgeState::Armed) << bridge.message();
   ArmListener listener(bus, channels);
