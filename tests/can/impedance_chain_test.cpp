@@ -17,7 +17,7 @@
 namespace arm::test {
 namespace {
 
-constexpr int64_t kMs = 1'000'000;
+constexpr int64_t kTick_ns = 1'000'000;
 
 class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
  protected:
@@ -55,7 +55,7 @@ class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
   }
 
   void tick() {
-    clock_.advance(kMs);
+    clock_.advance(kTick_ns);
     const int64_t now = clock_.monotonicNs();
     plant_.receiveFrames(now);
     plant_.onTick(1, now);

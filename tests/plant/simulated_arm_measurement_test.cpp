@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "arm_math/angles.hpp"
 #include "simulated_arm_test_support.hpp"
 
 namespace arm {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586;
 
 // ---------------------------------------------------------------------------------------------
 // Encoder resolution
