@@ -21,7 +21,7 @@
 namespace arm {
 namespace {
 
-const JointVector kTarget(degToRad(45.0), degToRad(-60.0), degToRad(30.0));
+const JointVector kJointTarget(degToRad(45.0), degToRad(-60.0), degToRad(30.0));
 constexpr double kHeldTolerance_rad = 0.2 * 3.141592653589793 / 180.0;  // 0.2 degrees
 constexpr double kAtRest_rad_s = 0.01;
 constexpr int kMaxDelayTicks = 40;
@@ -43,7 +43,7 @@ DelayRun runWithDelay(int delay_ticks, bool drive_impedance) {
   sim::BatchRun batch(config, controller, "");
   sim::ScenarioMove move;
   move.kind = sim::ScenarioMove::Kind::Joints;
-  move.q_rad = kTarget;
+  move.q_rad = kJointTarget;
   move.timeout_s = 20.0;
   DelayRun run;
   JointVector q = JointVector::Zero();
@@ -57,7 +57,7 @@ DelayRun runWithDelay(int delay_ticks, bool drive_impedance) {
   run.reached = batch.run(move).reached;
   holding = true;
   for (int i = 0; i < 1000; ++i) batch.tick();
-  run.error_rad = (q - kTarget).cwiseAbs().maxCoeff();
+  run.error_rad = (q - kJointTarget).cwiseAbs().maxCoeff();
   return run;
 }
 
