@@ -153,7 +153,7 @@ struct Harness {
         frame.rtr = (node_cmd & 0x20) != 0;
         s.fill(frame);
         if (kMit) {  // MIT: a reply on the master id from that node, or a frame on the motor's own id
-          frame.id = (node_cmd & 0x10) != 0 ? uint32_t{node_cmd >> 6} : 0u;
+          frame.id = (node_cmd & 0x10) != 0 ? static_cast<uint32_t>(node_cmd >> 6) : 0u;
           if (frame.id == 0) frame.data[0] = static_cast<uint8_t>(node_cmd >> 6);
         }
         drives.send(frame);
