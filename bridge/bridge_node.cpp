@@ -188,7 +188,10 @@ const char* BridgeNode::unexpressible(const ActuatorCommand& command) const {
 
 void BridgeNode::sendCommands(int64_t now_ns, bool zero) {
   static const ActuatorCommand kZero;
-  const ActuatorCommand& command = zero ? kZero : command_;
+  sendCommand(now_ns, zero ? kZero : command_, zero ? -1 : command_seq_);
+}
+
+void BridgeNode::sendCommand(int64_t now_ns, const ActuatorCommand& command, int64_t seq) {
   can::CanFrame frames[can::kMaxFramesPerStep];
   for (int i = 0; i < kNumJoints; ++i) {
     AxisStatus& axis = axes_.axis(i);
@@ -198,15 +201,20 @@ void BridgeNode::sendCommands(int64_t now_ns, bool zero) {
     for (int k = 0; k < n; ++k) all_sent = send(frames[k], now_ns) && all_sent;
     if (!all_sent) protocol_->frameLost(axis.mapping.node_id);
   }
-  applied_command_seq_ = zero ? -1 : command_seq_;
+  applied_command_seq_ = seq;
 }
 
 void BridgeNode::sendRound(int64_t now_ns) {
   // A poll resends the command the drives had, checked again at the newest state; once it is older than the
   // command timeout, zero (every answer late: the controller is as good as silent).
+  // The guard works on a copy: command_ stays what the controller sent, so gains scaled for one state do not
+  // shrink again at the next poll.
   const bool stale = now_ns - command_applied_ns_ > msToNs(config_.bridge.command_timeout_ms);
-  if (!stale && command_.hasImpedance()) command_ = gate_.guard(command_, axes_.positions_rad(), axes_.velocities_rad_s());
-  sendCommands(now_ns, /*zero=*/stale);
+  if (stale || !command_.hasImpedance()) {
+    sendCommands(now_ns, /*zero=*/stale);
+  } else {
+    sendCommand(now_ns, gate_.guard(command_, axes_.positions_rad(), axes_.velocities_rad_s()), command_seq_);
+  }
   last_round_ns_ = now_ns;
   command_unsent_ = false;
 }

@@ -90,7 +90,8 @@ class BridgeNode {
   void finishBringUp(int64_t now_ns);
   bool send(const can::CanFrame& frame, int64_t now_ns);  // false when the interface refused it
   void sendArmFrames(int64_t now_ns, bool only_open_loop);
-  void sendCommands(int64_t now_ns, bool zero);
+  void sendCommands(int64_t now_ns, bool zero);  // command_, or zero torque
+  void sendCommand(int64_t now_ns, const ActuatorCommand& command, int64_t seq);  // `seq`: what the state reports
   void sendRound(int64_t now_ns);  // drives that only answer: the newest command to every axis, once a period
   // Why the protocol cannot carry this command to some axis, or nullptr.
   const char* unexpressible(const ActuatorCommand& command) const;
