@@ -36,6 +36,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Boost.Beast, header-only: arm-view's server
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 
 add_library(arm_warnings INTERFACE)
@@ -51,6 +52,7 @@ add_subdirectory(plant)
 add_subdirectory(controller)
 add_subdirectory(bridge)
 add_subdirectory(sim)
+add_subdirectory(view)
 add_subdirectory(tools)
 
 if(BUILD_TESTING)

@@ -260,6 +260,13 @@ void ControllerNode::publishStatus(int64_t now_ns) {
   s.pose_error[2] = has_target ? wrapToPi(target.alpha - tool.alpha) : 0.0;
   s.position_error_m = std::hypot(s.pose_error[0], s.pose_error[1]);
   s.trajectory_progress = controller_.trajectoryProgress();
+  s.path_space = !has_target                                     ? arm::controller_status_t::PATH_NONE
+                 : controller_.pathSpace() == PathSpace::Pose ? arm::controller_status_t::PATH_POSE
+                                                              : arm::controller_status_t::PATH_JOINT;
+  for (int i = 0; i < 3; ++i) {
+    s.path_start[i] = has_target ? controller_.trajectory().start()[i] : 0.0;
+    s.path_goal[i] = has_target ? controller_.trajectory().goal()[i] : 0.0;
+  }
   s.states_received = states_received_;
   s.commands_sent = commands_sent_;
   s.targets_accepted = targets_accepted_;

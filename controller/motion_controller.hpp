@@ -16,6 +16,8 @@ enum class ControllerMode { Idle, Moving, Holding, Rejected, Fault };
 const char* toString(ControllerMode mode);
 
 enum class TargetKind { None, Pose, Joint };
+// The space the active trajectory's straight line lies in: a pose target changing elbow moves in joints.
+enum class PathSpace { Pose, Joint };
 
 struct TargetDecision {
   bool accepted = false;
@@ -58,10 +60,11 @@ class MotionController {
   const ActuatorCommand& command() const { return command_; }
   Pose2d toolPose() const { return forwardKinematics(config_.geometry, q_); }
   double trajectoryProgress() const { return progress_; }
+  PathSpace pathSpace() const { return path_space_; }
+  const LineTrajectory& trajectory() const { return trajectory_; }
   const ArmGeometry& geometry() const { return config_.geometry; }
 
  private:
-  enum class PathSpace { Pose, Joint };
   // IK of a pose on one branch, the angles unwrapped next to `near`. False if out of reach.
   bool solveNear(const Pose2d& pose, Elbow elbow, const JointVector& near, JointVector& q) const;
   // Checks the straight (x, y, alpha) line from the current pose; fills the final joint angles.

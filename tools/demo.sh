@@ -4,10 +4,14 @@
 # targets with armctl (pose targets through IK, a joint target, an elbow change and one unreachable
 # pose), prints progress and a summary, and stops everything it started, also on Ctrl-C. lcm-logger
 # records the whole run; at the end armctl draws it (run.png) and exports it (run.csv), and arm-sim runs
-# the same targets again in batch, far faster than real time (config/demo-scenario.toml).
+# the same targets again in batch, far faster than real time (config/demo-scenario.toml). arm-view draws the
+# arm live in a browser at the URL it prints; in a terminal, the arm stays yours after the steps: click in
+# the page to move it, Ctrl-C to end.
 #
 #   tools/demo.sh [--lcm-url URL] [--config FILE] [--set KEY=VALUE]... [--bin BUILD_DIR] [--run-dir DIR]
+#                 [--view-listen ADDR:PORT]
 # --set overrides a config key in every process (as their own --set does);
+# --view-listen serves the live view there instead of 127.0.0.1:8080 (port 0: any free port);
 # --bin runs the binaries of an existing build (tests do) instead of installing and building first;
 # --run-dir puts the run's logs, recording, CSV and plot there instead of BUILD_DIR/demo-DATE.
 set -euo pipefail
@@ -20,6 +24,7 @@ lcm_args=()
 set_args=()
 bin=""
 run_dir=""
+view_listen=127.0.0.1:8080
 while [ $# -gt 0 ]; do
   case "$1" in
     --lcm-url) lcm_args=(--lcm-url "$2"); shift 2 ;;
@@ -27,7 +32,8 @@ while [ $# -gt 0 ]; do
     --set) set_args+=(--set "$2"); shift 2 ;;
     --bin) bin=$(cd "$2" && pwd); shift 2 ;;
     --run-dir) run_dir=$2; shift 2 ;;
-    -h|--help) sed -n '2,11s/^# \{0,1\}//p' "$0"; exit 0 ;;
+    --view-listen) view_listen=$2; shift 2 ;;
+    -h|--help) sed -n '2,15s/^# \{0,1\}//p' "$0"; exit 0 ;;
     *) echo "demo.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -35,8 +41,8 @@ done
 start=$SECONDS
 if [ -z "$bin" ]; then
   arm_install_deps
-  echo "== building arm-plant, arm-controller, armctl and arm-sim into build/"
-  arm_build "$root" arm-plant arm-controller armctl arm-sim
+  echo "== building arm-plant, arm-controller, arm-view, armctl and arm-sim into build/"
+  arm_build "$root" arm-plant arm-controller arm-view armctl arm-sim
   bin="$root/build"
 fi
 [ -n "$run_dir" ] || run_dir="$bin/demo-$(date +%Y%m%d-%H%M%S)"
@@ -47,7 +53,7 @@ cleanup() {
   trap - EXIT INT TERM
   for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
   for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
-  echo "== stopped arm-plant, arm-controller and lcm-logger; their logs are in ${run_dir#"$root"/}/"
+  echo "== stopped arm-plant, arm-controller, arm-view and lcm-logger; their logs are in ${run_dir#"$root"/}/"
   echo "== the demo took $((SECONDS - start)) s"
 }
 trap cleanup EXIT
@@ -65,10 +71,26 @@ echo "== starting arm-plant (1 kHz, real time) and arm-controller"
 pids+=($!)
 "$bin/controller/arm-controller" "${common[@]}" >"$run_dir/controller.log" 2>&1 &
 pids+=($!)
+"$bin/view/arm-view" "${common[@]}" --control --listen "$view_listen" >"$run_dir/view.log" 2>&1 &
+view_pid=$!
+pids+=("$view_pid")
 sleep 0.5
 for pid in "${pids[@]}"; do
-  kill -0 "$pid" 2>/dev/null || { echo "a process did not start:"; cat "$run_dir"/*.log; exit 1; }
+  [ "$pid" = "$view_pid" ] || kill -0 "$pid" 2>/dev/null || { echo "a process did not start:"; cat "$run_dir"/*.log; exit 1; }
 done
+# The view is for watching: if it cannot start (its port is taken), the demo goes on without it.
+view_url=""
+for _ in $(seq 50); do
+  view_url=$(grep -o 'serving http://[^ ]*' "$run_dir/view.log" | head -1 | cut -d' ' -f2 || true)
+  [ -n "$view_url" ] || ! kill -0 "$view_pid" 2>/dev/null || { sleep 0.1; continue; }
+  break
+done
+if [ -n "$view_url" ]; then
+  echo "== watch the arm live, and click to move it: open $view_url in a browser"
+else
+  echo "== arm-view did not start, so there is no live view (try --view-listen 127.0.0.1:8081):"
+  tail -n 3 "$run_dir/view.log"
+fi
 
 armctl=("$bin/tools/armctl" "${common[@]}")
 summary=()
@@ -122,3 +144,10 @@ echo "== the same targets in batch: arm-sim, the plant and the controller in one
   "$root/config/demo-scenario.toml"
 unexpected=$(printf '%s\n' "${summary[@]}" | grep -c UNEXPECTED || true)
 [ "$unexpected" -eq 0 ] || { echo "== $unexpected step(s) did not end as expected"; exit 1; }
+# In a terminal the arm stays under control for the operator's clicks; under CI or nohup the demo ends here.
+if [ -n "$view_url" ] && [ -t 0 ] && [ -t 1 ] && [ -z "${CI:-}" ]; then
+  echo
+  echo "== the arm is still running: click in $view_url to move it; Ctrl-C ends the demo"
+  trap 'echo; exit 0' INT TERM
+  wait "${pids[@]}" 2>/dev/null || true
+fi

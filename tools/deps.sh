@@ -9,6 +9,7 @@ ARM_PACKAGES=(
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev                                    # Google Benchmark: bench/ micro-benchmarks
+  libboost-dev                                        # Boost.Beast (header-only): arm-view's HTTP and WebSocket server
   default-jdk-headless                                # javac/jar for the LCM types jar (lcm-spy)
   libjchart2d-java                                    # lcm-spy's charts (tools/lcm-spy.sh)
   xvfb                                                # X server in memory: the lcm-spy tests run it headless

@@ -51,7 +51,7 @@ done
 plan=$(python3 - "$deployment" "$host" <<'PY'
 import os, sys, tomllib
 path, host = sys.argv[1], sys.argv[2]
-PROCESSES = ("plant", "controller", "bridge")
+PROCESSES = ("plant", "controller", "bridge", "view")
 def fail(msg):
     print(f"launch.sh: {path}: {msg}", file=sys.stderr); sys.exit(2)
 try:

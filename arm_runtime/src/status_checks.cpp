@@ -76,7 +76,9 @@ bool decodeChecked(arm::controller_status_t& message, const uint8_t* data, size_
   walk.skip(kI64).string().string();                                         // utime, mode, message
   walk.skip(kI8 + kI64 + 3 * kF64 + kI8 + kI64).string();                    // target ..., last_rejection
   walk.count(kN).skip(5 * kN * kF64);                                        // target_q, q_ref, q, q_error, torque
-  walk.skip(3 * kF64 + 3 * kF64 + 2 * kF64 + 7 * kI64);                      // tool_pose ... dropped_non_finite
+  walk.skip(3 * kF64 + 3 * kF64 + 2 * kF64);                                 // tool_pose ... trajectory_progress
+  walk.skip(kI8 + 6 * kF64);                                                 // path_space, path_start, path_goal
+  walk.skip(7 * kI64);                                                       // states_received ... dropped_non_finite
   walk.skip(4 * kI64);                                                       // states_lost ... dropped_not_increasing
   walk.skip(3 * kF64 + kI64);                                                // handler_latency_*, handler_count
   return decodeWalked(message, walk, data, size);

@@ -8,7 +8,7 @@ target_compile_definitions(launch_tests PRIVATE
   ARM_LAUNCH_SH="${PROJECT_SOURCE_DIR}/tools/launch.sh"
   ARM_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
   ARM_BUILD_DIR="${CMAKE_BINARY_DIR}")
-add_dependencies(launch_tests arm-plant arm-controller arm-bridge armctl)
+add_dependencies(launch_tests arm-plant arm-controller arm-bridge arm-view armctl)
 
 add_test(NAME ops.doctor_netns COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/doctor_netns_test.sh $<TARGET_FILE:armctl>)
 set_tests_properties(ops.doctor_netns PROPERTIES LABELS ops TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -16,7 +16,8 @@ port=$((${3:-7887} + ${ARM_TEST_PORT_OFFSET:-0}))
 # timeouts (50 ms, meant for the control loop) would take for a dead peer. This test is about the output.
 bash "$root/tools/demo.sh" --bin "$build" --config "$config" --run-dir "$work/run" \
   --set controller.state_timeout_ms=1000 --set plant.command_timeout_ms=1000 \
-  --lcm-url "udpm://239.255.76.67:$port?ttl=0" >"$log" 2>&1 </dev/null || fail "the demo exited with $?"
+  --lcm-url "udpm://239.255.76.67:$port?ttl=0" --view-listen 127.0.0.1:0 >"$log" 2>&1 </dev/null ||
+  fail "the demo exited with $?"
 
 # Every step's header, its progress and how it ended, in the order the demo runs them.
 for header in "pose (0.30, 0.10) m, 30 deg, through IK" "pose (0.15, 0.25) m, 90 deg, through IK" \
@@ -35,6 +36,10 @@ first=$(grep -n '^reached: ' "$log" | head -1 | cut -d: -f1)
 second=$(grep -nxF '== pose (0.15, 0.25) m, 90 deg, through IK' "$log" | cut -d: -f1)
 [ "$first" -lt "$second" ] || fail "the first step's outcome is not before the second step"
 grep -q '^== the demo took [0-9]* s$' "$log" || fail "no closing line"
+grep -qE '^== watch the arm live, and click to move it: open http://127\.0\.0\.1:[0-9]+/ in a browser$' "$log" ||
+  fail "no URL of the live view"
+grep -q 'arm-view: target ' "$work/run/view.log" && fail "the view sent a target nobody clicked"
+grep -q 'arm-view: stopped' "$work/run/view.log" || fail "arm-view was not stopped cleanly"
 [ -s "$work/run/run.png" ] && [ -s "$work/run/run.csv" ] || fail "no plot or CSV of the run"
 grep -qE '^arm-sim: 6/6 moves as expected; .* [0-9]+x real time' "$log" || fail "no batch run of the same targets"
 [ -s "$work/run/sim.lcm" ] || fail "no LCM log of the batch run"

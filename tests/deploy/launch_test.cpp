@@ -25,6 +25,12 @@ std::vector<std::string> launchArgv(const std::vector<std::string>& extra) {
   return argv;
 }
 
+// The dev deployment run for real, its view on a free port rather than 8080: other tests and checkouts run beside.
+std::vector<std::string> devLaunchArgv(std::vector<std::string> extra) {
+  for (const char* arg : {"--arg", "view=--listen", "--arg", "view=127.0.0.1:0"}) extra.emplace_back(arg);
+  return launchArgv(extra);
+}
+
 // The pid that launch.sh reports for a process ("started arm-plant (pid 123)"), or -1.
 pid_t startedPid(const std::string& log, const std::string& program) {
   std::smatch m;
@@ -45,7 +51,7 @@ class Launch : public ::testing::Test {
 
 TEST_F(Launch, DevDeploymentMovesTheArmAndStopsCleanlyOnCtrlC) {
   ArmSystem probe("launch-dev", 7880);  // only listens: the processes are launch.sh's
-  ChildProcess launch(launchArgv({"--lcm-url", probe.url(), "--arg", "plant=--lockstep"}), probe.dir() + "/launch.log");
+  ChildProcess launch(devLaunchArgv({"--lcm-url", probe.url(), "--arg", "plant=--lockstep"}), probe.dir() + "/launch.log");
 
   const RunResult move = runCommand({ARM_ARMCTL_BIN, "move", "0.3", "0.1", "30", "--lcm-url", probe.url(), "--timeout", "60"},
                                     std::chrono::seconds(90), probe.dir() + "/move.log");
@@ -64,9 +70,11 @@ TEST_F(Launch, DevDeploymentMovesTheArmAndStopsCleanlyOnCtrlC) {
   EXPECT_EQ(*status, 0) << log;
   EXPECT_TRUE(contains(log, "launch     | arm-plant exited with status 0")) << log;
   EXPECT_TRUE(contains(log, "launch     | arm-controller exited with status 0")) << log;
+  EXPECT_TRUE(contains(log, "launch     | arm-view exited with status 0")) << log;
+  EXPECT_TRUE(contains(log, "arm-view: serving http://127.0.0.1:")) << log;
   EXPECT_TRUE(contains(log, "launch     | all stopped cleanly")) << log;
   // Every line carries the name of the process that printed it, and both processes printed.
-  const std::regex prefixed(R"(^(launch|plant|controller) +\| .*)");
+  const std::regex prefixed(R"(^(launch|plant|controller|view) +\| .*)");
   std::istringstream lines(log);
   int plant_lines = 0, controller_lines = 0;
   for (std::string line; std::getline(lines, line);) {
@@ -77,7 +85,7 @@ TEST_F(Launch, DevDeploymentMovesTheArmAndStopsCleanlyOnCtrlC) {
   EXPECT_GT(plant_lines, 0);
   EXPECT_GT(controller_lines, 0);
   EXPECT_TRUE(contains(log, "controller | ") && contains(log, "arm-controller: stopping")) << log;
-  for (const char* program : {"arm-plant", "arm-controller"}) {
+  for (const char* program : {"arm-plant", "arm-controller", "arm-view"}) {
     const pid_t pid = startedPid(log, program);
     ASSERT_GT(pid, 0) << program << "\n" << log;
     EXPECT_TRUE(gone(pid)) << program << " pid " << pid << " still exists";
@@ -86,7 +94,7 @@ TEST_F(Launch, DevDeploymentMovesTheArmAndStopsCleanlyOnCtrlC) {
 
 TEST_F(Launch, AProcessThatDiesStopsTheOthersAndLaunchFails) {
   ArmSystem probe("launch-dies", 7881);
-  ChildProcess launch(launchArgv({"--lcm-url", probe.url(), "--arg", "plant=--lockstep"}), probe.dir() + "/launch.log");
+  ChildProcess launch(devLaunchArgv({"--lcm-url", probe.url(), "--arg", "plant=--lockstep"}), probe.dir() + "/launch.log");
   ASSERT_TRUE(probe.waitFor([&] { return probe.listener().hasState() && probe.listener().hasStatus(); })) << launch.log();
   const pid_t controller = startedPid(launch.log(), "arm-controller");
   ASSERT_GT(controller, 0) << launch.log();
@@ -104,7 +112,7 @@ TEST_F(Launch, AProcessThatDiesStopsTheOthersAndLaunchFails) {
 
 TEST_F(Launch, AProcessThatCannotStartIsReported) {
   ArmSystem probe("launch-bad-config", 7882);
-  ChildProcess launch(launchArgv({"--lcm-url", probe.url(), "--arg", "controller=--set", "--arg",
+  ChildProcess launch(devLaunchArgv({"--lcm-url", probe.url(), "--arg", "controller=--set", "--arg",
                                   "controller=loop.rate_hz=0"}),
                       probe.dir() + "/launch.log");
   const auto status = launch.wait(std::chrono::seconds(30));
@@ -149,7 +157,9 @@ TEST(LaunchPlan, EachHostOfTheTwoMachineExampleRunsItsOwnProcesses) {
 TEST(LaunchPlan, WithoutAFileEveryHostRunsTheWholeSimulatedSystem) {
   const RunResult dev = dryRun({"--host", "any-name"}, "dev");
   ASSERT_EQ(dev.exit_status, 0) << dev.output;
-  EXPECT_TRUE(contains(dev.output, "deploy/dev.toml: plant controller")) << dev.output;
+  EXPECT_TRUE(contains(dev.output, "deploy/dev.toml: plant controller view")) << dev.output;
+  EXPECT_TRUE(contains(dev.output, "/arm-view --config ")) << dev.output;
+  EXPECT_TRUE(contains(dev.output, " --control")) << dev.output;
   EXPECT_TRUE(contains(dev.output, "/arm-plant --config ")) << dev.output;
   EXPECT_TRUE(contains(dev.output, "/arm-controller --config ")) << dev.output;
   EXPECT_FALSE(contains(dev.output, "--lcm-url")) << dev.output;  // LCM's default: this host only

@@ -1,0 +1,196 @@
+// arm-view in a real browser: Debian's chromium, driven by playwright-core, against the real arm-plant
+// (lockstep), arm-controller and arm-view --control on a private LCM URL. lcm_tap prints what is on LCM, so the
+// test sees the target a click sends, the state the page should draw, and the controller's answer.
+//
+// ctest sets ARM_BUILD_DIR, ARM_CONFIG, ARM_LCM_PORT and ARM_ARTIFACT_DIR (tests/browser/CMakeLists.txt).
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { spawn } from "node:child_process";
+import { createWriteStream, mkdirSync } from "node:fs";
+import { createInterface } from "node:readline";
+import { chromium } from "playwright-core";
+
+const build = process.env.ARM_BUILD_DIR;
+const config = process.env.ARM_CONFIG;
+const port = Number(process.env.ARM_LCM_PORT) + Number(process.env.ARM_TEST_PORT_OFFSET ?? 0);
+const artifacts = process.env.ARM_ARTIFACT_DIR;
+const chromiumPath = process.env.ARM_CHROMIUM ?? "/usr/bin/chromium";
+const lcmUrl = `udpm://239.255.76.67:${port}?ttl=0`;
+const TIMEOUT_MS = 60_000;  // bounds a failing step only; nothing asserts on how fast the machine is
+// Looked at every 100 ms, not at each animation frame: headless chromium may run those rarely or not at all.
+const WAIT = { timeout: TIMEOUT_MS, polling: 100 };
+
+// A process whose output goes to ARTIFACTS/NAME.log; `lines` gets each line it prints (the logs are on stderr).
+function start(name, argv, lines) {
+  const child = spawn(argv[0], argv.slice(1), { stdio: ["ignore", "pipe", "pipe"] });
+  const log = createWriteStream(`${artifacts}/${name}.log`);
+  for (const stream of [child.stdout, child.stderr]) {
+    createInterface({ input: stream }).on("line", (line) => {
+      log.write(line + "\n");
+      if (lines) lines(line);
+    });
+  }
+  return child;
+}
+
+// Everything lcm_tap heard, and a way to wait for a message.
+class Tap {
+  constructor() {
+    this.messages = [];
+    this.waiters = [];
+  }
+  add(line) {
+    let message;
+    try {
+      message = JSON.parse(line);
+    } catch {
+      return;
+    }
+    this.messages.push(message);
+    this.waiters = this.waiters.filter((w) => !(w.match(message) && (w.resolve(message), true)));
+  }
+  // The first message from now on (or already heard, with `seen`) that matches.
+  next(match, what, { seen = false } = {}) {
+    if (seen) {
+      const found = this.messages.find(match);
+      if (found) return Promise.resolve(found);
+    }
+    return new Promise((resolve, reject) => {
+      const timer = setTimeout(() => reject(new Error(`no ${what} on LCM within ${TIMEOUT_MS} ms`)), TIMEOUT_MS);
+      this.waiters.push({ match, resolve: (m) => (clearTimeout(timer), resolve(m)) });
+    });
+  }
+  last(channel) {
+    for (let i = this.messages.length - 1; i >= 0; i--) if (this.messages[i].channel === channel) return this.messages[i];
+    return null;
+  }
+}
+
+async function pageAngles(page) {
+  return page.evaluate(() => [1, 2, 3].map((n) => Number(document.getElementById("q" + n).dataset.value)));
+}
+
+// Clicks the workspace at (x, y) metres, as the operator would.
+async function clickAt(page, x, y) {
+  const point = await page.evaluate(([px, py]) => window.armView.worldToClient(px, py), [x, y]);
+  await page.mouse.click(point.x, point.y);
+}
+
+// One CSS pixel of the workspace in metres: how far a click can be from the point it aims at.
+async function metresPerPixel(page) {
+  return page.evaluate(() => {
+    const canvas = document.getElementById("workspace");
+    return canvas.width / canvas.getBoundingClientRect().width / window.armView.mapping.scale;
+  });
+}
+
+test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
+  assert.ok(build && config && artifacts && port, "run through ctest: ARM_BUILD_DIR, ARM_CONFIG, ARM_LCM_PORT, ARM_ARTIFACT_DIR");
+  mkdirSync(artifacts, { recursive: true });
+  const common = ["--lcm-url", lcmUrl, "--config", config];
+  const tap = new Tap();
+  const children = [];
+  let browser;
+  t.after(async () => {
+    if (browser) await browser.close();
+    for (const child of children) child.kill("SIGTERM");
+  });
+
+  children.push(start("lcm_tap", [`${build}/tests/browser/lcm_tap`, lcmUrl], (line) => tap.add(line)));
+  const plant = start("plant", [`${build}/plant/arm-plant`, ...common, "--lockstep"]);
+  children.push(plant);
+  children.push(start("controller", [`${build}/controller/arm-controller`, ...common]));
+  const viewUrl = await new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error("arm-view printed no URL")), TIMEOUT_MS);
+    const view = start("view", [`${build}/view/arm-view`, ...common, "--listen", "127.0.0.1:0", "--control"], (line) => {
+      const match = line.match(/serving (http:\/\/127\.0\.0\.1:\d+\/)/);
+      if (match) {
+        clearTimeout(timer);
+        resolve(match[1]);
+      }
+    });
+    children.push(view);
+    view.on("exit", (code) => reject(new Error(`arm-view exited with ${code}: see ${artifacts}/view.log`)));
+  });
+
+  browser = await chromium.launch({
+    executablePath: chromiumPath,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+      "--disable-component-update", "--disable-sync"],
+  });
+  const page = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
+  const pageErrors = [];
+  page.on("pageerror", (error) => pageErrors.push(error.message));
+  await page.goto(viewUrl);
+
+  await t.test("the page loads and shows live data", async () => {
+    await page.waitForFunction(() => document.getElementById("q1").dataset.value !== undefined, null, WAIT);
+    await page.waitForFunction(() => !window.armView.stale, null, WAIT);
+    assert.equal(await page.textContent("#connection"), "connected");
+    assert.equal(await page.isHidden("#stale"), true);
+    assert.match(await page.textContent("#control-note"), /click in the workspace sends a pose target/);
+    const state = await tap.next((m) => m.channel === "ARM_STATE", "ARM_STATE", { seen: true });
+    assert.equal(state.q.length, 3);
+  });
+
+  await t.test("a click in the workspace sends an ARM_TARGET there, and the arm reaches it", async () => {
+    await page.fill("#alpha", "30");
+    await page.selectOption("#elbow", "up");
+    const aim = { x: 0.22, y: 0.12 };
+    const sent = tap.next((m) => m.channel === "ARM_TARGET", "ARM_TARGET");
+    await clickAt(page, aim.x, aim.y);
+    const target = await sent;
+    const tolerance = await metresPerPixel(page);
+    assert.ok(Math.abs(target.x - aim.x) <= tolerance, `x ${target.x} is not within one pixel (${tolerance} m) of ${aim.x}`);
+    assert.ok(Math.abs(target.y - aim.y) <= tolerance, `y ${target.y} is not within one pixel of ${aim.y}`);
+    assert.ok(Math.abs(target.alpha - Math.PI / 6) < 1e-12, `alpha ${target.alpha}`);
+    assert.equal(target.elbow, 1);  // ELBOW_UP
+
+    const held = await tap.next((m) => m.channel === "ARM_CONTROLLER_STATUS" && m.target_utime === target.utime &&
+      m.mode === "holding", "the controller holding the target");
+    assert.ok(Math.hypot(held.tool_pose[0] - target.x, held.tool_pose[1] - target.y) < 1e-3,
+      `the tool is at ${held.tool_pose}, the target at ${target.x}, ${target.y}`);
+    await page.waitForFunction(() => /^reached/.test(document.getElementById("request-result").textContent), null,
+      WAIT);
+
+    // The angles the page draws are the arm's: the newest state on LCM, the arm at rest.
+    await page.waitForTimeout(300);
+    const drawn = await pageAngles(page);
+    const onLcm = tap.last("ARM_STATE").q;
+    for (let i = 0; i < 3; i++) {
+      assert.ok(Math.abs(drawn[i] - onLcm[i]) < 1e-3, `joint ${i + 1}: the page shows ${drawn[i]}, LCM has ${onLcm[i]}`);
+    }
+    const text = await page.textContent("#q1");
+    assert.match(text, /^-?\d+\.\d\d°$/);
+    assert.ok(Math.abs(Number(text.replace("°", "")) - (onLcm[0] * 180) / Math.PI) < 0.01, `#q1 reads ${text}`);
+    await page.screenshot({ path: `${artifacts}/arm-view.png` });
+  });
+
+  await t.test("an unreachable click shows the controller's reason", async () => {
+    const sent = tap.next((m) => m.channel === "ARM_TARGET", "ARM_TARGET");
+    await clickAt(page, 0.44, 0.0);
+    const target = await sent;
+    await tap.next((m) => m.channel === "ARM_CONTROLLER_STATUS" && m.last_rejected_utime === target.utime, "the rejection",
+      { seen: true });
+    await page.waitForFunction(() => /^rejected: out of reach/.test(document.getElementById("request-result").textContent),
+      null, WAIT);
+    assert.match(await page.textContent("#rejection"), /out of reach/);
+  });
+
+  await t.test("when the plant dies the page says the data is stale and greys the arm", async () => {
+    plant.kill("SIGKILL");
+    await page.waitForFunction(() => window.armView.stale, null, WAIT);
+    await page.waitForFunction(() => /^no data for \d+\.\d s$/.test(document.getElementById("stale").textContent), null,
+      WAIT);
+    assert.equal(await page.isVisible("#stale"), true);
+    assert.equal(await page.getAttribute("#workspace", "data-stale"), "true");
+    assert.equal(await page.evaluate(() => document.body.classList.contains("stale")), true);
+    // The age grows: the page never shows a frozen arm as live.
+    const first = Number((await page.textContent("#stale")).match(/[\d.]+/)[0]);
+    await page.waitForFunction((before) => Number(document.getElementById("stale").textContent.match(/[\d.]+/)[0]) > before + 0.5,
+      first, WAIT);
+    await page.screenshot({ path: `${artifacts}/arm-view-stale.png` });
+  });
+
+  assert.deepEqual(pageErrors, [], "the page's script threw");
+});

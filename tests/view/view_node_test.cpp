@@ -1,0 +1,151 @@
+// The view's LCM side on an in-process bus (memq://): a page's request becomes a target on LCM, repeated until
+// the controller's status names it, and a watching view publishes nothing.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <vector>
+
+#include "arm_runtime/status_checks.hpp"
+#include "view_node.hpp"
+
+namespace arm::view {
+namespace {
+
+using nlohmann::json;
+constexpr int64_t kMs = 1'000'000;
+
+struct ViewNodeTest : ::testing::Test {
+  LcmBus bus{"memq://"};
+  std::vector<arm::pose_target_t> poses;
+  std::vector<arm::joint_target_t> joints;
+
+  ViewNodeTest() {
+    bus.subscribe("ARM_TARGET", [this](const uint8_t* d, size_t n, int64_t) {
+      arm::pose_target_t t;
+      if (t.decode(d, 0, static_cast<int>(n)) == static_cast<int>(n)) poses.push_back(t);
+    }, LcmBus::Delivery::Each);
+    bus.subscribe("ARM_JOINT_TARGET", [this](const uint8_t* d, size_t n, int64_t) {
+      arm::joint_target_t t;
+      if (t.decode(d, 0, static_cast<int>(n)) == static_cast<int>(n)) joints.push_back(t);
+    }, LcmBus::Delivery::Each);
+  }
+  static ViewSettings settings(bool control) {
+    ViewSettings s;
+    s.control = control;
+    return s;
+  }
+  void drain() {
+    while (bus.handleReady() > 0) {
+    }
+  }
+  void publishControllerStatus(int64_t target_utime, int64_t rejected_utime) {
+    arm::controller_status_t s{};
+    s.utime = 1;
+    s.mode = "moving";
+    s.num_joints = 3;
+    for (auto* v : {&s.target_q, &s.q_ref, &s.q, &s.q_error, &s.torque}) v->assign(3, 0.0);
+    s.target_utime = target_utime;
+    s.last_rejected_utime = rejected_utime;
+    std::vector<uint8_t> bytes(static_cast<size_t>(s.getEncodedSize()));
+    s.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    bus.publish("ARM_CONTROLLER_STATUS", bytes.data(), bytes.size());
+  }
+};
+
+TEST_F(ViewNodeTest, AClickBecomesAPoseTargetOnLcm) {
+  ViewNode node(settings(true), bus);
+  const json reply = json::parse(node.onPageMessage(R"({"type":"pose_target","x":0.25,"y":0.15,"alpha":0.1,"elbow":"up"})", kMs));
+  EXPECT_EQ(reply["ok"], true);
+  drain();
+  ASSERT_EQ(poses.size(), 1u);
+  EXPECT_EQ(poses[0].utime, reply["id"].get<int64_t>());
+  EXPECT_DOUBLE_EQ(poses[0].x, 0.25);
+  EXPECT_DOUBLE_EQ(poses[0].y, 0.15);
+  EXPECT_DOUBLE_EQ(poses[0].alpha, 0.1);
+  EXPECT_EQ(poses[0].elbow, arm::pose_target_t::ELBOW_UP);
+  EXPECT_EQ(node.counters().targets_sent, 1);
+}
+
+TEST_F(ViewNodeTest, ATargetIsRepeatedWithTheSameIdUntilTheControllerNamesIt) {
+  ViewNode node(settings(true), bus);
+  const json reply = json::parse(node.onPageMessage(R"({"type":"joint_target","q":[0.1,0.2,0.3]})", 0));
+  const int64_t id = reply["id"];
+  node.tick(ViewNode::kResendInterval_ns - 1);  // not yet due
+  node.tick(ViewNode::kResendInterval_ns);
+  node.tick(2 * ViewNode::kResendInterval_ns);
+  drain();
+  ASSERT_EQ(joints.size(), 3u);
+  for (const auto& t : joints) EXPECT_EQ(t.utime, id);  // one target to the controller, not three
+  publishControllerStatus(id, 0);
+  drain();
+  EXPECT_TRUE(node.sentTarget().acknowledged);
+  node.tick(10 * ViewNode::kResendInterval_ns);
+  drain();
+  EXPECT_EQ(joints.size(), 3u);
+}
+
+TEST_F(ViewNodeTest, ARejectionIsAnAnswerToo) {
+  ViewNode node(settings(true), bus);
+  const int64_t id = json::parse(node.onPageMessage(R"({"type":"pose_target","x":9,"y":9,"alpha":0})", 0))["id"];
+  publishControllerStatus(0, id);
+  drain();
+  EXPECT_TRUE(node.sentTarget().acknowledged);
+}
+
+TEST_F(ViewNodeTest, WithoutAnAnswerItGivesUpAndSaysSo) {
+  ViewNode node(settings(true), bus);
+  node.onPageMessage(R"({"type":"pose_target","x":0.2,"y":0.1,"alpha":0})", 0);
+  for (int64_t t = 0; t <= ViewNode::kPatience_ns; t += 50 * kMs) node.tick(t);
+  EXPECT_TRUE(node.sentTarget().given_up);
+  EXPECT_EQ(node.counters().targets_unanswered, 1);
+  const json frame = json::parse(node.frame(ViewNode::kPatience_ns));
+  EXPECT_EQ(frame["sent_target"]["given_up"], true);
+  drain();
+  const size_t sent = poses.size();
+  EXPECT_EQ(sent, static_cast<size_t>(ViewNode::kPatience_ns / ViewNode::kResendInterval_ns));
+  node.tick(2 * ViewNode::kPatience_ns);
+  drain();
+  EXPECT_EQ(poses.size(), sent);  // no more repeats
+}
+
+TEST_F(ViewNodeTest, AWatchingViewRefusesEveryTargetAndPublishesNothing) {
+  ViewNode node(settings(false), bus);
+  const json pose = json::parse(node.onPageMessage(R"({"type":"pose_target","x":0.2,"y":0.1,"alpha":0})", 0));
+  const json joint = json::parse(node.onPageMessage(R"({"type":"joint_target","q":[0,0,0]})", 0));
+  for (const json& reply : {pose, joint}) {
+    EXPECT_EQ(reply["ok"], false);
+    EXPECT_NE(reply["message"].get<std::string>().find("--control"), std::string::npos);
+  }
+  node.tick(ViewNode::kResendInterval_ns * 4);
+  drain();
+  EXPECT_TRUE(poses.empty());
+  EXPECT_TRUE(joints.empty());
+  EXPECT_EQ(node.counters().requests_refused, 2);
+  EXPECT_EQ(node.counters().targets_sent, 0);
+}
+
+TEST_F(ViewNodeTest, ABadRequestGetsItsReasonAndSendsNothing) {
+  ViewNode node(settings(true), bus);
+  const json reply = json::parse(node.onPageMessage(R"({"type":"joint_target","q":[0,"x",0]})", 0));
+  EXPECT_EQ(reply["ok"], false);
+  EXPECT_EQ(reply["request"], "joint_target");
+  EXPECT_NE(reply["message"].get<std::string>().find("q[1]"), std::string::npos);
+  drain();
+  EXPECT_TRUE(joints.empty());
+  EXPECT_EQ(node.counters().requests_invalid, 1);
+}
+
+TEST_F(ViewNodeTest, EachNewTargetHasANewerId) {
+  ViewNode node(settings(true), bus);
+  int64_t last = 0;
+  for (int i = 0; i < 5; ++i) {
+    const int64_t id = json::parse(node.onPageMessage(R"({"type":"pose_target","x":0.2,"y":0.1,"alpha":0})", 0))["id"];
+    EXPECT_GT(id, last);
+    last = id;
+  }
+  EXPECT_EQ(node.counters().targets_unanswered, 4);  // each superseded before an answer
+}
+
+}  // namespace
+}  // namespace arm::view

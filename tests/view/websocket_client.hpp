@@ -1,0 +1,40 @@
+#pragma once
+// A test's side of arm-view: a blocking WebSocket client and an HTTP GET, with timeouts, as a browser would talk
+// to the view. Boost.Beast lives in websocket_client.cpp alone.
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace arm::test {
+
+struct HttpReply {
+  int status = 0;
+  std::string body;
+};
+// GET target from 127.0.0.1:port, with an Origin header when origin is not empty.
+HttpReply httpGet(uint16_t port, const std::string& target, const std::string& origin = "",
+                  const std::string& host = "");
+
+class WebSocketClient {
+ public:
+  // Connects to ws://127.0.0.1:port/ws. Throws std::runtime_error with the server's answer when it refuses.
+  explicit WebSocketClient(uint16_t port, const std::string& origin = "");
+  ~WebSocketClient();
+  WebSocketClient(const WebSocketClient&) = delete;
+  WebSocketClient& operator=(const WebSocketClient&) = delete;
+
+  // False when the connection is gone.
+  bool send(const std::string& text);
+  // The next message; nothing on timeout or when the server closed the connection.
+  std::optional<std::string> receive(std::chrono::milliseconds timeout);
+  bool closed() const { return closed_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  bool closed_ = false;
+};
+
+}  // namespace arm::test

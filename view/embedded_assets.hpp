@@ -1,0 +1,11 @@
+#pragma once
+// The page's files, compiled in from view/assets by cmake/EmbedAssets.cmake.
+#include <span>
+
+#include "web_server.hpp"
+
+namespace arm::view {
+
+std::span<const Asset> embeddedAssets();
+
+}  // namespace arm::view
