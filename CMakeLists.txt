@@ -63,7 +63,7 @@ endif()
 if(ARM_FUZZ)
   # The code the fuzz targets reach; tests/fuzz instruments the targets' own sources. They add -fsanitize=fuzzer
   # (the driver) when linking.
-  foreach(covered arm_math arm_runtime arm_can arm_bridge_core)
+  foreach(covered arm_math arm_runtime arm_can arm_bridge_core arm_view_core)
     target_compile_options(${covered} PRIVATE -fsanitize=fuzzer-no-link)
   endforeach()
 endif()

@@ -22,17 +22,20 @@ ARM_PACKAGES=(
   strace                                              # the syscall-count test: system calls per tick, counted
 )
 
-arm_missing_packages() {
+# The browser test (tests/browser): Debian's chromium and Node.js; npm ci then brings playwright-core.
+ARM_BROWSER_PACKAGES=(chromium nodejs)
+
+arm_missing_packages() {  # arm_missing_packages PACKAGE...: those not installed
   local missing=()
-  for p in "${ARM_PACKAGES[@]}"; do
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   echo "${missing[@]:-}"
 }
 
-arm_install_deps() {
+arm_install_packages() {  # arm_install_packages PACKAGE...: installs those missing, with apt-get
   local missing start=$SECONDS
-  missing=$(arm_missing_packages)
+  missing=$(arm_missing_packages "$@")
   [ -z "$missing" ] && return 0
   echo "lcm-arm: installing Debian packages: $missing"
   local sudo=""
@@ -46,6 +49,18 @@ arm_install_deps() {
   # shellcheck disable=SC2086
   $sudo apt-get install -y -qq --no-install-recommends $missing
   echo "lcm-arm: packages installed in $((SECONDS - start)) s"
+}
+
+arm_install_deps() { arm_install_packages "${ARM_PACKAGES[@]}"; }
+
+# arm_install_browser_deps ROOT: chromium and Node.js from Debian, then tests/browser's npm packages, exactly as
+# package-lock.json pins them. Node.js from another source brings its own npm; Debian's comes as a package.
+arm_install_browser_deps() {
+  local root=$1
+  arm_install_packages "${ARM_BROWSER_PACKAGES[@]}"
+  command -v npm >/dev/null || arm_install_packages npm
+  (cd "$root/tests/browser" && npm ci --no-audit --no-fund --loglevel=error >/dev/null) ||
+    { echo "lcm-arm: npm ci in tests/browser failed" >&2; return 1; }
 }
 
 # cmake arguments every build shares: ccache as the compiler launcher when it is installed.

@@ -9,6 +9,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 # shellcheck source=tools/deps.sh
 source "$root/tools/deps.sh"
 arm_install_deps
+arm_install_browser_deps "$root"  # the browser test drives the sanitized arm-view
 
 build="$root/build-asan"
 arm_sanitizer_build "$root"

@@ -79,8 +79,11 @@ int main(int argc, char** argv) {
                                  [&node, &server_ptr, control] { return statusJson(node, *server_ptr, control); }});
     server_ptr = &server;
     server.watchReadable(bus.fileno(), [&bus] {
+      // Asio waits edge-triggered: what is left behind a full batch would wait for the next message to arrive.
+      constexpr int kBatch = 256;
       bus.markReadable();
-      bus.handleReady();
+      for (int round = 0; round < 4 && bus.handleReady(kBatch) == kBatch; ++round) {
+      }
     });
     server.every(fps, [&node, &server](int64_t now) {
       node.tick(now);

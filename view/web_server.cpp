@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "arm_runtime/clock.hpp"
+#include "arm_runtime/logging.hpp"
 #include "frame_pacer.hpp"
 #include "outbound_queue.hpp"
 #include "page_requests.hpp"
@@ -73,6 +74,8 @@ struct WebServer::Impl {
   asio::io_context io{1};
   tcp::acceptor acceptor{io};
   asio::steady_timer frame_timer{io};
+  asio::steady_timer accept_retry{io};
+  RateLimiter accept_failure_log{1'000'000'000};
   std::optional<FramePacer> pacer;
   std::function<void(int64_t)> frame_tick;
   std::vector<std::unique_ptr<Watch>> watched;
@@ -84,7 +87,11 @@ class WebServer::Impl::PageSession : public std::enable_shared_from_this<PageSes
   PageSession(tcp::socket&& socket, Impl& server) : ws_(std::move(socket)), server_(server), queue_(kQueuePerPage) {}
 
   void start(http::request<http::string_body> request) {
-    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    // A page that only watches sends nothing: pings (at half the idle time) keep it open while the browser
+    // answers them, and a browser gone silent is dropped after the idle time.
+    auto timeouts = websocket::stream_base::timeout::suggested(beast::role_type::server);
+    timeouts.keep_alive_pings = true;
+    ws_.set_option(timeouts);
     ws_.read_message_max(kMaxRequestBytes);
     ws_.text(true);
     ws_.async_accept(request, [self = shared_from_this()](error_code ec) { self->onAccept(ec); });
@@ -284,8 +291,20 @@ WebServer::Impl::Impl(const ListenAddress& listen_address, std::span<const Asset
 void WebServer::Impl::accept() {
   acceptor.async_accept([this](error_code ec, tcp::socket socket) {
     if (ec == asio::error::operation_aborted) return;
-    if (!ec) std::make_shared<HttpSession>(std::move(socket), *this)->read();
-    accept();  // a failed accept (out of descriptors) is not the end of the server
+    if (!ec) {
+      std::make_shared<HttpSession>(std::move(socket), *this)->read();
+      accept();
+      return;
+    }
+    // Out of descriptors, say: not the end of the server, but not a busy loop either.
+    int64_t suppressed = 0;
+    if (accept_failure_log.allow(monotonicNs(), suppressed)) {
+      spdlog::warn("arm-view: accepting a connection failed: {} (retrying in 100 ms)", ec.message());
+    }
+    accept_retry.expires_after(std::chrono::milliseconds(100));
+    accept_retry.async_wait([this](error_code wait_ec) {
+      if (!wait_ec) accept();
+    });
   });
 }
 

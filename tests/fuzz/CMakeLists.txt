@@ -1,5 +1,5 @@
-# Fuzz targets: one per LCM type, through the processes' checked decode, and one for the bridge's CAN receive
-# path. With ARM_FUZZ=ON (clang) each is a libFuzzer binary fuzz_<name> (tools/fuzz.sh runs them). In every
+# Fuzz targets: one per LCM type, through the processes' checked decode, one for the bridge's CAN receive path
+# (per protocol), and one for what arm-view takes in (a page's request, its channels' bytes). With ARM_FUZZ=ON (clang) each is a libFuzzer binary fuzz_<name> (tools/fuzz.sh runs them). In every
 # build each is also a replay binary that runs the committed corpus, tests/fuzz/corpus/<name>, as a test:
 # an input that once crashed stays a regression test, in the plain build and under tools/sanitize.sh.
 set(ARM_FUZZ_CORPUS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
@@ -40,6 +40,7 @@ endforeach()
 arm_add_fuzz_target(bridge_can SOURCES bridge_can_fuzz.cpp LIBRARIES arm_bridge_core arm::can arm::runtime)
 arm_add_fuzz_target(bridge_can_mit SOURCES bridge_can_fuzz.cpp LIBRARIES arm_bridge_core arm::can arm::runtime
   DEFINITIONS ARM_FUZZ_MIT)
+arm_add_fuzz_target(view_input SOURCES view_input_fuzz.cpp LIBRARIES arm_view_core nlohmann_json::nlohmann_json)
 target_include_directories(fuzz_input_bridge_can PRIVATE ${PROJECT_SOURCE_DIR}/tests/can)
 target_include_directories(fuzz_input_bridge_can_mit PRIVATE ${PROJECT_SOURCE_DIR}/tests/can)
 if(ARM_FUZZ)

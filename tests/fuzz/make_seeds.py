@@ -190,7 +190,22 @@ def mit_scripts():
           bytes([6, 1]) + command(1.0, 1.0, 1.0) + tick() + bytes([6, 0]) + tick() + bytes([4, 1]) + armed)
 
 
+def view_inputs():
+    """arm-view's target: a page's requests, and the valid messages of the channels it reads (written above)."""
+    for name, text in (
+            ("pose_target", '{"type":"pose_target","x":0.25,"y":0.15,"alpha":0.5,"elbow":"up"}'),
+            ("joint_target", '{"type":"joint_target","q":[0.1,-0.2,0.3]}'),
+            ("pose_overflow", '{"type":"pose_target","x":1e999,"y":0,"alpha":0}'),
+            ("joint_nested", '{"type":"joint_target","q":[[[[1]]]]}'),
+            ("bad_surrogate", '{"type":"pose_target","x":0,"y":0,"alpha":0,"elbow":"\\ud800"}')):
+        write("view_input", name, text.encode())
+    for message in ("joint_state_t", "controller_status_t", "plant_status_t", "bridge_status_t", "pose_target_t"):
+        with open(os.path.join(corpus, "lcm_" + message, "valid"), "rb") as f:
+            write("view_input", message, f.read())
+
+
 control_messages()
 status_messages()
 can_scripts()
 mit_scripts()
+view_inputs()

@@ -147,5 +147,35 @@ TEST_F(ViewNodeTest, EachNewTargetHasANewerId) {
   EXPECT_EQ(node.counters().targets_unanswered, 4);  // each superseded before an answer
 }
 
+TEST_F(ViewNodeTest, WithAPrefixItWatchesAndSteersThatArmOnly) {
+  ViewSettings left = settings(true);
+  left.channel_prefix = "LEFT_";
+  ViewNode node(left, bus);
+  std::vector<int64_t> left_targets;
+  bus.subscribe("LEFT_ARM_TARGET", [&](const uint8_t* d, size_t n, int64_t) {
+    arm::pose_target_t t;
+    if (t.decode(d, 0, static_cast<int>(n)) == static_cast<int>(n)) left_targets.push_back(t.utime);
+  }, LcmBus::Delivery::Each);
+  arm::joint_state_t state{};
+  state.utime = 1;
+  state.num_joints = 3;
+  state.position = {0.1, 0.2, 0.3};
+  state.velocity.assign(3, 0.0);
+  state.torque.assign(3, 0.0);
+  std::vector<uint8_t> bytes(static_cast<size_t>(state.getEncodedSize()));
+  state.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  bus.publish("ARM_STATE", bytes.data(), bytes.size());  // another arm's
+  drain();
+  EXPECT_FALSE(node.snapshot().state.seen());
+  bus.publish("LEFT_ARM_STATE", bytes.data(), bytes.size());
+  drain();
+  EXPECT_TRUE(node.snapshot().state.seen());
+  const int64_t id = json::parse(node.onPageMessage(R"({"type":"pose_target","x":0.2,"y":0.1,"alpha":0})", 0))["id"];
+  drain();
+  EXPECT_TRUE(poses.empty());  // nothing on the unprefixed arm's channel
+  ASSERT_EQ(left_targets.size(), 1u);
+  EXPECT_EQ(left_targets[0], id);
+}
+
 }  // namespace
 }  // namespace arm::view

@@ -371,11 +371,12 @@
     drawGrid();
     const f = view.frame;
     const c = f && f.controller;
+    if (view.trail.length > 1) line(view.trail.map((p) => [p.x, p.y]), view.stale ? GREY : "#f59e0b", 3);
     drawTarget(c);
-    if (c && c.target_type !== "none") drawArm(c.reference_points, c.reference_pose[2], "#c4b5fd", 6);
-    if (view.trail.length > 1) line(view.trail.map((p) => [p.x, p.y]), view.stale ? GREY : "#f59e0b", 2);
     drawBase();
     if (f && f.state) drawArm(f.state.points, f.state.tool[2], view.stale ? GREY : "#1f2937", 9);
+    // The reference over the arm, thin: where the controller wants it now, visible even when they nearly agree.
+    if (c && c.target_type !== "none") line(c.reference_points, view.stale ? GREY : "#a78bfa", 3);
     drawCharts();
   }
 
