@@ -149,5 +149,7 @@ if [ -n "$view_url" ] && [ -t 0 ] && [ -t 1 ] && [ -z "${CI:-}" ]; then
   echo
   echo "== the arm is still running: click in $view_url to move it; Ctrl-C ends the demo"
   trap 'echo; exit 0' INT TERM
-  wait "${pids[@]}" 2>/dev/null || true
+  ended=""
+  wait -n -p ended "${pids[@]:1}" 2>/dev/null || true  # not lcm-logger's: it was stopped above
+  echo "== a process ended (pid $ended): stopping the demo; the logs are in ${run_dir#"$root"/}/"
 fi

@@ -54,13 +54,20 @@ arm_install_packages() {  # arm_install_packages PACKAGE...: installs those miss
 arm_install_deps() { arm_install_packages "${ARM_PACKAGES[@]}"; }
 
 # arm_install_browser_deps ROOT: chromium and Node.js from Debian, then tests/browser's npm packages, exactly as
-# package-lock.json pins them. Node.js from another source brings its own npm; Debian's comes as a package.
+# package-lock.json pins them, unless they already are (a stamp holds the lock's checksum). Node.js from another
+# source brings its own npm; Debian's comes as a package. If npm fails, only the browser test fails, saying so.
 arm_install_browser_deps() {
-  local root=$1
+  local dir=$1/tests/browser
   arm_install_packages "${ARM_BROWSER_PACKAGES[@]}"
   command -v npm >/dev/null || arm_install_packages npm
-  (cd "$root/tests/browser" && npm ci --no-audit --no-fund --loglevel=error >/dev/null) ||
-    { echo "lcm-arm: npm ci in tests/browser failed" >&2; return 1; }
+  local lock stamp="$dir/node_modules/.lcm-arm-lock"
+  lock=$(sha256sum "$dir/package-lock.json" | cut -d' ' -f1)
+  [ "$(cat "$stamp" 2>/dev/null)" = "$lock" ] && return 0
+  if (cd "$dir" && npm ci --no-audit --no-fund --prefer-offline --loglevel=error >/dev/null); then
+    echo "$lock" >"$stamp"
+  else
+    echo "lcm-arm: npm ci in tests/browser failed: the browser test will fail" >&2
+  fi
 }
 
 # cmake arguments every build shares: ccache as the compiler launcher when it is installed.

@@ -1,5 +1,11 @@
 #include "listen_address.hpp"
 
+#include <arpa/inet.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <charconv>
 #include <stdexcept>
 
@@ -15,8 +21,31 @@ std::string_view hostName(std::string_view authority) {
   return authority.substr(0, authority.rfind(':'));
 }
 
+bool isIpv4(std::string_view host, in_addr& address) {
+  return inet_pton(AF_INET, std::string(host).c_str(), &address) == 1;
+}
+bool isIpv6(std::string_view host, in6_addr& address) {
+  return inet_pton(AF_INET6, std::string(host).c_str(), &address) == 1;
+}
+bool isIpLiteral(std::string_view host) {
+  in_addr v4{};
+  in6_addr v6{};
+  return isIpv4(host, v4) || isIpv6(host, v6);
+}
+
+// 127.0.0.0/8, ::1 and "localhost", read as addresses: "127.evil.example" is a name, not a loopback address.
 bool isLoopbackName(std::string_view host) {
-  return host == "localhost" || host == "::1" || host.starts_with("127.");
+  if (host == "localhost") return true;
+  in_addr v4{};
+  if (isIpv4(host, v4)) return (ntohl(v4.s_addr) >> 24) == 127;
+  in6_addr v6{};
+  return isIpv6(host, v6) && IN6_IS_ADDR_LOOPBACK(&v6);
+}
+
+std::string lowercase(std::string_view text) {
+  std::string out(text);
+  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
 }
 
 }  // namespace
@@ -54,17 +83,39 @@ ListenAddress parseListenAddress(std::string_view text) {
   return address;
 }
 
+HostPolicy HostPolicy::forListening(const ListenAddress& address, const std::vector<std::string>& allowed_hosts) {
+  HostPolicy policy;
+  policy.loopback_only = address.loopback();
+  for (const std::string& name : allowed_hosts) policy.names.push_back(lowercase(name));
+  if (!policy.loopback_only) {
+    std::array<char, 256> name{};
+    if (gethostname(name.data(), name.size() - 1) == 0 && name[0] != '\0') {
+      const std::string full = lowercase(name.data());
+      policy.names.push_back(full);
+      policy.names.push_back(full.substr(0, full.find('.')));
+    }
+  }
+  return policy;
+}
+
 std::optional<std::string> refuseRequest(std::string_view host_header, std::string_view origin_header,
-                                         bool listening_on_loopback) {
-  if (listening_on_loopback && !host_header.empty() && !isLoopbackName(hostName(host_header))) {
-    return "Host '" + std::string(host_header) + "' is not this machine: the view listens on loopback only";
+                                         const HostPolicy& policy) {
+  if (host_header.empty()) return "a request without a Host header";  // HTTP/1.1 requires one
+  const std::string host = lowercase(hostName(host_header));
+  if (policy.loopback_only) {
+    if (!isLoopbackName(host)) {
+      return "Host '" + std::string(host_header) + "' is not this machine: the view listens on loopback only";
+    }
+  } else if (!isIpLiteral(host) && host != "localhost" &&
+             std::find(policy.names.begin(), policy.names.end(), host) == policy.names.end()) {
+    return "Host '" + std::string(host_header) + "' is not one of this machine's names (arm-view --allow-host NAME adds one)";
   }
   if (origin_header.empty()) return std::nullopt;  // not a browser page: a tool on this machine
   std::string_view authority = origin_header;
   for (const std::string_view scheme : {"http://", "https://"}) {
     if (authority.starts_with(scheme)) authority.remove_prefix(scheme.size());
   }
-  if (authority != host_header) {
+  if (lowercase(authority) != lowercase(host_header)) {
     return "a page from " + std::string(origin_header) + " may not use this view (it serves " +
            std::string(host_header) + ")";
   }

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace arm::view {
 
@@ -20,11 +21,20 @@ struct ListenAddress {
 // what is wrong.
 ListenAddress parseListenAddress(std::string_view text);
 
+// Which Host names a request may carry. A DNS name that an attacker points at this machine (DNS rebinding) makes
+// their page same-origin with the view, so names are allowed by list: IP literals, "localhost" on loopback, and
+// on other addresses this machine's own names (gethostname, with and without its domain) and --allow-host's.
+struct HostPolicy {
+  bool loopback_only = true;        // listening on a loopback address
+  std::vector<std::string> names;   // allowed besides IP literals
+  // The policy for a server listening at `address`.
+  static HostPolicy forListening(const ListenAddress& address, const std::vector<std::string>& allowed_hosts);
+};
+
 // Whether a request may be served, given its Host and Origin headers (empty when absent). A page from another
 // site must not steer the arm through the visitor's browser (cross-site WebSocket hijacking), so an Origin must
-// name this server's own Host. On a loopback address, Host must also be a loopback name: a DNS name that an
-// attacker rebinds to 127.0.0.1 would otherwise pass as same-origin. Returns the reason to refuse, or nothing.
+// name this server's own Host; and the Host must pass the policy. Returns the reason to refuse, or nothing.
 std::optional<std::string> refuseRequest(std::string_view host_header, std::string_view origin_header,
-                                         bool listening_on_loopback);
+                                         const HostPolicy& policy);
 
 }  // namespace arm::view

@@ -6,6 +6,7 @@
 
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/logging.hpp"
+#include "arm_runtime/loop_clock.hpp"
 #include "arm_runtime/process_cli.hpp"
 #include "arm_runtime/signals.hpp"
 #include "embedded_assets.hpp"
@@ -30,6 +31,7 @@ std::string statusJson(const arm::view::ViewNode& node, const arm::view::WebServ
                         {"requests", v.requests},
                         {"requests_refused", v.requests_refused},
                         {"requests_invalid", v.requests_invalid},
+                        {"requests_throttled", v.requests_throttled},
                         {"targets_sent", v.targets_sent},
                         {"targets_unanswered", v.targets_unanswered},
                         {"publish_failures", v.publish_failures},
@@ -38,7 +40,8 @@ std::string statusJson(const arm::view::ViewNode& node, const arm::view::WebServ
                         {"pages_open", s.pages_open},
                         {"pages_total", s.pages_total},
                         {"pages_refused", s.pages_refused},
-                        {"frames_written", s.frames_written},
+                        {"connections_refused", s.connections_refused},
+                        {"messages_written", s.messages_written},
                         {"frames_dropped", s.frames_dropped},
                         {"replies_dropped", s.replies_dropped}}
       .dump(2);
@@ -54,9 +57,13 @@ int main(int argc, char** argv) {
   std::string listen = "127.0.0.1:8080";
   bool control = false;
   double fps = 30.0;
+  std::vector<std::string> allowed_hosts;
   app.add_option("--listen", listen, "ADDR:PORT to serve the page on (port 0: any free one; the URL is printed)")
       ->capture_default_str();
   app.add_flag("--control", control, "Let the page send pose and joint targets (without it, the page only watches)");
+  app.add_option("--allow-host", allowed_hosts,
+                 "A name of this machine that pages may use in their URL, besides its IP addresses and hostname "
+                 "(with --listen on a non-loopback address)");
   app.add_option("--fps", fps, "Frames a second sent to each page")->check(CLI::Range(1.0, 60.0))->capture_default_str();
   return arm::runProcess(app, argc, argv, [&] {
     const arm::SystemConfig config = arm::resolveConfig(options);
@@ -71,9 +78,10 @@ int main(int argc, char** argv) {
     settings.channel_prefix = config.lcm.channel_prefix;
     settings.control = control;
     settings.fps = fps;
-    arm::view::ViewNode node(settings, bus);
+    arm::view::ViewNode node(settings, bus, arm::systemClock());
     arm::view::WebServer* server_ptr = nullptr;
-    arm::view::WebServer server(address, arm::view::embeddedAssets(),
+    arm::view::WebServer server(address, arm::view::HostPolicy::forListening(address, allowed_hosts),
+                                arm::view::embeddedAssets(),
                                 {[&node] { return node.greeting(); },
                                  [&node](std::string_view text, int64_t now) { return node.onPageMessage(text, now); },
                                  [&node, &server_ptr, control] { return statusJson(node, *server_ptr, control); }});

@@ -7,7 +7,6 @@
 #include <variant>
 
 #include "arm_math/angles.hpp"
-#include "arm_runtime/clock.hpp"
 #include "arm_runtime/message_checks.hpp"
 
 namespace arm::view {
@@ -33,22 +32,25 @@ const char* elbowWord(int8_t elbow) {
 
 }  // namespace
 
-ViewNode::ViewNode(const ViewSettings& settings, LcmBus& bus)
-    : settings_(settings), bus_(bus), channels_(Channels::withPrefix(settings.channel_prefix)),
+ViewNode::ViewNode(const ViewSettings& settings, LcmBus& bus, const ClockSource& clock)
+    : settings_(settings), bus_(bus), clock_(clock), channels_(Channels::withPrefix(settings.channel_prefix)),
       greeting_(greetingJson(settings)) {
-  bus_.subscribe(channels_.state, [this](const uint8_t* d, size_t n, int64_t) { snapshot_.onState(d, n, monotonicNs()); }, kEach);
+  const auto take = [this](void (ArmSnapshot::*on)(const uint8_t*, size_t, int64_t)) {
+    return [this, on](const uint8_t* d, size_t n, int64_t) { (snapshot_.*on)(d, n, clock_.monotonicNs()); };
+  };
+  bus_.subscribe(channels_.state, take(&ArmSnapshot::onState), kEach);
   bus_.subscribe(channels_.controller_status, [this](const uint8_t* d, size_t n, int64_t) {
-    snapshot_.onControllerStatus(d, n, monotonicNs());
+    snapshot_.onControllerStatus(d, n, clock_.monotonicNs());
     followAnswer();
   }, kEach);
-  bus_.subscribe(channels_.plant_status, [this](const uint8_t* d, size_t n, int64_t) { snapshot_.onPlantStatus(d, n, monotonicNs()); }, kEach);
-  bus_.subscribe(channels_.bridge_status, [this](const uint8_t* d, size_t n, int64_t) { snapshot_.onBridgeStatus(d, n, monotonicNs()); }, kEach);
-  bus_.subscribe(channels_.pose_target, [this](const uint8_t* d, size_t n, int64_t) { snapshot_.onPoseTarget(d, n, monotonicNs()); }, kEach);
-  bus_.subscribe(channels_.joint_target, [this](const uint8_t* d, size_t n, int64_t) { snapshot_.onJointTarget(d, n, monotonicNs()); }, kEach);
+  bus_.subscribe(channels_.plant_status, take(&ArmSnapshot::onPlantStatus), kEach);
+  bus_.subscribe(channels_.bridge_status, take(&ArmSnapshot::onBridgeStatus), kEach);
+  bus_.subscribe(channels_.pose_target, take(&ArmSnapshot::onPoseTarget), kEach);
+  bus_.subscribe(channels_.joint_target, take(&ArmSnapshot::onJointTarget), kEach);
 }
 
 int64_t ViewNode::nextTargetId() {
-  last_id_ = std::max(last_id_ + 1, wallUtime());
+  last_id_ = std::max(last_id_ + 1, clock_.wallUtime());
   return last_id_;
 }
 
@@ -69,6 +71,11 @@ std::string ViewNode::onPageMessage(std::string_view text, int64_t now_ns) {
   if (!settings_.control) {
     ++counters_.requests_refused;
     return replyJson(kind, false, 0, "this view only watches: start arm-view with --control to send targets");
+  }
+  if (throttled(now_ns)) {
+    ++counters_.requests_throttled;
+    return replyJson(kind, false, 0,
+                     "too many targets: at most " + std::to_string(kMaxTargetsPerSecond) + " a second; not sent");
   }
   const int64_t id = nextTargetId();
   std::string description;
@@ -98,8 +105,12 @@ std::string ViewNode::onPageMessage(std::string_view text, int64_t now_ns) {
   pending_since_ns_ = now_ns;
   ++counters_.targets_sent;
   spdlog::info("arm-view: target {} from a page: {}", id, description);
-  if (!publishPending()) return replyJson(kind, false, id, "LCM refused to publish the target");
   last_send_ns_ = now_ns;
+  if (!publishPending()) {
+    sent_.given_up = true;  // told "not sent", the page must not see the arm move later
+    pending_bytes_.clear();
+    return replyJson(kind, false, id, "LCM refused to publish the target; not sent");
+  }
   return replyJson(kind, true, id, "sent " + description);
 }
 
@@ -107,6 +118,14 @@ bool ViewNode::publishPending() {
   if (bus_.publish(pending_channel_, pending_bytes_.data(), pending_bytes_.size())) return true;
   ++counters_.publish_failures;
   return false;
+}
+
+bool ViewNode::throttled(int64_t now_ns) {
+  if (now_ns - budget_window_ns_ >= 1'000'000'000) {
+    budget_window_ns_ = now_ns;
+    budget_used_ = 0;
+  }
+  return ++budget_used_ > kMaxTargetsPerSecond;
 }
 
 void ViewNode::followAnswer() {

@@ -10,6 +10,7 @@
 #include "arm_runtime/channels.hpp"
 #include "arm_runtime/lcm_bus.hpp"
 #include "arm_runtime/logging.hpp"
+#include "arm_runtime/loop_clock.hpp"
 #include "arm_snapshot.hpp"
 #include "frame_json.hpp"
 #include "page_requests.hpp"
@@ -21,6 +22,7 @@ struct ViewCounters {
   int64_t requests = 0;
   int64_t requests_refused = 0;  // sending is off (no --control)
   int64_t requests_invalid = 0;  // did not parse, or out of range
+  int64_t requests_throttled = 0;  // beyond kMaxTargetsPerSecond
   int64_t targets_sent = 0;      // distinct targets, not their repeats
   int64_t targets_unanswered = 0;  // the controller never named them
   int64_t publish_failures = 0;
@@ -30,8 +32,10 @@ class ViewNode {
  public:
   static constexpr int64_t kResendInterval_ns = 250'000'000;
   static constexpr int64_t kPatience_ns = 5'000'000'000;
+  static constexpr int kMaxTargetsPerSecond = 20;  // far more than a hand clicks; a runaway page is held back
 
-  ViewNode(const ViewSettings& settings, LcmBus& bus);
+  // `clock` stamps when each message came and makes target ids (its wall time).
+  ViewNode(const ViewSettings& settings, LcmBus& bus, const ClockSource& clock);
 
   const std::string& greeting() const { return greeting_; }
   // A page's message; returns the reply for that page.
@@ -49,8 +53,11 @@ class ViewNode {
   bool publishPending();
   void followAnswer();
 
+  bool throttled(int64_t now_ns);
+
   ViewSettings settings_;
   LcmBus& bus_;
+  const ClockSource& clock_;
   Channels channels_;
   std::string greeting_;
   ArmSnapshot snapshot_;
@@ -62,6 +69,8 @@ class ViewNode {
   int64_t pending_since_ns_ = 0;
   int64_t last_send_ns_ = 0;
   int64_t last_id_ = 0;
+  int64_t budget_window_ns_ = 0;  // the start of the second the request budget counts in
+  int budget_used_ = 0;
   RateLimiter invalid_log_{1'000'000'000};
 };
 

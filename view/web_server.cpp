@@ -46,7 +46,8 @@ struct WebServer::Impl {
   class PageSession;
   class HttpSession;
 
-  Impl(const ListenAddress& listen_address, std::span<const Asset> served, Hooks server_hooks);
+  Impl(const ListenAddress& listen_address, const HostPolicy& host_policy, std::span<const Asset> served,
+       Hooks server_hooks);
   void accept();
   void serveNext();
   void dropClosed();
@@ -67,10 +68,13 @@ struct WebServer::Impl {
   };
 
   ListenAddress listen;
+  HostPolicy hosts;
   std::span<const Asset> assets;
   Hooks hooks;
   ServerCounters counters;
-  std::vector<std::weak_ptr<PageSession>> pages;
+  std::vector<std::weak_ptr<PageSession>> pages;  // handshaking or open
+  int http_sessions = 0;
+  RateLimiter forbidden_log{1'000'000'000};
   asio::io_context io{1};
   tcp::acceptor acceptor{io};
   asio::steady_timer frame_timer{io};
@@ -98,19 +102,32 @@ class WebServer::Impl::PageSession : public std::enable_shared_from_this<PageSes
   }
 
   void sendFrame(const OutboundMessage& frame) {
-    if (!open_) return;
-    const int64_t dropped = queue_.framesDropped();
-    queue_.pushFrame(frame);
-    server_.counters.frames_dropped += queue_.framesDropped() - dropped;
+    if (state_ != State::Open) return;
+    counted([&] { queue_.pushFrame(frame); });
     writeNext();
   }
 
-  bool open() const { return open_; }
+  bool closed() const { return state_ == State::Closed; }
 
  private:
+  enum class State { Handshaking, Open, Closed };
+
+  // What a push dropped, counted by kind: a frame or a reply may make room by dropping either.
+  template <class Push>
+  void counted(Push&& push) {
+    const int64_t frames = queue_.framesDropped();
+    const int64_t replies = queue_.repliesDropped();
+    push();
+    server_.counters.frames_dropped += queue_.framesDropped() - frames;
+    server_.counters.replies_dropped += queue_.repliesDropped() - replies;
+  }
+
   void onAccept(error_code ec) {
-    if (ec) return;
-    open_ = true;
+    if (ec) {
+      state_ = State::Closed;
+      return;
+    }
+    state_ = State::Open;
     ++server_.counters.pages_open;
     ++server_.counters.pages_total;
     sendReply(server_.hooks.greeting());
@@ -118,9 +135,7 @@ class WebServer::Impl::PageSession : public std::enable_shared_from_this<PageSes
   }
 
   void sendReply(std::string text) {
-    const int64_t dropped = queue_.repliesDropped() + queue_.framesDropped();
-    queue_.pushReply(std::make_shared<const std::string>(std::move(text)));
-    server_.counters.replies_dropped += queue_.repliesDropped() + queue_.framesDropped() - dropped;
+    counted([&] { queue_.pushReply(std::make_shared<const std::string>(std::move(text))); });
     writeNext();
   }
 
@@ -141,7 +156,7 @@ class WebServer::Impl::PageSession : public std::enable_shared_from_this<PageSes
   }
 
   void writeNext() {
-    if (!open_ || writing_) return;
+    if (state_ != State::Open || writing_) return;
     writing_ = queue_.pop();
     if (!writing_) return;
     ws_.async_write(asio::buffer(*writing_), [self = shared_from_this()](error_code ec, size_t) {
@@ -150,14 +165,14 @@ class WebServer::Impl::PageSession : public std::enable_shared_from_this<PageSes
         self->close();
         return;
       }
-      ++self->server_.counters.frames_written;
+      ++self->server_.counters.messages_written;
       self->writeNext();
     });
   }
 
   void close() {
-    if (!open_) return;
-    open_ = false;
+    if (state_ != State::Open) return;
+    state_ = State::Closed;
     --server_.counters.pages_open;
   }
 
@@ -166,13 +181,16 @@ class WebServer::Impl::PageSession : public std::enable_shared_from_this<PageSes
   OutboundQueue queue_;
   beast::flat_buffer buffer_;
   OutboundMessage writing_;
-  bool open_ = false;
+  State state_ = State::Handshaking;
 };
 
 // One HTTP connection: the page's files, /status.json, and the upgrade to a PageSession at /ws.
 class WebServer::Impl::HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket&& socket, Impl& server) : stream_(std::move(socket)), server_(server) {}
+  HttpSession(tcp::socket&& socket, Impl& server) : stream_(std::move(socket)), server_(server) { ++server_.http_sessions; }
+  ~HttpSession() { --server_.http_sessions; }
+  HttpSession(const HttpSession&) = delete;
+  HttpSession& operator=(const HttpSession&) = delete;
 
   void read() {
     parser_.emplace();
@@ -195,9 +213,13 @@ class WebServer::Impl::HttpSession : public std::enable_shared_from_this<HttpSes
     http::request<http::string_body> request = parser_->release();
     const std::string host(std_view(request[http::field::host]));
     const std::string origin(std_view(request[http::field::origin]));
-    if (const auto reason = refuseRequest(host, origin, server_.listen.loopback())) {
+    if (const auto reason = refuseRequest(host, origin, server_.hosts)) {
       ++server_.counters.requests_forbidden;
-      spdlog::warn("arm-view: refused a request for {}: {}", std_view(request.target()), *reason);
+      int64_t suppressed = 0;
+      if (server_.forbidden_log.allow(monotonicNs(), suppressed)) {
+        spdlog::warn("arm-view: refused a request for {}: {} ({} refused in all)", std_view(request.target()), *reason,
+                     server_.counters.requests_forbidden);
+      }
       respond(request, http::status::forbidden, "text/plain; charset=utf-8", *reason + "\n");
       return;
     }
@@ -274,8 +296,9 @@ class WebServer::Impl::HttpSession : public std::enable_shared_from_this<HttpSes
   std::optional<http::request_parser<http::string_body>> parser_;
 };
 
-WebServer::Impl::Impl(const ListenAddress& listen_address, std::span<const Asset> served, Hooks server_hooks)
-    : listen(listen_address), assets(served), hooks(std::move(server_hooks)) {
+WebServer::Impl::Impl(const ListenAddress& listen_address, const HostPolicy& host_policy,
+                      std::span<const Asset> served, Hooks server_hooks)
+    : listen(listen_address), hosts(host_policy), assets(served), hooks(std::move(server_hooks)) {
   const std::string where = listen.host + ":" + std::to_string(listen.port);
   try {
     const tcp::endpoint endpoint(asio::ip::make_address(listen.host), listen.port);
@@ -292,7 +315,11 @@ void WebServer::Impl::accept() {
   acceptor.async_accept([this](error_code ec, tcp::socket socket) {
     if (ec == asio::error::operation_aborted) return;
     if (!ec) {
-      std::make_shared<HttpSession>(std::move(socket), *this)->read();
+      if (http_sessions >= kMaxConnections) {
+        ++counters.connections_refused;  // closed at once: the socket goes out of scope
+      } else {
+        std::make_shared<HttpSession>(std::move(socket), *this)->read();
+      }
       accept();
       return;
     }
@@ -311,7 +338,7 @@ void WebServer::Impl::accept() {
 void WebServer::Impl::dropClosed() {
   std::erase_if(pages, [](const std::weak_ptr<PageSession>& page) {
     const auto alive = page.lock();
-    return !alive || !alive->open();
+    return !alive || alive->closed();
   });
 }
 
@@ -325,8 +352,8 @@ void WebServer::Impl::serveNext() {
   });
 }
 
-WebServer::WebServer(const ListenAddress& listen, std::span<const Asset> assets, Hooks hooks)
-    : impl_(std::make_unique<Impl>(listen, assets, std::move(hooks))) {}
+WebServer::WebServer(const ListenAddress& listen, const HostPolicy& hosts, std::span<const Asset> assets, Hooks hooks)
+    : impl_(std::make_unique<Impl>(listen, hosts, assets, std::move(hooks))) {}
 
 WebServer::~WebServer() = default;
 

@@ -26,7 +26,8 @@ struct ServerCounters {
   int64_t pages_open = 0;          // WebSockets open now
   int64_t pages_total = 0;
   int64_t pages_refused = 0;       // beyond kMaxPages
-  int64_t frames_written = 0;
+  int64_t connections_refused = 0;  // beyond kMaxConnections
+  int64_t messages_written = 0;    // frames, greetings and replies
   int64_t frames_dropped = 0;      // replaced by a newer one before a slow page took them
   int64_t replies_dropped = 0;
 };
@@ -34,6 +35,7 @@ struct ServerCounters {
 class WebServer {
  public:
   static constexpr int kMaxPages = 32;
+  static constexpr int kMaxConnections = 64;  // HTTP connections, pages among them
   static constexpr size_t kQueuePerPage = 8;
 
   struct Hooks {
@@ -43,7 +45,7 @@ class WebServer {
   };
 
   // Binds at once; throws std::runtime_error naming the address when it cannot.
-  WebServer(const ListenAddress& listen, std::span<const Asset> assets, Hooks hooks);
+  WebServer(const ListenAddress& listen, const HostPolicy& hosts, std::span<const Asset> assets, Hooks hooks);
   ~WebServer();
   WebServer(const WebServer&) = delete;
   WebServer& operator=(const WebServer&) = delete;

@@ -70,18 +70,28 @@ async function pageAngles(page) {
   return page.evaluate(() => [1, 2, 3].map((n) => Number(document.getElementById("q" + n).dataset.value)));
 }
 
-// Clicks the workspace at (x, y) metres, as the operator would.
-async function clickAt(page, x, y) {
-  const point = await page.evaluate(([px, py]) => window.armView.worldToClient(px, py), [x, y]);
-  await page.mouse.click(point.x, point.y);
-}
-
-// One CSS pixel of the workspace in metres: how far a click can be from the point it aims at.
-async function metresPerPixel(page) {
+// Where the point (x, y) in metres is on the page, worked out here from what the page shows and from the
+// geometry arm-view greets it with, not with the page's own mapping: the workspace spans 1.12 times the tool's
+// reach either side of the base, at the canvas's centre, y up, inside the canvas's border.
+async function workspaceGeometry(page) {
   return page.evaluate(() => {
     const canvas = document.getElementById("workspace");
-    return canvas.width / canvas.getBoundingClientRect().width / window.armView.mapping.scale;
+    const r = canvas.getBoundingClientRect();
+    return { left: r.left + canvas.clientLeft, top: r.top + canvas.clientTop, width: canvas.clientWidth,
+      height: canvas.clientHeight, reach: window.armView.hello.tool_reach_m };
   });
+}
+function clientPoint(g, x, y) {
+  const half = g.reach * 1.12;  // metres from the centre to the canvas's edge
+  return { x: g.left + g.width * (0.5 + x / (2 * half)), y: g.top + g.height * (0.5 - y / (2 * half)) };
+}
+// Clicks the workspace at (x, y) metres, as the operator would. Returns one CSS pixel in metres: how far the
+// target may be from the point aimed at.
+async function clickAt(page, x, y) {
+  const g = await workspaceGeometry(page);
+  const point = clientPoint(g, x, y);
+  await page.mouse.click(point.x, point.y);
+  return (2 * g.reach * 1.12) / g.width;
 }
 
 test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
@@ -91,15 +101,32 @@ test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
   const tap = new Tap();
   const children = [];
   let browser;
+  // A process that dies unasked fails the step at once, naming it, instead of every later wait timing out.
+  let died;
+  const death = new Promise((_, reject) => (died = reject));
+  death.catch(() => {});
+  const watch = (name, child) => {
+    child.on("exit", (code, signal) => {
+      if (!child.stopping) died(new Error(`${name} exited (${signal ?? code}): see ${artifacts}/${name}.log`));
+    });
+    children.push(child);
+    return child;
+  };
+  const guard = (promise) => Promise.race([promise, death]);
   t.after(async () => {
     if (browser) await browser.close();
-    for (const child of children) child.kill("SIGTERM");
+    const exits = children.filter((c) => c.exitCode === null && c.signalCode === null)
+      .map((c) => new Promise((resolve) => c.on("exit", resolve)));
+    for (const child of children) {
+      child.stopping = true;
+      child.kill("SIGTERM");
+    }
+    await Promise.all(exits);
   });
 
-  children.push(start("lcm_tap", [`${build}/tests/browser/lcm_tap`, lcmUrl], (line) => tap.add(line)));
-  const plant = start("plant", [`${build}/plant/arm-plant`, ...common, "--lockstep"]);
-  children.push(plant);
-  children.push(start("controller", [`${build}/controller/arm-controller`, ...common]));
+  watch("lcm_tap", start("lcm_tap", [`${build}/tests/browser/lcm_tap`, lcmUrl], (line) => tap.add(line)));
+  const plant = watch("plant", start("plant", [`${build}/plant/arm-plant`, ...common, "--lockstep"]));
+  watch("controller", start("controller", [`${build}/controller/arm-controller`, ...common]));
   const viewUrl = await new Promise((resolve, reject) => {
     const timer = setTimeout(() => reject(new Error("arm-view printed no URL")), TIMEOUT_MS);
     const view = start("view", [`${build}/view/arm-view`, ...common, "--listen", "127.0.0.1:0", "--control"], (line) => {
@@ -109,8 +136,8 @@ test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
         resolve(match[1]);
       }
     });
-    children.push(view);
-    view.on("exit", (code) => reject(new Error(`arm-view exited with ${code}: see ${artifacts}/view.log`)));
+    watch("view", view);
+    death.catch(reject);
   });
 
   browser = await chromium.launch({
@@ -124,12 +151,12 @@ test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
   await page.goto(viewUrl);
 
   await t.test("the page loads and shows live data", async () => {
-    await page.waitForFunction(() => document.getElementById("q1").dataset.value !== undefined, null, WAIT);
-    await page.waitForFunction(() => !window.armView.stale, null, WAIT);
+    await guard(page.waitForFunction(() => document.getElementById("q1").dataset.value !== undefined, null, WAIT));
+    await guard(page.waitForFunction(() => !window.armView.stale, null, WAIT));
     assert.equal(await page.textContent("#connection"), "connected");
     assert.equal(await page.isHidden("#stale"), true);
     assert.match(await page.textContent("#control-note"), /click in the workspace sends a pose target/);
-    const state = await tap.next((m) => m.channel === "ARM_STATE", "ARM_STATE", { seen: true });
+    const state = await guard(tap.next((m) => m.channel === "ARM_STATE", "ARM_STATE", { seen: true }));
     assert.equal(state.q.length, 3);
   });
 
@@ -138,20 +165,19 @@ test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
     await page.selectOption("#elbow", "up");
     const aim = { x: 0.22, y: 0.12 };
     const sent = tap.next((m) => m.channel === "ARM_TARGET", "ARM_TARGET");
-    await clickAt(page, aim.x, aim.y);
-    const target = await sent;
-    const tolerance = await metresPerPixel(page);
+    const tolerance = await clickAt(page, aim.x, aim.y);
+    const target = await guard(sent);
     assert.ok(Math.abs(target.x - aim.x) <= tolerance, `x ${target.x} is not within one pixel (${tolerance} m) of ${aim.x}`);
     assert.ok(Math.abs(target.y - aim.y) <= tolerance, `y ${target.y} is not within one pixel of ${aim.y}`);
     assert.ok(Math.abs(target.alpha - Math.PI / 6) < 1e-12, `alpha ${target.alpha}`);
     assert.equal(target.elbow, 1);  // ELBOW_UP
 
-    const held = await tap.next((m) => m.channel === "ARM_CONTROLLER_STATUS" && m.target_utime === target.utime &&
-      m.mode === "holding", "the controller holding the target");
+    const held = await guard(tap.next((m) => m.channel === "ARM_CONTROLLER_STATUS" && m.target_utime === target.utime &&
+      m.mode === "holding", "the controller holding the target"));
     assert.ok(Math.hypot(held.tool_pose[0] - target.x, held.tool_pose[1] - target.y) < 1e-3,
       `the tool is at ${held.tool_pose}, the target at ${target.x}, ${target.y}`);
-    await page.waitForFunction(() => /^reached/.test(document.getElementById("request-result").textContent), null,
-      WAIT);
+    await guard(page.waitForFunction(() => /^reached/.test(document.getElementById("request-result").textContent), null,
+      WAIT));
 
     // The angles the page draws are the arm's: the newest state on LCM, the arm at rest.
     await page.waitForTimeout(300);
@@ -169,26 +195,27 @@ test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
   await t.test("an unreachable click shows the controller's reason", async () => {
     const sent = tap.next((m) => m.channel === "ARM_TARGET", "ARM_TARGET");
     await clickAt(page, 0.44, 0.0);
-    const target = await sent;
-    await tap.next((m) => m.channel === "ARM_CONTROLLER_STATUS" && m.last_rejected_utime === target.utime, "the rejection",
-      { seen: true });
-    await page.waitForFunction(() => /^rejected: out of reach/.test(document.getElementById("request-result").textContent),
-      null, WAIT);
+    const target = await guard(sent);
+    await guard(tap.next((m) => m.channel === "ARM_CONTROLLER_STATUS" && m.last_rejected_utime === target.utime, "the rejection",
+      { seen: true }));
+    await guard(page.waitForFunction(() => /^rejected: out of reach/.test(document.getElementById("request-result").textContent),
+      null, WAIT));
     assert.match(await page.textContent("#rejection"), /out of reach/);
   });
 
   await t.test("when the plant dies the page says the data is stale and greys the arm", async () => {
+    plant.stopping = true;
     plant.kill("SIGKILL");
-    await page.waitForFunction(() => window.armView.stale, null, WAIT);
-    await page.waitForFunction(() => /^no data for \d+\.\d s$/.test(document.getElementById("stale").textContent), null,
-      WAIT);
+    await guard(page.waitForFunction(() => window.armView.stale, null, WAIT));
+    await guard(page.waitForFunction(() => /^no data for \d+\.\d s$/.test(document.getElementById("stale").textContent), null,
+      WAIT));
     assert.equal(await page.isVisible("#stale"), true);
     assert.equal(await page.getAttribute("#workspace", "data-stale"), "true");
     assert.equal(await page.evaluate(() => document.body.classList.contains("stale")), true);
     // The age grows: the page never shows a frozen arm as live.
     const first = Number((await page.textContent("#stale")).match(/[\d.]+/)[0]);
-    await page.waitForFunction((before) => Number(document.getElementById("stale").textContent.match(/[\d.]+/)[0]) > before + 0.5,
-      first, WAIT);
+    await guard(page.waitForFunction((before) => Number(document.getElementById("stale").textContent.match(/[\d.]+/)[0]) > before + 0.5,
+      first, WAIT));
     await page.screenshot({ path: `${artifacts}/arm-view-stale.png` });
   });
 

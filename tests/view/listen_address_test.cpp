@@ -1,6 +1,8 @@
 // --listen parsing and the rule for which pages may talk to the view.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <stdexcept>
 
 #include "listen_address.hpp"
@@ -38,27 +40,48 @@ TEST(ListenAddress, RefusesMalformedAddressesNamingTheProblem) {
   }
 }
 
+const HostPolicy kLoopback{true, {}};
+const HostPolicy kNetwork{false, {"arm-host", "arm-host.lan"}};
+
 TEST(RequestPolicy, ServesItsOwnPagesAndToolsWithoutAnOrigin) {
-  EXPECT_FALSE(refuseRequest("127.0.0.1:8080", "http://127.0.0.1:8080", true));
-  EXPECT_FALSE(refuseRequest("localhost:8080", "http://localhost:8080", true));
-  EXPECT_FALSE(refuseRequest("[::1]:8080", "http://[::1]:8080", true));
-  EXPECT_FALSE(refuseRequest("127.0.0.1:8080", "", true));  // curl, a test, armctl
-  EXPECT_FALSE(refuseRequest("arm-host.lan:8080", "http://arm-host.lan:8080", false));
+  EXPECT_FALSE(refuseRequest("127.0.0.1:8080", "http://127.0.0.1:8080", kLoopback));
+  EXPECT_FALSE(refuseRequest("localhost:8080", "http://localhost:8080", kLoopback));
+  EXPECT_FALSE(refuseRequest("LocalHost:8080", "http://localhost:8080", kLoopback));  // names are not case-sensitive
+  EXPECT_FALSE(refuseRequest("[::1]:8080", "http://[::1]:8080", kLoopback));
+  EXPECT_FALSE(refuseRequest("127.1.2.3:8080", "", kLoopback));  // all of 127/8, and curl, a test, armctl
+  EXPECT_FALSE(refuseRequest("arm-host.lan:8080", "http://arm-host.lan:8080", kNetwork));
+  EXPECT_FALSE(refuseRequest("192.168.1.20:8080", "http://192.168.1.20:8080", kNetwork));
 }
 
 TEST(RequestPolicy, RefusesAPageFromAnotherSite) {
-  const auto reason = refuseRequest("127.0.0.1:8080", "http://evil.example", true);
+  const auto reason = refuseRequest("127.0.0.1:8080", "http://evil.example", kLoopback);
   ASSERT_TRUE(reason);
   EXPECT_NE(reason->find("evil.example"), std::string::npos);
-  EXPECT_TRUE(refuseRequest("127.0.0.1:8080", "null", true));                    // a file:// page
-  EXPECT_TRUE(refuseRequest("127.0.0.1:8080", "http://127.0.0.1:9999", true));   // another port is another site
-  EXPECT_TRUE(refuseRequest("arm-host.lan:8080", "http://evil.example", false));
+  EXPECT_TRUE(refuseRequest("127.0.0.1:8080", "null", kLoopback));                   // a file:// page
+  EXPECT_TRUE(refuseRequest("127.0.0.1:8080", "http://127.0.0.1:9999", kLoopback));  // another port is another site
+  EXPECT_TRUE(refuseRequest("arm-host.lan:8080", "http://evil.example", kNetwork));
+  EXPECT_TRUE(refuseRequest("", "", kLoopback));  // HTTP/1.1 without a Host
 }
 
-TEST(RequestPolicy, OnLoopbackRefusesAForeignHostNameAsARebindingAttack) {
-  // evil.example resolved to 127.0.0.1: the page is same-origin with itself, but its Host gives it away.
-  EXPECT_TRUE(refuseRequest("evil.example:8080", "http://evil.example:8080", true));
-  EXPECT_TRUE(refuseRequest("evil.example:8080", "", true));
+TEST(RequestPolicy, RefusesARebindingAttacksHostName) {
+  // evil.example resolved to this machine: the page is same-origin with itself, but its Host gives it away.
+  EXPECT_TRUE(refuseRequest("evil.example:8080", "http://evil.example:8080", kLoopback));
+  EXPECT_TRUE(refuseRequest("evil.example:8080", "", kLoopback));
+  EXPECT_TRUE(refuseRequest("127.evil.example:8080", "http://127.evil.example:8080", kLoopback));  // a name, not 127/8
+  EXPECT_TRUE(refuseRequest("localhost.evil.example:8080", "", kLoopback));
+  const auto network = refuseRequest("evil.example:8080", "http://evil.example:8080", kNetwork);
+  ASSERT_TRUE(network);
+  EXPECT_NE(network->find("--allow-host"), std::string::npos);
+}
+
+TEST(RequestPolicy, OnTheNetworkAllowsThisMachinesOwnNames) {
+  const HostPolicy policy = HostPolicy::forListening(parseListenAddress("0.0.0.0:8080"), {"Arm-PC.example"});
+  EXPECT_FALSE(policy.loopback_only);
+  EXPECT_FALSE(refuseRequest("arm-pc.example:8080", "", policy));
+  char name[256] = {};
+  ASSERT_EQ(gethostname(name, sizeof name - 1), 0);
+  EXPECT_FALSE(refuseRequest(std::string(name) + ":8080", "", policy)) << name;
+  EXPECT_TRUE(HostPolicy::forListening(parseListenAddress("127.0.0.1:8080"), {}).loopback_only);
 }
 
 }  // namespace

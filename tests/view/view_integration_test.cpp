@@ -52,10 +52,16 @@ class ViewSystem {
   ChildProcess& view() { return *view_; }
   const std::vector<arm::pose_target_t>& poses() const { return poses_; }
   int jointTargets() const { return joint_targets_; }
-  // Listens to the targets on LCM for a while: what was sent is seen.
+  // Listens to the targets on LCM for a while: to see that nothing comes.
   void listen(milliseconds duration) {
     const auto end = std::chrono::steady_clock::now() + duration;
     while (std::chrono::steady_clock::now() < end) bus_.handleWithin(20);
+  }
+  // Listens until `done`; false if it did not happen in a minute.
+  bool listenUntil(const std::function<bool()>& done) {
+    const auto end = std::chrono::steady_clock::now() + seconds(60);
+    while (!done() && std::chrono::steady_clock::now() < end) bus_.handleWithin(20);
+    return done();
   }
   json status() { return json::parse(httpGet(port_, "/status.json").body); }
   std::string diagnostics() { return arm_.diagnostics() + "\n--- view ---\n" + view_->log(); }
@@ -130,8 +136,7 @@ TEST(ArmView, AClickFromAControllingPageMovesTheArmThereAndEveryPageSeesIt) {
   const int64_t id = reply["id"];
 
   // On LCM: the target itself, with its id.
-  system.listen(milliseconds(500));
-  ASSERT_FALSE(system.poses().empty()) << system.diagnostics();
+  ASSERT_TRUE(system.listenUntil([&] { return !system.poses().empty(); })) << system.diagnostics();
   EXPECT_EQ(system.poses().front().utime, id);
   EXPECT_DOUBLE_EQ(system.poses().front().x, 0.25);
   EXPECT_DOUBLE_EQ(system.poses().front().y, 0.15);
@@ -187,10 +192,11 @@ TEST(ArmView, BadRequestsGetTheirReasonAndTheViewGoesOn) {
     EXPECT_EQ(receiveType(page, "reply")["ok"], false);
     page.send(R"({"type":"pose_target","x":0.2,"y":0.1,"alpha":1e308})");
     EXPECT_NE(receiveType(page, "reply")["message"].get<std::string>().find("'alpha'"), std::string::npos);
-    // Past the size limit the view closes that page's socket, and only that one.
+    // Past the size limit the view closes that page's socket, and only that one, saying why.
     page.send(std::string(64 * 1024, 'x'));
-    EXPECT_TRUE(receiveUntil(page, "reply", [](const json&) { return true; }, seconds(10)).is_null());
-    EXPECT_TRUE(page.closed());
+    EXPECT_TRUE(receiveUntil(page, "reply", [](const json&) { return true; }, seconds(30)).is_null());
+    EXPECT_TRUE(page.closedByServer());
+    if (page.closeCode() != 0) EXPECT_EQ(page.closeCode(), 1009);  // message too big
   }
   WebSocketClient again(system.port());
   ASSERT_FALSE(receiveType(again, "hello").is_null()) << system.diagnostics();
@@ -210,11 +216,17 @@ TEST(ArmView, ServesThePageAndRefusesOtherSites) {
   EXPECT_EQ(httpGet(system.port(), "/view.css").status, 200);
   EXPECT_EQ(httpGet(system.port(), "/no-such-file").status, 404);
   // A page of another site must not steer the arm through the visitor's browser.
-  EXPECT_THROW(WebSocketClient(system.port(), "http://evil.example"), std::runtime_error);
+  try {
+    WebSocketClient foreign(system.port(), "http://evil.example");
+    ADD_FAILURE() << "a page of another site got a WebSocket";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("declined"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(httpGet(system.port(), "/ws", "http://evil.example").status, 403);  // what the refusal answers
   EXPECT_EQ(httpGet(system.port(), "/", "", "evil.example:8080").status, 403);  // DNS rebinding
   WebSocketClient own(system.port(), "http://127.0.0.1:" + std::to_string(system.port()));
   EXPECT_FALSE(receiveType(own, "hello").is_null());
-  EXPECT_EQ(system.status()["requests_forbidden"], 2);
+  EXPECT_EQ(system.status()["requests_forbidden"], 3);
 }
 
 }  // namespace

@@ -13,9 +13,10 @@ namespace arm::view {
 namespace {
 
 using nlohmann::json;
-constexpr int64_t kMs = 1'000'000;
+constexpr int64_t kTickStep_ns = 50'000'000;  // the view's frames come about this often
 
 struct ViewNodeTest : ::testing::Test {
+  ManualClock clock;
   LcmBus bus{"memq://"};
   std::vector<arm::pose_target_t> poses;
   std::vector<arm::joint_target_t> joints;
@@ -54,8 +55,8 @@ struct ViewNodeTest : ::testing::Test {
 };
 
 TEST_F(ViewNodeTest, AClickBecomesAPoseTargetOnLcm) {
-  ViewNode node(settings(true), bus);
-  const json reply = json::parse(node.onPageMessage(R"({"type":"pose_target","x":0.25,"y":0.15,"alpha":0.1,"elbow":"up"})", kMs));
+  ViewNode node(settings(true), bus, clock);
+  const json reply = json::parse(node.onPageMessage(R"({"type":"pose_target","x":0.25,"y":0.15,"alpha":0.1,"elbow":"up"})", 0));
   EXPECT_EQ(reply["ok"], true);
   drain();
   ASSERT_EQ(poses.size(), 1u);
@@ -68,7 +69,7 @@ TEST_F(ViewNodeTest, AClickBecomesAPoseTargetOnLcm) {
 }
 
 TEST_F(ViewNodeTest, ATargetIsRepeatedWithTheSameIdUntilTheControllerNamesIt) {
-  ViewNode node(settings(true), bus);
+  ViewNode node(settings(true), bus, clock);
   const json reply = json::parse(node.onPageMessage(R"({"type":"joint_target","q":[0.1,0.2,0.3]})", 0));
   const int64_t id = reply["id"];
   node.tick(ViewNode::kResendInterval_ns - 1);  // not yet due
@@ -86,7 +87,7 @@ TEST_F(ViewNodeTest, ATargetIsRepeatedWithTheSameIdUntilTheControllerNamesIt) {
 }
 
 TEST_F(ViewNodeTest, ARejectionIsAnAnswerToo) {
-  ViewNode node(settings(true), bus);
+  ViewNode node(settings(true), bus, clock);
   const int64_t id = json::parse(node.onPageMessage(R"({"type":"pose_target","x":9,"y":9,"alpha":0})", 0))["id"];
   publishControllerStatus(0, id);
   drain();
@@ -94,9 +95,9 @@ TEST_F(ViewNodeTest, ARejectionIsAnAnswerToo) {
 }
 
 TEST_F(ViewNodeTest, WithoutAnAnswerItGivesUpAndSaysSo) {
-  ViewNode node(settings(true), bus);
+  ViewNode node(settings(true), bus, clock);
   node.onPageMessage(R"({"type":"pose_target","x":0.2,"y":0.1,"alpha":0})", 0);
-  for (int64_t t = 0; t <= ViewNode::kPatience_ns; t += 50 * kMs) node.tick(t);
+  for (int64_t t = 0; t <= ViewNode::kPatience_ns; t += kTickStep_ns) node.tick(t);
   EXPECT_TRUE(node.sentTarget().given_up);
   EXPECT_EQ(node.counters().targets_unanswered, 1);
   const json frame = json::parse(node.frame(ViewNode::kPatience_ns));
@@ -110,7 +111,7 @@ TEST_F(ViewNodeTest, WithoutAnAnswerItGivesUpAndSaysSo) {
 }
 
 TEST_F(ViewNodeTest, AWatchingViewRefusesEveryTargetAndPublishesNothing) {
-  ViewNode node(settings(false), bus);
+  ViewNode node(settings(false), bus, clock);
   const json pose = json::parse(node.onPageMessage(R"({"type":"pose_target","x":0.2,"y":0.1,"alpha":0})", 0));
   const json joint = json::parse(node.onPageMessage(R"({"type":"joint_target","q":[0,0,0]})", 0));
   for (const json& reply : {pose, joint}) {
@@ -126,7 +127,7 @@ TEST_F(ViewNodeTest, AWatchingViewRefusesEveryTargetAndPublishesNothing) {
 }
 
 TEST_F(ViewNodeTest, ABadRequestGetsItsReasonAndSendsNothing) {
-  ViewNode node(settings(true), bus);
+  ViewNode node(settings(true), bus, clock);
   const json reply = json::parse(node.onPageMessage(R"({"type":"joint_target","q":[0,"x",0]})", 0));
   EXPECT_EQ(reply["ok"], false);
   EXPECT_EQ(reply["request"], "joint_target");
@@ -137,7 +138,7 @@ TEST_F(ViewNodeTest, ABadRequestGetsItsReasonAndSendsNothing) {
 }
 
 TEST_F(ViewNodeTest, EachNewTargetHasANewerId) {
-  ViewNode node(settings(true), bus);
+  ViewNode node(settings(true), bus, clock);
   int64_t last = 0;
   for (int i = 0; i < 5; ++i) {
     const int64_t id = json::parse(node.onPageMessage(R"({"type":"pose_target","x":0.2,"y":0.1,"alpha":0})", 0))["id"];
@@ -147,10 +148,31 @@ TEST_F(ViewNodeTest, EachNewTargetHasANewerId) {
   EXPECT_EQ(node.counters().targets_unanswered, 4);  // each superseded before an answer
 }
 
+TEST_F(ViewNodeTest, ARunawayPageIsHeldToTwentyTargetsASecond) {
+  ViewNode node(settings(true), bus, clock);
+  const std::string request = R"({"type":"pose_target","x":0.2,"y":0.1,"alpha":0})";
+  int sent = 0;
+  for (int i = 0; i < 50; ++i) sent += json::parse(node.onPageMessage(request, 10 * kTickStep_ns))["ok"] == true;
+  EXPECT_EQ(sent, ViewNode::kMaxTargetsPerSecond);
+  EXPECT_EQ(node.counters().requests_throttled, 50 - ViewNode::kMaxTargetsPerSecond);
+  const json later = json::parse(node.onPageMessage(request, 10 * kTickStep_ns + 1'000'000'000));
+  EXPECT_EQ(later["ok"], true);  // a second later, the budget is back
+  drain();
+  EXPECT_EQ(poses.size(), static_cast<size_t>(ViewNode::kMaxTargetsPerSecond + 1));
+}
+
+TEST_F(ViewNodeTest, TargetIdsComeFromTheViewsClock) {
+  ViewNode node(settings(true), bus, clock);
+  const int64_t id = json::parse(node.onPageMessage(R"({"type":"joint_target","q":[0,0,0]})", 0))["id"];
+  EXPECT_EQ(id, clock.wallUtime());
+  clock.stepWall(-10'000'000);  // the wall clock steps back: ids still rise
+  EXPECT_GT(json::parse(node.onPageMessage(R"({"type":"joint_target","q":[0,0,0]})", 0))["id"].get<int64_t>(), id);
+}
+
 TEST_F(ViewNodeTest, WithAPrefixItWatchesAndSteersThatArmOnly) {
   ViewSettings left = settings(true);
   left.channel_prefix = "LEFT_";
-  ViewNode node(left, bus);
+  ViewNode node(left, bus, clock);
   std::vector<int64_t> left_targets;
   bus.subscribe("LEFT_ARM_TARGET", [&](const uint8_t* d, size_t n, int64_t) {
     arm::pose_target_t t;

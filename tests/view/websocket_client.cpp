@@ -53,8 +53,7 @@ WebSocketClient::WebSocketClient(uint16_t port, const std::string& origin) : imp
   beast::error_code ec;
   impl_->ws.handshake(response, hostHeader(port), "/ws", ec);
   if (ec) {
-    throw std::runtime_error("the view refused the WebSocket: " + std::to_string(response.result_int()) + " " +
-                             response.body());
+    throw std::runtime_error("the view refused the WebSocket: " + ec.message());
   }
 }
 
@@ -84,6 +83,8 @@ std::optional<std::string> WebSocketClient::receive(std::chrono::milliseconds ti
   }
   if (*result) {
     closed_ = true;
+    closed_by_server_ = true;
+    if (*result == websocket::error::closed) close_code_ = static_cast<int>(impl_->ws.reason().code);
     return std::nullopt;
   }
   std::string text = beast::buffers_to_string(impl_->buffer.data());

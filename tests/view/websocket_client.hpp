@@ -30,11 +30,18 @@ class WebSocketClient {
   // The next message; nothing on timeout or when the server closed the connection.
   std::optional<std::string> receive(std::chrono::milliseconds timeout);
   bool closed() const { return closed_; }
+  // The server ended the connection (not a timeout here): with a close frame, or by closing the socket.
+  bool closedByServer() const { return closed_by_server_; }
+  // The close code the server sent (1009: message too big), or 0 without a close frame. A server that closes
+  // while the client's message is still arriving makes the kernel reset the connection, and the frame is lost.
+  int closeCode() const { return close_code_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   bool closed_ = false;
+  bool closed_by_server_ = false;
+  int close_code_ = 0;
 };
 
 }  // namespace arm::test

@@ -8,6 +8,7 @@
   const fixed = (v, digits) => (typeof v === "number" && Number.isFinite(v) ? v.toFixed(digits) : "–");
   const JOINT_COLOURS = ["#2563eb", "#dc2626", "#059669"];
   const GREY = "#9ca3af";
+  const CONTROLLER_STALE_S = 1.0;  // its status comes at 20 Hz or more
 
   const view = {
     hello: null,          // what does not change: geometry, limits, control, rates
@@ -35,11 +36,17 @@
     const m = view.mapping;
     return [(px - m.cx) / m.scale, (m.cy - py) / m.scale];
   }
-  // Where (x, y) in metres is on the screen, in CSS pixels of the page: tests click there.
+  // The canvas's content box on the page, in CSS pixels: inside its border, where its pixels are drawn.
+  function contentBox() {
+    const r = canvas.getBoundingClientRect();
+    return { left: r.left + canvas.clientLeft, top: r.top + canvas.clientTop, width: canvas.clientWidth,
+      height: canvas.clientHeight };
+  }
+  // Where (x, y) in metres is on the screen, in CSS pixels of the page.
   view.worldToClient = (x, y) => {
     const [px, py] = toPixel(x, y);
-    const r = canvas.getBoundingClientRect();
-    return { x: r.left + (px * r.width) / canvas.width, y: r.top + (py * r.height) / canvas.height };
+    const box = contentBox();
+    return { x: box.left + (px * box.width) / canvas.width, y: box.top + (py * box.height) / canvas.height };
   };
 
   function setBadge(el, text, kind) {
@@ -132,10 +139,17 @@
     showResult("sent target " + reply.id + ": " + reply.message.replace(/^sent /, ""), false);
   }
 
+  // The controller's status, or null when it is older than a state may be: a dead controller's last word is not news.
+  function liveController(frame) {
+    const c = frame && frame.controller;
+    if (!c || !view.hello) return null;
+    return c.age_s + (now() - view.frameAt) > CONTROLLER_STALE_S ? null : c;
+  }
+
   // What became of the target this page sent.
   function followSent(frame) {
     const sent = view.sent;
-    const c = frame.controller;
+    const c = liveController(frame);
     if (!sent || sent.id <= 0 || !c) return;
     if (c.last_rejected_utime === sent.id) {
       showResult("rejected: " + c.last_rejection, true);
@@ -172,7 +186,9 @@
       ? "tool x " + fixed(s.tool[0], 4) + " m, y " + fixed(s.tool[1], 4) + " m, α " + fixed(deg(s.tool[2]), 2) + "°"
       : "no ARM_STATE yet";
 
-    if (c) {
+    if (c && !liveController(frame)) {
+      setBadge($("mode"), "no controller status for " + fixed(c.age_s + (now() - view.frameAt), 0) + " s", "bad");
+    } else if (c) {
       const kinds = { holding: "ok", moving: "ok", idle: "", rejected: "bad", fault: "bad" };
       setBadge($("mode"), c.mode, kinds[c.mode] ?? "warn");
       $("controller-message").textContent = c.message || "";
@@ -370,7 +386,7 @@
     if (!view.hello) return;
     drawGrid();
     const f = view.frame;
-    const c = f && f.controller;
+    const c = liveController(f);
     if (view.trail.length > 1) line(view.trail.map((p) => [p.x, p.y]), view.stale ? GREY : "#f59e0b", 3);
     drawTarget(c);
     drawBase();
@@ -406,7 +422,9 @@
     c.strokeStyle = "#e5e7eb";
     c.lineWidth = 1;
     const digits = step < 1 ? 1 : 0;
-    for (let v = lo; v <= hi + step * 1e-6; v += step) {
+    const lines = Math.min(Math.round((hi - lo) / step), 20);  // a hostile value must not make this loop forever
+    for (let k = 0; k <= lines; k++) {
+      const v = lo + k * step;
       c.beginPath();
       c.moveTo(left, Y(v));
       c.lineTo(W, Y(v));
@@ -450,9 +468,9 @@
       showResult("this view only watches: start arm-view with --control to send targets", true);
       return;
     }
-    const r = canvas.getBoundingClientRect();
-    const px = ((event.clientX - r.left) * canvas.width) / r.width;
-    const py = ((event.clientY - r.top) * canvas.height) / r.height;
+    const box = contentBox();
+    const px = ((event.clientX - box.left) * canvas.width) / box.width;
+    const py = ((event.clientY - box.top) * canvas.height) / box.height;
     const [x, y] = toWorld(px, py);
     const alphaDeg = Number($("alpha").value) || 0;
     const elbow = $("elbow").value;
