@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "arm_runtime/channels.hpp"
+#include "page_requests.hpp"
 
 namespace arm::view {
 namespace {
@@ -38,15 +39,6 @@ json points(const ArmGeometry& geometry, const JointVector& q) {
 }
 
 json pose(const Pose2d& p) { return json::array({p.x, p.y, p.alpha}); }
-
-const char* elbowName(int8_t code) {
-  switch (code) {
-    case arm::pose_target_t::ELBOW_UP: return "up";
-    case arm::pose_target_t::ELBOW_DOWN: return "down";
-    case arm::pose_target_t::ELBOW_NEAREST: return "nearest";
-    default: return "default";
-  }
-}
 
 const char* targetTypeName(int8_t type) {
   switch (type) {

@@ -65,6 +65,15 @@ PageRequest jointRequest(const json& request) {
 
 }  // namespace
 
+const char* elbowName(int8_t code) {
+  switch (code) {
+    case arm::pose_target_t::ELBOW_UP: return "up";
+    case arm::pose_target_t::ELBOW_DOWN: return "down";
+    case arm::pose_target_t::ELBOW_NEAREST: return "nearest";
+    default: return "default";
+  }
+}
+
 PageRequest parsePageRequest(std::string_view text) {
   if (text.size() > kMaxRequestBytes) return BadRequest{"", "a request is at most 4096 bytes"};
   const json request = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);

@@ -30,4 +30,7 @@ using PageRequest = std::variant<PoseRequest, JointRequest, BadRequest>;
 
 PageRequest parsePageRequest(std::string_view text);
 
+// The word for a pose_target_t elbow code, as a page writes it: "up", "down", "nearest" or "default".
+const char* elbowName(int8_t code);
+
 }  // namespace arm::view

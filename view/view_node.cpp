@@ -21,15 +21,6 @@ std::vector<uint8_t> encode(const Message& m) {
   return bytes;
 }
 
-const char* elbowWord(int8_t elbow) {
-  switch (elbow) {
-    case arm::pose_target_t::ELBOW_UP: return "up";
-    case arm::pose_target_t::ELBOW_DOWN: return "down";
-    case arm::pose_target_t::ELBOW_NEAREST: return "nearest";
-    default: return "default";
-  }
-}
-
 }  // namespace
 
 ViewNode::ViewNode(const ViewSettings& settings, LcmBus& bus, const ClockSource& clock)
@@ -89,7 +80,7 @@ std::string ViewNode::onPageMessage(std::string_view text, int64_t now_ns) {
     pending_channel_ = channels_.pose_target;
     pending_bytes_ = encode(target);
     description = fmt::format("pose x {:.4f} m, y {:.4f} m, alpha {:.2f} deg, elbow {}", p->x, p->y,
-                              radToDeg(p->alpha), elbowWord(p->elbow));
+                              radToDeg(p->alpha), elbowName(p->elbow));
   } else {
     const auto& j = std::get<JointRequest>(request);
     arm::joint_target_t target{};

@@ -35,6 +35,7 @@ using error_code = boost::system::error_code;
 
 constexpr auto kRequestTimeout = std::chrono::seconds(30);
 constexpr unsigned kMaxHeaderBytes = 8192;
+constexpr int kPageSendBufferBytes = 32 * 1024;  // the kernel doubles it: about 25 frames of 2.5 kB
 
 // Boost 1.74's string_view is not std::string_view.
 std::string_view std_view(beast::string_view s) { return {s.data(), s.size()}; }
@@ -97,6 +98,10 @@ class WebServer::Impl::PageSession : public std::enable_shared_from_this<PageSes
     timeouts.keep_alive_pings = true;
     ws_.set_option(timeouts);
     ws_.read_message_max(kMaxRequestBytes);
+    // The kernel's buffer would hold megabytes, a minute of frames, for a browser that reads slowly: it would
+    // show an old arm as live. A small one holds about a second; past that, the queue drops frames instead.
+    error_code ignored;
+    beast::get_lowest_layer(ws_).socket().set_option(asio::socket_base::send_buffer_size(kPageSendBufferBytes), ignored);
     ws_.text(true);
     ws_.async_accept(request, [self = shared_from_this()](error_code ec) { self->onAccept(ec); });
   }

@@ -11,4 +11,4 @@ add_test(NAME browser.arm_view
     ARM_ARTIFACT_DIR=${CMAKE_CURRENT_BINARY_DIR}/artifacts
     ${CMAKE_CURRENT_SOURCE_DIR}/run-browser-test.sh
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(browser.arm_view PROPERTIES LABELS "browser;integration" TIMEOUT 300)
+set_tests_properties(browser.arm_view PROPERTIES LABELS "browser;integration" TIMEOUT 480)

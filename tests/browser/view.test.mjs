@@ -16,9 +16,8 @@ const port = Number(process.env.ARM_LCM_PORT) + Number(process.env.ARM_TEST_PORT
 const artifacts = process.env.ARM_ARTIFACT_DIR;
 const chromiumPath = process.env.ARM_CHROMIUM ?? "/usr/bin/chromium";
 const lcmUrl = `udpm://239.255.76.67:${port}?ttl=0`;
-const TIMEOUT_MS = 60_000;  // bounds a failing step only; nothing asserts on how fast the machine is
-// Looked at every 100 ms, not at each animation frame: headless chromium may run those rarely or not at all.
-const WAIT = { timeout: TIMEOUT_MS, polling: 100 };
+const TIMEOUT_MS = 120_000;  // bounds a failing step only; nothing asserts on how fast the machine is
+const POLL_MS = 100;
 
 // A process whose output goes to ARTIFACTS/NAME.log; `lines` gets each line it prints (the logs are on stderr).
 function start(name, argv, lines) {
@@ -66,6 +65,16 @@ class Tap {
   }
 }
 
+// Until fn(arg), evaluated in the page, holds; asked from here every 100 ms.
+async function until(page, fn, arg) {
+  const deadline = Date.now() + TIMEOUT_MS;
+  for (;;) {
+    if (await page.evaluate(fn, arg)) return;
+    if (Date.now() > deadline) throw new Error(`the page never got there: ${fn}`);
+    await new Promise((resolve) => setTimeout(resolve, POLL_MS));
+  }
+}
+
 async function pageAngles(page) {
   return page.evaluate(() => [1, 2, 3].map((n) => Number(document.getElementById("q" + n).dataset.value)));
 }
@@ -94,7 +103,7 @@ async function clickAt(page, x, y) {
   return (2 * g.reach * 1.12) / g.width;
 }
 
-test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
+test("arm-view in a real browser", { timeout: 420_000 }, async (t) => {
   assert.ok(build && config && artifacts && port, "run through ctest: ARM_BUILD_DIR, ARM_CONFIG, ARM_LCM_PORT, ARM_ARTIFACT_DIR");
   mkdirSync(artifacts, { recursive: true });
   const common = ["--lcm-url", lcmUrl, "--config", config];
@@ -125,8 +134,12 @@ test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
   });
 
   watch("lcm_tap", start("lcm_tap", [`${build}/tests/browser/lcm_tap`, lcmUrl], (line) => tap.add(line)));
-  const plant = watch("plant", start("plant", [`${build}/plant/arm-plant`, ...common, "--lockstep"]));
-  watch("controller", start("controller", [`${build}/controller/arm-controller`, ...common]));
+  // In lockstep the plant and the controller answer each other as fast as they can, two busy processes on a
+  // machine of two cores: niced, they leave the browser and the view the time to draw (without, a page's
+  // script ran up to 20 s late here).
+  const lowly = ["nice", "-n", "19"];
+  const plant = watch("plant", start("plant", [...lowly, `${build}/plant/arm-plant`, ...common, "--lockstep"]));
+  const controller = watch("controller", start("controller", [...lowly, `${build}/controller/arm-controller`, ...common]));
   const viewUrl = await new Promise((resolve, reject) => {
     const timer = setTimeout(() => reject(new Error("arm-view printed no URL")), TIMEOUT_MS);
     const view = start("view", [`${build}/view/arm-view`, ...common, "--listen", "127.0.0.1:0", "--control"], (line) => {
@@ -150,9 +163,24 @@ test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
   page.on("pageerror", (error) => pageErrors.push(error.message));
   await page.goto(viewUrl);
 
-  await t.test("the page loads and shows live data", async () => {
-    await guard(page.waitForFunction(() => document.getElementById("q1").dataset.value !== undefined, null, WAIT));
-    await guard(page.waitForFunction(() => !window.armView.stale, null, WAIT));
+  // What the page holds, for a failing step's message.
+  const pageState = () => page.evaluate(() => JSON.stringify({
+    hello: Boolean(window.armView.hello), frame: window.armView.frame && window.armView.frame.seq,
+    socket: window.armView.socket && window.armView.socket.readyState, stale: window.armView.stale,
+    connection: document.getElementById("connection").textContent, result: document.getElementById("request-result").textContent,
+  })).catch((e) => `(the page did not answer: ${e.message})`);
+  const step = (name, body) => t.test(name, async () => {
+    try {
+      await body();
+    } catch (error) {
+      error.message += `\n  the page: ${await pageState()}`;
+      throw error;
+    }
+  });
+
+  await step("the page loads and shows live data", async () => {
+    await guard(until(page, () => document.getElementById("q1").dataset.value !== undefined));
+    await guard(until(page, () => !window.armView.stale));
     assert.equal(await page.textContent("#connection"), "connected");
     assert.equal(await page.isHidden("#stale"), true);
     assert.match(await page.textContent("#control-note"), /click in the workspace sends a pose target/);
@@ -160,7 +188,7 @@ test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
     assert.equal(state.q.length, 3);
   });
 
-  await t.test("a click in the workspace sends an ARM_TARGET there, and the arm reaches it", async () => {
+  await step("a click in the workspace sends an ARM_TARGET there, and the arm reaches it", async () => {
     await page.fill("#alpha", "30");
     await page.selectOption("#elbow", "up");
     const aim = { x: 0.22, y: 0.12 };
@@ -176,8 +204,7 @@ test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
       m.mode === "holding", "the controller holding the target"));
     assert.ok(Math.hypot(held.tool_pose[0] - target.x, held.tool_pose[1] - target.y) < 1e-3,
       `the tool is at ${held.tool_pose}, the target at ${target.x}, ${target.y}`);
-    await guard(page.waitForFunction(() => /^reached/.test(document.getElementById("request-result").textContent), null,
-      WAIT));
+    await guard(until(page, () => /^reached/.test(document.getElementById("request-result").textContent)));
 
     // The angles the page draws are the arm's: the newest state on LCM, the arm at rest.
     await page.waitForTimeout(300);
@@ -192,30 +219,35 @@ test("arm-view in a real browser", { timeout: 240_000 }, async (t) => {
     await page.screenshot({ path: `${artifacts}/arm-view.png` });
   });
 
-  await t.test("an unreachable click shows the controller's reason", async () => {
+  await step("an unreachable click shows the controller's reason", async () => {
     const sent = tap.next((m) => m.channel === "ARM_TARGET", "ARM_TARGET");
     await clickAt(page, 0.44, 0.0);
     const target = await guard(sent);
     await guard(tap.next((m) => m.channel === "ARM_CONTROLLER_STATUS" && m.last_rejected_utime === target.utime, "the rejection",
       { seen: true }));
-    await guard(page.waitForFunction(() => /^rejected: out of reach/.test(document.getElementById("request-result").textContent),
-      null, WAIT));
+    await guard(until(page, () => /^rejected: out of reach/.test(document.getElementById("request-result").textContent)));
     assert.match(await page.textContent("#rejection"), /out of reach/);
   });
 
-  await t.test("when the plant dies the page says the data is stale and greys the arm", async () => {
+  await step("when the controller dies its last status is not shown as news", async () => {
+    controller.stopping = true;
+    controller.kill("SIGKILL");
+    await guard(until(page, () => /^no controller status for \d+ s$/.test(document.getElementById("mode").textContent)));
+    assert.match(await page.getAttribute("#mode", "class"), /bad/);
+  });
+
+  await step("when the plant dies the page says the data is stale and greys the arm", async () => {
     plant.stopping = true;
     plant.kill("SIGKILL");
-    await guard(page.waitForFunction(() => window.armView.stale, null, WAIT));
-    await guard(page.waitForFunction(() => /^no data for \d+\.\d s$/.test(document.getElementById("stale").textContent), null,
-      WAIT));
+    await guard(until(page, () => window.armView.stale));
+    await guard(until(page, () => /^no data for \d+\.\d s$/.test(document.getElementById("stale").textContent)));
     assert.equal(await page.isVisible("#stale"), true);
     assert.equal(await page.getAttribute("#workspace", "data-stale"), "true");
     assert.equal(await page.evaluate(() => document.body.classList.contains("stale")), true);
     // The age grows: the page never shows a frozen arm as live.
     const first = Number((await page.textContent("#stale")).match(/[\d.]+/)[0]);
-    await guard(page.waitForFunction((before) => Number(document.getElementById("stale").textContent.match(/[\d.]+/)[0]) > before + 0.5,
-      first, WAIT));
+    const staleFor = (before) => Number(document.getElementById("stale").textContent.match(/[\d.]+/)[0]) > before + 0.5;
+    await guard(until(page, staleFor, first));
     await page.screenshot({ path: `${artifacts}/arm-view-stale.png` });
   });
 

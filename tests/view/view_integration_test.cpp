@@ -164,6 +164,30 @@ TEST(ArmView, AClickFromAControllingPageMovesTheArmThereAndEveryPageSeesIt) {
   EXPECT_EQ(system.status()["pages_open"], 2);
 }
 
+TEST(ArmView, ABrowserThatDoesNotReadLosesFramesAndSlowsNothingElse) {
+  ViewSystem system("view_slow_page", 7907, /*control=*/false);
+  WebSocketClient stuck(system.port(), "", 4096);  // connects, then never reads
+  WebSocketClient live(system.port());
+  ASSERT_FALSE(receiveType(live, "hello").is_null()) << system.diagnostics();
+  // The stuck page's socket fills; from then on each new frame replaces the one waiting for it.
+  int64_t dropped = 0;
+  int64_t frames_seen = 0;
+  const auto end = std::chrono::steady_clock::now() + seconds(120);
+  while (dropped < 30 && std::chrono::steady_clock::now() < end) {
+    const json frame = receiveType(live, "frame");  // the live page keeps up all the while
+    ASSERT_FALSE(frame.is_null()) << system.diagnostics();
+    ++frames_seen;
+    if (frames_seen % 30 == 0) dropped = system.status()["frames_dropped"];
+  }
+  EXPECT_GE(dropped, 30) << "the stuck page never fell behind";
+  const json fresh = receiveUntil(live, "frame", [](const json& f) { return !f["state"].is_null(); });
+  ASSERT_FALSE(fresh.is_null());
+  EXPECT_LT(fresh["state"]["age_s"].get<double>(), 5.0);  // LCM's side went on: the state is new
+  const json status = system.status();
+  EXPECT_EQ(status["pages_open"], 2);  // the stuck page is held, not dropped, and costs one frame
+  EXPECT_TRUE(system.view().running());
+}
+
 TEST(ArmView, AnUnreachableClickGetsTheControllersReason) {
   ViewSystem system("view_unreachable", 7903, /*control=*/true);
   WebSocketClient page(system.port());
@@ -196,7 +220,9 @@ TEST(ArmView, BadRequestsGetTheirReasonAndTheViewGoesOn) {
     page.send(std::string(64 * 1024, 'x'));
     EXPECT_TRUE(receiveUntil(page, "reply", [](const json&) { return true; }, seconds(30)).is_null());
     EXPECT_TRUE(page.closedByServer());
-    if (page.closeCode() != 0) EXPECT_EQ(page.closeCode(), 1009);  // message too big
+    if (page.closeCode() != 0) {
+      EXPECT_EQ(page.closeCode(), 1009);  // message too big
+    }
   }
   WebSocketClient again(system.port());
   ASSERT_FALSE(receiveType(again, "hello").is_null()) << system.diagnostics();

@@ -44,8 +44,12 @@ struct WebSocketClient::Impl {
   beast::flat_buffer buffer;
 };
 
-WebSocketClient::WebSocketClient(uint16_t port, const std::string& origin) : impl_(std::make_unique<Impl>()) {
-  impl_->ws.next_layer().connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
+WebSocketClient::WebSocketClient(uint16_t port, const std::string& origin, int receive_buffer_bytes)
+    : impl_(std::make_unique<Impl>()) {
+  tcp::socket& socket = impl_->ws.next_layer();
+  socket.open(tcp::v4());
+  if (receive_buffer_bytes > 0) socket.set_option(asio::socket_base::receive_buffer_size(receive_buffer_bytes));
+  socket.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
   impl_->ws.set_option(websocket::stream_base::decorator([origin](websocket::request_type& request) {
     if (!origin.empty()) request.set(http::field::origin, origin);
   }));

@@ -20,7 +20,8 @@ HttpReply httpGet(uint16_t port, const std::string& target, const std::string& o
 class WebSocketClient {
  public:
   // Connects to ws://127.0.0.1:port/ws. Throws std::runtime_error with the server's answer when it refuses.
-  explicit WebSocketClient(uint16_t port, const std::string& origin = "");
+  // receive_buffer_bytes > 0 shrinks the socket's receive buffer: a slow browser's, filled in a moment.
+  explicit WebSocketClient(uint16_t port, const std::string& origin = "", int receive_buffer_bytes = 0);
   ~WebSocketClient();
   WebSocketClient(const WebSocketClient&) = delete;
   WebSocketClient& operator=(const WebSocketClient&) = delete;
