@@ -3,11 +3,11 @@
 namespace arm {
 
 LineTrajectory::LineTrajectory(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
-                               const ProfileLimits& limits)
+                               const ProfileLimits& limits, double start_speed)
     : start_(start), goal_(goal) {
   const double length = (goal - start).norm();
   if (length > 0.0) direction_ = (goal - start) / length;
-  profile_ = TrapezoidalProfile(length, limits);
+  profile_ = start_speed > 0.0 ? TrapezoidalProfile(length, limits, start_speed) : TrapezoidalProfile(length, limits);
 }
 
 LineSample LineTrajectory::sample(double t_s) const {

@@ -9,6 +9,7 @@ arm_add_gtest(arm_math_tests
     seed_model_test.cpp
     velocity_pi_test.cpp
     trapezoidal_profile_test.cpp
+    trapezoidal_profile_moving_start_test.cpp
     line_trajectory_test.cpp
     joint_limits_test.cpp
     joint_control_test.cpp

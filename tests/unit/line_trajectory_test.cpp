@@ -92,6 +92,22 @@ TEST(LineTrajectory, PointAtIsUntimedInterpolation) {
   EXPECT_EQ(line.pointAt(0.25), Eigen::Vector3d(1.0, 0.5, 2.0));
 }
 
+TEST(LineTrajectory, AMovingStartGoesOnAlongTheLineAtItsSpeed) {
+  ProfileLimits l;
+  l.max_velocity = 1.0;
+  l.acceleration = 0.5;
+  l.deceleration = 0.5;
+  const Eigen::Vector3d start(0.1, 0.2, 0.0);
+  const Eigen::Vector3d goal(0.4, 0.6, 0.0);  // 0.5 long, along (0.6, 0.8, 0)
+  const LineTrajectory braking(start, goal, l, 0.5 * std::sqrt(2.0));  // braking distance 0.5: exactly the line
+  const LineSample first = braking.sample(0.0);
+  EXPECT_NEAR(first.velocity.x(), 0.6 * 0.5 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(first.velocity.y(), 0.8 * 0.5 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(braking.duration_s(), std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(braking.sample(braking.duration_s()).point, goal);
+  EXPECT_EQ(braking.profile().peakVelocity(), 0.5 * std::sqrt(2.0));
+}
+
 TEST(LineTrajectory, EmptyMove) {
   const Eigen::Vector3d p(0.2, 0.1, 0.5);
   const LineTrajectory line(p, p, ProfileLimits{});

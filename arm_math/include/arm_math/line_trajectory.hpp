@@ -16,7 +16,10 @@ struct LineSample {
 class LineTrajectory {
  public:
   LineTrajectory() : start_(Eigen::Vector3d::Zero()), goal_(Eigen::Vector3d::Zero()) {}
-  LineTrajectory(const Eigen::Vector3d& start, const Eigen::Vector3d& goal, const ProfileLimits& limits);
+  // start_speed > 0: the line starts moving toward the goal at that speed (a move braked, paused or re-timed
+  // mid-way), as TrapezoidalProfile's moving start.
+  LineTrajectory(const Eigen::Vector3d& start, const Eigen::Vector3d& goal, const ProfileLimits& limits,
+                 double start_speed = 0.0);
 
   LineSample sample(double t_s) const;
   // The point at a fraction 0..1 of the length, untimed: for checking a path before it runs.

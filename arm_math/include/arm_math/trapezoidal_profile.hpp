@@ -1,6 +1,9 @@
 #pragma once
 // A trapezoidal velocity profile over a distance: accelerate, cruise, decelerate.
 // A move too short to reach cruise becomes a triangle with a lower peak velocity.
+// A profile may start moving (start_velocity > 0): the arm stopping, pausing or changing speed mid-move. It
+// still ends at rest on the distance, never past it: from a speed that cannot stop within the distance at the
+// deceleration, it brakes harder, just enough.
 
 namespace arm {
 
@@ -21,17 +24,28 @@ class TrapezoidalProfile {
   TrapezoidalProfile() = default;
   // Limits must be positive; a distance <= 0 gives an empty profile of zero duration.
   TrapezoidalProfile(double distance, const ProfileLimits& limits);
+  // From start_velocity (>= 0) along the distance: first to the cruise velocity (up at the acceleration, or down
+  // at the deceleration from above it), then as above.
+  TrapezoidalProfile(double distance, const ProfileLimits& limits, double start_velocity);
+  // The distance that brings `velocity` to rest at the deceleration.
+  static double brakingDistance(double velocity, const ProfileLimits& limits) {
+    return velocity * velocity / (2.0 * limits.deceleration);
+  }
 
   ProfileSample sample(double t_s) const;
   double duration_s() const { return t_acc_ + t_cruise_ + t_dec_; }
   double distance() const { return distance_; }
   double peakVelocity() const { return v_peak_; }
+  double startVelocity() const { return v0_; }
+  double deceleration() const { return dec_; }  // above the limit's only when braking had to be harder
   bool reachesCruise() const { return t_cruise_ > 0.0; }
 
  private:
   double distance_ = 0.0;
   double acc_ = 1.0;
   double dec_ = 1.0;
+  double v0_ = 0.0;  // at t = 0
+  double a1_ = 1.0;  // in the first phase: +acc up to the peak, or -dec down to it
   double v_peak_ = 0.0;
   double t_acc_ = 0.0;
   double t_cruise_ = 0.0;
