@@ -9,6 +9,7 @@ add_library(arm_math
   src/velocity_pi.cpp
   src/trapezoidal_profile.cpp
   src/line_trajectory.cpp
+  src/time_scaling.cpp
   src/joint_control.cpp
   src/computed_torque_control.cpp
   src/loop_stability.cpp

@@ -36,6 +36,16 @@ const char* toString(ControllerMode mode) {
   return "unknown";
 }
 
+const char* toString(MotionState state) {
+  switch (state) {
+    case MotionState::Running: return "running";
+    case MotionState::Stopping: return "stopping";
+    case MotionState::Pausing: return "pausing";
+    case MotionState::Paused: return "paused";
+  }
+  return "unknown";
+}
+
 MotionController::MotionController(const MotionControllerConfig& config)
     : config_(config), law_(config) {}
 
@@ -56,9 +66,16 @@ JointVector MotionController::update(const JointVector& q, const JointVector& w,
   if (first || !followed) return track(applied);
 
   if (target_kind_ != TargetKind::None && mode_ == ControllerMode::Moving) {
-    trajectory_t_s_ += dt;
+    const double path_speed = trajectory_.sample(trajectory_t_s_).velocity.norm();
+    trajectory_t_s_ += scaling_.advance(dt, path_speed, limitsOf(path_space_));
     followPath();
-    if (trajectory_t_s_ >= trajectory_.duration_s() && targetReached()) mode_ = ControllerMode::Holding;
+    if (stopping_ && scaling_.atRest()) {
+      finishStop();
+    } else if (trajectory_t_s_ >= trajectory_.duration_s() && targetReached()) {
+      mode_ = ControllerMode::Holding;
+      stopping_ = false;
+      scaling_.release();
+    }
   }
 
   command_ = law_.update(reference_, q_, w_, dt);
@@ -87,15 +104,18 @@ void MotionController::followPath() {
   const JointVector previous = ref.position_rad;
   const bool solved = pathPoint(trajectory_t_s_, previous, ref.position_rad);
   if (!law_.usesFeedForward()) return;
-  // Central differences over one nominal tick: second-order accurate, and the same for both path spaces.
+  // Central differences over one nominal tick of the path's time: second-order accurate, and the same for both
+  // path spaces. Played at rate r(t), dq/dt = q' r and d2q/dt2 = q'' r^2 + q' dr/dt.
   // A point that did not solve would read as a jump: no feed-forward from it.
   const double h = config_.period_s;
   JointVector before;
   JointVector after;
   if (solved && pathPoint(trajectory_t_s_ - h, ref.position_rad, before) &&
       pathPoint(trajectory_t_s_ + h, ref.position_rad, after)) {
-    ref.velocity_rad_s = (after - before) / (2.0 * h);
-    ref.acceleration_rad_s2 = (after - 2.0 * ref.position_rad + before) / (h * h);
+    const JointVector rate_1 = (after - before) / (2.0 * h);
+    const double r = scaling_.rate();
+    ref.velocity_rad_s = rate_1 * r;
+    ref.acceleration_rad_s2 = (after - 2.0 * ref.position_rad + before) / (h * h) * (r * r) + rate_1 * scaling_.rateChange();
   } else {
     ref.velocity_rad_s.setZero();
     ref.acceleration_rad_s2.setZero();
@@ -122,6 +142,63 @@ JointVector MotionController::track(const JointVector& applied) {
   command_ = ActuatorCommand::pureTorque(applied.cwiseMax(-limit).cwiseMin(limit));
   law_.initialize(command_.torque_Nm, reference_, q_, w_);
   return command_.torque_Nm;
+}
+
+std::string MotionController::stop() {
+  if (target_kind_ == TargetKind::None) return std::string("stop: nothing is moving (mode ") + toString(mode_) + ")";
+  if (mode_ != ControllerMode::Moving || !has_state_) {
+    // Holding its target, or in a fault: nothing to brake, but the target must not be taken up again.
+    const ControllerMode was = mode_;
+    finishStop();
+    if (was == ControllerMode::Fault) mode_ = ControllerMode::Fault;
+    return "stopped: the target is dropped";
+  }
+  stopping_ = true;
+  scaling_.brake();
+  if (scaling_.atRest()) {
+    finishStop();
+    return "stopped: the arm was paused; the target is dropped";
+  }
+  return "stopping: braking along the path";
+}
+
+std::string MotionController::pause() {
+  if (target_kind_ == TargetKind::None || mode_ == ControllerMode::Holding) {
+    return std::string("pause: nothing is moving (mode ") + toString(mode_) + ")";
+  }
+  if (stopping_) return "pause: the arm is already stopping";
+  if (scaling_.braking()) return scaling_.atRest() ? "pause: already paused" : "pause: already pausing";
+  scaling_.brake();
+  return "pausing: braking along the path; resume plays on from where it stops";
+}
+
+std::string MotionController::resume() {
+  if (target_kind_ == TargetKind::None || !scaling_.braking() || stopping_) return "resume: nothing is paused";
+  scaling_.release();
+  return "resuming along the same path";
+}
+
+TargetDecision MotionController::setSpeedOverride(double fraction) {
+  if (!scaling_.setOverride(fraction)) {
+    return {false, format("speed override %.4g %% is outside 1 to 100 %%", fraction * 100.0)};
+  }
+  return {true, format("speed override %.4g %%", fraction * 100.0)};
+}
+
+MotionState MotionController::motionState() const {
+  if (target_kind_ == TargetKind::None || !scaling_.braking()) return MotionState::Running;
+  if (stopping_) return MotionState::Stopping;
+  return scaling_.atRest() ? MotionState::Paused : MotionState::Pausing;
+}
+
+void MotionController::finishStop() {
+  target_kind_ = TargetKind::None;
+  mode_ = ControllerMode::Holding;
+  stopping_ = false;
+  scaling_.release();
+  // Held where the braking ended, at rest.
+  reference_.velocity_rad_s.setZero();
+  reference_.acceleration_rad_s2.setZero();
 }
 
 void MotionController::enterFault() {
@@ -219,6 +296,8 @@ TargetDecision MotionController::setPoseTarget(const Pose2d& pose_in, ElbowChoic
 
   target_kind_ = TargetKind::Pose;
   target_id_ = id;
+  stopping_ = false;
+  scaling_.release();
   target_pose_ = pose;
   target_elbow_ = elbow;
   target_q_ = q_goal;
@@ -238,6 +317,8 @@ TargetDecision MotionController::setJointTarget(const JointVector& q_target, int
   }
   target_kind_ = TargetKind::Joint;
   target_id_ = id;
+  stopping_ = false;
+  scaling_.release();
   target_q_ = q_target;
   target_pose_ = forwardKinematics(config_.geometry, q_target);
   target_elbow_ = elbowOf(q_target);
@@ -245,11 +326,14 @@ TargetDecision MotionController::setJointTarget(const JointVector& q_target, int
   return {true, "straight line in joint space"};
 }
 
+const ProfileLimits& MotionController::limitsOf(PathSpace space) const {
+  return space == PathSpace::Pose ? config_.motion.pose_trajectory : config_.motion.joint_trajectory;
+}
+
 void MotionController::startTrajectory(PathSpace space, const Eigen::Vector3d& start, const Eigen::Vector3d& goal) {
   path_space_ = space;
-  const ProfileLimits& limits =
-      space == PathSpace::Pose ? config_.motion.pose_trajectory : config_.motion.joint_trajectory;
-  trajectory_ = LineTrajectory(start, goal, limits);
+  trajectory_ = LineTrajectory(start, goal, limitsOf(space));
+  scaling_.restart();
   trajectory_t_s_ = 0.0;
   progress_ = 0.0;
   mode_ = ControllerMode::Moving;

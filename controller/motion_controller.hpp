@@ -8,6 +8,7 @@
 #include "arm_math/kinematics.hpp"
 #include "arm_math/line_trajectory.hpp"
 #include "arm_math/motion_settings.hpp"
+#include "arm_math/time_scaling.hpp"
 #include "joint_law.hpp"
 
 namespace arm {
@@ -18,6 +19,10 @@ const char* toString(ControllerMode mode);
 enum class TargetKind { None, Pose, Joint };
 // The space the active trajectory's straight line lies in: a pose target changing elbow moves in joints.
 enum class PathSpace { Pose, Joint };
+
+// How the active move is played: at the speed override, braking for a stop or a pause, or paused at rest.
+enum class MotionState { Running, Stopping, Pausing, Paused };
+const char* toString(MotionState state);
 
 struct TargetDecision {
   bool accepted = false;
@@ -42,6 +47,18 @@ class MotionController {
   // A new target replaces the active one when accepted; when rejected, the active one stays in force.
   TargetDecision setPoseTarget(const Pose2d& pose, ElbowChoice elbow, int64_t id);
   TargetDecision setJointTarget(const JointVector& q_target, int64_t id);
+
+  // The operator's layer. None of these is ever refused, except an override outside 1..100 %; each says what it did.
+  // stop(): brake along the path at the trajectory's deceleration, then hold there with the target dropped (mode
+  // Holding). pause(): brake the same way and keep the target; resume() plays on along the same path. A new target
+  // runs at once, unpaused. The override scales the speed of the active move and every later one.
+  std::string stop();
+  std::string pause();
+  std::string resume();
+  TargetDecision setSpeedOverride(double fraction);
+  MotionState motionState() const;
+  double speedOverride() const { return scaling_.speedOverride(); }
+  double speedRate() const { return scaling_.rate(); }  // the path's present rate: the override, or less while braking
 
   // Running mode: Idle (no target yet: holding the first measured position), Moving or Holding.
   ControllerMode mode() const { return mode_; }
@@ -77,6 +94,8 @@ class MotionController {
   // The reference while moving: position, and for a law with feed-forward its rates by central differences.
   void followPath();
   bool targetReached() const;
+  const ProfileLimits& limitsOf(PathSpace space) const;
+  void finishStop();  // braked to rest: the target is dropped and the arm holds where it is
   JointVector track(const JointVector& applied);  // holds q, integrators set to give `applied`
 
   MotionControllerConfig config_;
@@ -98,7 +117,9 @@ class MotionController {
 
   PathSpace path_space_ = PathSpace::Joint;
   LineTrajectory trajectory_;
-  double trajectory_t_s_ = 0.0;
+  double trajectory_t_s_ = 0.0;  // the path's own time: it runs at scaling_'s rate
+  TimeScaling scaling_;
+  bool stopping_ = false;
   double progress_ = 1.0;
 };
 
