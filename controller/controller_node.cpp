@@ -1,5 +1,6 @@
 #include "controller_node.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -19,6 +20,16 @@ ElbowChoice elbowChoiceOf(int8_t elbow) {
     case arm::pose_target_t::ELBOW_DOWN: return ElbowChoice::Down;
     case arm::pose_target_t::ELBOW_NEAREST: return ElbowChoice::Nearest;
     default: return ElbowChoice::Default;
+  }
+}
+
+const char* motionActionName(int8_t action) {
+  switch (action) {
+    case arm::motion_command_t::STOP: return "stop";
+    case arm::motion_command_t::PAUSE: return "pause";
+    case arm::motion_command_t::RESUME: return "resume";
+    case arm::motion_command_t::SET_SPEED: return "speed";
+    default: return "motion";
   }
 }
 
@@ -43,6 +54,9 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const Cl
   bus_.onDrained([this] { answerNewestState(); });
   bus_.subscribe(channels_.pose_target, [this](const uint8_t* d, size_t n, int64_t) { onPoseTarget(d, n); });
   bus_.subscribe(channels_.joint_target, [this](const uint8_t* d, size_t n, int64_t) { onJointTarget(d, n); });
+  // Every motion command is taken in: garbage on the channel must not hide a stop behind it.
+  bus_.subscribe(channels_.motion, [this](const uint8_t* d, size_t n, int64_t) { onMotion(d, n); },
+                 LcmBus::Delivery::Each);
 }
 
 int ControllerNode::handleLcm(int64_t now_ns, int max_messages) {
@@ -85,6 +99,7 @@ void ControllerNode::answerNewestState() {
     command_msg_.state_seq = state_msg_.seq;
     fill(command_msg_, controller_.command());
     last_state_seq_ = state_msg_.seq;
+    noteMotionProgress();
   }
   if (command_publisher_.publish(command_msg_)) ++commands_sent_;
   handler_latency_.record(clock_.nowNs() - lcm_now_ns_);  // from the wake-up that took the state in
@@ -206,6 +221,62 @@ void ControllerNode::onJointTarget(const uint8_t* data, size_t size) {
   decide(controller_.setJointTarget(toJointVector(t.position), t.utime), t.utime, "joint");
 }
 
+void ControllerNode::onMotion(const uint8_t* data, size_t size) {
+  auto& m = motion_msg_;
+  if (const auto reason = decodeAndCheck(m, data, size)) return drops_.drop(channels_.motion, *reason, lcm_now_ns_);
+  // A sender repeats its command until the status names it: a repeat is answered, not done again.
+  if (m.utime == motion_utime_) return publishStatus(lcm_now_ns_);
+  bool refused = false;
+  motion_reply_ = applyMotion(m, refused);
+  motion_utime_ = m.utime;
+  motion_action_ = m.action;
+  motion_refused_ = refused;
+  newest_motion_utime_ = std::max(newest_motion_utime_, m.utime);
+  if (refused) {
+    spdlog::warn("{} {} refused: {}", motionActionName(m.action), m.utime, motion_reply_);
+  } else {
+    spdlog::info("{} {}: {}", motionActionName(m.action), m.utime, motion_reply_);
+    if (m.action != arm::motion_command_t::SET_SPEED) message_ = motion_reply_;
+  }
+  last_motion_state_ = controller_.motionState();
+  publishStatus(lcm_now_ns_);
+}
+
+std::string ControllerNode::applyMotion(const arm::motion_command_t& m, bool& refused) {
+  refused = false;
+  switch (m.action) {
+    case arm::motion_command_t::STOP:
+      pending_ = PendingTarget::None;  // a target waiting for the first state must not start after a stop
+      return controller_.stop();       // never refused, whatever its utime: stopping is always safe
+    case arm::motion_command_t::PAUSE: return controller_.pause();
+    default: break;
+  }
+  if (m.utime < newest_motion_utime_) {
+    drops_.count(DropReason::NotIncreasing);
+    refused = true;
+    return std::string(motionActionName(m.action)) + " utime " + std::to_string(m.utime) +
+           " is older than the newest motion command's (" + std::to_string(newest_motion_utime_) +
+           "): a replay, or a sender whose clock is behind";
+  }
+  if (m.action == arm::motion_command_t::RESUME) return controller_.resume();
+  const TargetDecision decision = controller_.setSpeedOverride(m.speed);
+  refused = !decision.accepted;
+  return decision.message;
+}
+
+void ControllerNode::noteMotionProgress() {
+  const MotionState now = controller_.motionState();
+  if (now == last_motion_state_) return;
+  if (last_motion_state_ == MotionState::Stopping && controller_.targetKind() == TargetKind::None) {
+    const Pose2d tool = controller_.toolPose();
+    message_ = fmt::format("stopped: holding at x {:.4f} m, y {:.4f} m, alpha {:.4f} rad", tool.x, tool.y, tool.alpha);
+  } else if (now == MotionState::Paused) {
+    message_ = fmt::format("paused at {:.0f}% of the move; resume plays on along the same path",
+                           controller_.trajectoryProgress() * 100.0);
+  }
+  last_motion_state_ = now;
+}
+
 bool ControllerNode::isRepeat(int64_t id) const {
   // Senders repeat a target until they see it acknowledged: a repeat is not a new move.
   return (controller_.targetKind() != TargetKind::None && id == controller_.targetId()) ||
@@ -220,7 +291,10 @@ ControllerMode ControllerNode::displayedMode(int64_t now_ns) const {
 }
 
 void ControllerNode::publishStatusIfModeChanged() {
-  if (!status_published_ || displayedMode(lcm_now_ns_) != last_published_mode_) publishStatus(lcm_now_ns_);
+  if (!status_published_ || displayedMode(lcm_now_ns_) != last_published_mode_ ||
+      controller_.motionState() != last_published_motion_state_) {
+    publishStatus(lcm_now_ns_);
+  }
 }
 
 void ControllerNode::publishStatus(int64_t now_ns) {
@@ -236,7 +310,7 @@ void ControllerNode::publishStatus(int64_t now_ns) {
     case TargetKind::Pose: s.target_type = arm::controller_status_t::TARGET_POSE; break;
     case TargetKind::Joint: s.target_type = arm::controller_status_t::TARGET_JOINT; break;
   }
-  s.target_utime = controller_.targetId();
+  s.target_utime = controller_.targetKind() == TargetKind::None ? 0 : controller_.targetId();
   const Pose2d target = controller_.targetPose();
   s.target_pose[0] = target.x;
   s.target_pose[1] = target.y;
@@ -267,6 +341,13 @@ void ControllerNode::publishStatus(int64_t now_ns) {
     s.path_start[i] = has_target ? controller_.trajectory().start()[i] : 0.0;
     s.path_goal[i] = has_target ? controller_.trajectory().goal()[i] : 0.0;
   }
+  s.motion_state = toString(controller_.motionState());
+  s.speed_override = controller_.speedOverride();
+  s.speed_rate = controller_.speedRate();
+  s.motion_utime = motion_utime_;
+  s.motion_action = motion_action_;
+  s.motion_refused = motion_refused_ ? 1 : 0;
+  s.motion_reply = motion_reply_;
   s.states_received = states_received_;
   s.commands_sent = commands_sent_;
   s.targets_accepted = targets_accepted_;
@@ -283,6 +364,7 @@ void ControllerNode::publishStatus(int64_t now_ns) {
     spdlog::info("mode {}{}{}", s.mode, s.message.empty() ? "" : ": ", s.message);
   }
   last_published_mode_ = mode;
+  last_published_motion_state_ = controller_.motionState();
   status_published_ = true;
 }
 

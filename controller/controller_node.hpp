@@ -5,6 +5,7 @@
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <arm/joint_target_t.hpp>
+#include <arm/motion_command_t.hpp>
 #include <arm/pose_target_t.hpp>
 
 #include "arm_runtime/channels.hpp"
@@ -42,6 +43,10 @@ class ControllerNode {
   void onState(const uint8_t* data, size_t size);
   void onPoseTarget(const uint8_t* data, size_t size);
   void onJointTarget(const uint8_t* data, size_t size);
+  void onMotion(const uint8_t* data, size_t size);
+  // Carries out a checked motion command; the reply, and whether it was refused.
+  std::string applyMotion(const arm::motion_command_t& command, bool& refused);
+  void noteMotionProgress();  // a stop or pause that has come to rest says so in the message
   void decide(const TargetDecision& decision, int64_t id, const char* what);
   bool isRepeat(int64_t id) const;
   // Why a target may not be used (its check, its order, a fault); nothing when it may.
@@ -72,6 +77,7 @@ class ControllerNode {
   arm::joint_command_t command_msg_;
   arm::pose_target_t pose_target_msg_;
   arm::joint_target_t joint_target_msg_;
+  arm::motion_command_t motion_msg_;
   arm::controller_status_t status_msg_;
 
   // A target that came before the first state waits for it (latest wins), instead of being refused.
@@ -94,6 +100,15 @@ class ControllerNode {
   int64_t targets_accepted_ = 0;
   int64_t targets_rejected_ = 0;
   DropReporter drops_;
+
+  // The last motion command taken, acknowledged in the status by its utime.
+  int64_t newest_motion_utime_ = 0;
+  int64_t motion_utime_ = 0;
+  int8_t motion_action_ = 0;
+  bool motion_refused_ = false;
+  std::string motion_reply_;
+  MotionState last_motion_state_ = MotionState::Running;
+  MotionState last_published_motion_state_ = MotionState::Running;
 
   int64_t last_rejected_id_ = 0;
   int64_t last_rejection_ns_ = 0;

@@ -6,7 +6,8 @@ set(ARM_LCM_FILES
   controller_status_t.lcm
   plant_status_t.lcm
   bridge_status_t.lcm
-  bridge_command_t.lcm)
+  bridge_command_t.lcm
+  motion_command_t.lcm)
 lcm_add_types(arm_lcmtypes FILES ${ARM_LCM_FILES})
 add_library(arm::lcmtypes ALIAS arm_lcmtypes)
 set(ARM_LCMTYPES_PYTHON_DIR ${arm_lcmtypes_PYTHON_DIR} CACHE INTERNAL "")

@@ -14,6 +14,7 @@ add_executable(armctl
   armctl/kinematics_commands.cpp
   armctl/dynamics_command.cpp
   armctl/motion_commands.cpp
+  armctl/operator_commands.cpp
   armctl/watch_command.cpp
   armctl/bridge_commands.cpp
   armctl/jog_command.cpp

@@ -62,4 +62,15 @@ std::optional<DropReason> check(const arm::pose_target_t& target) {
   return std::nullopt;
 }
 
+std::optional<DropReason> check(const arm::motion_command_t& command) {
+  if (command.action == arm::motion_command_t::SET_SPEED && !std::isfinite(command.speed)) {
+    return DropReason::NonFinite;
+  }
+  if (command.utime <= 0 || command.action < arm::motion_command_t::STOP ||
+      command.action > arm::motion_command_t::SET_SPEED) {
+    return DropReason::OutOfRange;
+  }
+  return std::nullopt;
+}
+
 }  // namespace arm

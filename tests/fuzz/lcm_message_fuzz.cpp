@@ -8,6 +8,7 @@
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <arm/joint_target_t.hpp>
+#include <arm/motion_command_t.hpp>
 #include <arm/plant_status_t.hpp>
 #include <arm/pose_target_t.hpp>
 #include <spdlog/spdlog.h>
@@ -69,6 +70,11 @@ void requireFit(const arm::joint_target_t& m) {
 void requireFit(const arm::pose_target_t& m) {
   ARM_FUZZ_REQUIRE(std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.alpha));
 }
+void requireFit(const arm::motion_command_t& m) {
+  ARM_FUZZ_REQUIRE(m.utime > 0);
+  ARM_FUZZ_REQUIRE(m.action >= arm::motion_command_t::STOP && m.action <= arm::motion_command_t::SET_SPEED);
+  ARM_FUZZ_REQUIRE(m.action != arm::motion_command_t::SET_SPEED || std::isfinite(m.speed));
+}
 
 // ---- the status and operator messages: armctl and the bridge decode them with the status checks --------------
 bool accept(arm::controller_status_t& m, const uint8_t* d, size_t n) { return arm::decodeChecked(m, d, n); }
@@ -81,6 +87,8 @@ void requireFit(const arm::controller_status_t& m) {
   requireString(m.mode);
   requireString(m.message);
   requireString(m.last_rejection);
+  requireString(m.motion_state);
+  requireString(m.motion_reply);
   requireSize(m.target_q);
   requireSize(m.q_ref);
   requireSize(m.q);

@@ -80,6 +80,15 @@ def control_messages():
     hostile_variants("lcm_pose_target_t", good)
     write("lcm_pose_target_t", "nan", good[:16] + struct.pack(">d", NAN) + good[24:])
 
+    m = arm.motion_command_t()
+    m.utime, m.action, m.speed = 11, arm.motion_command_t.SET_SPEED, 0.25
+    good = m.encode()
+    hostile_variants("lcm_motion_command_t", good)
+    write("lcm_motion_command_t", "nan", good[:-8] + struct.pack(">d", NAN))
+    write("lcm_motion_command_t", "unknown_action", good[:16] + bytes([9]) + good[17:])
+    m.action, m.speed = arm.motion_command_t.STOP, 0.0
+    write("lcm_motion_command_t", "stop", m.encode())
+
 
 def status_messages():
     cs = arm.controller_status_t()
@@ -90,6 +99,7 @@ def status_messages():
     cs.target_q = cs.q_ref = cs.q = cs.q_error = cs.torque = [0.1, 0.2, 0.3]
     cs.tool_pose, cs.pose_error = [0.3, 0.1, 0.5], [0.0, 0.0, 0.02]
     cs.position_error_m, cs.trajectory_progress = 0.001, 0.5
+    cs.motion_state, cs.speed_override, cs.speed_rate, cs.motion_reply = "pausing", 0.5, 0.3, "pausing: braking"
     good = cs.encode()
     hostile_variants("lcm_controller_status_t", good)
     string_variants("lcm_controller_status_t", good, 16)  # mode

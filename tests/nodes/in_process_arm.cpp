@@ -1,6 +1,7 @@
 #include "in_process_arm.hpp"
 
 #include <arm/joint_target_t.hpp>
+#include <arm/motion_command_t.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -74,9 +75,11 @@ void InProcessArm::linkController(int slot) {
   network_.link(name, kObserver, channels_.controller_status);
   network_.link(kObserver, name, channels_.pose_target);
   network_.link(kObserver, name, channels_.joint_target);
+  network_.link(kObserver, name, channels_.motion);
   network_.link(kIntruder, name, channels_.state);
   network_.link(kIntruder, name, channels_.pose_target);
   network_.link(kIntruder, name, channels_.joint_target);
+  network_.link(kIntruder, name, channels_.motion);
 }
 
 void InProcessArm::startController(int slot) {
@@ -154,6 +157,17 @@ int64_t InProcessArm::sendJointTarget(const JointVector& q) {
   t.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
   network_.bus(kObserver).publish(channels_.joint_target, bytes.data(), bytes.size());
   return t.utime;
+}
+
+int64_t InProcessArm::sendMotion(int8_t action, double speed, int64_t utime) {
+  arm::motion_command_t m;
+  m.utime = utime > 0 ? utime : ++target_utime_;
+  m.action = action;
+  m.speed = speed;
+  std::vector<uint8_t> bytes(static_cast<size_t>(m.getEncodedSize()));
+  m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  network_.bus(kObserver).publish(channels_.motion, bytes.data(), bytes.size());
+  return m.utime;
 }
 
 void InProcessArm::publishAsIntruder(const std::string& channel, const std::vector<uint8_t>& bytes) {

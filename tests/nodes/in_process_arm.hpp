@@ -55,6 +55,8 @@ class InProcessArm {
   void setPlantStopped(bool stopped);
 
   int64_t sendJointTarget(const JointVector& q);
+  // An ARM_MOTION command (motion_command_t's action); its utime, the next of the test's own unless given.
+  int64_t sendMotion(int8_t action, double speed = 0.0, int64_t utime = 0);
   // Bytes from a node of nobody's: a forger, or garbage.
   void publishAsIntruder(const std::string& channel, const std::vector<uint8_t>& bytes);
   // Holds once the target is reached and the arm holds it (or it was rejected).

@@ -1,6 +1,7 @@
 #pragma once
 // armctl's subcommands. Each returns the process exit status.
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct Options {
   std::string log_path;      // log2csv, plot: the LCM log to read
   std::string output_path;   // log2csv: CSV file ("" or "-": stdout); plot: PNG file ("": LOG with .png)
   std::string title;         // plot: title ("": the log's name, samples and duration)
+  bool detach = false;       // move, move-joints: Ctrl-C leaves the arm moving instead of stopping it
+  bool wait = false;         // stop: wait until the arm has braked to rest
+  double speed_percent = 100.0;  // speed: the override, 1 to 100
+  double motion_timeout_s = 5.0;  // stop, pause, resume, speed: for the controller's answer
 };
 
 int ik(const Options& options);
@@ -39,6 +44,8 @@ int fk(const Options& options);
 int dynamics(const Options& options);  // the config's dynamic model at one state
 int move(const Options& options);
 int moveJoints(const Options& options);
+// stop, pause, resume and speed: one ARM_MOTION command (motion_command_t's action) until acknowledged.
+int motionCommand(const Options& options, int8_t action);
 int watch(const Options& options);
 int doctor(const Options& options);
 int bridge(const Options& options);

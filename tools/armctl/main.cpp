@@ -1,4 +1,6 @@
 // armctl: the operator's tool. Moves the arm, prints kinematics, and watches the live system.
+#include <arm/motion_command_t.hpp>
+
 #include "armctl.hpp"
 #include "bench_command.hpp"
 #include "arm_runtime/logging.hpp"
@@ -31,10 +33,26 @@ int main(int argc, char** argv) {
                          "1 when rejected, 3 on timeout", o, "X", "Y", "ALPHA");
   move->add_option("--elbow", o.elbow, "Elbow solution")->check(CLI::IsMember({"default", "up", "down", "nearest"}));
   move->add_option("--timeout", o.timeout_s, "Seconds to wait for the target to be reached")->check(CLI::PositiveNumber);
+  move->add_flag("--detach", o.detach, "Ctrl-C leaves the arm moving (default: Ctrl-C stops it)");
 
   auto* move_joints = addTriple(app, "move-joints", "Move to joint angles (q1 q2 q3); exit 0 when reached, "
                                 "1 when rejected, 3 on timeout", o, "Q1", "Q2", "Q3");
   move_joints->add_option("--timeout", o.timeout_s, "Seconds to wait")->check(CLI::PositiveNumber);
+  move_joints->add_flag("--detach", o.detach, "Ctrl-C leaves the arm moving (default: Ctrl-C stops it)");
+
+  // The operator's layer: ARM_MOTION, acknowledged in the controller's status.
+  auto* stop = app.add_subcommand("stop", "Controlled stop: the arm brakes along its path, holds there, and the "
+                                  "target is dropped; exit 0 when the controller took it, 3 if none answered");
+  stop->add_flag("--wait", o.wait, "Also wait until the arm has braked to rest");
+  auto* pause = app.add_subcommand("pause", "Brake along the path and keep the target; 'armctl resume' plays on");
+  auto* resume = app.add_subcommand("resume", "Play on along the same path after a pause");
+  auto* speed = app.add_subcommand("speed", "Speed override in percent (1 to 100) of the active move and every later "
+                                   "one; it ramps in, without a jump; exit 1 if refused");
+  speed->add_option("PERCENT", o.speed_percent, "1 to 100")->required()->check(CLI::Range(1.0, 100.0));
+  for (CLI::App* sub : {stop, pause, resume, speed}) {
+    sub->add_option("--timeout", o.motion_timeout_s, "Seconds to wait for the controller's answer (default 5)")
+        ->check(CLI::PositiveNumber);
+  }
 
   auto* ik = addTriple(app, "ik", "Inverse kinematics of a pose (x y alpha): both elbow solutions, or why there is none",
                        o, "X", "Y", "ALPHA");
@@ -93,6 +111,10 @@ int main(int argc, char** argv) {
     arm::setupLogging("armctl", o.common.log_level);
     if (*move) return arm::armctl::move(o);
     if (*move_joints) return arm::armctl::moveJoints(o);
+    if (*stop) return arm::armctl::motionCommand(o, arm::motion_command_t::STOP);
+    if (*pause) return arm::armctl::motionCommand(o, arm::motion_command_t::PAUSE);
+    if (*resume) return arm::armctl::motionCommand(o, arm::motion_command_t::RESUME);
+    if (*speed) return arm::armctl::motionCommand(o, arm::motion_command_t::SET_SPEED);
     if (*ik) return arm::armctl::ik(o);
     if (*fk) return arm::armctl::fk(o);
     if (*dynamics) return arm::armctl::dynamics(o);

@@ -1,6 +1,8 @@
 // armctl move / move-joints: send a target, follow the controller's status, and exit 0 when it is
-// reached, 1 when it is rejected or superseded, 3 on timeout.
+// reached, 1 when it is rejected, superseded, stopped or interrupted, 3 on timeout. Ctrl-C stops the arm, unless
+// --detach leaves it going.
 #include <arm/joint_target_t.hpp>
+#include <arm/motion_command_t.hpp>
 #include <arm/pose_target_t.hpp>
 #include <fmt/format.h>
 
@@ -13,12 +15,14 @@
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/signals.hpp"
 #include "armctl.hpp"
+#include "operator_commands.hpp"
 
 namespace arm::armctl {
 namespace {
 
 constexpr int64_t kResendInterval_ns = 500'000'000;  // a target is repeated until acknowledged
 constexpr int64_t kProgressInterval_ns = 500'000'000;
+constexpr double kStopWait_s = 10.0;  // after Ctrl-C: for the stop to be taken, then for the arm to come to rest
 
 int8_t elbowCode(const std::string& elbow) {
   if (elbow == "up") return arm::pose_target_t::ELBOW_UP;
@@ -38,7 +42,8 @@ int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)
   const SystemConfig config = resolveConfig(options.common);
   StopSignals signals;
   LcmBus bus(config.lcm.url);
-  ArmListener listener(bus, Channels::withPrefix(config.lcm.channel_prefix));
+  const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
+  ArmListener listener(bus, channels);
   const int64_t start = monotonicNs();
   const auto deadline = start + static_cast<int64_t>(options.timeout_s * 1e9);
   int64_t last_send = 0;
@@ -46,7 +51,14 @@ int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)
   bool acknowledged = false;
   while (monotonicNs() < deadline) {
     if (signals.consume() != 0) {
-      std::cout << "interrupted\n";
+      if (options.detach) {
+        std::cout << "interrupted: detached, the controller goes on with the target\n";
+        return kExitRejected;
+      }
+      std::cout << "interrupted: stopping the arm\n" << std::flush;
+      if (sendMotion(bus, listener, channels, arm::motion_command_t::STOP, 0.0, kStopWait_s) == 0) {
+        waitUntilStopped(listener, signals, kStopWait_s);
+      }
       return kExitRejected;
     }
     const int64_t now = monotonicNs();
@@ -59,6 +71,10 @@ int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)
     const auto& s = listener.status();
     if (s.last_rejected_utime == id) {
       std::cout << "rejected: " << s.last_rejection << "\n";
+      return kExitRejected;
+    }
+    if (acknowledged && s.target_type == arm::controller_status_t::TARGET_NONE && s.mode != "fault") {
+      std::cout << "stopped by an operator: " << s.message << "\n";  // armctl stop, or the view
       return kExitRejected;
     }
     if (s.target_utime == id) {

@@ -6,6 +6,7 @@
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <arm/joint_target_t.hpp>
+#include <arm/motion_command_t.hpp>
 #include <arm/pose_target_t.hpp>
 
 #include <cmath>
@@ -92,9 +93,17 @@ bool decodeChecked(Message& message, const uint8_t* data, size_t size) {
   return message.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size);
 }
 
-inline bool decodeChecked(arm::pose_target_t& message, const uint8_t* data, size_t size) {
+// The types of a fixed size: exactly that many bytes.
+template <class Message>
+bool decodeFixedSize(Message& message, const uint8_t* data, size_t size) {
   return size == static_cast<size_t>(message.getEncodedSize()) &&
          message.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size);
+}
+inline bool decodeChecked(arm::pose_target_t& message, const uint8_t* data, size_t size) {
+  return decodeFixedSize(message, data, size);
+}
+inline bool decodeChecked(arm::motion_command_t& message, const uint8_t* data, size_t size) {
+  return decodeFixedSize(message, data, size);
 }
 
 template <class Vector>
@@ -112,6 +121,8 @@ std::optional<DropReason> check(const arm::joint_state_t& state);
 std::optional<DropReason> check(const arm::joint_command_t& command);
 std::optional<DropReason> check(const arm::joint_target_t& target);
 std::optional<DropReason> check(const arm::pose_target_t& target);
+// The action must be known and utime > 0; a SET_SPEED's speed finite (its range is the controller's to refuse).
+std::optional<DropReason> check(const arm::motion_command_t& command);
 
 // Within one stream, a sample is new when seq rises and utime does not go back; the same seq and utime
 // again is a repeat (a state published again in lockstep). Anything else is out of order.

@@ -1,0 +1,148 @@
+// ARM_MOTION through the controller node, in-process in lockstep: each command is acknowledged in the status by its
+// utime with what it did; stop and pause are never refused; a bad override, a replayed resume and bad bytes are
+// refused or dropped with their reason and change nothing.
+#include <arm/motion_command_t.hpp>
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+
+#include "in_process_arm.hpp"
+
+namespace arm::test {
+namespace {
+
+using Motion = arm::motion_command_t;
+
+bool startsWith(const std::string& text, const std::string& prefix) { return text.rfind(prefix, 0) == 0; }
+
+class MotionCommands : public ::testing::Test {
+ protected:
+  MotionCommands() : arm_(/*lockstep=*/true) {
+    arm_.startController();
+    EXPECT_TRUE(arm_.tickUntil([&] { return arm_.seen().has_status && arm_.status().states_received > 0; }));
+  }
+  bool acknowledged(int64_t id) { return arm_.tickUntil([&] { return arm_.status().motion_utime == id; }, 200); }
+  double q1() const { return arm_.state().position[0]; }
+
+  InProcessArm arm_;
+};
+
+TEST_F(MotionCommands, StopMidMoveBrakesHoldsAndDropsTheTarget) {
+  const int64_t target = arm_.sendJointTarget({2.0, 0.0, 0.0});
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().target_utime == target; }));
+  arm_.ticks(1500);
+  const double at_stop = q1();
+  const int64_t stop = arm_.sendMotion(Motion::STOP);
+  ASSERT_TRUE(acknowledged(stop));
+  const auto& s = arm_.status();
+  EXPECT_EQ(s.motion_action, Motion::STOP);
+  EXPECT_EQ(s.motion_refused, 0);
+  EXPECT_EQ(s.motion_reply, "stopping: braking along the path");
+  EXPECT_EQ(s.motion_state, "stopping");
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().mode == "holding"; }, 5000));
+  EXPECT_TRUE(startsWith(arm_.status().message, "stopped")) << arm_.status().message;
+  EXPECT_EQ(arm_.status().target_type, arm::controller_status_t::TARGET_NONE);
+  EXPECT_EQ(arm_.status().motion_state, "running");
+  // At 0.75 rad/s (1.5 s at 0.5 rad/s^2) the braking distance is 0.5625 rad.
+  arm_.ticks(2000);
+  EXPECT_GT(q1() - at_stop, 0.5);
+  EXPECT_LT(q1() - at_stop, 0.6);
+  const double held = q1();
+  arm_.ticks(1000);
+  EXPECT_NEAR(q1(), held, 1e-4);
+  EXPECT_LT(q1(), 1.9) << "the arm went on to the dropped target";
+}
+
+TEST_F(MotionCommands, StopOnAnIdleArmIsAcknowledgedAndChangesNothing) {
+  arm_.ticks(1000);
+  const double before = q1();
+  const std::vector<double> ref_before = arm_.status().q_ref;
+  const int64_t stop = arm_.sendMotion(Motion::STOP);
+  ASSERT_TRUE(acknowledged(stop));
+  EXPECT_EQ(arm_.status().motion_reply, "stop: nothing is moving (mode idle)");
+  EXPECT_EQ(arm_.status().motion_refused, 0);
+  EXPECT_EQ(arm_.status().mode, "idle");
+  arm_.ticks(200);
+  EXPECT_EQ(arm_.status().q_ref, ref_before) << "idle holds the same point";
+  EXPECT_NEAR(q1(), before, 1e-4);
+}
+
+TEST_F(MotionCommands, PauseThenResumeReachesTheTarget) {
+  const int64_t target = arm_.sendJointTarget({0.8, -0.4, 0.2});
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().target_utime == target; }));
+  arm_.ticks(600);
+  ASSERT_TRUE(acknowledged(arm_.sendMotion(Motion::PAUSE)));
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().motion_state == "paused"; }, 5000));
+  EXPECT_EQ(arm_.status().mode, "moving");
+  EXPECT_TRUE(startsWith(arm_.status().message, "paused at ")) << arm_.status().message;
+  const double paused_at = q1();
+  arm_.ticks(1000);
+  EXPECT_NEAR(q1(), paused_at, 1e-3);
+  ASSERT_TRUE(acknowledged(arm_.sendMotion(Motion::RESUME)));
+  EXPECT_EQ(arm_.status().motion_reply, "resuming along the same path");
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.targetSettled(target); }, 20'000));
+  EXPECT_NEAR(q1(), 0.8, 2e-3);
+}
+
+TEST_F(MotionCommands, TheOverrideIsReportedAndABadOneIsRefusedWithItsReason) {
+  ASSERT_TRUE(acknowledged(arm_.sendMotion(Motion::SET_SPEED, 0.25)));
+  EXPECT_EQ(arm_.status().motion_refused, 0);
+  EXPECT_DOUBLE_EQ(arm_.status().speed_override, 0.25);
+  ASSERT_TRUE(acknowledged(arm_.sendMotion(Motion::SET_SPEED, 1.5)));
+  EXPECT_EQ(arm_.status().motion_refused, 1);
+  EXPECT_EQ(arm_.status().motion_reply, "speed override 150 % is outside 1 to 100 %");
+  EXPECT_DOUBLE_EQ(arm_.status().speed_override, 0.25);
+
+  // NaN is dropped before it is taken: nothing acknowledges it, the counter says why.
+  const int64_t non_finite = arm_.status().dropped_non_finite;
+  const int64_t nan_id = arm_.sendMotion(Motion::SET_SPEED, std::numeric_limits<double>::quiet_NaN());
+  arm_.ticks(100);
+  EXPECT_NE(arm_.status().motion_utime, nan_id);
+  EXPECT_EQ(arm_.status().dropped_non_finite, non_finite + 1);
+  EXPECT_DOUBLE_EQ(arm_.status().speed_override, 0.25);
+
+  // At 25 % the move's reference runs at a quarter of the speed: the target is still reached.
+  const int64_t target = arm_.sendJointTarget({0.3, 0.0, 0.0});
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().target_utime == target; }));
+  EXPECT_DOUBLE_EQ(arm_.status().speed_rate, 0.25);
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.targetSettled(target); }, 20'000));
+}
+
+TEST_F(MotionCommands, AnOldResumeIsARefusedReplayButAnOldStopStillStops) {
+  const int64_t target = arm_.sendJointTarget({2.0, 0.0, 0.0});
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().target_utime == target; }));
+  const int64_t pause = arm_.sendMotion(Motion::PAUSE, 0.0, 5'000'000);
+  ASSERT_TRUE(acknowledged(pause));
+  const int64_t old_resume = arm_.sendMotion(Motion::RESUME, 0.0, 4'000'000);
+  ASSERT_TRUE(acknowledged(old_resume));
+  EXPECT_EQ(arm_.status().motion_refused, 1);
+  EXPECT_NE(arm_.status().motion_reply.find("older than the newest motion command's"), std::string::npos);
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().motion_state == "paused"; }, 5000));
+
+  const int64_t old_stop = arm_.sendMotion(Motion::STOP, 0.0, 3'000'000);
+  ASSERT_TRUE(acknowledged(old_stop));
+  EXPECT_EQ(arm_.status().motion_refused, 0);
+  EXPECT_EQ(arm_.status().mode, "holding");
+  EXPECT_EQ(arm_.status().target_type, arm::controller_status_t::TARGET_NONE);
+}
+
+TEST_F(MotionCommands, BadBytesOnTheChannelAreDroppedByReason) {
+  const DropCounters before = arm_.controller()->drops();
+  arm_.publishAsIntruder(arm_.channels().motion, {1, 2, 3});
+  arm::motion_command_t unknown;
+  unknown.utime = 77;
+  unknown.action = 9;
+  unknown.speed = 0.0;
+  std::vector<uint8_t> bytes(static_cast<size_t>(unknown.getEncodedSize()));
+  unknown.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  arm_.publishAsIntruder(arm_.channels().motion, bytes);
+  arm_.ticks(50);
+  EXPECT_EQ(arm_.controller()->drops().undecodable, before.undecodable + 1);
+  EXPECT_EQ(arm_.controller()->drops().out_of_range, before.out_of_range + 1);
+  EXPECT_NE(arm_.status().motion_utime, 77);
+  EXPECT_EQ(arm_.status().mode, "idle");
+}
+
+}  // namespace
+}  // namespace arm::test

@@ -1,0 +1,81 @@
+// armctl stop / pause / resume / speed: one ARM_MOTION command, repeated until the controller's status names it.
+// Exit 0 when the controller took it, 1 when it refused it, 3 when no controller answered.
+#include <arm/motion_command_t.hpp>
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "arm_runtime/clock.hpp"
+#include "armctl.hpp"
+#include "operator_commands.hpp"
+
+namespace arm::armctl {
+namespace {
+
+constexpr int64_t kMotionResendInterval_ns = 100'000'000;
+
+const char* actionName(int8_t action) {
+  switch (action) {
+    case arm::motion_command_t::STOP: return "stop";
+    case arm::motion_command_t::PAUSE: return "pause";
+    case arm::motion_command_t::RESUME: return "resume";
+    default: return "speed";
+  }
+}
+
+}  // namespace
+
+int sendMotion(LcmBus& bus, ArmListener& listener, const Channels& channels, int8_t action, double speed,
+               double timeout_s) {
+  arm::motion_command_t command;
+  command.utime = wallUtime();
+  command.action = action;
+  command.speed = speed;
+  Publisher<arm::motion_command_t> publisher(bus, channels.motion);
+  const int64_t deadline = monotonicNs() + static_cast<int64_t>(timeout_s * 1e9);
+  int64_t last_send = 0;
+  while (monotonicNs() < deadline) {
+    if (monotonicNs() - last_send >= kMotionResendInterval_ns) {
+      publisher.publish(command);
+      last_send = monotonicNs();
+    }
+    listener.spinOnce(20);
+    if (!listener.hasStatus() || listener.status().motion_utime != command.utime) continue;
+    const auto& s = listener.status();
+    std::cout << (s.motion_refused ? "refused: " : "") << s.motion_reply << "\n" << std::flush;
+    return s.motion_refused ? kExitRejected : 0;
+  }
+  std::cout << fmt::format("timed out after {} s: no {} acknowledged the {}; is arm-controller running on this LCM "
+                           "URL?\n", timeout_s, channels.controller_status, actionName(action));
+  return kExitTimeout;
+}
+
+int waitUntilStopped(ArmListener& listener, StopSignals& signals, double timeout_s) {
+  const int64_t deadline = monotonicNs() + static_cast<int64_t>(timeout_s * 1e9);
+  while (monotonicNs() < deadline) {
+    if (signals.consume() != 0) return kExitRejected;  // a second Ctrl-C: leave at once
+    listener.spinOnce(20);
+    const auto& s = listener.status();
+    if (s.motion_state != "stopping" && s.mode != "moving") {
+      std::cout << s.mode << ": " << s.message << "\n";
+      return 0;
+    }
+  }
+  std::cout << fmt::format("still {} after {} s: {}\n", listener.status().motion_state, timeout_s,
+                           listener.status().message);
+  return kExitTimeout;
+}
+
+int motionCommand(const Options& options, int8_t action) {
+  const SystemConfig config = resolveConfig(options.common);
+  StopSignals signals;
+  LcmBus bus(config.lcm.url);
+  const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
+  ArmListener listener(bus, channels);
+  const int status = sendMotion(bus, listener, channels, action, options.speed_percent / 100.0,
+                                options.motion_timeout_s);
+  if (status != 0 || action != arm::motion_command_t::STOP || !options.wait) return status;
+  return waitUntilStopped(listener, signals, options.motion_timeout_s + 10.0);
+}
+
+}  // namespace arm::armctl
