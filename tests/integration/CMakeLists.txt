@@ -9,7 +9,7 @@ target_compile_definitions(arm_integration_support PUBLIC
   ARM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/arm.toml")
 
 arm_add_gtest(arm_integration_tests
-  SOURCES closed_loop_test.cpp robustness_test.cpp free_running_test.cpp cli_test.cpp
+  SOURCES closed_loop_test.cpp robustness_test.cpp free_running_test.cpp cli_test.cpp operator_test.cpp
   LIBRARIES arm_integration_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 300)
 add_dependencies(arm_integration_tests arm-plant arm-controller armctl)
