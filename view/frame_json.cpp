@@ -98,6 +98,9 @@ json controllerJson(const Latest<arm::controller_status_t>& latest, const ArmGeo
           {"reference_pose", pose(forwardKinematics(geometry, q_ref))},
           {"path", toolPath(s, geometry)},
           {"progress", s.trajectory_progress},
+          {"motion_state", s.motion_state},
+          {"speed_override", s.speed_override},
+          {"speed_rate", s.speed_rate},
           {"position_error_m", s.position_error_m},
           {"last_rejected_utime", s.last_rejected_utime},
           {"last_rejection", s.last_rejection}};

@@ -219,6 +219,14 @@ test("arm-view in a real browser", { timeout: 420_000 }, async (t) => {
     await page.screenshot({ path: `${artifacts}/arm-view.png` });
   });
 
+  await step("the page shows the operator's speed override", async () => {
+    const armctl = start("armctl-speed", [`${build}/tools/armctl`, ...common, "speed", "40"]);
+    const code = await new Promise((resolve) => armctl.on("exit", resolve));
+    assert.equal(code, 0, "armctl speed 40");
+    await guard(until(page, () => document.getElementById("motion-line").dataset.override === "0.4"));
+    assert.match(await page.textContent("#motion-line"), /^speed override 40 %/);
+  });
+
   await step("an unreachable click shows the controller's reason", async () => {
     const sent = tap.next((m) => m.channel === "ARM_TARGET", "ARM_TARGET");
     await clickAt(page, 0.44, 0.0);

@@ -51,6 +51,9 @@ arm::controller_status_t controllerStatus() {
   s.q_error = {0.1, -0.1, 0.0};
   s.torque = {2.0, 1.0, 0.1};
   s.trajectory_progress = 0.4;
+  s.motion_state = "pausing";
+  s.speed_override = 0.25;
+  s.speed_rate = 0.1;
   s.path_space = arm::controller_status_t::PATH_POSE;
   s.path_start[0] = 0.4;
   s.path_goal[0] = 0.25;
@@ -121,6 +124,9 @@ TEST_F(FrameJson, TheControllerGivesTargetReferenceAndTheLineFollowed) {
   EXPECT_EQ(c["target_elbow"], "up");
   EXPECT_EQ(c["target_utime"], 42);
   EXPECT_DOUBLE_EQ(c["progress"].get<double>(), 0.4);
+  EXPECT_EQ(c["motion_state"], "pausing");
+  EXPECT_DOUBLE_EQ(c["speed_override"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(c["speed_rate"].get<double>(), 0.1);
   EXPECT_EQ(c["last_rejected_utime"], 41);
   EXPECT_EQ(c["last_rejection"], "wrist at 0.512 m is beyond the reach of 0.400 m");
   const Pose2d ref = forwardKinematics(settings.geometry, JointVector(0.3, -0.4, 0.1));

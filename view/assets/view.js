@@ -201,6 +201,13 @@
       }
       if (c.target_type !== "none") line += "; progress " + fixed(c.progress * 100, 0) + " %";
       $("target-line").textContent = line;
+      // The operator's layer: the override, the rate the path plays at now, and a stop or pause under way.
+      let motion = "speed override " + fixed(c.speed_override * 100, 0) + " %";
+      if (Math.abs(c.speed_rate - c.speed_override) > 1e-6) motion += " (now " + fixed(c.speed_rate * 100, 0) + " %)";
+      if (c.motion_state && c.motion_state !== "running") motion += "; " + c.motion_state;
+      $("motion-line").textContent = motion;
+      $("motion-line").dataset.state = c.motion_state || "running";
+      $("motion-line").dataset.override = String(c.speed_override);
       $("rejection").textContent = c.last_rejected_utime ? "last rejected target: " + c.last_rejection : "";
     }
 
