@@ -10,6 +10,8 @@ add_library(arm_math
   src/trapezoidal_profile.cpp
   src/line_trajectory.cpp
   src/time_scaling.cpp
+  src/path_piece.cpp
+  src/composite_path.cpp
   src/joint_control.cpp
   src/computed_torque_control.cpp
   src/loop_stability.cpp

@@ -12,6 +12,7 @@ arm_add_gtest(arm_math_tests
     trapezoidal_profile_moving_start_test.cpp
     line_trajectory_test.cpp
     time_scaling_test.cpp
+    composite_path_test.cpp
     joint_limits_test.cpp
     joint_control_test.cpp
     torque_guard_test.cpp

@@ -9,7 +9,7 @@
 
 #include "arm_math/line_trajectory.hpp"
 
-namespace arm {
+namespace arm::time_scaling_test {
 namespace {
 
 constexpr double kDt = 1e-3;
@@ -148,4 +148,4 @@ TEST(TimeScaling, ARestartWhileBrakingStartsAtRest) {
 }
 
 }  // namespace
-}  // namespace arm
+}  // namespace arm::time_scaling_test

@@ -1,9 +1,9 @@
 #pragma once
 // A trapezoidal velocity profile over a distance: accelerate, cruise, decelerate.
 // A move too short to reach cruise becomes a triangle with a lower peak velocity.
-// A profile may start moving (start_velocity > 0): the arm stopping, pausing or changing speed mid-move. It
-// still ends at rest on the distance, never past it: from a speed that cannot stop within the distance at the
-// deceleration, it brakes harder, just enough.
+// A profile may start and end moving (one piece of a path that flows through its corners). It ends on the
+// distance, never past it: from a speed that cannot slow to the end velocity within the distance at the
+// deceleration, it brakes harder, just enough; an end velocity it cannot reach it lowers.
 
 namespace arm {
 
@@ -25,8 +25,8 @@ class TrapezoidalProfile {
   // Limits must be positive; a distance <= 0 gives an empty profile of zero duration.
   TrapezoidalProfile(double distance, const ProfileLimits& limits);
   // From start_velocity (>= 0) along the distance: first to the cruise velocity (up at the acceleration, or down
-  // at the deceleration from above it), then as above.
-  TrapezoidalProfile(double distance, const ProfileLimits& limits, double start_velocity);
+  // at the deceleration from above it), then as above, down to end_velocity (>= 0) at the end.
+  TrapezoidalProfile(double distance, const ProfileLimits& limits, double start_velocity, double end_velocity = 0.0);
   // The distance that brings `velocity` to rest at the deceleration.
   static double brakingDistance(double velocity, const ProfileLimits& limits) {
     return velocity * velocity / (2.0 * limits.deceleration);
@@ -37,6 +37,7 @@ class TrapezoidalProfile {
   double distance() const { return distance_; }
   double peakVelocity() const { return v_peak_; }
   double startVelocity() const { return v0_; }
+  double endVelocity() const { return v1_; }
   double deceleration() const { return dec_; }  // above the limit's only when braking had to be harder
   bool reachesCruise() const { return t_cruise_ > 0.0; }
 
@@ -45,6 +46,7 @@ class TrapezoidalProfile {
   double acc_ = 1.0;
   double dec_ = 1.0;
   double v0_ = 0.0;  // at t = 0
+  double v1_ = 0.0;  // at the end
   double a1_ = 1.0;  // in the first phase: +acc up to the peak, or -dec down to it
   double v_peak_ = 0.0;
   double t_acc_ = 0.0;
