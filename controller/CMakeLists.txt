@@ -1,6 +1,6 @@
 # arm-controller. The motion controller (targets, trajectory, IK, the control law) is pure: it links the arm's
 # maths only, not the runtime. The node around it does the LCM, the clock and the statuses.
-add_library(arm_motion_controller motion_controller.cpp joint_law.cpp)
+add_library(arm_motion_controller motion_controller.cpp program_planner.cpp joint_law.cpp)
 target_include_directories(arm_motion_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_motion_controller PUBLIC arm::math PRIVATE arm_warnings)
 

@@ -338,8 +338,8 @@ void ControllerNode::publishStatus(int64_t now_ns) {
                  : controller_.pathSpace() == PathSpace::Pose ? arm::controller_status_t::PATH_POSE
                                                               : arm::controller_status_t::PATH_JOINT;
   for (int i = 0; i < 3; ++i) {
-    s.path_start[i] = has_target ? controller_.trajectory().start()[i] : 0.0;
-    s.path_goal[i] = has_target ? controller_.trajectory().goal()[i] : 0.0;
+    s.path_start[i] = has_target ? controller_.currentPiece().start()[i] : 0.0;
+    s.path_goal[i] = has_target ? controller_.currentPiece().end()[i] : 0.0;
   }
   s.motion_state = toString(controller_.motionState());
   s.speed_override = controller_.speedOverride();

@@ -9,17 +9,12 @@
 namespace arm {
 namespace {
 
-// Within this |q2| of the stretched arm both elbow branches start from the current configuration.
-constexpr double kBranchTolerance_rad = 0.05;
-// A sampled straight line whose joint angles jump more than this between samples passes through a
-// singularity (the wrist over the base) and is refused.
-constexpr double kMaxJointStepPerSample_rad = 0.5;
 // A state time step beyond this many nominal periods is clamped: it means a pause, not motion.
 constexpr double kMaxPeriodsPerTick = 10.0;
 
-std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
-  char text[256];
-  std::snprintf(text, sizeof text, fmt, a, b, c, d);
+std::string percent(const char* fmt, double fraction) {
+  char text[128];
+  std::snprintf(text, sizeof text, fmt, fraction * 100.0);
   return text;
 }
 
@@ -62,16 +57,21 @@ JointVector MotionController::update(const JointVector& q, const JointVector& w,
   if (first && mode_ == ControllerMode::Fault) {
     // Fresh states after a fault: an unfinished or held target is approached again from where the arm is now.
     mode_ = target_kind_ == TargetKind::None ? ControllerMode::Idle : ControllerMode::Moving;
+    if (mode_ == ControllerMode::Moving) replan_ = true;
   }
   if (first || !followed) return track(applied);
+  if (replan_) {
+    replan_ = false;
+    if (!replanFrom(moveIndex())) dropTarget();
+  }
 
   if (target_kind_ != TargetKind::None && mode_ == ControllerMode::Moving) {
-    const double path_speed = trajectory_.sample(trajectory_t_s_).velocity.norm();
-    trajectory_t_s_ += scaling_.advance(dt, path_speed, limitsOf(path_space_));
+    const PathSample now = path().sample(trajectory_t_s_);
+    trajectory_t_s_ += scaling_.advance(dt, now.velocity.norm(), path().run(now.piece).limits);
     followPath();
     if (stopping_ && scaling_.atRest()) {
       finishStop();
-    } else if (trajectory_t_s_ >= trajectory_.duration_s() && targetReached()) {
+    } else if (trajectory_t_s_ >= path().duration_s() && targetReached()) {
       mode_ = ControllerMode::Holding;
       stopping_ = false;
       scaling_.release();
@@ -83,22 +83,31 @@ JointVector MotionController::update(const JointVector& q, const JointVector& w,
 }
 
 bool MotionController::pathPoint(double t_s, const JointVector& near, JointVector& q) const {
-  const LineSample sample = trajectory_.sample(t_s);
-  if (path_space_ == PathSpace::Joint) {
+  const PathSample sample = path().sample(t_s);
+  const int tag = path().run(sample.piece).tag;
+  if (tag == kTagJoint) {
     q = sample.point;
     return true;
   }
-  // The line was checked on acceptance; if rounding ever makes a point unsolvable, hold the last one.
-  if (solveNear(Pose2d::fromVector(sample.point), target_elbow_, near, q)) return true;
+  // The path was checked on acceptance; if rounding ever makes a point unsolvable, hold the last one.
+  const IkResult ik = inverseKinematics(config_.geometry, Pose2d::fromVector(sample.point), near[0]);
+  if (ik.ok()) {
+    const JointVector& solution = ik.solution(elbowOfTag(tag)).q;
+    for (int i = 0; i < kNumJoints; ++i) q[i] = unwrapNear(solution[i], near[i]);
+    return true;
+  }
   q = near;
   return false;
 }
 
 void MotionController::followPath() {
-  progress_ = trajectory_.sample(trajectory_t_s_).progress;
+  const PathSample sample = path().sample(trajectory_t_s_);
+  progress_ = sample.progress;
+  piece_ = sample.piece;
+  move_ = path().run(piece_).move;
   JointReference& ref = reference_;
-  if (trajectory_t_s_ >= trajectory_.duration_s()) {
-    ref = {target_q_, JointVector::Zero(), JointVector::Zero()};
+  if (trajectory_t_s_ >= path().duration_s()) {
+    ref = {last().q_end, JointVector::Zero(), JointVector::Zero()};
     return;
   }
   const JointVector previous = ref.position_rad;
@@ -130,18 +139,21 @@ JointVector MotionController::track(const JointVector& applied) {
   for (int i = 0; i < kNumJoints; ++i) q_ref[i] = kp[i] > 0.0 ? q_[i] + w_[i] / kp[i] : q_[i];
   reference_.velocity_rad_s.setZero();
   reference_.acceleration_rad_s2.setZero();
-  // A move not yet followed starts again from where the arm is when it is.
+  // A move not yet followed starts again from where the arm is when it is (planned once, when it is).
   if (mode_ == ControllerMode::Moving) {
-    if (path_space_ == PathSpace::Pose) {
-      startTrajectory(PathSpace::Pose, toolPose().asVector(), target_pose_.asVector());
-    } else {
-      startTrajectory(PathSpace::Joint, q_, target_q_);
-    }
+    replan_ = true;
+    trajectory_t_s_ = 0.0;
+    scaling_.restart();
   }
   const JointVector& limit = config_.motion.joint_control.velocity.torque_max_Nm;
   command_ = ActuatorCommand::pureTorque(applied.cwiseMax(-limit).cwiseMin(limit));
   law_.initialize(command_.torque_Nm, reference_, q_, w_);
   return command_.torque_Nm;
+}
+
+void MotionController::enterFault() {
+  mode_ = ControllerMode::Fault;
+  has_state_ = false;
 }
 
 std::string MotionController::stop() {
@@ -155,9 +167,9 @@ std::string MotionController::stop() {
   }
   stopping_ = true;
   scaling_.brake();
-  if (scaling_.atRest()) {
+  if (scaling_.atRest() || replan_) {
     finishStop();
-    return "stopped: the arm was paused; the target is dropped";
+    return "stopped: the arm was at rest; the target is dropped";
   }
   return "stopping: braking along the path";
 }
@@ -179,10 +191,8 @@ std::string MotionController::resume() {
 }
 
 TargetDecision MotionController::setSpeedOverride(double fraction) {
-  if (!scaling_.setOverride(fraction)) {
-    return {false, format("speed override %.4g %% is outside 1 to 100 %%", fraction * 100.0)};
-  }
-  return {true, format("speed override %.4g %%", fraction * 100.0)};
+  if (!scaling_.setOverride(fraction)) return {false, percent("speed override %.4g %% is outside 1 to 100 %%", fraction)};
+  return {true, percent("speed override %.4g %%", fraction)};
 }
 
 MotionState MotionController::motionState() const {
@@ -192,160 +202,106 @@ MotionState MotionController::motionState() const {
 }
 
 void MotionController::finishStop() {
-  target_kind_ = TargetKind::None;
-  mode_ = ControllerMode::Holding;
-  stopping_ = false;
-  scaling_.release();
+  dropTarget();
+  drop_reason_.clear();
   // Held where the braking ended, at rest.
   reference_.velocity_rad_s.setZero();
   reference_.acceleration_rad_s2.setZero();
 }
 
-void MotionController::enterFault() {
-  mode_ = ControllerMode::Fault;
-  has_state_ = false;
-}
-
-bool MotionController::solveNear(const Pose2d& pose, Elbow elbow, const JointVector& near, JointVector& q) const {
-  const IkResult ik = inverseKinematics(config_.geometry, pose, near[0]);
-  if (!ik.ok()) return false;
-  const JointVector& solution = ik.solution(elbow).q;
-  for (int i = 0; i < kNumJoints; ++i) q[i] = unwrapNear(solution[i], near[i]);
-  return true;
-}
-
-std::string MotionController::describeLimitViolation(const JointVector& q, int joint) const {
-  return format("joint %.0f at %.4f rad is outside its limits [%.4f, %.4f] rad", joint + 1, q[joint],
-                config_.limits.min_rad[joint], config_.limits.max_rad[joint]);
-}
-
-bool MotionController::checkPoseLine(const Pose2d& goal, Elbow elbow, JointVector& q_goal, std::string& reason) const {
-  const Eigen::Vector3d start = toolPose().asVector();
-  const Eigen::Vector3d end = goal.asVector();
-  const int samples = config_.motion.path_check_samples;
-  JointVector previous = q_;
-  for (int i = 1; i <= samples; ++i) {
-    const double fraction = static_cast<double>(i) / samples;
-    const Pose2d point = Pose2d::fromVector(start + (end - start) * fraction);
-    JointVector q;
-    if (!solveNear(point, elbow, previous, q)) {
-      const IkResult ik = inverseKinematics(config_.geometry, point, previous[0]);
-      reason = format("the straight line to the target leaves the workspace at %.0f%% of the way (x %.4f, y %.4f): ",
-                      100.0 * fraction, point.x, point.y) + describe(config_.geometry, ik);
-      return false;
-    }
-    if (const auto joint = config_.limits.firstViolation(q)) {
-      reason = format("the straight line to the target crosses a joint limit at %.0f%% of the way: ", 100.0 * fraction) +
-               describeLimitViolation(q, *joint);
-      return false;
-    }
-    if (i > 1 && (q - previous).cwiseAbs().maxCoeff() > kMaxJointStepPerSample_rad) {
-      reason = format("the straight line to the target passes through a singularity at %.0f%% of the way "
-                      "(x %.4f, y %.4f): the joint angles would jump", 100.0 * fraction, point.x, point.y);
-      return false;
-    }
-    previous = q;
-  }
-  q_goal = previous;
-  return true;
-}
-
-TargetDecision MotionController::setPoseTarget(const Pose2d& pose_in, ElbowChoice choice, int64_t id) {
-  if (!has_state_) return {false, "no ARM_STATE received yet: the controller does not know where the arm is"};
-  const IkResult ik = inverseKinematics(config_.geometry, pose_in, q_[0]);
-  if (!ik.ok()) return {false, describe(config_.geometry, ik)};
-  // The same orientation, taken the short way round from where the tool points now.
-  const Pose2d pose{pose_in.x, pose_in.y, unwrapNear(pose_in.alpha, toolPose().alpha)};
-
-  if (choice == ElbowChoice::Default) choice = config_.motion.default_elbow;
-  Elbow elbow = choice == ElbowChoice::Down ? Elbow::Down : Elbow::Up;
-  // Each branch's end configuration, fitted into the joint limits as close to the arm as possible.
-  std::optional<JointVector> fitted[2];
-  for (const Elbow e : {Elbow::Up, Elbow::Down}) {
-    fitted[e == Elbow::Up ? 0 : 1] = config_.limits.fitIntoLimits(ik.solution(e).q, q_);
-  }
-  if (choice == ElbowChoice::Nearest) {
-    const double up = fitted[0] ? (*fitted[0] - q_).norm() : INFINITY;
-    const double down = fitted[1] ? (*fitted[1] - q_).norm() : INFINITY;
-    if (!fitted[0] && !fitted[1]) {
-      return {false, "both IK solutions are outside the joint limits: elbow up needs " +
-                         describeLimitViolation(ik.solution(Elbow::Up).q, *config_.limits.firstViolation(ik.solution(Elbow::Up).q))};
-    }
-    elbow = up <= down ? Elbow::Up : Elbow::Down;
-  }
-  const int index = elbow == Elbow::Up ? 0 : 1;
-  if (!fitted[index]) {
-    const JointVector& q = ik.solution(elbow).q;
-    return {false, std::string("the elbow-") + toString(elbow) + " IK solution is outside the joint limits: " +
-                       describeLimitViolation(q, config_.limits.firstViolation(q).value_or(0))};
-  }
-
-  const bool same_branch = std::abs(q_[1]) < kBranchTolerance_rad || elbowOf(q_) == elbow;
-  std::string message;
-  JointVector q_goal = *fitted[index];
-  PathSpace space = PathSpace::Pose;
-  if (same_branch) {
-    std::string reason;
-    if (!checkPoseLine(pose, elbow, q_goal, reason)) return {false, reason};
-    message = std::string("straight line in (x, y, alpha), elbow ") + toString(elbow);
-  } else {
-    // A line in the task space cannot change the elbow without passing the stretched singularity.
-    space = PathSpace::Joint;
-    message = std::string("elbow change to ") + toString(elbow) + ": moving in joint space";
-  }
-
-  target_kind_ = TargetKind::Pose;
-  target_id_ = id;
+void MotionController::dropTarget() {
+  target_kind_ = TargetKind::None;
+  mode_ = ControllerMode::Holding;
   stopping_ = false;
+  replan_ = false;
   scaling_.release();
-  target_pose_ = pose;
-  target_elbow_ = elbow;
-  target_q_ = q_goal;
-  if (space == PathSpace::Pose) {
-    startTrajectory(space, toolPose().asVector(), pose.asVector());
-  } else {
-    startTrajectory(space, q_, q_goal);
-  }
-  return {true, message};
+}
+
+TargetDecision MotionController::setPoseTarget(const Pose2d& pose, ElbowChoice elbow, int64_t id) {
+  ProgramMove move;
+  move.kind = ProgramMove::Kind::Pose;
+  move.target = pose.asVector();
+  move.elbow = elbow;
+  return accept(TargetKind::Pose, &move, 1, id);
 }
 
 TargetDecision MotionController::setJointTarget(const JointVector& q_target, int64_t id) {
+  ProgramMove move;
+  move.kind = ProgramMove::Kind::Joint;
+  move.target = q_target;
+  return accept(TargetKind::Joint, &move, 1, id);
+}
+
+TargetDecision MotionController::setProgram(const ProgramMove* moves, int count, int64_t id) {
+  return accept(TargetKind::Program, moves, count, id);
+}
+
+TargetDecision MotionController::accept(TargetKind kind, const ProgramMove* moves, int count, int64_t id) {
   if (!has_state_) return {false, "no ARM_STATE received yet: the controller does not know where the arm is"};
-  if (!q_target.allFinite()) return {false, "joint target is not finite (NaN or Inf)"};
-  if (const auto joint = config_.limits.firstViolation(q_target)) {
-    return {false, "joint target outside the limits: " + describeLimitViolation(q_target, *joint)};
-  }
-  target_kind_ = TargetKind::Joint;
+  const int spare = 1 - active_;
+  std::string reason;
+  if (!planProgram(config_, moves, count, q_, plans_[static_cast<size_t>(spare)], reason)) return {false, reason};
+  active_ = spare;
+  std::copy(moves, moves + count, moves_.begin());
+  move_count_ = count;
+  first_move_ = 0;
+  target_kind_ = kind;
   target_id_ = id;
   stopping_ = false;
+  replan_ = false;
+  drop_reason_.clear();
   scaling_.release();
-  target_q_ = q_target;
-  target_pose_ = forwardKinematics(config_.geometry, q_target);
-  target_elbow_ = elbowOf(q_target);
-  startTrajectory(PathSpace::Joint, q_, q_target);
-  return {true, "straight line in joint space"};
-}
-
-const ProfileLimits& MotionController::limitsOf(PathSpace space) const {
-  return space == PathSpace::Pose ? config_.motion.pose_trajectory : config_.motion.joint_trajectory;
-}
-
-void MotionController::startTrajectory(PathSpace space, const Eigen::Vector3d& start, const Eigen::Vector3d& goal) {
-  path_space_ = space;
-  trajectory_ = LineTrajectory(start, goal, limitsOf(space));
   scaling_.restart();
   trajectory_t_s_ = 0.0;
   progress_ = 0.0;
+  move_ = 0;
+  piece_ = 0;
   mode_ = ControllerMode::Moving;
+  if (kind != TargetKind::Program) return {true, describeMove(moves[0], plan().moves[0])};
+  int blends = 0;
+  for (int i = 0; i < path().pieceCount(); ++i) blends += path().piece(i).kind() == PathPiece::Kind::Blend ? 1 : 0;
+  char text[160];
+  std::snprintf(text, sizeof text, "program of %d moves, %.1f s at full speed, %d corners blended", count,
+                path().duration_s(), blends / 4);
+  return {true, text};
+}
+
+bool MotionController::replanFrom(int from) {
+  const int spare = 1 - active_;
+  const int count = move_count_ - from;
+  if (count <= 0) {
+    drop_reason_ = "nothing left to move to";
+    return false;
+  }
+  ProgramPlan& next = plans_[static_cast<size_t>(spare)];
+  if (!planProgram(config_, moves_.data() + from, count, q_, next, drop_reason_)) {
+    // The arm is no longer where the move was planned from (it fell, or was pushed): a straight line from here may
+    // not work. The move's end, as planned, is reached in joint space instead, whose lines keep to the limits.
+    ProgramMove& first = moves_[static_cast<size_t>(from)];
+    first.kind = ProgramMove::Kind::Joint;
+    first.target = plan().moves[static_cast<size_t>(from - first_move_)].q_end;
+    std::string again;
+    if (!planProgram(config_, moves_.data() + from, count, q_, next, again)) return false;
+  }
+  drop_reason_.clear();
+  first_move_ = from;
+  active_ = spare;
+  trajectory_t_s_ = 0.0;
+  progress_ = 0.0;
+  move_ = 0;
+  piece_ = 0;
+  scaling_.restart();
+  return true;
 }
 
 bool MotionController::targetReached() const {
   const ReachedTolerance& tol = config_.motion.reached;
   if (w_.cwiseAbs().maxCoeff() > tol.velocity_rad_s) return false;
-  if (target_kind_ == TargetKind::Joint) return (target_q_ - q_).cwiseAbs().maxCoeff() <= tol.angle_rad;
+  const PlannedMove& end = last();
+  if (!end.pose) return (end.q_end - q_).cwiseAbs().maxCoeff() <= tol.angle_rad;
   const Pose2d tool = toolPose();
-  return std::hypot(target_pose_.x - tool.x, target_pose_.y - tool.y) <= tol.position_m &&
-         std::abs(wrapToPi(target_pose_.alpha - tool.alpha)) <= tol.angle_rad;
+  return std::hypot(end.pose_target.x - tool.x, end.pose_target.y - tool.y) <= tol.position_m &&
+         std::abs(wrapToPi(end.pose_target.alpha - tool.alpha)) <= tol.angle_rad;
 }
 
 }  // namespace arm

@@ -1,24 +1,25 @@
 #pragma once
-// The controller's logic without I/O: target acceptance, trajectory, IK and the joint cascade.
-// update() runs once per measured state; it does not allocate and does not throw.
+// The controller's logic without I/O: targets and programs, their path, IK and the joint cascade, and the
+// operator's stop, pause, resume and speed override. update() runs once per measured state; it does not allocate
+// and does not throw.
+#include <array>
 #include <cstdint>
 #include <string>
 
+#include "arm_math/composite_path.hpp"
 #include "arm_math/joint_limits.hpp"
 #include "arm_math/kinematics.hpp"
-#include "arm_math/line_trajectory.hpp"
 #include "arm_math/motion_settings.hpp"
 #include "arm_math/time_scaling.hpp"
 #include "joint_law.hpp"
+#include "program_planner.hpp"
 
 namespace arm {
 
 enum class ControllerMode { Idle, Moving, Holding, Rejected, Fault };
 const char* toString(ControllerMode mode);
 
-enum class TargetKind { None, Pose, Joint };
-// The space the active trajectory's straight line lies in: a pose target changing elbow moves in joints.
-enum class PathSpace { Pose, Joint };
+enum class TargetKind { None, Pose, Joint, Program };
 
 // How the active move is played: at the speed override, braking for a stop or a pause, or paused at rest.
 enum class MotionState { Running, Stopping, Pausing, Paused };
@@ -41,12 +42,13 @@ class MotionController {
   JointVector update(const JointVector& q, const JointVector& w, const JointVector& applied, bool followed, double t_s);
 
   // ARM_STATE went stale: mode Fault until the next state, which starts afresh (bumpless); an active
-  // target is then approached again along a new trajectory from the measured pose.
+  // target or program is then approached again from the measured pose, from the move it was in.
   void enterFault();
 
-  // A new target replaces the active one when accepted; when rejected, the active one stays in force.
+  // A new target or program replaces the active one when accepted; when rejected, the active one stays in force.
   TargetDecision setPoseTarget(const Pose2d& pose, ElbowChoice elbow, int64_t id);
   TargetDecision setJointTarget(const JointVector& q_target, int64_t id);
+  TargetDecision setProgram(const ProgramMove* moves, int count, int64_t id);
 
   // The operator's layer. None of these is ever refused, except an override outside 1..100 %; each says what it did.
   // stop(): brake along the path at the trajectory's deceleration, then hold there with the target dropped (mode
@@ -65,9 +67,10 @@ class MotionController {
   bool hasState() const { return has_state_; }
   TargetKind targetKind() const { return target_kind_; }
   int64_t targetId() const { return target_id_; }
-  const Pose2d& targetPose() const { return target_pose_; }
-  Elbow targetElbow() const { return target_elbow_; }
-  const JointVector& targetJoints() const { return target_q_; }
+  // The active move's target: the target itself, or the program's move now running.
+  const Pose2d& targetPose() const { return current().pose_target; }
+  Elbow targetElbow() const { return current().elbow; }
+  const JointVector& targetJoints() const { return current().q_end; }
   const JointVector& qRef() const { return reference_.position_rad; }
   const JointReference& reference() const { return reference_; }
   ControlLaw law() const { return law_.law(); }
@@ -76,26 +79,36 @@ class MotionController {
   // The whole command of the last update: the torque and the drives' impedance, if the law delegates it.
   const ActuatorCommand& command() const { return command_; }
   Pose2d toolPose() const { return forwardKinematics(config_.geometry, q_); }
-  double trajectoryProgress() const { return progress_; }
-  PathSpace pathSpace() const { return path_space_; }
-  const LineTrajectory& trajectory() const { return trajectory_; }
+  double trajectoryProgress() const { return progress_; }  // 0..1 of the whole path's length
+  // The program's moves: the one running (0-based) and how many; a single target is a program of one move.
+  int moveIndex() const { return first_move_ + move_; }
+  int moveCount() const { return move_count_; }
+  // The piece of the path now running, and its space: a pose target changing elbow moves in joints.
+  PathSpace pathSpace() const { return spaceOfTag(path().run(piece_).tag); }
+  const PathPiece& currentPiece() const { return path().piece(piece_); }
+  const CompositePath& trajectory() const { return path(); }
   const ArmGeometry& geometry() const { return config_.geometry; }
+  // Why the last target or program was dropped without a stop (it could not go on from where the arm was), or "".
+  const std::string& dropReason() const { return drop_reason_; }
 
  private:
-  // IK of a pose on one branch, the angles unwrapped next to `near`. False if out of reach.
-  bool solveNear(const Pose2d& pose, Elbow elbow, const JointVector& near, JointVector& q) const;
-  // Checks the straight (x, y, alpha) line from the current pose; fills the final joint angles.
-  bool checkPoseLine(const Pose2d& goal, Elbow elbow, JointVector& q_goal, std::string& reason) const;
-  std::string describeLimitViolation(const JointVector& q, int joint) const;
-  void startTrajectory(PathSpace space, const Eigen::Vector3d& start, const Eigen::Vector3d& goal);
-  // The path's joint angles at time t of the trajectory, solved next to `near` on a pose path; false (and
-  // `near`) if that point does not solve.
+  const ProgramPlan& plan() const { return plans_[active_]; }
+  const CompositePath& path() const { return plans_[active_].path; }
+  const PlannedMove& current() const { return plan().moves[static_cast<size_t>(move_)]; }
+  const PlannedMove& last() const { return plan().moves[static_cast<size_t>(std::max(plan().count - 1, 0))]; }
+  // Plans moves into the spare plan and, if it holds, makes it the active one from its first move.
+  TargetDecision accept(TargetKind kind, const ProgramMove* moves, int count, int64_t id);
+  // Plans the moves from `from` (of the whole program) again from where the arm is now (after a fault, or while not
+  // followed); false when they cannot go on from there, with drop_reason_ saying why.
+  bool replanFrom(int from);
+  // The path's joint angles at time t of the path, solved next to `near` on a pose piece; false (and `near`)
+  // if that point does not solve.
   bool pathPoint(double t_s, const JointVector& near, JointVector& q) const;
   // The reference while moving: position, and for a law with feed-forward its rates by central differences.
   void followPath();
   bool targetReached() const;
-  const ProfileLimits& limitsOf(PathSpace space) const;
   void finishStop();  // braked to rest: the target is dropped and the arm holds where it is
+  void dropTarget();
   JointVector track(const JointVector& applied);  // holds q, integrators set to give `applied`
 
   MotionControllerConfig config_;
@@ -111,16 +124,22 @@ class MotionController {
   ControllerMode mode_ = ControllerMode::Idle;
   TargetKind target_kind_ = TargetKind::None;
   int64_t target_id_ = 0;
-  Pose2d target_pose_;
-  Elbow target_elbow_ = Elbow::Up;
-  JointVector target_q_ = JointVector::Zero();
 
-  PathSpace path_space_ = PathSpace::Joint;
-  LineTrajectory trajectory_;
+  // The moves of the active target or program, and its plan; the other plan is where a new one is tried.
+  std::array<ProgramMove, kMaxProgramMoves> moves_{};
+  int move_count_ = 0;
+  std::array<ProgramPlan, 2> plans_{};
+  int active_ = 0;
+  int first_move_ = 0;  // the active plan starts at this move (it was planned again from there)
+  int move_ = 0;        // the move running, in the active plan
+  int piece_ = 0;  // the piece of the path running
+  bool replan_ = false;  // the path is to start again from where the arm is, once the arm follows
+  std::string drop_reason_;
+
   double trajectory_t_s_ = 0.0;  // the path's own time: it runs at scaling_'s rate
+  double progress_ = 1.0;
   TimeScaling scaling_;
   bool stopping_ = false;
-  double progress_ = 1.0;
 };
 
 }  // namespace arm

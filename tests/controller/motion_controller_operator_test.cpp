@@ -189,7 +189,7 @@ TEST_P(OperatorLayer, StopWhilePausedHoldsAtOnceAndANewTargetRunsUnpaused) {
   sim_.run(2.0);
   ASSERT_EQ(controller().motionState(), MotionState::Paused);
   const JointVector paused_ref = controller().qRef();
-  EXPECT_EQ(controller().stop(), "stopped: the arm was paused; the target is dropped");
+  EXPECT_EQ(controller().stop(), "stopped: the arm was at rest; the target is dropped");
   EXPECT_EQ(controller().mode(), ControllerMode::Holding);
   sim_.run(1.0);
   EXPECT_EQ(controller().qRef(), paused_ref);

@@ -31,7 +31,7 @@ struct PieceRun {
 
 class CompositePath {
  public:
-  static constexpr int kMaxPieces = 192;
+  static constexpr int kMaxPieces = 160;  // 32 moves, each with a blend of 4 parts
 
   void clear();
   // Appends a piece; false when the path is full.
