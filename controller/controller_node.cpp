@@ -10,6 +10,8 @@
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
+#include "arm_runtime/status_checks.hpp"
+#include "program_message.hpp"
 
 namespace arm {
 namespace {
@@ -54,6 +56,8 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const Cl
   bus_.onDrained([this] { answerNewestState(); });
   bus_.subscribe(channels_.pose_target, [this](const uint8_t* d, size_t n, int64_t) { onPoseTarget(d, n); });
   bus_.subscribe(channels_.joint_target, [this](const uint8_t* d, size_t n, int64_t) { onJointTarget(d, n); });
+  bus_.subscribe(channels_.program, [this](const uint8_t* d, size_t n, int64_t) { onProgram(d, n); },
+                 LcmBus::Delivery::Each);
   // Every motion command is taken in: garbage on the channel must not hide a stop behind it.
   bus_.subscribe(channels_.motion, [this](const uint8_t* d, size_t n, int64_t) { onMotion(d, n); },
                  LcmBus::Delivery::Each);
@@ -147,6 +151,7 @@ void ControllerNode::replayPendingTarget() {
   pending_ = PendingTarget::None;
   if (kind == PendingTarget::Pose) onPoseTarget(pending_bytes_.data(), pending_bytes_.size());
   if (kind == PendingTarget::Joint) onJointTarget(pending_bytes_.data(), pending_bytes_.size());
+  if (kind == PendingTarget::Program) onProgram(pending_bytes_.data(), pending_bytes_.size());
 }
 
 void ControllerNode::decide(const TargetDecision& decision, int64_t id, const char* what) {
@@ -277,6 +282,21 @@ void ControllerNode::noteMotionProgress() {
   last_motion_state_ = now;
 }
 
+void ControllerNode::onProgram(const uint8_t* data, size_t size) {
+  if (deferUntilFirstState(PendingTarget::Program, data, size)) return;
+  if (!decodeChecked(program_msg_, data, size)) return drops_.drop(channels_.program, DropReason::Undecodable, lcm_now_ns_);
+  const auto& p = program_msg_;
+  int count = 0;
+  const auto unfit = toProgramMoves(p, program_moves_, count);
+  if (unfit) drops_.count(unfit->reason);
+  if (isRepeat(p.utime)) return publishStatus(lcm_now_ns_);
+  if (unfit) return decide({false, unfit->message}, p.utime, "program");
+  if (const auto why = refusal(std::nullopt, p.utime, "program")) return decide({false, *why}, p.utime, "program");
+  const TargetDecision decision = controller_.setProgram(program_moves_.data(), count, p.utime);
+  if (decision.accepted) program_name_ = p.name;
+  decide(decision, p.utime, "program");
+}
+
 bool ControllerNode::isRepeat(int64_t id) const {
   // Senders repeat a target until they see it acknowledged: a repeat is not a new move.
   return (controller_.targetKind() != TargetKind::None && id == controller_.targetId()) ||
@@ -309,6 +329,7 @@ void ControllerNode::publishStatus(int64_t now_ns) {
     case TargetKind::None: s.target_type = arm::controller_status_t::TARGET_NONE; break;
     case TargetKind::Pose: s.target_type = arm::controller_status_t::TARGET_POSE; break;
     case TargetKind::Joint: s.target_type = arm::controller_status_t::TARGET_JOINT; break;
+    case TargetKind::Program: s.target_type = arm::controller_status_t::TARGET_PROGRAM; break;
   }
   s.target_utime = controller_.targetKind() == TargetKind::None ? 0 : controller_.targetId();
   const Pose2d target = controller_.targetPose();
@@ -348,6 +369,10 @@ void ControllerNode::publishStatus(int64_t now_ns) {
   s.motion_action = motion_action_;
   s.motion_refused = motion_refused_ ? 1 : 0;
   s.motion_reply = motion_reply_;
+  const bool program = controller_.targetKind() == TargetKind::Program;
+  s.program_name = program ? program_name_ : std::string();
+  s.program_move = program ? controller_.moveIndex() + 1 : 0;
+  s.program_moves = program ? controller_.moveCount() : 0;
   s.states_received = states_received_;
   s.commands_sent = commands_sent_;
   s.targets_accepted = targets_accepted_;

@@ -7,6 +7,7 @@
 #include <arm/joint_target_t.hpp>
 #include <arm/motion_command_t.hpp>
 #include <arm/pose_target_t.hpp>
+#include <arm/program_t.hpp>
 
 #include "arm_runtime/channels.hpp"
 #include "arm_runtime/config.hpp"
@@ -44,6 +45,7 @@ class ControllerNode {
   void onPoseTarget(const uint8_t* data, size_t size);
   void onJointTarget(const uint8_t* data, size_t size);
   void onMotion(const uint8_t* data, size_t size);
+  void onProgram(const uint8_t* data, size_t size);
   // Carries out a checked motion command; the reply, and whether it was refused.
   std::string applyMotion(const arm::motion_command_t& command, bool& refused);
   void noteMotionProgress();  // a stop or pause that has come to rest says so in the message
@@ -78,10 +80,13 @@ class ControllerNode {
   arm::pose_target_t pose_target_msg_;
   arm::joint_target_t joint_target_msg_;
   arm::motion_command_t motion_msg_;
+  arm::program_t program_msg_;
+  std::array<ProgramMove, kMaxProgramMoves> program_moves_{};
+  std::string program_name_;  // of the program running
   arm::controller_status_t status_msg_;
 
   // A target that came before the first state waits for it (latest wins), instead of being refused.
-  enum class PendingTarget { None, Pose, Joint };
+  enum class PendingTarget { None, Pose, Joint, Program };
   PendingTarget pending_ = PendingTarget::None;
   std::vector<uint8_t> pending_bytes_;
   bool deferUntilFirstState(PendingTarget kind, const uint8_t* data, size_t size);

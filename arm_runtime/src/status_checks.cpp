@@ -42,6 +42,11 @@ class WireWalk {
     if (!readInt32(value) || value != expected) ok_ = false;
     return *this;
   }
+  // An array length from 0 to max.
+  WireWalk& countUpTo(int32_t max, int32_t& value) {
+    if (!readInt32(value) || value < 0 || value > max) ok_ = false;
+    return *this;
+  }
   bool complete() const { return ok_ && pos_ == size_; }
 
  private:
@@ -79,6 +84,7 @@ bool decodeChecked(arm::controller_status_t& message, const uint8_t* data, size_
   walk.skip(3 * kF64 + 3 * kF64 + 2 * kF64);                                 // tool_pose ... trajectory_progress
   walk.skip(kI8 + 6 * kF64);                                                 // path_space, path_start, path_goal
   walk.string().skip(2 * kF64 + kI64 + 2 * kI8).string();                    // motion_state ... motion_reply
+  walk.string().skip(2 * kI32);                                              // program_name, _move, _moves
   walk.skip(7 * kI64);                                                       // states_received ... dropped_non_finite
   walk.skip(4 * kI64);                                                       // states_lost ... dropped_not_increasing
   walk.skip(3 * kF64 + kI64);                                                // handler_latency_*, handler_count
@@ -108,6 +114,15 @@ bool decodeChecked(arm::bridge_status_t& message, const uint8_t* data, size_t si
 bool decodeChecked(arm::bridge_command_t& message, const uint8_t* data, size_t size) {
   WireWalk walk(data, size);
   walk.skip(kI64).string().skip(kI32);  // utime, action, joint
+  return decodeWalked(message, walk, data, size);
+}
+
+bool decodeChecked(arm::program_t& message, const uint8_t* data, size_t size) {
+  constexpr size_t kMoveBytes = kI8 + 3 * kF64 + 2 * kF64 + kI8 + 3 * kF64;  // program_move_t, nested: no fingerprint
+  WireWalk walk(data, size);
+  int32_t moves = 0;
+  walk.skip(kI64).string().countUpTo(arm::program_t::MAX_MOVES, moves);  // utime, name, num_moves
+  walk.skip(static_cast<size_t>(moves) * kMoveBytes);
   return decodeWalked(message, walk, data, size);
 }
 

@@ -10,6 +10,7 @@
 #include <arm/joint_target_t.hpp>
 #include <arm/motion_command_t.hpp>
 #include <arm/plant_status_t.hpp>
+#include <arm/program_t.hpp>
 #include <arm/pose_target_t.hpp>
 #include <spdlog/spdlog.h>
 
@@ -81,6 +82,7 @@ bool accept(arm::controller_status_t& m, const uint8_t* d, size_t n) { return ar
 bool accept(arm::plant_status_t& m, const uint8_t* d, size_t n) { return arm::decodeChecked(m, d, n); }
 bool accept(arm::bridge_status_t& m, const uint8_t* d, size_t n) { return arm::decodeChecked(m, d, n); }
 bool accept(arm::bridge_command_t& m, const uint8_t* d, size_t n) { return arm::decodeChecked(m, d, n); }
+bool accept(arm::program_t& m, const uint8_t* d, size_t n) { return arm::decodeChecked(m, d, n); }
 
 void requireFit(const arm::controller_status_t& m) {
   ARM_FUZZ_REQUIRE(m.num_joints == arm::kNumJoints);
@@ -89,6 +91,7 @@ void requireFit(const arm::controller_status_t& m) {
   requireString(m.last_rejection);
   requireString(m.motion_state);
   requireString(m.motion_reply);
+  requireString(m.program_name);
   requireSize(m.target_q);
   requireSize(m.q_ref);
   requireSize(m.q);
@@ -114,6 +117,11 @@ void requireFit(const arm::bridge_status_t& m) {
   for (const std::string& s : m.axis_error_text) requireString(s);
 }
 void requireFit(const arm::bridge_command_t& m) { requireString(m.action); }
+void requireFit(const arm::program_t& m) {
+  ARM_FUZZ_REQUIRE(m.num_moves >= 0 && m.num_moves <= arm::program_t::MAX_MOVES);
+  ARM_FUZZ_REQUIRE(m.moves.size() == static_cast<size_t>(m.num_moves));
+  requireString(m.name);
+}
 
 }  // namespace
 

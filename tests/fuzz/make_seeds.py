@@ -89,6 +89,21 @@ def control_messages():
     m.action, m.speed = arm.motion_command_t.STOP, 0.0
     write("lcm_motion_command_t", "stop", m.encode())
 
+    prog = arm.program_t()
+    prog.utime, prog.name = 12, "pick and place"
+    for kind, target in ((arm.program_move_t.POSE, [0.3, 0.1, 0.5]), (arm.program_move_t.ARC, [0.1, 0.3, 1.5]),
+                         (arm.program_move_t.JOINT, [0.7, -1.0, 0.4])):
+        mv = arm.program_move_t()
+        mv.kind, mv.target, mv.via, mv.elbow = kind, target, [0.25, 0.22], 0
+        mv.speed, mv.blend_radius, mv.dwell_s = 1.0, 0.02, 0.0
+        prog.moves.append(mv)
+    prog.num_moves = len(prog.moves)
+    good = prog.encode()
+    count_at = 16 + 4 + len(prog.name) + 1
+    hostile_variants("lcm_program_t", good, count_at)
+    write("lcm_program_t", "count_huge_33", good[:count_at] + struct.pack(">i", 33) + good[count_at + 4:])
+    string_variants("lcm_program_t", good, 16)
+
 
 def status_messages():
     cs = arm.controller_status_t()

@@ -76,10 +76,12 @@ void InProcessArm::linkController(int slot) {
   network_.link(kObserver, name, channels_.pose_target);
   network_.link(kObserver, name, channels_.joint_target);
   network_.link(kObserver, name, channels_.motion);
+  network_.link(kObserver, name, channels_.program);
   network_.link(kIntruder, name, channels_.state);
   network_.link(kIntruder, name, channels_.pose_target);
   network_.link(kIntruder, name, channels_.joint_target);
   network_.link(kIntruder, name, channels_.motion);
+  network_.link(kIntruder, name, channels_.program);
 }
 
 void InProcessArm::startController(int slot) {
@@ -168,6 +170,14 @@ int64_t InProcessArm::sendMotion(int8_t action, double speed, int64_t utime) {
   m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
   network_.bus(kObserver).publish(channels_.motion, bytes.data(), bytes.size());
   return m.utime;
+}
+
+int64_t InProcessArm::sendProgram(arm::program_t program) {
+  program.utime = ++target_utime_;
+  std::vector<uint8_t> bytes(static_cast<size_t>(program.getEncodedSize()));
+  program.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  network_.bus(kObserver).publish(channels_.program, bytes.data(), bytes.size());
+  return program.utime;
 }
 
 void InProcessArm::publishAsIntruder(const std::string& channel, const std::vector<uint8_t>& bytes) {

@@ -8,6 +8,7 @@
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <arm/plant_status_t.hpp>
+#include <arm/program_t.hpp>
 
 #include <functional>
 #include <memory>
@@ -57,6 +58,8 @@ class InProcessArm {
   int64_t sendJointTarget(const JointVector& q);
   // An ARM_MOTION command (motion_command_t's action); its utime, the next of the test's own unless given.
   int64_t sendMotion(int8_t action, double speed = 0.0, int64_t utime = 0);
+  // An ARM_PROGRAM, with the next of the test's utimes; returns it.
+  int64_t sendProgram(arm::program_t program);
   // Bytes from a node of nobody's: a forger, or garbage.
   void publishAsIntruder(const std::string& channel, const std::vector<uint8_t>& bytes);
   // Holds once the target is reached and the arm holds it (or it was rejected).

@@ -13,12 +13,14 @@ struct Channels {
   std::string plant_status;
   std::string bridge_status;
   std::string bridge_command;
-  std::string motion;  // stop, pause, resume, speed override
+  std::string motion;   // stop, pause, resume, speed override
+  std::string program;  // a program of moves
 
   static Channels withPrefix(const std::string& prefix) {
     return {prefix + "ARM_STATE",        prefix + "ARM_COMMAND",           prefix + "ARM_TARGET",
             prefix + "ARM_JOINT_TARGET", prefix + "ARM_CONTROLLER_STATUS", prefix + "ARM_PLANT_STATUS",
-            prefix + "ARM_BRIDGE_STATUS", prefix + "ARM_BRIDGE_COMMAND",     prefix + "ARM_MOTION"};
+            prefix + "ARM_BRIDGE_STATUS", prefix + "ARM_BRIDGE_COMMAND",     prefix + "ARM_MOTION",
+            prefix + "ARM_PROGRAM"};
   }
 };
 

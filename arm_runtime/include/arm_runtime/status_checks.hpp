@@ -8,6 +8,7 @@
 #include <arm/bridge_status_t.hpp>
 #include <arm/controller_status_t.hpp>
 #include <arm/plant_status_t.hpp>
+#include <arm/program_t.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -26,5 +27,7 @@ bool decodeChecked(arm::controller_status_t& message, const uint8_t* data, size_
 bool decodeChecked(arm::plant_status_t& message, const uint8_t* data, size_t size);
 bool decodeChecked(arm::bridge_status_t& message, const uint8_t* data, size_t size);
 bool decodeChecked(arm::bridge_command_t& message, const uint8_t* data, size_t size);
+// A program: at most program_t::MAX_MOVES moves. Its values are checked by the controller (program_message.hpp).
+bool decodeChecked(arm::program_t& message, const uint8_t* data, size_t size);
 
 }  // namespace arm
