@@ -9,12 +9,19 @@ add_library(armctl_jog STATIC armctl/jog_law.cpp)
 target_include_directories(armctl_jog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
 target_link_libraries(armctl_jog PUBLIC arm::runtime PRIVATE arm_warnings)
 
+# armctl run's program files, a library of its own so that a test reads them.
+add_library(armctl_program STATIC armctl/program_file.cpp)
+target_include_directories(armctl_program PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
+target_link_libraries(armctl_program PUBLIC arm::lcmtypes PRIVATE tomlplusplus::tomlplusplus arm_warnings)
+
 add_executable(armctl
   armctl/main.cpp
   armctl/kinematics_commands.cpp
   armctl/dynamics_command.cpp
   armctl/motion_commands.cpp
+  armctl/follow_target.cpp
   armctl/operator_commands.cpp
+  armctl/program_command.cpp
   armctl/watch_command.cpp
   armctl/bridge_commands.cpp
   armctl/jog_command.cpp
@@ -36,6 +43,6 @@ target_link_libraries(armctl PRIVATE arm::runtime arm::subprocess nlohmann_json:
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")
 target_sources(armctl PRIVATE armctl/doctor_command.cpp armctl/doctor_readings.cpp)
-target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog)
+target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program)
 install(TARGETS armctl RUNTIME DESTINATION bin)
 install(PROGRAMS lcm-spy.sh DESTINATION bin RENAME arm-lcm-spy)

@@ -55,3 +55,7 @@ endif()
 # Every relative link in README.md and docs/*.md points at an existing file, and every #anchor at a heading.
 add_test(NAME ops.docs_links COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(ops.docs_links PROPERTIES LABELS ops TIMEOUT 60)
+
+# armctl run's program files.
+arm_add_gtest(program_file_test SOURCES program_file_test.cpp LIBRARIES armctl_program LABELS unit)
+target_compile_definitions(program_file_test PRIVATE ARM_DEMO_PROGRAM="${PROJECT_SOURCE_DIR}/config/programs/demo-program.toml")

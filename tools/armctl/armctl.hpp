@@ -37,6 +37,8 @@ struct Options {
   bool wait = false;         // stop: wait until the arm has braked to rest
   double speed_percent = 100.0;  // speed: the override, 1 to 100
   double motion_timeout_s = 5.0;  // stop, pause, resume, speed: for the controller's answer
+  std::string program_path;       // run: the program file
+  double run_timeout_s = 3600.0;  // run: for the program to complete
 };
 
 int ik(const Options& options);
@@ -46,6 +48,7 @@ int move(const Options& options);
 int moveJoints(const Options& options);
 // stop, pause, resume and speed: one ARM_MOTION command (motion_command_t's action) until acknowledged.
 int motionCommand(const Options& options, int8_t action);
+int runProgram(const Options& options);  // armctl run PROGRAM.toml
 int watch(const Options& options);
 int doctor(const Options& options);
 int bridge(const Options& options);

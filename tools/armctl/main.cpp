@@ -40,6 +40,14 @@ int main(int argc, char** argv) {
   move_joints->add_option("--timeout", o.timeout_s, "Seconds to wait")->check(CLI::PositiveNumber);
   move_joints->add_flag("--detach", o.detach, "Ctrl-C leaves the arm moving (default: Ctrl-C stops it)");
 
+  auto* run = app.add_subcommand("run", "Run a program of moves (a TOML file: docs/programs.md) in the controller; "
+                                 "print each move as it starts; exit 0 when it completes, 1 when rejected or stopped, 3 "
+                                 "on timeout. Angles in the file are degrees unless it says angles = \"rad\"");
+  run->add_option("PROGRAM", o.program_path, "Program file")->required()->check(CLI::ExistingFile);
+  run->add_option("--timeout", o.run_timeout_s, "Seconds to wait for the program to complete (default 3600)")
+      ->check(CLI::PositiveNumber);
+  run->add_flag("--detach", o.detach, "Ctrl-C leaves the program running (default: Ctrl-C stops the arm)");
+
   // The operator's layer: ARM_MOTION, acknowledged in the controller's status.
   auto* stop = app.add_subcommand("stop", "Controlled stop: the arm brakes along its path, holds there, and the "
                                   "target is dropped; exit 0 when the controller took it, 3 if none answered");
@@ -111,6 +119,7 @@ int main(int argc, char** argv) {
     arm::setupLogging("armctl", o.common.log_level);
     if (*move) return arm::armctl::move(o);
     if (*move_joints) return arm::armctl::moveJoints(o);
+    if (*run) return arm::armctl::runProgram(o);
     if (*stop) return arm::armctl::motionCommand(o, arm::motion_command_t::STOP);
     if (*pause) return arm::armctl::motionCommand(o, arm::motion_command_t::PAUSE);
     if (*resume) return arm::armctl::motionCommand(o, arm::motion_command_t::RESUME);

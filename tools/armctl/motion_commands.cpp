@@ -15,97 +15,17 @@
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/signals.hpp"
 #include "armctl.hpp"
-#include "operator_commands.hpp"
+#include "follow_target.hpp"
 
 namespace arm::armctl {
 namespace {
 
-constexpr int64_t kResendInterval_ns = 500'000'000;  // a target is repeated until acknowledged
-constexpr int64_t kProgressInterval_ns = 500'000'000;
-constexpr double kStopWait_s = 10.0;  // after Ctrl-C: for the stop to be taken, then for the arm to come to rest
 
 int8_t elbowCode(const std::string& elbow) {
   if (elbow == "up") return arm::pose_target_t::ELBOW_UP;
   if (elbow == "down") return arm::pose_target_t::ELBOW_DOWN;
   if (elbow == "nearest") return arm::pose_target_t::ELBOW_NEAREST;
   return arm::pose_target_t::ELBOW_DEFAULT;
-}
-
-std::string describeStatus(const arm::controller_status_t& s) {
-  return fmt::format("tool x {:.4f} m, y {:.4f} m, alpha {:.2f} deg; error {:.2f} mm, {:.3f} deg; progress {:.0f}%",
-                     s.tool_pose[0], s.tool_pose[1], radToDeg(s.tool_pose[2]), s.position_error_m * 1e3,
-                     radToDeg(s.pose_error[2]), s.trajectory_progress * 100.0);
-}
-
-// Follows one target, identified by its utime, until the controller settles its fate.
-int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)>& send) {
-  const SystemConfig config = resolveConfig(options.common);
-  StopSignals signals;
-  LcmBus bus(config.lcm.url);
-  const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
-  ArmListener listener(bus, channels);
-  const int64_t start = monotonicNs();
-  const auto deadline = start + static_cast<int64_t>(options.timeout_s * 1e9);
-  int64_t last_send = 0;
-  int64_t last_progress = start;
-  bool acknowledged = false;
-  while (monotonicNs() < deadline) {
-    if (signals.consume() != 0) {
-      if (options.detach) {
-        std::cout << "interrupted: detached, the controller goes on with the target\n";
-        return kExitRejected;
-      }
-      std::cout << "interrupted: stopping the arm\n" << std::flush;
-      if (sendMotion(bus, listener, channels, arm::motion_command_t::STOP, 0.0, kStopWait_s) == 0) {
-        waitUntilStopped(listener, signals, kStopWait_s);
-      }
-      return kExitRejected;
-    }
-    const int64_t now = monotonicNs();
-    if (!acknowledged && now - last_send >= kResendInterval_ns) {
-      send(bus);
-      last_send = now;
-    }
-    listener.spinOnce(50);
-    if (!listener.hasStatus()) continue;
-    const auto& s = listener.status();
-    if (s.last_rejected_utime == id) {
-      std::cout << "rejected: " << s.last_rejection << "\n";
-      return kExitRejected;
-    }
-    if (acknowledged && s.target_type == arm::controller_status_t::TARGET_NONE && s.mode != "fault") {
-      std::cout << "stopped by an operator: " << s.message << "\n";  // armctl stop, or the view
-      return kExitRejected;
-    }
-    if (s.target_utime == id) {
-      if (!acknowledged) std::cout << "accepted: " << s.message << "\n";
-      acknowledged = true;
-      if (s.mode == "holding") {
-        std::cout << "reached: " << describeStatus(s) << "\n";
-        return 0;
-      }
-      if (s.mode == "fault") {
-        std::cout << "fault: " << s.message << "\n";
-        return kExitRejected;
-      }
-      if (monotonicNs() - last_progress >= kProgressInterval_ns) {
-        std::cout << "moving: " << describeStatus(s) << "\n" << std::flush;
-        last_progress = monotonicNs();
-      }
-    } else if (acknowledged) {
-      std::cout << "superseded: the controller took another target (" << s.target_utime << ")\n";
-      return kExitRejected;
-    }
-  }
-  if (!listener.hasStatus()) {
-    std::cout << fmt::format("timed out after {} s: no {} heard; is arm-controller running on this LCM URL?\n",
-                             options.timeout_s, Channels::withPrefix(config.lcm.channel_prefix).controller_status);
-  } else {
-    std::cout << fmt::format("timed out after {} s: {}\n", options.timeout_s,
-                             acknowledged ? "still " + listener.status().mode + ": " + describeStatus(listener.status())
-                                          : std::string("the controller never acknowledged the target"));
-  }
-  return kExitTimeout;
 }
 
 }  // namespace

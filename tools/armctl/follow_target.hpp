@@ -1,0 +1,19 @@
+#pragma once
+// armctl move, move-joints and run: send a target or a program, repeated until the controller's status names it,
+// then follow it. Exit 0 when reached (a program: completed), 1 when rejected, superseded, stopped or interrupted,
+// 3 on timeout. Ctrl-C sends a stop and waits for the arm to come to rest, unless --detach leaves it going.
+#include <arm/controller_status_t.hpp>
+
+#include <cstdint>
+#include <functional>
+
+#include "arm_runtime/lcm_bus.hpp"
+#include "armctl.hpp"
+
+namespace arm::armctl {
+
+// `on_status` sees every status about the followed target, for progress of its own.
+int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)>& send,
+           const std::function<void(const arm::controller_status_t&)>& on_status = nullptr);
+
+}  // namespace arm::armctl
