@@ -1,5 +1,6 @@
 // armctl plot: draws a recorded run with gnuplot: joint angles against their references, torques, the
-// tool path in the x-y plane with the targets, and the controller's mode over time, in one PNG.
+// tool path in the x-y plane with the targets, and the controller's mode over time, in one PNG. A program's moves
+// are marked where each starts.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -49,7 +50,28 @@ std::string quoted(const std::string& text) {
   return out + "'";
 }
 
-std::string script(const fs::path& csv, const fs::path& png, const std::string& title, double reach_m) {
+// A program's moves: a dotted line and a label in the time plots where each starts, and its number on the tool path.
+struct MoveMarks {
+  std::string in_time;
+  std::string on_path;
+};
+MoveMarks moveMarks(const std::vector<MoveStart>& starts) {
+  MoveMarks marks;
+  int id = 100;  // gnuplot arrow and label tags of their own
+  for (const MoveStart& m : starts) {
+    marks.in_time += fmt::format("set arrow {} from {:.6f}, graph 0 to {:.6f}, graph 1 nohead lc rgb 'gray40' dt 3\n",
+                                 id, m.t_s, m.t_s);
+    marks.in_time += fmt::format("set label {} 'move {}' at {:.6f}, graph 0.98 rotate by 90 right offset 0.9,0 "
+                                 "font 'Sans,9' textcolor rgb 'gray30'\n", id, m.move, m.t_s);
+    marks.on_path += fmt::format("set label {} '{}' at {:.6f},{:.6f} offset 0.6,0.6 font 'Sans,10' point pt 7 ps 0.8 "
+                                 "lc rgb 'gray30' textcolor rgb 'gray30'\n", id, m.move, m.tool.x, m.tool.y);
+    ++id;
+  }
+  return marks;
+}
+
+std::string script(const fs::path& csv, const fs::path& png, const std::string& title, double reach_m,
+                   const MoveMarks& marks) {
   // Columns of run_log.cpp's CSV: 1 t_s, 4-6 q, 7-9 q_ref, 10-12 torque, 13-14 tool x y, 16-17 target x y, 19 mode.
   return fmt::format(R"(set terminal pngcairo size 1600,1100 font 'Sans,11' linewidth 1.5
 set output {png}
@@ -61,6 +83,7 @@ set grid
 set key below horizontal
 set multiplot layout 2,2 title {title} font 'Sans,14'
 
+{moves_in_time}
 set title 'Joint angles (solid) and their references q_{{ref}} (dashed)'
 set xlabel 't [s]'
 set ylabel 'angle [deg]'
@@ -77,6 +100,9 @@ plot data every ::1 using 1:10 with lines lc 1 title 'T1', \
      data every ::1 using 1:11 with lines lc 2 title 'T2', \
      data every ::1 using 1:12 with lines lc 3 title 'T3'
 
+unset arrow
+unset label
+{moves_on_path}
 set title 'Tool path in the x-y plane'
 set xlabel 'x [m]'
 set ylabel 'y [m]'
@@ -91,8 +117,9 @@ plot data every ::1 using 13:14 with lines lc 4 title 'tool path', \
      data every ::1::1 using (0):(0) with points pt 5 ps 2 lc 8 title 'base'
 set size noratio
 unset object 1
-unset label 1
+unset label
 set autoscale xy
+{moves_in_time}
 
 set title 'Controller mode'
 set xlabel 't [s]'
@@ -105,7 +132,8 @@ plot data every ::1 using 1:(mode_id(strcol(19))) with steps lc 6 lw 2
 unset multiplot
 )",
                      fmt::arg("png", quoted(png.string())), fmt::arg("csv", quoted(csv.string())),
-                     fmt::arg("title", quoted(title)), fmt::arg("reach_m", reach_m));
+                     fmt::arg("title", quoted(title)), fmt::arg("reach_m", reach_m),
+                     fmt::arg("moves_in_time", marks.in_time), fmt::arg("moves_on_path", marks.on_path));
 }
 
 // Runs gnuplot on the script; its output goes to `log`. Returns gnuplot's exit status (-1 when it hung and
@@ -152,7 +180,7 @@ int plot(const Options& options) {
   const fs::path script_path = dir.path() / "plot.gp";
   const auto& g = config.geometry;
   const double reach_m = g.link_lengths_m[0] + g.link_lengths_m[1] + std::abs(g.tcp_offset_m);
-  std::ofstream(script_path) << script(csv, png, title, reach_m);
+  std::ofstream(script_path) << script(csv, png, title, reach_m, moveMarks(moveStarts(run)));
 
   fs::remove(png);  // so that a stale picture never passes for this one
   const auto status = runGnuplot(script_path, dir.path() / "gnuplot.log");

@@ -60,6 +60,8 @@ RunLog readRunLog(const std::string& path, const Channels& channels, const ArmGe
         c.target = Pose2d{status.target_pose[0], status.target_pose[1], status.target_pose[2]};
       }
       c.mode = status.mode;
+      c.program_move = status.target_type == arm::controller_status_t::TARGET_PROGRAM ? status.program_move : 0;
+      c.motion_state = status.motion_state;
     }
   }
   return run;
@@ -91,7 +93,7 @@ const std::vector<std::string>& csvColumns() {
   static const std::vector<std::string> columns{
       "t_s",     "utime",   "seq",     "q1",       "q2",       "q3",       "q_ref1",  "q_ref2",
       "q_ref3",  "torque1", "torque2", "torque3",  "tool_x",   "tool_y",   "tool_alpha",
-      "target_x", "target_y", "target_alpha", "mode"};
+      "target_x", "target_y", "target_alpha", "mode", "program_move", "motion_state"};
   return columns;
 }
 
@@ -119,9 +121,28 @@ void writeCsv(std::ostream& out, const RunLog& run) {
     } else {
       row += ",,,";
     }
-    if (s.status) row += csvField(s.status->mode);
+    if (s.status) {
+      row += csvField(s.status->mode) + ",";
+      row += s.status->program_move > 0 ? std::to_string(s.status->program_move) : std::string();
+      row += "," + csvField(s.status->motion_state);
+    } else {
+      row += ",,";
+    }
     out << row << "\n";
   }
+}
+
+std::vector<MoveStart> moveStarts(const RunLog& run) {
+  std::vector<MoveStart> starts;
+  if (run.samples.empty()) return starts;
+  const int64_t t0 = run.samples.front().utime;
+  int last = 0;
+  for (const RunSample& s : run.samples) {
+    const int move = s.status ? s.status->program_move : 0;
+    if (move > 0 && move != last) starts.push_back({static_cast<double>(s.utime - t0) * 1e-6, move, s.tool});
+    last = move;
+  }
+  return starts;
 }
 
 }  // namespace arm::armctl

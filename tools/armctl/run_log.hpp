@@ -17,6 +17,8 @@ struct StatusSample {
   JointVector q_ref = JointVector::Zero();
   std::optional<Pose2d> target;  // the active target's pose, if any
   std::string mode;
+  int program_move = 0;   // the program's running move, from 1; 0 without a program
+  std::string motion_state;  // "running", "stopping", "pausing" or "paused"
 };
 
 struct RunSample {
@@ -49,6 +51,14 @@ std::string describe(const RunLog& run);
 
 // The CSV columns, in order (docs/recording.md, "armctl log2csv", explains each).
 const std::vector<std::string>& csvColumns();
+// A program's moves as they started: when, which, and where the tool was.
+struct MoveStart {
+  double t_s = 0.0;  // from the first sample
+  int move = 0;
+  Pose2d tool;
+};
+std::vector<MoveStart> moveStarts(const RunLog& run);
+
 // A header line, then one row per sample. Radians, metres, N m, seconds; empty cells where a sample
 // has no controller status or no target.
 void writeCsv(std::ostream& out, const RunLog& run);
