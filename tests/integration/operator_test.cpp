@@ -1,8 +1,10 @@
 // The operator's layer end to end: the real arm-plant (lockstep), arm-controller and armctl over real LCM.
 // armctl stop brakes a move and the arm holds; Ctrl-C on a waiting armctl move stops the arm, unless --detach;
-// pause and resume keep to the move, and the speed override shows in the status and still reaches the target.
+// pause and resume keep to the move, and the speed override shows in the status and still reaches the target;
+// armctl run runs a program, which goes on when armctl dies, and Ctrl-C on it stops the arm.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <csignal>
 #include <string>
 #include <vector>
@@ -126,6 +128,60 @@ TEST_F(Operator, PauseResumeAndTheSpeedOverrideThroughArmctl) {
   ASSERT_TRUE(arm_->waitFor([&] { return arm_->targetSettled(id); })) << arm_->diagnostics();
   EXPECT_NEAR(q1(), 1.0, 2e-3);
   EXPECT_EQ(status().speed_override, 0.25) << "the override applies to later moves too";
+}
+
+TEST_F(Operator, ArmctlRunCompletesTheDemoProgramMoveByMove) {
+  start("operator-run", 7912);
+  const RunResult r = run({"run", ARM_DEMO_PROGRAM}, "run");
+  EXPECT_EQ(r.exit_status, 0) << r.output << arm_->diagnostics();
+  EXPECT_NE(r.output.find("accepted: program of 5 moves"), std::string::npos) << r.output;
+  for (const char* move : {"move 1/5", "move 2/5", "move 3/5", "move 4/5", "move 5/5", "completed: "}) {
+    EXPECT_NE(r.output.find(move), std::string::npos) << move << " in\n" << r.output;
+  }
+  ASSERT_TRUE(arm_->waitFor([&] { return status().mode == "holding"; }));
+  EXPECT_EQ(status().target_type, arm::controller_status_t::TARGET_PROGRAM);
+  EXPECT_EQ(status().program_move, 5);
+  EXPECT_EQ(status().program_name, "five moves");
+  ASSERT_TRUE(arm_->waitTicks(300));  // past the backlog the listener took in while armctl ran
+  // Its last move: joints (30, -60, 30) degrees.
+  EXPECT_NEAR(q1(), 30.0 * M_PI / 180.0, 2e-3);
+  EXPECT_NEAR(arm_->listener().state().position[1], -60.0 * M_PI / 180.0, 2e-3);
+}
+
+TEST_F(Operator, AProgramGoesOnWhenArmctlDiesAndANewArmctlTakesItUp) {
+  start("operator-restart", 7913);
+  {
+    ChildProcess running(armctl({"run", ARM_DEMO_PROGRAM}), arm_->dir() + "/run.log");
+    ASSERT_TRUE(arm_->waitFor([&] { return status().program_move >= 2; })) << running.log();
+    running.signal(SIGKILL);  // no stop sent: the controller runs the program, not armctl
+    ASSERT_TRUE(running.wait(std::chrono::seconds(10)).has_value());
+  }
+  const int64_t program = status().target_utime;
+  const RunResult pause = run({"pause"}, "pause");
+  EXPECT_EQ(pause.exit_status, 0) << pause.output;
+  ASSERT_TRUE(arm_->waitFor([&] { return status().motion_state == "paused"; })) << arm_->diagnostics();
+  EXPECT_EQ(status().target_utime, program);
+  EXPECT_LT(status().program_move, 5);
+  const RunResult resume = run({"resume"}, "resume");
+  EXPECT_EQ(resume.exit_status, 0) << resume.output;
+  ASSERT_TRUE(arm_->waitFor([&] { return status().mode == "holding" && status().program_move == 5; }))
+      << arm_->diagnostics();
+  EXPECT_EQ(status().target_utime, program) << "the same program, run to its end";
+  ASSERT_TRUE(arm_->waitTicks(300));
+  EXPECT_NEAR(q1(), 30.0 * M_PI / 180.0, 2e-3);
+}
+
+TEST_F(Operator, CtrlCOnArmctlRunStopsTheProgram) {
+  start("operator-run-ctrl-c", 7914);
+  ChildProcess running(armctl({"run", ARM_DEMO_PROGRAM}), arm_->dir() + "/run.log");
+  ASSERT_TRUE(arm_->waitFor([&] { return status().program_move >= 2; })) << running.log();
+  running.signal(SIGINT);
+  const auto exit_status = running.wait(std::chrono::seconds(30));
+  ASSERT_TRUE(exit_status.has_value()) << running.log();
+  EXPECT_EQ(*exit_status, 1) << running.log();
+  EXPECT_NE(running.log().find("interrupted: stopping the arm"), std::string::npos) << running.log();
+  ASSERT_TRUE(arm_->waitFor([&] { return stopped(); })) << arm_->diagnostics();
+  expectStaysPut();
 }
 
 TEST(OperatorWithoutController, ArmctlStopSaysNobodyAnswered) {
