@@ -362,6 +362,10 @@ void ControllerNode::publishStatus(int64_t now_ns) {
     s.path_start[i] = has_target ? controller_.currentPiece().start()[i] : 0.0;
     s.path_goal[i] = has_target ? controller_.currentPiece().end()[i] : 0.0;
   }
+  const PathPiece& piece = controller_.currentPiece();
+  s.path_curved = has_target && piece.kind() != PathPiece::Kind::Line ? 1 : 0;
+  const Eigen::Vector3d mid = piece.point(0.5 * piece.length());
+  for (int i = 0; i < 3; ++i) s.path_mid[i] = has_target ? mid[i] : 0.0;
   s.motion_state = toString(controller_.motionState());
   s.speed_override = controller_.speedOverride();
   s.speed_rate = controller_.speedRate();

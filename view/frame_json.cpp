@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "arm_math/path_piece.hpp"
 #include "arm_runtime/channels.hpp"
 #include "page_requests.hpp"
 
@@ -13,6 +14,7 @@ namespace {
 using nlohmann::json;
 
 constexpr int kJointPathSamples = 32;  // a line in joint space is a curve for the tool
+constexpr int kCurvePathSamples = 24;
 
 // Invalid UTF-8 in a hostile status string becomes U+FFFD instead of an exception.
 std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
@@ -44,17 +46,28 @@ const char* targetTypeName(int8_t type) {
   switch (type) {
     case arm::controller_status_t::TARGET_POSE: return "pose";
     case arm::controller_status_t::TARGET_JOINT: return "joint";
+    case arm::controller_status_t::TARGET_PROGRAM: return "program";
     default: return "none";
   }
 }
 
 // The tool's path along the active line: two points for a line in (x, y, alpha), a sampled curve for a line
-// in joint space.
+// in joint space, or for a program's arc or blend.
 json toolPath(const arm::controller_status_t& s, const ArmGeometry& geometry) {
   json path = json::array();
   const Eigen::Vector3d start(s.path_start[0], s.path_start[1], s.path_start[2]);
   const Eigen::Vector3d goal(s.path_goal[0], s.path_goal[1], s.path_goal[2]);
   if (s.path_space == arm::controller_status_t::PATH_POSE) {
+    // A program's arc, or a blend, is drawn as the circle through its ends and its middle.
+    const auto arc = s.path_curved ? PathPiece::arc(start, Eigen::Vector2d(s.path_mid[0], s.path_mid[1]), goal)
+                                   : std::nullopt;
+    if (arc) {
+      for (int k = 0; k <= kCurvePathSamples; ++k) {
+        const Eigen::Vector3d p = arc->point(arc->length() * k / kCurvePathSamples);
+        path.push_back(json::array({p.x(), p.y()}));
+      }
+      return path;
+    }
     path.push_back(json::array({start.x(), start.y()}));
     path.push_back(json::array({goal.x(), goal.y()}));
   } else if (s.path_space == arm::controller_status_t::PATH_JOINT) {
@@ -99,6 +112,9 @@ json controllerJson(const Latest<arm::controller_status_t>& latest, const ArmGeo
           {"path", toolPath(s, geometry)},
           {"progress", s.trajectory_progress},
           {"motion_state", s.motion_state},
+          {"program_name", s.program_name},
+          {"program_move", s.program_move},
+          {"program_moves", s.program_moves},
           {"speed_override", s.speed_override},
           {"speed_rate", s.speed_rate},
           {"position_error_m", s.position_error_m},

@@ -82,7 +82,7 @@ bool decodeChecked(arm::controller_status_t& message, const uint8_t* data, size_
   walk.skip(kI8 + kI64 + 3 * kF64 + kI8 + kI64).string();                    // target ..., last_rejection
   walk.count(kN).skip(5 * kN * kF64);                                        // target_q, q_ref, q, q_error, torque
   walk.skip(3 * kF64 + 3 * kF64 + 2 * kF64);                                 // tool_pose ... trajectory_progress
-  walk.skip(kI8 + 6 * kF64);                                                 // path_space, path_start, path_goal
+  walk.skip(kI8 + 6 * kF64 + kI8 + 3 * kF64);                                // path_space ... path_curved, path_mid
   walk.string().skip(2 * kF64 + kI64 + 2 * kI8).string();                    // motion_state ... motion_reply
   walk.string().skip(2 * kI32);                                              // program_name, _move, _moves
   walk.skip(7 * kI64);                                                       // states_received ... dropped_non_finite

@@ -22,7 +22,7 @@ constexpr auto kCommandTimeout = std::chrono::seconds(120);
 const std::vector<std::string> kColumns{"t_s",      "utime",    "seq",          "q1",     "q2",     "q3",
                                         "q_ref1",   "q_ref2",   "q_ref3",       "torque1", "torque2", "torque3",
                                         "tool_x",   "tool_y",   "tool_alpha",   "target_x", "target_y",
-                                        "target_alpha", "mode"};
+                                        "target_alpha", "mode",   "program_move", "motion_state"};
 
 std::vector<std::string> splitCsv(const std::string& line) {
   std::vector<std::string> fields;
@@ -41,12 +41,14 @@ std::vector<std::vector<std::string>> readCsv(const std::string& path) {
   return rows;
 }
 
-double num(const std::vector<std::string>& row, const std::string& column) {
+const std::string& field(const std::vector<std::string>& row, const std::string& column) {
   for (size_t i = 0; i < kColumns.size(); ++i) {
-    if (kColumns[i] == column) return std::stod(row.at(i));
+    if (kColumns[i] == column) return row.at(i);
   }
   throw std::invalid_argument("no column " + column);
 }
+
+double num(const std::vector<std::string>& row, const std::string& column) { return std::stod(field(row, column)); }
 
 RunResult armctl(const std::string& dir, const std::string& name, const std::vector<std::string>& args) {
   std::vector<std::string> argv{ARM_ARMCTL_BIN};
@@ -117,7 +119,9 @@ TEST_F(RecordedRun, Log2csvExportsEveryStateWithTheControllersView) {
 
   // The end of the run: holding the target, at the elbow-up IK solution (README.md: armctl ik 0.3 0.1 30).
   const auto& last = rows.back();
-  EXPECT_EQ(last.back(), "holding");
+  EXPECT_EQ(field(last, "mode"), "holding");
+  EXPECT_EQ(field(last, "program_move"), "") << "a single target is no program";
+  EXPECT_EQ(field(last, "motion_state"), "running");
   EXPECT_NEAR(radToDeg(num(last, "q1")), 56.196, 0.05);
   EXPECT_NEAR(radToDeg(num(last, "q2")), -75.522, 0.05);
   EXPECT_NEAR(radToDeg(num(last, "q3")), 49.326, 0.05);

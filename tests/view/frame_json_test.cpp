@@ -125,6 +125,7 @@ TEST_F(FrameJson, TheControllerGivesTargetReferenceAndTheLineFollowed) {
   EXPECT_EQ(c["target_utime"], 42);
   EXPECT_DOUBLE_EQ(c["progress"].get<double>(), 0.4);
   EXPECT_EQ(c["motion_state"], "pausing");
+  EXPECT_EQ(c["program_moves"], 0);
   EXPECT_DOUBLE_EQ(c["speed_override"].get<double>(), 0.25);
   EXPECT_DOUBLE_EQ(c["speed_rate"].get<double>(), 0.1);
   EXPECT_EQ(c["last_rejected_utime"], 41);
@@ -150,6 +151,26 @@ TEST_F(FrameJson, ALineInJointSpaceIsDrawnAsTheCurveTheToolFollows) {
   ASSERT_EQ(path.size(), 33u);
   for (const auto& p : path) EXPECT_NEAR(std::hypot(p[0].get<double>(), p[1].get<double>()), 0.55, 1e-12);
   EXPECT_NEAR(path.back()[0].get<double>(), 0.55 * std::cos(1.0), 1e-12);
+}
+
+TEST_F(FrameJson, AProgramsArcIsDrawnAsItsCircle) {
+  arm::controller_status_t s = controllerStatus();
+  s.target_type = arm::controller_status_t::TARGET_PROGRAM;
+  s.path_space = arm::controller_status_t::PATH_POSE;
+  s.path_start[0] = 0.3;  // a quarter circle of radius 0.3 about the base, through 45 degrees
+  s.path_start[1] = 0.0;
+  s.path_goal[0] = 0.0;
+  s.path_goal[1] = 0.3;
+  s.path_curved = 1;
+  s.path_mid[0] = s.path_mid[1] = 0.3 * std::sqrt(0.5);
+  const auto bytes = encode(s);
+  snapshot.onControllerStatus(bytes.data(), bytes.size(), kSecond);
+  const json c = frame(kSecond)["controller"];
+  EXPECT_EQ(c["target_type"], "program");
+  const json path = c["path"];
+  ASSERT_EQ(path.size(), 25u);
+  for (const auto& p : path) EXPECT_NEAR(std::hypot(p[0].get<double>(), p[1].get<double>()), 0.3, 1e-12);
+  EXPECT_NEAR(path.back()[1].get<double>(), 0.3, 1e-12);
 }
 
 TEST_F(FrameJson, BadBytesChangeNothingAndAreCounted) {

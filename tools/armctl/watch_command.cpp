@@ -37,6 +37,9 @@ int watch(const Options& options) {
       const auto& s = listener.status();
       line += fmt::format(" | {:<8} tool ({:.4f}, {:.4f}, {:.2f} deg) err {:.2f} mm", s.mode, s.tool_pose[0],
                           s.tool_pose[1], radToDeg(s.tool_pose[2]), s.position_error_m * 1e3);
+      if (s.program_moves > 0) line += fmt::format(" | move {}/{}", s.program_move, s.program_moves);
+      if (s.motion_state != "running") line += " | " + s.motion_state;
+      if (s.speed_override < 1.0) line += fmt::format(" | speed {:.0f}%", s.speed_override * 100.0);
       if (!s.message.empty()) line += " | " + s.message;
     } else {
       line += " | controller: none yet";

@@ -198,6 +198,9 @@
           fixed(deg(c.target_pose[2]), 2) + "°, elbow " + c.target_elbow;
       } else if (c.target_type === "joint") {
         line = "target joints " + c.target_q.map((q) => fixed(deg(q), 2) + "°").join(", ");
+      } else if (c.target_type === "program") {
+        line = "program " + (c.program_name ? "“" + c.program_name + "” " : "") + "move " + c.program_move + " of " +
+          c.program_moves + ": to x " + fixed(c.target_pose[0], 4) + " m, y " + fixed(c.target_pose[1], 4) + " m";
       }
       if (c.target_type !== "none") line += "; progress " + fixed(c.progress * 100, 0) + " %";
       $("target-line").textContent = line;
