@@ -16,24 +16,7 @@
 namespace arm {
 namespace {
 
-ElbowChoice elbowChoiceOf(int8_t elbow) {
-  switch (elbow) {
-    case arm::pose_target_t::ELBOW_UP: return ElbowChoice::Up;
-    case arm::pose_target_t::ELBOW_DOWN: return ElbowChoice::Down;
-    case arm::pose_target_t::ELBOW_NEAREST: return ElbowChoice::Nearest;
-    default: return ElbowChoice::Default;
-  }
-}
-
-const char* motionActionName(int8_t action) {
-  switch (action) {
-    case arm::motion_command_t::STOP: return "stop";
-    case arm::motion_command_t::PAUSE: return "pause";
-    case arm::motion_command_t::RESUME: return "resume";
-    case arm::motion_command_t::SET_SPEED: return "speed";
-    default: return "motion";
-  }
-}
+constexpr const char* kSupersededByStop = "a stop came after it: the target is not taken";
 
 void assign(std::vector<double>& out, const JointVector& v) { out.assign(v.data(), v.data() + kNumJoints); }
 
@@ -53,13 +36,26 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const Cl
   // answered once the waiting messages are taken in.
   bus_.subscribe(channels_.state, [this](const uint8_t* d, size_t n, int64_t) { onState(d, n); },
                  LcmBus::Delivery::Each);
-  bus_.onDrained([this] { answerNewestState(); });
-  bus_.subscribe(channels_.pose_target, [this](const uint8_t* d, size_t n, int64_t) { onPoseTarget(d, n); });
-  bus_.subscribe(channels_.joint_target, [this](const uint8_t* d, size_t n, int64_t) { onJointTarget(d, n); });
-  bus_.subscribe(channels_.program, [this](const uint8_t* d, size_t n, int64_t) { onProgram(d, n); },
-                 LcmBus::Delivery::Each);
+  bus_.onDrained([this] {
+    answerNewestState();
+    if (motion_ack_due_) publishStatus(lcm_now_ns_);  // the motion commands of this wake-up, answered at once
+  });
+  // The newest target or program of a wake-up is taken (a program is planned whole: one per wake-up at most),
+  // after every motion command of that wake-up; what arrived before a stop is refused (supersededByStop).
+  bus_.subscribe(channels_.pose_target, [this](const uint8_t* d, size_t n, int64_t t) {
+    target_recv_utime_ = t;
+    onPoseTarget(d, n);
+  });
+  bus_.subscribe(channels_.joint_target, [this](const uint8_t* d, size_t n, int64_t t) {
+    target_recv_utime_ = t;
+    onJointTarget(d, n);
+  });
+  bus_.subscribe(channels_.program, [this](const uint8_t* d, size_t n, int64_t t) {
+    target_recv_utime_ = t;
+    onProgram(d, n);
+  });
   // Every motion command is taken in: garbage on the channel must not hide a stop behind it.
-  bus_.subscribe(channels_.motion, [this](const uint8_t* d, size_t n, int64_t) { onMotion(d, n); },
+  bus_.subscribe(channels_.motion, [this](const uint8_t* d, size_t n, int64_t t) { onMotion(d, n, t); },
                  LcmBus::Delivery::Each);
 }
 
@@ -149,9 +145,11 @@ bool ControllerNode::deferUntilFirstState(PendingTarget kind, const uint8_t* dat
 void ControllerNode::replayPendingTarget() {
   const PendingTarget kind = pending_;
   pending_ = PendingTarget::None;
+  const bool paused = std::exchange(pause_pending_, false);
   if (kind == PendingTarget::Pose) onPoseTarget(pending_bytes_.data(), pending_bytes_.size());
   if (kind == PendingTarget::Joint) onJointTarget(pending_bytes_.data(), pending_bytes_.size());
   if (kind == PendingTarget::Program) onProgram(pending_bytes_.data(), pending_bytes_.size());
+  if (paused) controller_.pause();
 }
 
 void ControllerNode::decide(const TargetDecision& decision, int64_t id, const char* what) {
@@ -210,7 +208,9 @@ void ControllerNode::onPoseTarget(const uint8_t* data, size_t size) {
   if (reason) drops_.count(*reason);  // every copy is counted; a repeat is not decided again
   if (isRepeat(t.utime)) return publishStatus(lcm_now_ns_);
   if (const auto why = refusal(reason, t.utime, "pose")) return decide({false, *why}, t.utime, "pose");
-  decide(controller_.setPoseTarget({t.x, t.y, t.alpha}, elbowChoiceOf(t.elbow), t.utime), t.utime, "pose");
+  if (supersededByStop()) return decide({false, kSupersededByStop}, t.utime, "pose");
+  const ElbowChoice elbow = elbowChoiceOfCode(t.elbow).value_or(ElbowChoice::Default);  // checked: a known code
+  decide(controller_.setPoseTarget({t.x, t.y, t.alpha}, elbow, t.utime), t.utime, "pose");
 }
 
 void ControllerNode::onJointTarget(const uint8_t* data, size_t size) {
@@ -223,28 +223,31 @@ void ControllerNode::onJointTarget(const uint8_t* data, size_t size) {
   if (reason) drops_.count(*reason);
   if (isRepeat(t.utime)) return publishStatus(lcm_now_ns_);
   if (const auto why = refusal(reason, t.utime, "joint")) return decide({false, *why}, t.utime, "joint");
+  if (supersededByStop()) return decide({false, kSupersededByStop}, t.utime, "joint");
   decide(controller_.setJointTarget(toJointVector(t.position), t.utime), t.utime, "joint");
 }
 
-void ControllerNode::onMotion(const uint8_t* data, size_t size) {
+void ControllerNode::onMotion(const uint8_t* data, size_t size, int64_t recv_utime) {
   auto& m = motion_msg_;
   if (const auto reason = decodeAndCheck(m, data, size)) return drops_.drop(channels_.motion, *reason, lcm_now_ns_);
+  motion_ack_due_ = true;
   // A sender repeats its command until the status names it: a repeat is answered, not done again.
-  if (m.utime == motion_utime_) return publishStatus(lcm_now_ns_);
+  if (m.utime == motion_utime_) return;
   bool refused = false;
   motion_reply_ = applyMotion(m, refused);
+  if (m.action == arm::motion_command_t::STOP) last_stop_recv_utime_ = std::max(last_stop_recv_utime_, recv_utime);
   motion_utime_ = m.utime;
   motion_action_ = m.action;
   motion_refused_ = refused;
   newest_motion_utime_ = std::max(newest_motion_utime_, m.utime);
-  if (refused) {
-    spdlog::warn("{} {} refused: {}", motionActionName(m.action), m.utime, motion_reply_);
-  } else {
-    spdlog::info("{} {}: {}", motionActionName(m.action), m.utime, motion_reply_);
-    if (m.action != arm::motion_command_t::SET_SPEED) message_ = motion_reply_;
+  if (!refused && m.action != arm::motion_command_t::SET_SPEED) message_ = motion_reply_;
+  // Logged at most once a second: a flood of commands must not make the loop wait on its log.
+  int64_t held_back = 0;
+  if (motion_log_.allow(lcm_now_ns_, held_back)) {
+    spdlog::log(refused ? spdlog::level::warn : spdlog::level::info, "{} {}{}: {} ({} more motion commands since)",
+                motionActionName(m.action), m.utime, refused ? " refused" : "", motion_reply_, held_back);
   }
   last_motion_state_ = controller_.motionState();
-  publishStatus(lcm_now_ns_);
 }
 
 std::string ControllerNode::applyMotion(const arm::motion_command_t& m, bool& refused) {
@@ -252,8 +255,14 @@ std::string ControllerNode::applyMotion(const arm::motion_command_t& m, bool& re
   switch (m.action) {
     case arm::motion_command_t::STOP:
       pending_ = PendingTarget::None;  // a target waiting for the first state must not start after a stop
+      pause_pending_ = false;
       return controller_.stop();       // never refused, whatever its utime: stopping is always safe
-    case arm::motion_command_t::PAUSE: return controller_.pause();
+    case arm::motion_command_t::PAUSE:
+      if (pending_ != PendingTarget::None) {
+        pause_pending_ = true;  // the target waiting for the first state will start paused
+        return "pause: the target waiting for the first ARM_STATE will start paused";
+      }
+      return controller_.pause();
     default: break;
   }
   if (m.utime < newest_motion_utime_) {
@@ -263,13 +272,21 @@ std::string ControllerNode::applyMotion(const arm::motion_command_t& m, bool& re
            " is older than the newest motion command's (" + std::to_string(newest_motion_utime_) +
            "): a replay, or a sender whose clock is behind";
   }
-  if (m.action == arm::motion_command_t::RESUME) return controller_.resume();
+  if (m.action == arm::motion_command_t::RESUME) {
+    pause_pending_ = false;
+    return controller_.resume();
+  }
   const TargetDecision decision = controller_.setSpeedOverride(m.speed);
   refused = !decision.accepted;
   return decision.message;
 }
 
 void ControllerNode::noteMotionProgress() {
+  if (controller_.targetsDropped() != target_drops_seen_) {
+    target_drops_seen_ = controller_.targetsDropped();
+    message_ = "the target is dropped: it cannot go on from where the arm is: " + controller_.dropReason();
+    spdlog::warn("{}", message_);
+  }
   const MotionState now = controller_.motionState();
   if (now == last_motion_state_) return;
   if (last_motion_state_ == MotionState::Stopping && controller_.targetKind() == TargetKind::None) {
@@ -292,15 +309,22 @@ void ControllerNode::onProgram(const uint8_t* data, size_t size) {
   if (isRepeat(p.utime)) return publishStatus(lcm_now_ns_);
   if (unfit) return decide({false, unfit->message}, p.utime, "program");
   if (const auto why = refusal(std::nullopt, p.utime, "program")) return decide({false, *why}, p.utime, "program");
+  if (supersededByStop()) return decide({false, kSupersededByStop}, p.utime, "program");
   const TargetDecision decision = controller_.setProgram(program_moves_.data(), count, p.utime);
   if (decision.accepted) program_name_ = p.name;
   decide(decision, p.utime, "program");
 }
 
 bool ControllerNode::isRepeat(int64_t id) const {
-  // Senders repeat a target until they see it acknowledged: a repeat is not a new move.
-  return (controller_.targetKind() != TargetKind::None && id == controller_.targetId()) ||
-         (targets_rejected_ > 0 && id == last_rejected_id_);
+  // Senders repeat a target until they see it acknowledged: a repeat is not a new move, even when the target it
+  // repeats has since been stopped, reached or replaced.
+  return (newest_target_utime_ > 0 && id == newest_target_utime_) || (targets_rejected_ > 0 && id == last_rejected_id_);
+}
+
+bool ControllerNode::supersededByStop() const {
+  // Taken in with the newest of its wake-up, after the motion commands: one that reached this host before a stop did
+  // must not start after it.
+  return target_recv_utime_ > 0 && target_recv_utime_ < last_stop_recv_utime_;
 }
 
 ControllerMode ControllerNode::displayedMode(int64_t now_ns) const {
@@ -318,6 +342,7 @@ void ControllerNode::publishStatusIfModeChanged() {
 }
 
 void ControllerNode::publishStatus(int64_t now_ns) {
+  motion_ack_due_ = false;
   const ControllerMode mode = displayedMode(now_ns);
   auto& s = status_msg_;
   s.utime = clock_.utimeAt(now_ns);
@@ -374,7 +399,11 @@ void ControllerNode::publishStatus(int64_t now_ns) {
   s.motion_refused = motion_refused_ ? 1 : 0;
   s.motion_reply = motion_reply_;
   const bool program = controller_.targetKind() == TargetKind::Program;
-  s.program_name = program ? program_name_ : std::string();
+  if (program) {
+    s.program_name = program_name_;  // into the message's own capacity
+  } else {
+    s.program_name.clear();
+  }
   s.program_move = program ? controller_.moveIndex() + 1 : 0;
   s.program_moves = program ? controller_.moveCount() : 0;
   s.states_received = states_received_;

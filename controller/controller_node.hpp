@@ -44,13 +44,16 @@ class ControllerNode {
   void onState(const uint8_t* data, size_t size);
   void onPoseTarget(const uint8_t* data, size_t size);
   void onJointTarget(const uint8_t* data, size_t size);
-  void onMotion(const uint8_t* data, size_t size);
+  void onMotion(const uint8_t* data, size_t size, int64_t recv_utime);
   void onProgram(const uint8_t* data, size_t size);
   // Carries out a checked motion command; the reply, and whether it was refused.
   std::string applyMotion(const arm::motion_command_t& command, bool& refused);
   void noteMotionProgress();  // a stop or pause that has come to rest says so in the message
   void decide(const TargetDecision& decision, int64_t id, const char* what);
   bool isRepeat(int64_t id) const;
+  bool supersededByStop() const;  // the target or program being taken in arrived before the newest stop
+  int64_t target_recv_utime_ = 0;     // when the target or program being taken in reached this host
+  int64_t last_stop_recv_utime_ = 0;  // when the newest stop did
   // Why a target may not be used (its check, its order, a fault); nothing when it may.
   std::optional<std::string> refusal(std::optional<DropReason> reason, int64_t utime, const char* what);
   int64_t newest_target_utime_ = 0;
@@ -112,6 +115,10 @@ class ControllerNode {
   int8_t motion_action_ = 0;
   bool motion_refused_ = false;
   std::string motion_reply_;
+  bool motion_ack_due_ = false;  // a motion command was taken in: the status answers it at the end of the wake-up
+  bool pause_pending_ = false;   // a pause for the target waiting for the first state
+  RateLimiter motion_log_{1'000'000'000};
+  int64_t target_drops_seen_ = 0;
   MotionState last_motion_state_ = MotionState::Running;
   MotionState last_published_motion_state_ = MotionState::Running;
 

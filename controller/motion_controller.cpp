@@ -56,18 +56,23 @@ JointVector MotionController::update(const JointVector& q, const JointVector& w,
   w_ = w;
   if (first && mode_ == ControllerMode::Fault) {
     // Fresh states after a fault: an unfinished or held target is approached again from where the arm is now.
-    mode_ = target_kind_ == TargetKind::None ? ControllerMode::Idle : ControllerMode::Moving;
+    mode_ = target_kind_ != TargetKind::None ? ControllerMode::Moving
+            : stopped_                      ? ControllerMode::Holding
+                                            : ControllerMode::Idle;
     if (mode_ == ControllerMode::Moving) replan_ = true;
   }
   if (first || !followed) return track(applied);
   if (replan_) {
     replan_ = false;
-    if (!replanFrom(moveIndex())) dropTarget();
+    if (!replanFrom(moveIndex())) {
+      ++targets_dropped_;
+      dropTarget();
+    }
   }
 
   if (target_kind_ != TargetKind::None && mode_ == ControllerMode::Moving) {
     const PathSample now = path().sample(trajectory_t_s_);
-    trajectory_t_s_ += scaling_.advance(dt, now.velocity.norm(), path().run(now.piece).limits);
+    trajectory_t_s_ += scaling_.advance(dt, now.velocity.norm(), now.acceleration, path().run(now.piece).limits);
     followPath();
     if (stopping_ && scaling_.atRest()) {
       finishStop();
@@ -90,12 +95,7 @@ bool MotionController::pathPoint(double t_s, const JointVector& near, JointVecto
     return true;
   }
   // The path was checked on acceptance; if rounding ever makes a point unsolvable, hold the last one.
-  const IkResult ik = inverseKinematics(config_.geometry, Pose2d::fromVector(sample.point), near[0]);
-  if (ik.ok()) {
-    const JointVector& solution = ik.solution(elbowOfTag(tag)).q;
-    for (int i = 0; i < kNumJoints; ++i) q[i] = unwrapNear(solution[i], near[i]);
-    return true;
-  }
+  if (solveNear(config_.geometry, Pose2d::fromVector(sample.point), elbowOfTag(tag), near, q)) return true;
   q = near;
   return false;
 }
@@ -203,7 +203,7 @@ MotionState MotionController::motionState() const {
 
 void MotionController::finishStop() {
   dropTarget();
-  drop_reason_.clear();
+  stopped_ = true;
   // Held where the braking ended, at rest.
   reference_.velocity_rad_s.setZero();
   reference_.acceleration_rad_s2.setZero();
@@ -245,11 +245,11 @@ TargetDecision MotionController::accept(TargetKind kind, const ProgramMove* move
   std::copy(moves, moves + count, moves_.begin());
   move_count_ = count;
   first_move_ = 0;
+  stopped_ = false;
   target_kind_ = kind;
   target_id_ = id;
   stopping_ = false;
   replan_ = false;
-  drop_reason_.clear();
   scaling_.release();
   scaling_.restart();
   trajectory_t_s_ = 0.0;
@@ -262,7 +262,7 @@ TargetDecision MotionController::accept(TargetKind kind, const ProgramMove* move
   for (int i = 0; i < path().pieceCount(); ++i) blends += path().piece(i).kind() == PathPiece::Kind::Blend ? 1 : 0;
   char text[160];
   std::snprintf(text, sizeof text, "program of %d moves, %.1f s at full speed, %d corners blended", count,
-                path().duration_s(), blends / 4);
+                path().duration_s(), blends / CompositePath::kBlendParts);
   return {true, text};
 }
 
@@ -283,7 +283,6 @@ bool MotionController::replanFrom(int from) {
     std::string again;
     if (!planProgram(config_, moves_.data() + from, count, q_, next, again)) return false;
   }
-  drop_reason_.clear();
   first_move_ = from;
   active_ = spare;
   trajectory_t_s_ = 0.0;

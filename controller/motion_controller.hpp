@@ -88,7 +88,9 @@ class MotionController {
   const PathPiece& currentPiece() const { return path().piece(piece_); }
   const CompositePath& trajectory() const { return path(); }
   const ArmGeometry& geometry() const { return config_.geometry; }
-  // Why the last target or program was dropped without a stop (it could not go on from where the arm was), or "".
+  // How many targets or programs were dropped without a stop (they could not go on from where the arm was after a
+  // fault, or after it was not followed), and why the last one was.
+  int64_t targetsDropped() const { return targets_dropped_; }
   const std::string& dropReason() const { return drop_reason_; }
 
  private:
@@ -135,6 +137,8 @@ class MotionController {
   int piece_ = 0;  // the piece of the path running
   bool replan_ = false;  // the path is to start again from where the arm is, once the arm follows
   std::string drop_reason_;
+  int64_t targets_dropped_ = 0;
+  bool stopped_ = false;  // the last target ended in a stop: after a fault the arm holds (mode Holding), not Idle
 
   double trajectory_t_s_ = 0.0;  // the path's own time: it runs at scaling_'s rate
   double progress_ = 1.0;

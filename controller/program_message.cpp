@@ -8,16 +8,6 @@
 namespace arm {
 namespace {
 
-std::optional<ElbowChoice> elbowOf(int8_t code) {
-  switch (code) {
-    case arm::pose_target_t::ELBOW_DEFAULT: return ElbowChoice::Default;
-    case arm::pose_target_t::ELBOW_UP: return ElbowChoice::Up;
-    case arm::pose_target_t::ELBOW_DOWN: return ElbowChoice::Down;
-    case arm::pose_target_t::ELBOW_NEAREST: return ElbowChoice::Nearest;
-    default: return std::nullopt;
-  }
-}
-
 std::optional<ProgramMove::Kind> kindOf(int8_t code) {
   switch (code) {
     case arm::program_move_t::POSE: return ProgramMove::Kind::Pose;
@@ -28,6 +18,16 @@ std::optional<ProgramMove::Kind> kindOf(int8_t code) {
 }
 
 }  // namespace
+
+std::optional<ElbowChoice> elbowChoiceOfCode(int8_t code) {
+  switch (code) {
+    case arm::pose_target_t::ELBOW_DEFAULT: return ElbowChoice::Default;
+    case arm::pose_target_t::ELBOW_UP: return ElbowChoice::Up;
+    case arm::pose_target_t::ELBOW_DOWN: return ElbowChoice::Down;
+    case arm::pose_target_t::ELBOW_NEAREST: return ElbowChoice::Nearest;
+    default: return std::nullopt;
+  }
+}
 
 std::optional<ProgramRefusal> toProgramMoves(const arm::program_t& program,
                                              std::array<ProgramMove, kMaxProgramMoves>& moves, int& count) {
@@ -51,7 +51,7 @@ std::optional<ProgramRefusal> toProgramMoves(const arm::program_t& program,
       return ProgramRefusal{DropReason::OutOfRange, which + "kind " + std::to_string(in.kind) +
                                                         " is not one of POSE (1), JOINT (2), ARC (3)"};
     }
-    const auto elbow = elbowOf(in.elbow);
+    const auto elbow = elbowChoiceOfCode(in.elbow);
     if (!elbow) {
       return ProgramRefusal{DropReason::OutOfRange,
                             which + "elbow " + std::to_string(in.elbow) +

@@ -15,6 +15,9 @@ namespace arm {
 
 inline constexpr size_t kMaxProgramName = 256;
 
+// pose_target_t's ELBOW_* code as the controller's choice; nothing for an unknown code.
+std::optional<ElbowChoice> elbowChoiceOfCode(int8_t code);
+
 struct ProgramRefusal {
   DropReason reason;
   std::string message;

@@ -15,7 +15,7 @@ constexpr double kBranchTolerance_rad = 0.05;
 // A sampled path whose joint angles jump more than this between samples passes through a singularity (the wrist
 // over the base) and is refused.
 constexpr double kMaxJointStepPerSample_rad = 0.5;
-constexpr int kBlendCheckSamples = 16;  // per part of a blend
+constexpr int kBlendPartCheckSamples = 16;
 
 std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
   char text[256];
@@ -26,15 +26,6 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0, do
 std::string describeLimitViolation(const JointLimits& limits, const JointVector& q, int joint) {
   return format("joint %.0f at %.4f rad is outside its limits [%.4f, %.4f] rad", joint + 1, q[joint],
                 limits.min_rad[joint], limits.max_rad[joint]);
-}
-
-// IK of a pose on one branch, the angles unwrapped next to `near`. False if out of reach.
-bool solveNear(const ArmGeometry& geometry, const Pose2d& pose, Elbow elbow, const JointVector& near, JointVector& q) {
-  const IkResult ik = inverseKinematics(geometry, pose, near[0]);
-  if (!ik.ok()) return false;
-  const JointVector& solution = ik.solution(elbow).q;
-  for (int i = 0; i < kNumJoints; ++i) q[i] = unwrapNear(solution[i], near[i]);
-  return true;
 }
 
 class Planner {
@@ -157,9 +148,10 @@ bool Planner::planPose(const ProgramMove& m, PlannedPiece& piece, PlannedMove& o
   }
   const bool same_branch = std::abs(q_[1]) < kBranchTolerance_rad || elbowOf(q_) == elbow;
   if (!same_branch) {
-    // A line in the task space cannot change the elbow without passing the stretched singularity.
+    // A line in the task space cannot change the elbow without passing the stretched singularity. Its corners stop:
+    // the move's blend radius is in metres, and this is a line in joint space.
     const JointVector goal = *fitted[index];
-    piece = {PathPiece::line(q_, goal), runOf(m, kTagJoint), m.blend_radius};
+    piece = {PathPiece::line(q_, goal), runOf(m, kTagJoint), 0.0};
     out = {true, pose, goal, elbow, PathSpace::Joint};
     q_ = goal;
     return true;
@@ -224,21 +216,22 @@ bool Planner::plan(const ProgramMove* moves, int count, const JointVector& q_sta
     move_ = count - 1;
     return fail("the program has more pieces than a path can hold");
   }
-  // The blends are new pieces: walk the whole path as it will run, from the start.
-  q_ = q_start;
+  // The blends are new pieces, each within its radius of a corner whose configuration is known: walk each from there.
   for (int i = 0; i < plan_.path.pieceCount(); ++i) {
     const PathPiece& p = plan_.path.piece(i);
+    if (p.kind() != PathPiece::Kind::Blend) continue;
     const PieceRun& run = plan_.path.run(i);
     move_ = run.move;
-    const bool blend = p.kind() == PathPiece::Kind::Blend;
-    if (!blend) {
-      // Its body was checked with its move; only the configuration it ends in is needed.
-      q_ = run.tag == kTagJoint ? JointVector(p.end()) : q_;
-      if (run.tag != kTagJoint && !walkPose(p, elbowOfTag(run.tag), config_.motion.path_check_samples, "path")) return false;
-      continue;
+    q_ = plan_.moves[static_cast<size_t>(run.move - 1)].q_end;  // the corner this blend rounds
+    if (run.tag != kTagJoint) {
+      JointVector q;
+      if (!solveNear(config_.geometry, Pose2d::fromVector(p.start()), elbowOfTag(run.tag), q_, q)) {
+        return fail("the blend into this move leaves the workspace");
+      }
+      q_ = q;
     }
-    const bool ok = run.tag == kTagJoint ? checkJointPiece(p, kBlendCheckSamples)
-                                         : walkPose(p, elbowOfTag(run.tag), kBlendCheckSamples, "blend into this move");
+    const bool ok = run.tag == kTagJoint ? checkJointPiece(p, kBlendPartCheckSamples)
+                                         : walkPose(p, elbowOfTag(run.tag), kBlendPartCheckSamples, "blend into this move");
     if (!ok) return false;
   }
   plan_.count = count;
@@ -246,6 +239,14 @@ bool Planner::plan(const ProgramMove* moves, int count, const JointVector& q_sta
 }
 
 }  // namespace
+
+bool solveNear(const ArmGeometry& geometry, const Pose2d& pose, Elbow elbow, const JointVector& near, JointVector& q) {
+  const IkResult ik = inverseKinematics(geometry, pose, near[0]);
+  if (!ik.ok()) return false;
+  const JointVector& solution = ik.solution(elbow).q;
+  for (int i = 0; i < kNumJoints; ++i) q[i] = unwrapNear(solution[i], near[i]);
+  return true;
+}
 
 bool planProgram(const MotionControllerConfig& config, const ProgramMove* moves, int count, const JointVector& q_start,
                  ProgramPlan& plan, std::string& reason) {

@@ -11,7 +11,7 @@ constexpr double kSameDirectionCos = 1.0 - 1e-6;
 constexpr double kReversalCos = -0.996;  // cos 175 degrees: sharper than this, a corner stops instead
 constexpr int kBlendCheckSamples = 64;
 constexpr int kBlendAttempts = 8;  // each halves the cut
-constexpr int kBlendParts = 4;     // a blend's speed limit is set part by part: only its tightest part is slow
+constexpr int kBlendParts = CompositePath::kBlendParts;
 
 }  // namespace
 
@@ -92,6 +92,7 @@ PathSample CompositePath::sample(double tau_s) const {
   const ProfileSample s = profiles_[k].sample(tau_s - start_s_[k]);  // past its end: at rest there (a dwell)
   out.point = pieces_[k].point(s.position);
   out.velocity = pieces_[k].tangent(s.position) * s.velocity;
+  out.acceleration = s.acceleration;
   out.piece = i;
   const double total = length_before_[static_cast<size_t>(count_)];
   out.progress = tau_s >= duration_s_ ? 1.0 : total > 0.0 ? std::clamp((length_before_[k] + s.position) / total, 0.0, 1.0) : 0.0;
@@ -119,34 +120,33 @@ std::optional<CornerBlend> cornerBlend(const PathPiece& in, const PathPiece& out
 
 bool buildPath(const PlannedPiece* pieces, int count, CompositePath& path) {
   path.clear();
-  // The blend at the end of each piece, and how far each piece is cut back at its start for the blend before it.
-  std::array<std::optional<CornerBlend>, CompositePath::kMaxPieces> blends{};
-  std::array<double, CompositePath::kMaxPieces + 1> start_cut{};
   if (count > CompositePath::kMaxPieces) return false;
-  for (int i = 0; i + 1 < count; ++i) {
-    const auto k = static_cast<size_t>(i);
-    const PlannedPiece& a = pieces[k];
-    const PlannedPiece& b = pieces[k + 1];
-    if (a.blend_radius <= 0.0 || a.run.tag != b.run.tag || a.run.dwell_after_s > 0.0) continue;
-    const double cut = std::min({a.blend_radius, 0.5 * a.piece.length(), 0.5 * b.piece.length()});
-    blends[k] = cornerBlend(a.piece, b.piece, cut, a.blend_radius);
-    if (blends[k]) start_cut[k + 1] = blends[k]->cut;
-  }
+  // Piece by piece: the blend at its end is made first, for the cut it takes off the piece's end; the cut the
+  // previous blend took off its start is carried over. One blend is held at a time (a piece is 2 kB).
+  double start_cut = 0.0;
+  std::optional<CornerBlend> blend;
   for (int i = 0; i < count; ++i) {
     const auto k = static_cast<size_t>(i);
     const PlannedPiece& p = pieces[k];
-    const double end_cut = blends[k] ? blends[k]->cut : 0.0;
+    blend.reset();
+    if (i + 1 < count && p.blend_radius > 0.0 && p.run.tag == pieces[k + 1].run.tag && p.run.dwell_after_s <= 0.0) {
+      const PlannedPiece& next = pieces[k + 1];
+      const double cut = std::min({p.blend_radius, 0.5 * p.piece.length(), 0.5 * next.piece.length()});
+      blend = cornerBlend(p.piece, next.piece, cut, p.blend_radius);
+    }
+    const double end_cut = blend ? blend->cut : 0.0;
     const double length = p.piece.length();
-    const PathPiece body = (start_cut[k] > 0.0 || end_cut > 0.0)
-                               ? p.piece.trimmed(start_cut[k], std::max(length - end_cut, start_cut[k]))
-                               : p.piece;
-    if (!path.add(body, p.run)) return false;
-    if (!blends[k]) continue;
+    const bool trimmed = start_cut > 0.0 || end_cut > 0.0;
+    if (!path.add(trimmed ? p.piece.trimmed(start_cut, std::max(length - end_cut, start_cut)) : p.piece, p.run)) {
+      return false;
+    }
+    start_cut = end_cut;
+    if (!blend) continue;
     const PlannedPiece& next = pieces[k + 1];
     PieceRun run = next.run;
     run.dwell_after_s = 0.0;
     run.limits.max_velocity = std::min(p.run.limits.max_velocity, next.run.limits.max_velocity);
-    const PathPiece& curve = blends[k]->blend;
+    const PathPiece& curve = blend->blend;
     for (int part = 0; part < kBlendParts; ++part) {
       const double s0 = curve.length() * part / kBlendParts;
       const double s1 = part + 1 == kBlendParts ? curve.length() : curve.length() * (part + 1) / kBlendParts;

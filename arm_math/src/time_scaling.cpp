@@ -1,6 +1,7 @@
 #include "arm_math/time_scaling.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace arm {
 
@@ -19,7 +20,7 @@ void TimeScaling::restart() {
   speed_ = 0.0;
 }
 
-double TimeScaling::advance(double dt_s, double path_speed, const ProfileLimits& limits) {
+double TimeScaling::advance(double dt_s, double path_speed, double path_acceleration, const ProfileLimits& limits) {
   const double before = rate_;
   if (dt_s <= 0.0) return 0.0;
   if (braking_) {
@@ -28,9 +29,14 @@ double TimeScaling::advance(double dt_s, double path_speed, const ProfileLimits&
     const double wanted = std::max(0.0, speed_ - limits.deceleration * dt_s);
     rate_ = path_speed > 0.0 ? std::min(rate_, wanted / path_speed) : 0.0;
   } else {
-    // A ramp of d rate/dt = a / v_max adds at most the limit's acceleration along a path no faster than v_max.
-    const double up = limits.acceleration / limits.max_velocity * dt_s;
-    const double down = limits.deceleration / limits.max_velocity * dt_s;
+    // The speed along the path is v r, so its rate of change is a r^2 + v dr/dt: a ramp takes what the path's own
+    // acceleration a leaves of the limit, and at most a / v_max per second.
+    const double own = path_acceleration * rate_ * rate_;
+    const double up_room = std::max(0.0, limits.acceleration - std::max(own, 0.0));
+    const double down_room = std::max(0.0, limits.deceleration - std::max(-own, 0.0));
+    const double per_speed = path_speed > 0.0 ? 1.0 / path_speed : INFINITY;
+    const double up = std::min(limits.acceleration / limits.max_velocity, up_room * per_speed) * dt_s;
+    const double down = std::min(limits.deceleration / limits.max_velocity, down_room * per_speed) * dt_s;
     rate_ = std::clamp(override_, rate_ - down, rate_ + up);
   }
   rate_change_ = (rate_ - before) / dt_s;

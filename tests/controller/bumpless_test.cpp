@@ -110,7 +110,7 @@ TEST(Bumpless, AMoveNotFollowedStartsAgainFromWhereTheArmIs) {
   EXPECT_EQ(sim.controller().trajectoryProgress(), 0.0) << "the trajectory waits at its start";
   sim.setFollowed(true);
   ASSERT_GT(sim.runUntilHolding(20.0), 0.0);
-  EXPECT_EQ(sim.controller().dropReason(), "");
+  EXPECT_EQ(sim.controller().targetsDropped(), 0) << sim.controller().dropReason();
   const Pose2d tool = sim.pose();
   EXPECT_NEAR(tool.x, kTarget.x, 1e-3);
   EXPECT_NEAR(tool.y, kTarget.y, 1e-3);

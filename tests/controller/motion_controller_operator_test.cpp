@@ -211,7 +211,8 @@ TEST_P(OperatorLayer, AStopDuringAFaultIsNotUndoneWhenStatesReturn) {
   EXPECT_EQ(controller().stop(), "stopped: the target is dropped");
   EXPECT_EQ(controller().mode(), ControllerMode::Fault);
   sim_.run(3.0);  // states again: the arm holds where it is instead of going on to the old target
-  EXPECT_EQ(controller().mode(), ControllerMode::Idle);
+  EXPECT_EQ(controller().mode(), ControllerMode::Holding);
+  EXPECT_EQ(controller().targetKind(), TargetKind::None);
   EXPECT_LT(sim_.q()[0], 0.3);
 }
 

@@ -80,7 +80,9 @@ TEST_P(Programs, FiveMovesWithBlendsRunToCompletionWithinEveryRadius) {
   ASSERT_GT(sim_.runUntilHolding(30.0), 0.0);
   EXPECT_EQ(seen_moves, (std::vector<int>{0, 1, 2, 3, 4}));
   EXPECT_GT(min_speed_mid, 1e-3) << "the arm stopped at a blended corner";
-  EXPECT_LT(max_speed_step, 0.02) << "a jump in the joint-space reference velocity";
+  // Continuous: the joint speed changes by at most 8 rad/s^2 x 1 ms a tick on this path (5.3e-3 measured on both
+  // models), where a corner taken without a blend would change it by its whole value, 0.1 to 1 rad/s, at once.
+  EXPECT_LT(max_speed_step, 8e-3) << "a jump in the joint-space reference velocity";
   EXPECT_TRUE(poseNear(sim_.pose(), Pose2d{0.30, 0.05, 0.0}, 1e-3, 2e-3));
 
   // Geometry of the path as it ran: the blends' points are within 2 cm of their corners.

@@ -13,7 +13,9 @@ arm_add_gtest(arm_integration_tests
   LIBRARIES arm_integration_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 300)
 add_dependencies(arm_integration_tests arm-plant arm-controller armctl)
-target_compile_definitions(arm_integration_tests PRIVATE ARM_DEMO_PROGRAM="${PROJECT_SOURCE_DIR}/config/programs/demo-program.toml")
+target_compile_definitions(arm_integration_tests PRIVATE
+  ARM_DEMO_PROGRAM="${PROJECT_SOURCE_DIR}/config/programs/demo-program.toml"
+  ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
 
 # The physical arm (config/physical-arm.toml) free-running in real time, and the controller's stability check.
 arm_add_gtest(arm_physical_arm_integration_tests

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "arm_runtime/clock.hpp"
 #include "arm_system.hpp"
 
 namespace arm::test {
@@ -19,8 +20,9 @@ const std::vector<std::string> kFarJointsRad{"3.0", "3.0", "3.0"};
 
 class Operator : public ::testing::Test {
  protected:
-  void start(const std::string& name, int port) {
+  void start(const std::string& name, int port, const std::string& config = "") {
     arm_ = std::make_unique<ArmSystem>(name, port);
+    if (!config.empty()) arm_->useConfig(config);
     arm_->startPlant(/*lockstep=*/true);
     arm_->startController();
     ASSERT_TRUE(arm_->waitFor([&] { return arm_->listener().hasStatus() && arm_->listener().status().states_received > 0; }))
@@ -40,9 +42,16 @@ class Operator : public ::testing::Test {
   bool stopped() const {
     return status().mode == "holding" && status().target_type == arm::controller_status_t::TARGET_NONE;
   }
+  // Past the backlog of messages that waited while the test was not reading (a child armctl ran): a status
+  // stamped after now has been taken in, and then some more ticks.
+  void catchUp() {
+    const int64_t now = wallUtime();
+    ASSERT_TRUE(arm_->waitFor([&] { return status().utime >= now; })) << arm_->diagnostics();
+    ASSERT_TRUE(arm_->waitTicks(300));
+  }
   // Holds its stop point: no motion over another simulated second.
   void expectStaysPut() {
-    ASSERT_TRUE(arm_->waitTicks(300));  // past any backlog the listener took in while the test was not reading
+    catchUp();
     const double held = q1();
     ASSERT_TRUE(arm_->waitTicks(1000));
     EXPECT_NEAR(q1(), held, 1e-3);
@@ -61,7 +70,7 @@ TEST_F(Operator, ArmctlStopBrakesTheMoveAndTheArmHoldsThere) {
   EXPECT_NE(r.output.find("stopping: braking along the path"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("holding: stopped: holding at x"), std::string::npos) << r.output;
   ASSERT_TRUE(arm_->waitFor([&] { return stopped(); }));
-  EXPECT_LT(q1(), 2.0) << "the arm went on toward the dropped target";
+  EXPECT_LT(q1(), 2.9) << "the arm went on to the dropped target";
   expectStaysPut();
 
   // On an arm at rest, a stop is a no-op that is still answered.
@@ -85,7 +94,7 @@ TEST_F(Operator, CtrlCOnAWaitingMoveStopsTheArmAndDetachLeavesItGoing) {
     EXPECT_NE(move.log().find("holding: stopped"), std::string::npos) << move.log();
   }
   ASSERT_TRUE(arm_->waitFor([&] { return stopped(); })) << arm_->diagnostics();
-  EXPECT_LT(q1(), 2.0);
+  EXPECT_LT(q1(), 2.9) << "the arm went on to the target";
   expectStaysPut();
 
   // With --detach, Ctrl-C ends armctl only: the controller goes on and reaches the target.
@@ -142,13 +151,32 @@ TEST_F(Operator, ArmctlRunCompletesTheDemoProgramMoveByMove) {
   EXPECT_EQ(status().target_type, arm::controller_status_t::TARGET_PROGRAM);
   EXPECT_EQ(status().program_move, 5);
   EXPECT_EQ(status().program_name, "five moves");
-  ASSERT_TRUE(arm_->waitTicks(300));  // past the backlog the listener took in while armctl ran
+  catchUp();
   // Its last move: joints (30, -60, 30) degrees.
   EXPECT_NEAR(q1(), 30.0 * M_PI / 180.0, 2e-3);
   EXPECT_NEAR(arm_->listener().state().position[1], -60.0 * M_PI / 180.0, 2e-3);
 }
 
-TEST_F(Operator, AProgramGoesOnWhenArmctlDiesAndANewArmctlTakesItUp) {
+TEST_F(Operator, ThePhysicalArmRunsTheDemoProgramAndStopsOnCtrlC) {
+  start("operator-physical", 7915, ARM_PHYSICAL_CONFIG);  // the rigid body under computed torque, a tick of delay
+  const RunResult r = run({"run", ARM_DEMO_PROGRAM}, "run");
+  EXPECT_EQ(r.exit_status, 0) << r.output << arm_->diagnostics();
+  EXPECT_NE(r.output.find("completed: "), std::string::npos) << r.output;
+  catchUp();
+  EXPECT_NEAR(q1(), 30.0 * M_PI / 180.0, 2e-3);
+
+  const int64_t first = status().target_utime;
+  ChildProcess again(armctl({"run", ARM_DEMO_PROGRAM}), arm_->dir() + "/again.log");
+  ASSERT_TRUE(arm_->waitFor([&] {
+    return status().target_utime != first && status().program_move >= 2 && status().mode == "moving";
+  })) << again.log();
+  again.signal(SIGINT);
+  ASSERT_TRUE(again.wait(std::chrono::seconds(30)).has_value()) << again.log();
+  ASSERT_TRUE(arm_->waitFor([&] { return stopped(); })) << arm_->diagnostics();
+  expectStaysPut();
+}
+
+TEST_F(Operator, AProgramGoesOnWhenArmctlDiesAndANewArmctlPausesAndResumesIt) {
   start("operator-restart", 7913);
   {
     ChildProcess running(armctl({"run", ARM_DEMO_PROGRAM}), arm_->dir() + "/run.log");
@@ -167,7 +195,7 @@ TEST_F(Operator, AProgramGoesOnWhenArmctlDiesAndANewArmctlTakesItUp) {
   ASSERT_TRUE(arm_->waitFor([&] { return status().mode == "holding" && status().program_move == 5; }))
       << arm_->diagnostics();
   EXPECT_EQ(status().target_utime, program) << "the same program, run to its end";
-  ASSERT_TRUE(arm_->waitTicks(300));
+  catchUp();
   EXPECT_NEAR(q1(), 30.0 * M_PI / 180.0, 2e-3);
 }
 

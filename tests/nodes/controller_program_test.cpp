@@ -96,6 +96,7 @@ TEST_F(ProgramMessages, HostileProgramsAreDroppedOrRefusedWithTheirReason) {
   while (long_one.moves.size() < 33) long_one.moves.push_back(long_one.moves.back());
   long_one.num_moves = 33;
   arm_.publishAsIntruder(arm_.channels().program, encode(long_one));
+  arm_.ticks(2);  // the newest program of a wake-up is taken in: one at a time
   // A count that promises more moves than the bytes hold.
   arm::program_t short_one = fiveMoves();
   short_one.utime = 51;

@@ -48,6 +48,12 @@ TEST(ProgramFile, RadiansFromTheFileOrTheCommandLine) {
   const arm::program_t q = parseProgram("[[move]]\npose = [0.3, 0.1, 1.0]\n", "p.toml", true);
   EXPECT_EQ(q.moves[0].target[2], 1.0);
   EXPECT_EQ(q.moves[0].speed, 1.0);
+  try {
+    parseProgram("angles = \"deg\"\n[[move]]\npose = [0.3, 0.1, 90]\n", "p.toml", true);
+    ADD_FAILURE() << "--rad over a file in degrees was taken";
+  } catch (const ProgramFileError& e) {
+    EXPECT_STREQ(e.what(), "p.toml: angles: the file says \"deg\", and --rad says radians: drop one");
+  }
 }
 
 TEST(ProgramFile, EveryMistakeNamesTheMoveAndTheKey) {

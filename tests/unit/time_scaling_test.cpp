@@ -30,7 +30,8 @@ struct Player {
   double speed() const { return line.sample(tau).velocity.norm() * scaling.rate(); }
   void tick() {
     const double before = speed();
-    tau += scaling.advance(kDt, line.sample(tau).velocity.norm(), kLimits);
+    const LineSample now = line.sample(tau);
+    tau += scaling.advance(kDt, now.velocity.norm(), line.profile().sample(tau).acceleration, kLimits);
     t += kDt;
     max_speed_step = std::max(max_speed_step, std::abs(speed() - before));
   }
@@ -71,6 +72,27 @@ TEST(TimeScaling, AChangeMidMoveRampsAndGivesTheExpectedDuration) {
   EXPECT_NEAR(p.playToEnd(), expected, 2 * kDt);
   // At cruise the ramp adds v_max * d rate/dt = dec to the deceleration, no more: the speed never jumps.
   EXPECT_LE(p.max_speed_step, kLimits.deceleration * kDt + 1e-9);
+}
+
+TEST(TimeScaling, AChangeWhileThePathDeceleratesKeepsWithinTheDeceleration) {
+  // 4 rad at 1 rad/s cruise: the path slows down from 4 s on. Dropping the override to 10 % at 4.5 s adds the
+  // ramp's deceleration to the path's own; together they stay within the limit.
+  const LineTrajectory line = longLine();
+  Player p{line, TimeScaling(1.0)};
+  while (p.t < 4.5 - kDt / 2) p.tick();
+  ASSERT_LT(line.profile().sample(p.tau).acceleration, 0.0);
+  p.max_speed_step = 0.0;
+  ASSERT_TRUE(p.scaling.setOverride(0.1));
+  p.playToEnd();
+  EXPECT_LE(p.max_speed_step, kLimits.deceleration * kDt * 1.001 + 1e-9);
+  // And raising it while the path speeds up keeps within the acceleration.
+  Player q{line, TimeScaling(0.3)};
+  q.scaling.restart();
+  while (q.t < 1.0) q.tick();
+  q.max_speed_step = 0.0;
+  ASSERT_TRUE(q.scaling.setOverride(1.0));
+  while (q.t < 3.0) q.tick();
+  EXPECT_LE(q.max_speed_step, kLimits.acceleration * kDt * 1.001 + 1e-9);
 }
 
 TEST(TimeScaling, BrakingFromCruiseStopsWithinTheBrakingDistance) {
@@ -141,7 +163,7 @@ TEST(TimeScaling, ARestartWhileBrakingStartsAtRest) {
   scaling.brake();
   scaling.restart();
   EXPECT_TRUE(scaling.atRest());
-  EXPECT_EQ(scaling.advance(kDt, 0.0, kLimits), 0.0);
+  EXPECT_EQ(scaling.advance(kDt, 0.0, 0.0, kLimits), 0.0);
   scaling.release();
   scaling.restart();
   EXPECT_EQ(scaling.rate(), 1.0);

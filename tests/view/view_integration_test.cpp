@@ -217,9 +217,10 @@ TEST(ArmView, BadRequestsGetTheirReasonAndTheViewGoesOn) {
     page.send(R"({"type":"pose_target","x":0.2,"y":0.1,"alpha":1e308})");
     EXPECT_NE(receiveType(page, "reply")["message"].get<std::string>().find("'alpha'"), std::string::npos);
     // Past the size limit the view closes that page's socket, and only that one, saying why.
-    page.send(std::string(64 * 1024, 'x'));
+    // The view may close it while the message is still being written: the write then fails (a reset).
+    const bool written = page.send(std::string(64 * 1024, 'x'));
     EXPECT_TRUE(receiveUntil(page, "reply", [](const json&) { return true; }, seconds(30)).is_null());
-    EXPECT_TRUE(page.closedByServer());
+    EXPECT_TRUE(!written || page.closedByServer());
     if (page.closeCode() != 0) {
       EXPECT_EQ(page.closeCode(), 1009);  // message too big
     }

@@ -65,7 +65,8 @@ int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)
       return kExitRejected;
     }
     if (acknowledged && s.target_type == arm::controller_status_t::TARGET_NONE && s.mode != "fault") {
-      std::cout << "stopped by an operator: " << s.message << "\n";  // armctl stop, or the view
+      // A stop (armctl stop, the view) or a target the controller could not go on with after a fault.
+      std::cout << "ended before it was reached: " << s.message << "\n";
       return kExitRejected;
     }
     if (s.target_utime == id) {

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "arm_runtime/clock.hpp"
+#include "arm_runtime/message_checks.hpp"
 #include "armctl.hpp"
 #include "operator_commands.hpp"
 
@@ -13,15 +14,6 @@ namespace arm::armctl {
 namespace {
 
 constexpr int64_t kMotionResendInterval_ns = 100'000'000;
-
-const char* actionName(int8_t action) {
-  switch (action) {
-    case arm::motion_command_t::STOP: return "stop";
-    case arm::motion_command_t::PAUSE: return "pause";
-    case arm::motion_command_t::RESUME: return "resume";
-    default: return "speed";
-  }
-}
 
 }  // namespace
 
@@ -46,7 +38,7 @@ int sendMotion(LcmBus& bus, ArmListener& listener, const Channels& channels, int
     return s.motion_refused ? kExitRejected : 0;
   }
   std::cout << fmt::format("timed out after {} s: no {} acknowledged the {}; is arm-controller running on this LCM "
-                           "URL?\n", timeout_s, channels.controller_status, actionName(action));
+                           "URL?\n", timeout_s, channels.controller_status, motionActionName(action));
   return kExitTimeout;
 }
 

@@ -5,7 +5,9 @@
 
 #include <iostream>
 
+#include "arm_runtime/channels.hpp"
 #include "arm_runtime/clock.hpp"
+#include "arm_runtime/lcm_bus.hpp"
 #include "armctl.hpp"
 #include "follow_target.hpp"
 #include "program_file.hpp"

@@ -104,7 +104,8 @@ arm::program_t Reader::read(const toml::table& top) {
   if (const toml::node* angles = top.get("angles")) {
     const auto unit = angles->value<std::string>();
     if (unit != "deg" && unit != "rad") fail("angles", "must be \"deg\" or \"rad\"");
-    rad_ = rad_ || unit == "rad";
+    if (rad_ && unit == "deg") fail("angles", "the file says \"deg\", and --rad says radians: drop one");
+    rad_ = unit == "rad";
   }
   const double speed = top.contains("speed") ? number(*top.get("speed"), "speed") : 1.0;
   const double blend = top.contains("blend_radius") ? number(*top.get("blend_radius"), "blend_radius") : 0.0;

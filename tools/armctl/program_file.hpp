@@ -14,7 +14,8 @@ class ProgramFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Reads a program; `rad` reads its angles as radians whatever the file says. Throws ProgramFileError.
+// Reads a program; `rad` (armctl --rad) reads its angles as radians, unless the file says `angles = "deg"`, which is
+// then an error. Throws ProgramFileError.
 arm::program_t readProgramFile(const std::string& path, bool rad);
 arm::program_t parseProgram(const std::string& text, const std::string& source, bool rad);
 

@@ -17,6 +17,7 @@ namespace arm {
 struct PathSample {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();     // in the piece's space
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // d point / d tau
+  double acceleration = 0.0;  // of the speed along the path, d|velocity|/d tau
   double progress = 1.0;  // 0..1 of the path's length
   int piece = 0;
 };
@@ -31,7 +32,8 @@ struct PieceRun {
 
 class CompositePath {
  public:
-  static constexpr int kMaxPieces = 160;  // 32 moves, each with a blend of 4 parts
+  static constexpr int kBlendParts = 4;  // a blend's speed limit is set part by part: only its tightest part is slow
+  static constexpr int kMaxPieces = 32 * (1 + kBlendParts);  // 32 moves, each with a blend
 
   void clear();
   // Appends a piece; false when the path is full.

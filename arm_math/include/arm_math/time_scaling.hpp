@@ -2,7 +2,8 @@
 // How fast a timed path is played: the operator's speed override, and braking to rest for a stop or a pause.
 // A path is a function of its own time tau; the reference is p(tau(t)) with d tau/dt = rate, 0 <= rate <= 1.
 // At a rate r the path's velocities scale by r and its accelerations by r^2, so a whole move at r takes 1/r as
-// long and follows the same points. The rate changes only in ramps, so the reference's velocity never jumps.
+// long and follows the same points. The rate changes only in ramps, so the reference's velocity never jumps, and
+// a ramp together with the path's own acceleration keeps within the limits' acceleration and deceleration.
 
 #include "arm_math/trapezoidal_profile.hpp"
 
@@ -29,9 +30,10 @@ class TimeScaling {
   bool braking() const { return braking_; }
   bool atRest() const { return braking_ && rate_ == 0.0; }
 
-  // One tick of dt seconds. `path_speed` is |dp/dtau| at the present tau (the path's speed at rate 1), in the
+  // One tick of dt seconds. `path_speed` is |dp/dtau| at the present tau (the path's speed at rate 1) and
+  // `path_acceleration` its rate of change along the path (d|p'|/dtau, negative while the path slows down), in the
   // units of `limits`. Returns how far tau advances in this tick.
-  double advance(double dt_s, double path_speed, const ProfileLimits& limits);
+  double advance(double dt_s, double path_speed, double path_acceleration, const ProfileLimits& limits);
 
   double rate() const { return rate_; }
   double rateChange() const { return rate_change_; }  // d rate/dt over the last tick, per second
