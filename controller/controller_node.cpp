@@ -324,7 +324,7 @@ bool ControllerNode::isRepeat(int64_t id) const {
 bool ControllerNode::supersededByStop() const {
   // Taken in with the newest of its wake-up, after the motion commands: one that reached this host before a stop did
   // must not start after it.
-  return target_recv_utime_ > 0 && target_recv_utime_ < last_stop_recv_utime_;
+  return target_recv_utime_ > 0 && target_recv_utime_ <= last_stop_recv_utime_;  // the same microsecond: safe side
 }
 
 ControllerMode ControllerNode::displayedMode(int64_t now_ns) const {

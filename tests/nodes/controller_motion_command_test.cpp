@@ -1,10 +1,12 @@
 // ARM_MOTION through the controller node, in-process in lockstep: each command is acknowledged in the status by its
 // utime with what it did; stop and pause are never refused; a bad override, a replayed resume and bad bytes are
 // refused or dropped with their reason and change nothing.
+#include <arm/joint_target_t.hpp>
 #include <arm/motion_command_t.hpp>
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <vector>
 #include <string>
 
 #include "in_process_arm.hpp"
@@ -124,6 +126,42 @@ TEST_F(MotionCommands, AnOldResumeIsARefusedReplayButAnOldStopStillStops) {
   ASSERT_TRUE(acknowledged(old_stop));
   EXPECT_EQ(arm_.status().motion_refused, 0);
   EXPECT_EQ(arm_.status().mode, "holding");
+  EXPECT_EQ(arm_.status().target_type, arm::controller_status_t::TARGET_NONE);
+}
+
+std::vector<uint8_t> jointTargetBytes(int64_t utime, double q1) {
+  arm::joint_target_t t;
+  t.utime = utime;
+  t.num_joints = 3;
+  t.position = {q1, 0.0, 0.0};
+  std::vector<uint8_t> bytes(static_cast<size_t>(t.getEncodedSize()));
+  t.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+TEST_F(MotionCommands, ACopyOfAStoppedTargetDoesNotStartItAgain) {
+  const int64_t id = 900'000;
+  arm_.publishAsIntruder(arm_.channels().joint_target, jointTargetBytes(id, 2.0));
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().target_utime == id; }));
+  arm_.ticks(500);
+  ASSERT_TRUE(acknowledged(arm_.sendMotion(Motion::STOP)));
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().mode == "holding"; }, 5000));
+  // The sender had not seen its target acknowledged, and sends it again, as armctl does every 500 ms.
+  arm_.publishAsIntruder(arm_.channels().joint_target, jointTargetBytes(id, 2.0));
+  arm_.ticks(1000);
+  EXPECT_EQ(arm_.status().target_type, arm::controller_status_t::TARGET_NONE);
+  EXPECT_EQ(arm_.status().mode, "holding");
+}
+
+TEST_F(MotionCommands, ATargetTakenInWithALaterStopIsRefused) {
+  // Both wait for the same wake-up: the target (the newest of its channel) is taken in after the stop, but it
+  // reached the controller first, so the stop wins.
+  const int64_t id = 910'000;
+  arm_.publishAsIntruder(arm_.channels().joint_target, jointTargetBytes(id, 2.0));
+  arm_.sendMotion(Motion::STOP);
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().last_rejected_utime == id; }));
+  EXPECT_EQ(arm_.status().last_rejection, "a stop came after it: the target is not taken");
+  arm_.ticks(500);
   EXPECT_EQ(arm_.status().target_type, arm::controller_status_t::TARGET_NONE);
 }
 
