@@ -1,9 +1,12 @@
-// Google Benchmark micro-benchmarks of the functions every tick runs: IK, one controller tick, one plant step,
-// the ODrive codec, and the LCM encode and decode of the loop's two messages (into a kept message, as the nodes do).
+// Google Benchmark micro-benchmarks of the functions every tick runs: IK, one controller tick (on a line and in a
+// program), one plant step, the ODrive codec, and the LCM encode and decode of the loop's two messages (into a kept
+// message, as the nodes do); and the planning of a program, which runs once when one is taken in.
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <benchmark/benchmark.h>
 
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "arm_can/odrive_cansimple.hpp"
@@ -67,6 +70,56 @@ BENCHMARK(BM_ControllerTickMoving);
 // Computed torque: three IK solutions a tick (the reference and its rates), M(q), c, g and friction.
 void BM_ControllerTickMovingComputedTorque(benchmark::State& state) { controllerTickMoving(state, physicalConfig()); }
 BENCHMARK(BM_ControllerTickMovingComputedTorque);
+
+// Five moves with blended corners, as a program: each move's line walked against reach, limits and singularities,
+// the corners rounded, the path timed and its blends walked. It runs once, when a program is taken in.
+std::vector<arm::ProgramMove> fiveBlendedMoves() {
+  std::vector<arm::ProgramMove> moves;
+  for (const auto& t : {arm::Pose2d{0.30, 0.10, 0.52}, arm::Pose2d{0.22, 0.20, 1.05}, arm::Pose2d{0.10, 0.28, 1.57},
+                        arm::Pose2d{0.18, 0.12, 0.79}, arm::Pose2d{0.30, 0.05, 0.0}}) {
+    arm::ProgramMove m;
+    m.target = t.asVector();
+    m.blend_radius = 0.02;
+    moves.push_back(m);
+  }
+  return moves;
+}
+
+void BM_PlanFiveMoveProgram(benchmark::State& state) {
+  const arm::MotionControllerConfig c = arm::motionControllerConfig(config());
+  const std::vector<arm::ProgramMove> moves = fiveBlendedMoves();
+  auto plan = std::make_unique<arm::ProgramPlan>();
+  std::string reason;
+  for (auto _ : state) {
+    if (!arm::planProgram(c, moves.data(), static_cast<int>(moves.size()), arm::JointVector::Zero(), *plan, reason)) {
+      state.SkipWithError(reason.c_str());
+    }
+    benchmark::DoNotOptimize(plan->path.duration_s());
+  }
+}
+BENCHMARK(BM_PlanFiveMoveProgram)->Unit(benchmark::kMicrosecond);
+
+// One controller tick inside that program's blends: the path's piece found by time, the Bezier's arc length
+// inverted, IK, and the cascade; against BM_ControllerTickMoving (a single line) in the same run.
+void BM_ControllerTickInAProgram(benchmark::State& state) {
+  auto controller = std::make_unique<arm::MotionController>(arm::motionControllerConfig(config()));
+  const std::vector<arm::ProgramMove> moves = fiveBlendedMoves();
+  const arm::JointVector zero = arm::JointVector::Zero();
+  double t = 0.0;
+  controller->update(zero, zero, zero, /*followed=*/true, t);
+  controller->setProgram(moves.data(), static_cast<int>(moves.size()), 1);
+  // On to the first blend, a tick at a time.
+  while (controller->currentPiece().kind() != arm::PathPiece::Kind::Blend && t < 30.0) {
+    t += 1e-3;
+    controller->update(zero, zero, zero, /*followed=*/true, t);
+  }
+  if (controller->currentPiece().kind() != arm::PathPiece::Kind::Blend) state.SkipWithError("no blend reached");
+  for (auto _ : state) {  // the same instant of the blend every time: its time does not advance
+    benchmark::DoNotOptimize(controller->update(zero, zero, zero, /*followed=*/true, t));
+  }
+  if (controller->mode() != arm::ControllerMode::Moving) state.SkipWithError("the controller stopped moving");
+}
+BENCHMARK(BM_ControllerTickInAProgram);
 
 void BM_PlantStepRigidBody(benchmark::State& state) {
   const auto model = arm::makeDynamicsModel(physicalConfig().dynamics);

@@ -61,6 +61,10 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const Cl
 
 int ControllerNode::handleLcm(int64_t now_ns, int max_messages) {
   lcm_now_ns_ = now_ns;
+  // Arrival order matters only among the messages of one wake-up (motion commands are read in order, targets
+  // are taken in after them): what came before is settled, so a wall clock stepped since cannot confuse it.
+  wake_stop_recv_utime_ = 0;
+  wake_pause_ = {};
   return bus_.handleReady(max_messages);
 }
 
@@ -139,6 +143,11 @@ bool ControllerNode::deferUntilFirstState(PendingTarget kind, const uint8_t* dat
   if (controller_.hasState() || state_stale_) return false;
   pending_ = kind;
   pending_bytes_.assign(data, data + size);
+  // A pause of this wake-up that came after it holds it too; one before it was for the target it replaces.
+  pause_pending_ = wake_pause_.pause && target_recv_utime_ > 0 && target_recv_utime_ <= wake_pause_.recv_utime;
+  // Every target type starts with the fingerprint, then utime (big-endian).
+  pending_utime_ = 0;
+  for (size_t i = 8; i < 16 && size >= 16; ++i) pending_utime_ = pending_utime_ << 8 | data[i];
   return true;
 }
 
@@ -210,7 +219,9 @@ void ControllerNode::onPoseTarget(const uint8_t* data, size_t size) {
   if (const auto why = refusal(reason, t.utime, "pose")) return decide({false, *why}, t.utime, "pose");
   if (supersededByStop()) return decide({false, kSupersededByStop}, t.utime, "pose");
   const ElbowChoice elbow = elbowChoiceOfCode(t.elbow).value_or(ElbowChoice::Default);  // checked: a known code
-  decide(controller_.setPoseTarget({t.x, t.y, t.alpha}, elbow, t.utime), t.utime, "pose");
+  const TargetDecision decision = controller_.setPoseTarget({t.x, t.y, t.alpha}, elbow, t.utime);
+  pauseIfPausedAfter(decision);
+  decide(decision, t.utime, "pose");
 }
 
 void ControllerNode::onJointTarget(const uint8_t* data, size_t size) {
@@ -224,28 +235,41 @@ void ControllerNode::onJointTarget(const uint8_t* data, size_t size) {
   if (isRepeat(t.utime)) return publishStatus(lcm_now_ns_);
   if (const auto why = refusal(reason, t.utime, "joint")) return decide({false, *why}, t.utime, "joint");
   if (supersededByStop()) return decide({false, kSupersededByStop}, t.utime, "joint");
-  decide(controller_.setJointTarget(toJointVector(t.position), t.utime), t.utime, "joint");
+  const TargetDecision decision = controller_.setJointTarget(toJointVector(t.position), t.utime);
+  pauseIfPausedAfter(decision);
+  decide(decision, t.utime, "joint");
 }
 
 void ControllerNode::onMotion(const uint8_t* data, size_t size, int64_t recv_utime) {
   auto& m = motion_msg_;
   if (const auto reason = decodeAndCheck(m, data, size)) return drops_.drop(channels_.motion, *reason, lcm_now_ns_);
-  motion_ack_due_ = true;
   // A sender repeats its command until the status names it: a repeat is answered, not done again.
-  if (m.utime == motion_utime_) return;
+  if (m.utime == motion_utime_) {
+    motion_ack_due_ = true;
+    return;
+  }
+  // The status names one command: the one before this, taken in this wake-up, is answered first.
+  if (motion_ack_due_) publishStatus(lcm_now_ns_);
+  motion_ack_due_ = true;
   bool refused = false;
   motion_reply_ = applyMotion(m, refused);
-  if (m.action == arm::motion_command_t::STOP) last_stop_recv_utime_ = std::max(last_stop_recv_utime_, recv_utime);
+  if (!refused && m.action == arm::motion_command_t::STOP) wake_stop_recv_utime_ = recv_utime;
+  if (!refused && (m.action == arm::motion_command_t::PAUSE || m.action == arm::motion_command_t::RESUME)) {
+    wake_pause_ = {m.action == arm::motion_command_t::PAUSE, recv_utime};
+  }
   motion_utime_ = m.utime;
   motion_action_ = m.action;
   motion_refused_ = refused;
   newest_motion_utime_ = std::max(newest_motion_utime_, m.utime);
   if (!refused && m.action != arm::motion_command_t::SET_SPEED) message_ = motion_reply_;
-  // Logged at most once a second: a flood of commands must not make the loop wait on its log.
+  // Stops and pauses are always logged (the log is asynchronous); resumes and overrides at most once a second, so
+  // that a flood of them does not fill it.
+  const bool always = m.action == arm::motion_command_t::STOP || m.action == arm::motion_command_t::PAUSE;
   int64_t held_back = 0;
-  if (motion_log_.allow(lcm_now_ns_, held_back)) {
-    spdlog::log(refused ? spdlog::level::warn : spdlog::level::info, "{} {}{}: {} ({} more motion commands since)",
-                motionActionName(m.action), m.utime, refused ? " refused" : "", motion_reply_, held_back);
+  if (always || motion_log_.allow(lcm_now_ns_, held_back)) {
+    spdlog::log(refused ? spdlog::level::warn : spdlog::level::info, "{} {}{}: {}{}", motionActionName(m.action),
+                m.utime, refused ? " refused" : "", motion_reply_,
+                held_back > 0 ? fmt::format(" ({} more resumes or overrides since)", held_back) : std::string());
   }
   last_motion_state_ = controller_.motionState();
 }
@@ -254,9 +278,14 @@ std::string ControllerNode::applyMotion(const arm::motion_command_t& m, bool& re
   refused = false;
   switch (m.action) {
     case arm::motion_command_t::STOP:
-      pending_ = PendingTarget::None;  // a target waiting for the first state must not start after a stop
       pause_pending_ = false;
-      return controller_.stop();       // never refused, whatever its utime: stopping is always safe
+      if (pending_ != PendingTarget::None) {
+        // A target waiting for the first state must not start after a stop, nor a copy of it sent again.
+        pending_ = PendingTarget::None;
+        newest_target_utime_ = std::max(newest_target_utime_, pending_utime_);
+        return "stop: the target waiting for the first ARM_STATE is dropped";
+      }
+      return controller_.stop();  // never refused, whatever its utime: stopping is always safe
     case arm::motion_command_t::PAUSE:
       if (pending_ != PendingTarget::None) {
         pause_pending_ = true;  // the target waiting for the first state will start paused
@@ -312,6 +341,7 @@ void ControllerNode::onProgram(const uint8_t* data, size_t size) {
   if (supersededByStop()) return decide({false, kSupersededByStop}, p.utime, "program");
   const TargetDecision decision = controller_.setProgram(program_moves_.data(), count, p.utime);
   if (decision.accepted) program_name_ = p.name;
+  pauseIfPausedAfter(decision);
   decide(decision, p.utime, "program");
 }
 
@@ -322,9 +352,17 @@ bool ControllerNode::isRepeat(int64_t id) const {
 }
 
 bool ControllerNode::supersededByStop() const {
-  // Taken in with the newest of its wake-up, after the motion commands: one that reached this host before a stop did
-  // must not start after it.
-  return target_recv_utime_ > 0 && target_recv_utime_ <= last_stop_recv_utime_;  // the same microsecond: safe side
+  // Taken in with the newest of its wake-up, after the motion commands: one that reached this host before a stop of
+  // the same wake-up did must not start after it (the same microsecond: the stop wins).
+  return target_recv_utime_ > 0 && target_recv_utime_ <= wake_stop_recv_utime_;
+}
+
+void ControllerNode::pauseIfPausedAfter(const TargetDecision& decision) {
+  // A pause that reached this host after the target, in the same wake-up, was done before the target was taken:
+  // it applies to the target (unless a resume came after it).
+  if (decision.accepted && wake_pause_.pause && target_recv_utime_ > 0 && target_recv_utime_ <= wake_pause_.recv_utime) {
+    motion_reply_ = controller_.pause();
+  }
 }
 
 ControllerMode ControllerNode::displayedMode(int64_t now_ns) const {

@@ -51,9 +51,16 @@ class ControllerNode {
   void noteMotionProgress();  // a stop or pause that has come to rest says so in the message
   void decide(const TargetDecision& decision, int64_t id, const char* what);
   bool isRepeat(int64_t id) const;
-  bool supersededByStop() const;  // the target or program being taken in arrived before the newest stop
-  int64_t target_recv_utime_ = 0;     // when the target or program being taken in reached this host
-  int64_t last_stop_recv_utime_ = 0;  // when the newest stop did
+  // Of the target or program being taken in: it arrived before a stop of the same wake-up; a pause came after it.
+  bool supersededByStop() const;
+  void pauseIfPausedAfter(const TargetDecision& decision);
+  int64_t target_recv_utime_ = 0;  // when the target or program being taken in reached this host
+  // This wake-up's stop, and its last pause or resume, with when each reached this host (0: none).
+  int64_t wake_stop_recv_utime_ = 0;
+  struct PauseSeen {
+    bool pause = false;  // a pause (else a resume, or nothing)
+    int64_t recv_utime = 0;
+  } wake_pause_;
   // Why a target may not be used (its check, its order, a fault); nothing when it may.
   std::optional<std::string> refusal(std::optional<DropReason> reason, int64_t utime, const char* what);
   int64_t newest_target_utime_ = 0;
@@ -92,6 +99,7 @@ class ControllerNode {
   enum class PendingTarget { None, Pose, Joint, Program };
   PendingTarget pending_ = PendingTarget::None;
   std::vector<uint8_t> pending_bytes_;
+  int64_t pending_utime_ = 0;
   bool deferUntilFirstState(PendingTarget kind, const uint8_t* data, size_t size);
   void replayPendingTarget();
 

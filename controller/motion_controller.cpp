@@ -280,8 +280,12 @@ bool MotionController::replanFrom(int from) {
     ProgramMove& first = moves_[static_cast<size_t>(from)];
     first.kind = ProgramMove::Kind::Joint;
     first.target = plan().moves[static_cast<size_t>(from - first_move_)].q_end;
+    first.blend_radius = 0.0;  // it was in metres; this is a line in joint space
     std::string again;
-    if (!planProgram(config_, moves_.data() + from, count, q_, next, again)) return false;
+    if (!planProgram(config_, moves_.data() + from, count, q_, next, again)) {
+      drop_reason_ += "; in joint space: " + again;
+      return false;
+    }
   }
   first_move_ = from;
   active_ = spare;

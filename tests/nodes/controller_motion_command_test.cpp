@@ -5,6 +5,8 @@
 #include <arm/motion_command_t.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 #include <string>
@@ -163,6 +165,43 @@ TEST_F(MotionCommands, ATargetTakenInWithALaterStopIsRefused) {
   EXPECT_EQ(arm_.status().last_rejection, "a stop came after it: the target is not taken");
   arm_.ticks(500);
   EXPECT_EQ(arm_.status().target_type, arm::controller_status_t::TARGET_NONE);
+}
+
+TEST_F(MotionCommands, TwoCommandsInOneWakeUpAreEachAcknowledged) {
+  const int64_t target = arm_.sendJointTarget({2.0, 0.0, 0.0});
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().target_utime == target; }));
+  const int64_t pause = arm_.sendMotion(Motion::PAUSE);
+  const int64_t speed = arm_.sendMotion(Motion::SET_SPEED, 0.5);
+  ASSERT_TRUE(acknowledged(speed));
+  const auto& acks = arm_.seen().motion_acks;
+  EXPECT_NE(std::find(acks.begin(), acks.end(), pause), acks.end()) << "the pause was never named";
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().motion_state == "paused"; }, 5000));
+}
+
+TEST_F(MotionCommands, APauseTakenInWithAnEarlierTargetPausesThatTarget) {
+  arm_.publishAsIntruder(arm_.channels().joint_target, jointTargetBytes(920'000, 2.0));
+  arm_.sendMotion(Motion::PAUSE);
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().target_utime == 920'000; }));
+  ASSERT_TRUE(arm_.tickUntil([&] { return arm_.status().motion_state == "paused"; }, 5000));
+  const double held = q1();
+  arm_.ticks(1000);
+  EXPECT_NEAR(q1(), held, 1e-3);
+}
+
+TEST(MotionCommandsBeforeTheFirstState, AStopDropsTheWaitingTargetAndItsCopies) {
+  InProcessArm arm(/*lockstep=*/true);
+  arm.setPlantStopped(true);  // no state yet: a target waits for the first one
+  arm.startController();
+  arm.publishAsIntruder(arm.channels().joint_target, jointTargetBytes(930'000, 2.0));
+  arm.ticks(10);
+  arm.sendMotion(Motion::STOP);
+  arm.ticks(10);
+  arm.setPlantStopped(false);
+  arm.publishAsIntruder(arm.channels().joint_target, jointTargetBytes(930'000, 2.0));  // its sender's repeat
+  ASSERT_TRUE(arm.tickUntil([&] { return arm.seen().has_status && arm.status().states_received > 100; }));
+  arm.ticks(1000);
+  EXPECT_EQ(arm.status().target_type, arm::controller_status_t::TARGET_NONE);
+  EXPECT_LT(std::abs(arm.state().position[0]), 0.05);
 }
 
 TEST_F(MotionCommands, BadBytesOnTheChannelAreDroppedByReason) {

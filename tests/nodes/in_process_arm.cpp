@@ -59,6 +59,9 @@ void InProcessArm::watch() {
   }, LcmBus::Delivery::Each);
   bus.subscribe(channels_.controller_status, [this](const uint8_t* d, size_t n, int64_t) {
     seen_.has_status = decodeInto(seen_.status, d, n) || seen_.has_status;
+    if (seen_.has_status && (seen_.motion_acks.empty() || seen_.motion_acks.back() != seen_.status.motion_utime)) {
+      seen_.motion_acks.push_back(seen_.status.motion_utime);
+    }
   }, LcmBus::Delivery::Each);
   bus.subscribe(channels_.plant_status, [this](const uint8_t* d, size_t n, int64_t) {
     seen_.has_plant_status = decodeInto(seen_.plant, d, n) || seen_.has_plant_status;

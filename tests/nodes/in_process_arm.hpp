@@ -33,6 +33,7 @@ struct Observed {
   std::vector<State> states;
   std::vector<arm::joint_command_t> commands;
   arm::controller_status_t status;
+  std::vector<int64_t> motion_acks;  // every motion_utime the statuses named, in order, each once
   arm::plant_status_t plant;
   bool has_status = false;
   bool has_plant_status = false;

@@ -6,7 +6,10 @@
 #include <arm/joint_command_t.hpp>
 #include <arm/plant_status_t.hpp>
 #include <arm/joint_target_t.hpp>
+#include <arm/motion_command_t.hpp>
 #include <arm/pose_target_t.hpp>
+#include <arm/program_move_t.hpp>
+#include <arm/program_t.hpp>
 #include <gtest/gtest.h>
 #include <poll.h>
 
@@ -178,6 +181,54 @@ void expectNoAllocationInTheLoops(PlantAndController& loop) {
 TEST(ZeroAllocation, PlantAndControllerLoopsAllocateNothingOnceWarm) {
   PlantAndController loop(7890);
   expectNoAllocationInTheLoops(loop);
+}
+
+// A program with blends, an arc and a dwell, its moves starting one after another inside the counted ticks, and a
+// name too long for the string's own buffer: the status takes it into its kept capacity.
+void sendProgram(LcmBus& bus, const Channels& channels) {
+  arm::program_t program{};
+  program.utime = 2;
+  program.name = "a program whose name does not fit in a short string";
+  // Short moves from the stretched arm, so that the counted ticks run through a blend and the dwell into the arc.
+  const double moves[4][3] = {{0.37, 0.05, 0.2}, {0.33, 0.10, 0.35}, {0.26, 0.15, 0.55}, {0.30, 0.05, 0.3}};
+  for (const auto& target : moves) {
+    arm::program_move_t m{};
+    m.kind = &target == &moves[2] ? arm::program_move_t::ARC : arm::program_move_t::POSE;
+    for (int i = 0; i < 3; ++i) m.target[i] = target[i];
+    m.via[0] = 0.30;
+    m.via[1] = 0.14;
+    m.elbow = arm::pose_target_t::ELBOW_DEFAULT;
+    m.speed = 1.0;
+    m.blend_radius = 0.02;
+    m.dwell_s = &target == &moves[1] ? 0.1 : 0.0;
+    program.moves.push_back(m);
+  }
+  program.num_moves = static_cast<int32_t>(program.moves.size());
+  Publisher<arm::program_t>(bus, channels.program).publish(program);
+}
+
+TEST(ZeroAllocation, AProgramWithBlendsAndASpeedOverrideAllocatesNothingOnceWarm) {
+  PlantAndController loop(7893);
+  for (int i = 0; i < kWarmupTicks; ++i) {
+    ASSERT_TRUE(loop.tick()) << "no command answered tick " << i << " of the warm-up";
+    if (i == 100) sendProgram(loop.bus(), loop.channels());
+    if (i == 200) {  // an override before the counted ticks: the ramps of the rate run inside them
+      arm::motion_command_t speed{};
+      speed.utime = 3;
+      speed.action = arm::motion_command_t::SET_SPEED;
+      speed.speed = 0.7;
+      Publisher<arm::motion_command_t>(loop.bus(), loop.channels().motion).publish(speed);
+    }
+  }
+  const int64_t allocations = allocationsOver([&] { return loop.tick(); });
+  EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of a program";
+
+  ArmListener listener(loop.bus(), loop.channels());
+  loop.publishStatuses();
+  ASSERT_TRUE(pumpUntil({&loop.bus()}, [&] { listener.spinOnce(0); }, [&] { return listener.hasStatus(); }));
+  EXPECT_EQ(listener.status().target_type, arm::controller_status_t::TARGET_PROGRAM) << listener.status().message;
+  EXPECT_GE(listener.status().program_move, 3) << "the counted ticks ran through a blend and a dwell into the arc";
+  EXPECT_DOUBLE_EQ(listener.status().speed_override, 0.7);
 }
 
 // The physical arm: the rigid-body plant with its delay line, and the computed-torque controller.

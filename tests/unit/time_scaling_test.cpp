@@ -75,16 +75,29 @@ TEST(TimeScaling, AChangeMidMoveRampsAndGivesTheExpectedDuration) {
 }
 
 TEST(TimeScaling, AChangeWhileThePathDeceleratesKeepsWithinTheDeceleration) {
-  // 4 rad at 1 rad/s cruise: the path slows down from 4 s on. Dropping the override to 10 % at 4.5 s adds the
-  // ramp's deceleration to the path's own; together they stay within the limit.
+  // At 50 % the path slows down from 8 s on, at a quarter of the deceleration. Dropping the override to 10 % at 8.5 s
+  // adds the ramp's deceleration to the path's own: together they stay within the limit, and the rate gets there.
   const LineTrajectory line = longLine();
-  Player p{line, TimeScaling(1.0)};
-  while (p.t < 4.5 - kDt / 2) p.tick();
+  Player p{line, TimeScaling(0.5)};
+  p.scaling.restart();
+  while (p.t < 8.5 - kDt / 2) p.tick();
   ASSERT_LT(line.profile().sample(p.tau).acceleration, 0.0);
   p.max_speed_step = 0.0;
   ASSERT_TRUE(p.scaling.setOverride(0.1));
-  p.playToEnd();
+  while (p.scaling.rate() > 0.1 && p.tau < line.duration_s()) p.tick();
+  EXPECT_EQ(p.scaling.rate(), 0.1) << "the override was reached before the line's end";
+  p.playToEnd(1000.0);
   EXPECT_LE(p.max_speed_step, kLimits.deceleration * kDt * 1.001 + 1e-9);
+
+  // At full rate the path already slows down at the full deceleration: a lower override waits, the speed keeps
+  // within the limit.
+  Player full{line, TimeScaling(1.0)};
+  while (full.t < 4.5 - kDt / 2) full.tick();
+  full.max_speed_step = 0.0;
+  ASSERT_TRUE(full.scaling.setOverride(0.1));
+  full.playToEnd();
+  EXPECT_LE(full.max_speed_step, kLimits.deceleration * kDt * 1.001 + 1e-9);
+
   // And raising it while the path speeds up keeps within the acceleration.
   Player q{line, TimeScaling(0.3)};
   q.scaling.restart();
@@ -92,6 +105,7 @@ TEST(TimeScaling, AChangeWhileThePathDeceleratesKeepsWithinTheDeceleration) {
   q.max_speed_step = 0.0;
   ASSERT_TRUE(q.scaling.setOverride(1.0));
   while (q.t < 3.0) q.tick();
+  EXPECT_GT(q.scaling.rate(), 0.3);
   EXPECT_LE(q.max_speed_step, kLimits.acceleration * kDt * 1.001 + 1e-9);
 }
 

@@ -3,7 +3,8 @@
 // A path is a function of its own time tau; the reference is p(tau(t)) with d tau/dt = rate, 0 <= rate <= 1.
 // At a rate r the path's velocities scale by r and its accelerations by r^2, so a whole move at r takes 1/r as
 // long and follows the same points. The rate changes only in ramps, so the reference's velocity never jumps, and
-// a ramp together with the path's own acceleration keeps within the limits' acceleration and deceleration.
+// a ramp together with the path's own acceleration keeps within the limits' acceleration and deceleration: while
+// the path itself slows down at the full deceleration (the end of a move at full rate), a lower override waits.
 
 #include "arm_math/trapezoidal_profile.hpp"
 
