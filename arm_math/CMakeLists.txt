@@ -8,7 +8,6 @@ add_library(arm_math
   src/dynamics_config.cpp
   src/velocity_pi.cpp
   src/trapezoidal_profile.cpp
-  src/line_trajectory.cpp
   src/time_scaling.cpp
   src/path_piece.cpp
   src/composite_path.cpp

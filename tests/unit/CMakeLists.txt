@@ -10,7 +10,7 @@ arm_add_gtest(arm_math_tests
     velocity_pi_test.cpp
     trapezoidal_profile_test.cpp
     trapezoidal_profile_moving_start_test.cpp
-    line_trajectory_test.cpp
+    composite_path_line_test.cpp
     time_scaling_test.cpp
     composite_path_test.cpp
     joint_limits_test.cpp

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "arm_math/line_trajectory.hpp"
+#include "arm_math/composite_path.hpp"
 
 namespace arm::time_scaling_test {
 namespace {
@@ -16,12 +16,17 @@ constexpr double kDt = 1e-3;
 const ProfileLimits kLimits{1.0, 0.5, 0.5};
 
 // A line in joint space long enough to cruise: 0.5 rad/s^2 up to 1 rad/s takes 2 s and 1 rad.
-LineTrajectory longLine() { return LineTrajectory({0.0, 0.0, 0.0}, {4.0, 0.0, 0.0}, kLimits); }
+CompositePath longLine() {
+  CompositePath path;
+  path.add(PathPiece::line({0.0, 0.0, 0.0}, {4.0, 0.0, 0.0}), PieceRun{kLimits, 0, 0, 0.0});
+  path.time();
+  return path;
+}
 
 // Plays `line` tick by tick; `each(t, tau)` may change the scaling before every tick. Records the largest change of
 // path speed between two ticks.
 struct Player {
-  const LineTrajectory& line;
+  const CompositePath& line;
   TimeScaling scaling;
   double t = 0.0;
   double tau = 0.0;
@@ -30,8 +35,8 @@ struct Player {
   double speed() const { return line.sample(tau).velocity.norm() * scaling.rate(); }
   void tick() {
     const double before = speed();
-    const LineSample now = line.sample(tau);
-    tau += scaling.advance(kDt, now.velocity.norm(), line.profile().sample(tau).acceleration, kLimits);
+    const PathSample now = line.sample(tau);
+    tau += scaling.advance(kDt, now.velocity.norm(), now.acceleration, kLimits);
     t += kDt;
     max_speed_step = std::max(max_speed_step, std::abs(speed() - before));
   }
@@ -43,14 +48,14 @@ struct Player {
 };
 
 TEST(TimeScaling, AFullRateReplaysTheProfileUnchanged) {
-  const LineTrajectory line = longLine();
+  const CompositePath line = longLine();
   Player p{line, TimeScaling(1.0)};
   EXPECT_NEAR(p.playToEnd(), line.duration_s(), kDt);
   EXPECT_DOUBLE_EQ(p.scaling.rate(), 1.0);
 }
 
 TEST(TimeScaling, AnOverrideFromTheStartScalesTheWholeDurationByItsInverse) {
-  const LineTrajectory line = longLine();
+  const CompositePath line = longLine();
   for (const double r : {0.01, 0.25, 0.5, 0.8}) {
     Player p{line, TimeScaling(r)};
     p.scaling.restart();
@@ -63,7 +68,7 @@ TEST(TimeScaling, AnOverrideFromTheStartScalesTheWholeDurationByItsInverse) {
 TEST(TimeScaling, AChangeMidMoveRampsAndGivesTheExpectedDuration) {
   // At cruise (t = 2.5 s, tau = 2.5 s) the override drops to 50 %. The rate ramps down at dec / v_max = 0.5 per s:
   // 1 s, over which tau advances by the mean rate 0.75 s; the rest of the line then plays at half speed.
-  const LineTrajectory line = longLine();
+  const CompositePath line = longLine();
   Player p{line, TimeScaling(1.0)};
   while (p.t < 2.5 - kDt / 2) p.tick();
   ASSERT_TRUE(p.scaling.setOverride(0.5));
@@ -77,11 +82,11 @@ TEST(TimeScaling, AChangeMidMoveRampsAndGivesTheExpectedDuration) {
 TEST(TimeScaling, AChangeWhileThePathDeceleratesKeepsWithinTheDeceleration) {
   // At 50 % the path slows down from 8 s on, at a quarter of the deceleration. Dropping the override to 10 % at 8.5 s
   // adds the ramp's deceleration to the path's own: together they stay within the limit, and the rate gets there.
-  const LineTrajectory line = longLine();
+  const CompositePath line = longLine();
   Player p{line, TimeScaling(0.5)};
   p.scaling.restart();
   while (p.t < 8.5 - kDt / 2) p.tick();
-  ASSERT_LT(line.profile().sample(p.tau).acceleration, 0.0);
+  ASSERT_LT(line.sample(p.tau).acceleration, 0.0);
   p.max_speed_step = 0.0;
   ASSERT_TRUE(p.scaling.setOverride(0.1));
   while (p.scaling.rate() > 0.1 && p.tau < line.duration_s()) p.tick();
@@ -110,7 +115,7 @@ TEST(TimeScaling, AChangeWhileThePathDeceleratesKeepsWithinTheDeceleration) {
 }
 
 TEST(TimeScaling, BrakingFromCruiseStopsWithinTheBrakingDistance) {
-  const LineTrajectory line = longLine();
+  const CompositePath line = longLine();
   Player p{line, TimeScaling(1.0)};
   while (p.t < 2.5 - kDt / 2) p.tick();
   const double v0 = p.speed();
@@ -129,7 +134,7 @@ TEST(TimeScaling, BrakingFromCruiseStopsWithinTheBrakingDistance) {
 }
 
 TEST(TimeScaling, BrakingWhileThePathAcceleratesNeverSpeedsUp) {
-  const LineTrajectory line = longLine();
+  const CompositePath line = longLine();
   Player p{line, TimeScaling(1.0)};
   while (p.t < 0.8 - kDt / 2) p.tick();  // accelerating at 0.5 rad/s^2
   p.scaling.brake();
@@ -143,7 +148,7 @@ TEST(TimeScaling, BrakingWhileThePathAcceleratesNeverSpeedsUp) {
 }
 
 TEST(TimeScaling, ReleaseRampsBackToTheOverrideFromRest) {
-  const LineTrajectory line = longLine();
+  const CompositePath line = longLine();
   Player p{line, TimeScaling(1.0)};
   while (p.t < 2.5 - kDt / 2) p.tick();
   p.scaling.brake();

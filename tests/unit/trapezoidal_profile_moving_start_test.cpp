@@ -108,5 +108,31 @@ TEST(TrapezoidalProfileMovingStart, ShortMovesFromEverySpeedEndAtRestOnTheDistan
   }
 }
 
+TEST(TrapezoidalProfileMovingStart, AnEndVelocityIsReachedExactlyOnTheDistance) {
+  const ProfileLimits l = movingLimits(1.0, 0.5, 0.5);
+  // From 0.2 m/s to 0.6 m/s over 1 m, too short to cruise: the peak is where speeding up and slowing down meet.
+  const TrapezoidalProfile p(1.0, l, 0.2, 0.6);
+  EXPECT_EQ(p.startVelocity(), 0.2);
+  EXPECT_EQ(p.endVelocity(), 0.6);
+  // (vp^2 - 0.04) / 1 + (vp^2 - 0.36) / 1 = 1: vp^2 = 0.7.
+  EXPECT_NEAR(p.peakVelocity(), std::sqrt(0.7), 1e-12);
+  const ProfileSample end = p.sample(p.duration_s());
+  EXPECT_EQ(end.position, 1.0);
+  EXPECT_EQ(end.velocity, 0.6);
+  const double t = p.duration_s() - 1e-3;  // just before: still slowing down to it
+  EXPECT_NEAR(p.sample(t).velocity, 0.6 + 0.5e-3, 1e-12);
+  EXPECT_NEAR(p.sample(t).position, 1.0 - 0.6e-3 - 0.25e-6, 1e-12);
+}
+
+TEST(TrapezoidalProfileMovingStart, AnEndVelocityBeyondReachOrCruiseIsLowered) {
+  const ProfileLimits l = movingLimits(1.0, 0.5, 0.5);
+  // From rest over 0.04 m the acceleration reaches sqrt(2 a d) = 0.2 at most.
+  const TrapezoidalProfile short_one(0.04, l, 0.0, 0.9);
+  EXPECT_NEAR(short_one.endVelocity(), 0.2, 1e-12);
+  EXPECT_NEAR(short_one.sample(short_one.duration_s()).position, 0.04, 1e-15);
+  // Never above the cruise velocity.
+  EXPECT_EQ(TrapezoidalProfile(10.0, l, 0.5, 3.0).endVelocity(), 1.0);
+}
+
 }  // namespace
 }  // namespace arm
