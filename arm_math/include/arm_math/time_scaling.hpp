@@ -38,13 +38,12 @@ class TimeScaling {
 
   double rate() const { return rate_; }
   double rateChange() const { return rate_change_; }  // d rate/dt over the last tick, per second
-  double pathSpeed() const { return speed_; }          // path_speed * rate after the last tick
 
  private:
   double override_;
   double rate_;
   double rate_change_ = 0.0;
-  double speed_ = 0.0;
+  double speed_ = 0.0;  // path_speed * rate after the last tick: where braking starts from
   bool braking_ = false;
 };
 
