@@ -13,6 +13,7 @@ add_library(arm_runtime
   src/config/read_bridge.cpp
   src/config/read_safety.cpp
   src/config/read_realtime.cpp
+  src/config/read_security.cpp
   src/config/validate.cpp
   src/lcm_bus.cpp
   src/message_checks.cpp
@@ -26,10 +27,11 @@ add_library(arm_runtime
   src/latency_report.cpp
   src/realtime.cpp
   src/loop_clock.cpp
-  src/event_loop.cpp)
+  src/event_loop.cpp
+  src/message_auth.cpp)
 add_library(arm::runtime ALIAS arm_runtime)
 target_include_directories(arm_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(arm_runtime
-  PUBLIC arm::math arm::lcmtypes CLI11::CLI11 spdlog::spdlog PkgConfig::LCM
+  PUBLIC arm::math arm::lcmtypes CLI11::CLI11 spdlog::spdlog PkgConfig::LCM PkgConfig::SODIUM
   PRIVATE tomlplusplus::tomlplusplus arm::can arm_warnings)

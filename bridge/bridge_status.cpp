@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "arm_runtime/latency_report.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "bridge_node.hpp"
 
 namespace arm {
@@ -72,6 +73,7 @@ void BridgeNode::publishStatus(int64_t now_ns) {
   drops_.report(s);
   reportRoundTrip(s, round_trip_);
   reportWakeupJitter(s, tick_jitter_);
+  fillAuthStatus(s, bus_.auth());
   status_publisher_.publish(s);
 }
 

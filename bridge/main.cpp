@@ -9,6 +9,7 @@
 #include "arm_runtime/process_cli.hpp"
 #include "arm_runtime/realtime.hpp"
 #include "arm_runtime/signals.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "arm_can/make_motor_protocol.hpp"
 #include "bridge_node.hpp"
 
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     }
     arm::can::SocketCanBus can(config.can.interface, filters);
     arm::LcmBus bus(config.lcm.url);
+    spdlog::info("arm-bridge: {}", arm::authenticateBus(bus, config));
     arm::BridgeNode node(config, bus, can, std::move(protocol), can_log.get(), arm::systemClock());
     const int status = node.run(signals.fd(), arm_on_start);
     arm::flushLogging();

@@ -11,6 +11,7 @@
 #include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/status_checks.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "program_message.hpp"
 
 namespace arm {
@@ -455,6 +456,7 @@ void ControllerNode::publishStatus(int64_t now_ns) {
   s.handler_latency_p99_us = toUs(handler_latency_.percentile_ns(0.99));
   s.handler_latency_max_us = toUs(handler_latency_.max_ns());
   s.handler_count = handler_latency_.count();
+  fillAuthStatus(s, bus_.auth());
   status_publisher_.publish(s);
   if (mode != last_published_mode_ || !status_published_) {
     spdlog::info("mode {}{}{}", s.mode, s.message.empty() ? "" : ": ", s.message);

@@ -5,6 +5,7 @@
 #include "arm_runtime/process_cli.hpp"
 #include "arm_runtime/realtime.hpp"
 #include "arm_runtime/signals.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "controller_node.hpp"
 #include "velocity_loop_check.hpp"
 
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
     arm::StopSignals signals;  // before LCM starts its thread
     spdlog::info("arm-controller: {}", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
     arm::LcmBus bus(config.lcm.url);
+    spdlog::info("arm-controller: {}", arm::authenticateBus(bus, config));
     arm::ControllerNode node(config, bus, arm::systemClock());
     const int status = node.run(signals.fd());
     arm::flushLogging();

@@ -1,4 +1,5 @@
 set(ARM_LCM_FILES
+  auth_t.lcm
   joint_state_t.lcm
   joint_command_t.lcm
   pose_target_t.lcm

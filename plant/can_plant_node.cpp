@@ -11,6 +11,7 @@
 #include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/periodic_timer.hpp"
+#include "arm_runtime/message_auth.hpp"
 
 namespace arm {
 namespace {
@@ -108,6 +109,7 @@ void CanPlantNode::publishStatus(int64_t now_ns) {
   s.commands_received = drives_->framesReceived();
   s.last_command_age_us = -1;
   reportWakeupJitter(s, tick_jitter_);
+  fillAuthStatus(s, bus_.auth());
   status_publisher_.publish(s);
 }
 

@@ -9,6 +9,7 @@
 #include "arm_runtime/process_cli.hpp"
 #include "arm_runtime/realtime.hpp"
 #include "arm_runtime/signals.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "can_plant_node.hpp"
 #include "plant_node.hpp"
 
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
     arm::StopSignals signals;  // before LCM starts its thread
     spdlog::info("arm-plant: {}", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
     arm::LcmBus bus(config.lcm.url);
+    spdlog::info("arm-plant: {}", arm::authenticateBus(bus, config));
     int status = 0;
     if (can_interface) {
       config.can.interface = *can_interface;

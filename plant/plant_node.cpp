@@ -8,6 +8,7 @@
 #include "arm_runtime/event_loop.hpp"
 #include "arm_runtime/latency_report.hpp"
 #include "arm_runtime/periodic_timer.hpp"
+#include "arm_runtime/message_auth.hpp"
 
 namespace arm {
 namespace {
@@ -164,6 +165,7 @@ void PlantNode::publishStatus(int64_t now_ns) {
   drops_.report(s);
   reportRoundTrip(s, round_trip_);
   reportWakeupJitter(s, tick_jitter_);
+  fillAuthStatus(s, bus_.auth());
   status_publisher_.publish(s);
 }
 

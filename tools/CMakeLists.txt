@@ -14,6 +14,11 @@ add_library(armctl_program STATIC armctl/program_file.cpp)
 target_include_directories(armctl_program PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
 target_link_libraries(armctl_program PUBLIC arm::lcmtypes PRIVATE tomlplusplus::tomlplusplus arm_warnings)
 
+# armctl --arm's reading of a deployment file, a library of its own so that a test reads them.
+add_library(armctl_deployment STATIC armctl/deployment_arm.cpp)
+target_include_directories(armctl_deployment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
+target_link_libraries(armctl_deployment PUBLIC arm::runtime PRIVATE tomlplusplus::tomlplusplus arm_warnings)
+
 add_executable(armctl
   armctl/main.cpp
   armctl/kinematics_commands.cpp
@@ -38,11 +43,12 @@ add_executable(armctl
   armctl/bench_loop.cpp
   armctl/bench_vm.cpp
   armctl/bench_report.cpp
-  armctl/lcm_echo.cpp)
+  armctl/lcm_echo.cpp
+  armctl/keygen_command.cpp)
 target_link_libraries(armctl PRIVATE arm::runtime arm::subprocess nlohmann_json::nlohmann_json arm_warnings)
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")
 target_sources(armctl PRIVATE armctl/doctor_command.cpp armctl/doctor_readings.cpp)
-target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program)
+target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program armctl_deployment)
 install(TARGETS armctl RUNTIME DESTINATION bin)
 install(PROGRAMS lcm-spy.sh DESTINATION bin RENAME arm-lcm-spy)

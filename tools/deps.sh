@@ -10,6 +10,7 @@ ARM_PACKAGES=(
   libgtest-dev libgmock-dev
   libbenchmark-dev                                    # Google Benchmark: bench/ micro-benchmarks
   libboost-dev                                        # Boost.Beast (header-only): arm-view's HTTP and WebSocket server
+  libsodium-dev                                       # crypto_auth: the MACs of signed messages (security.key_file)
   default-jdk-headless                                # javac/jar for the LCM types jar (lcm-spy)
   libjchart2d-java                                    # lcm-spy's charts (tools/lcm-spy.sh)
   xvfb                                                # X server in memory: the lcm-spy tests run it headless

@@ -11,7 +11,8 @@
 # machine in the file (default: this host's name; a host "*" matches any). --lcm-url and --config
 # override the file; --arg adds one argument to one process (--arg plant=--lockstep). --dry-run prints
 # the commands and starts nothing. Binaries come from --bin-dir, else this checkout's build/ (built on
-# first use), else PATH.
+# first use), else PATH. A deployment may hold several arms: [arms.NAME] gives each its channel prefix,
+# and its own key file and config if it has them; a host then runs ARM.PROCESS (deploy/four-arms.toml).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 # wait -n -p (which process ended) is bash 5.1's; Debian 12 has 5.2.
@@ -28,7 +29,7 @@ bin_dir=""
 stop_timeout=5
 dry_run=0
 declare -a extra_args=()
-usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --host) host=$2; shift 2 ;;
@@ -60,11 +61,31 @@ try:
 except tomllib.TOMLDecodeError as e:
     fail(f"not valid TOML: {e}")
 for key in doc:
-    if key not in ("lcm_url", "config", "hosts"):
-        fail(f"unknown key '{key}' (expected lcm_url, config, hosts)")
+    if key not in ("lcm_url", "config", "arms", "hosts"):
+        fail(f"unknown key '{key}' (expected lcm_url, config, arms, hosts)")
 for key in ("lcm_url", "config"):
     if not isinstance(doc.get(key, ""), str):
         fail(f"'{key}' must be a string")
+def beside(p):  # a path in the file is relative to the file's folder
+    return p if not p or os.path.isabs(p) else os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), p))
+# [arms.NAME]: several arms on one network, each with its channel prefix, and its own key and config if it has one.
+arms = doc.get("arms", {})
+if not isinstance(arms, dict):
+    fail("'arms' must be a table of [arms.NAME]")
+for arm, spec in arms.items():
+    if not isinstance(spec, dict):
+        fail(f"arms.{arm}: expected a table")
+    for key in spec:
+        if key not in ("channel_prefix", "key_file", "config"):
+            fail(f"arms.{arm}: unknown key '{key}' (expected channel_prefix, key_file, config)")
+    for key in ("channel_prefix", "key_file", "config"):
+        if not isinstance(spec.get(key, ""), str):
+            fail(f"arms.{arm}.{key} must be a string")
+    if not spec.get("channel_prefix"):
+        fail(f"arms.{arm}: needs a channel_prefix, so that its channels are its own")
+prefixes = [spec["channel_prefix"] for spec in arms.values()]
+if len(set(prefixes)) != len(prefixes):
+    fail("two arms have the same channel_prefix: each arm needs its own")
 hosts = doc.get("hosts")
 if not isinstance(hosts, dict) or not hosts:
     fail("no [hosts.NAME] table")
@@ -77,35 +98,43 @@ for key in entry:
         fail(f"hosts.{name}: unknown key '{key}' (expected processes, args)")
 processes = entry.get("processes", [])
 if not isinstance(processes, list) or not processes:
-    fail(f"hosts.{name}.processes: expected a non-empty list of {', '.join(PROCESSES)}")
+    fail(f"hosts.{name}.processes: expected a non-empty list of {', '.join(PROCESSES)}, or ARM.PROCESS for an arm of [arms]")
 args = entry.get("args", {})
+config = beside(doc.get("config", ""))
+print("lcm_url\t" + doc.get("lcm_url", ""))
 for p in processes:
-    if p not in PROCESSES:
-        fail(f"hosts.{name}.processes: unknown process '{p}' (expected one of {', '.join(PROCESSES)})")
+    arm, _, kind = p.rpartition(".") if isinstance(p, str) else ("", "", p)
+    if kind not in PROCESSES:
+        fail(f"hosts.{name}.processes: unknown process '{p}' (expected one of {', '.join(PROCESSES)}, or ARM.PROCESS)")
+    if arm and arm not in arms:
+        fail(f"hosts.{name}.processes: '{p}' names arm '{arm}', which has no [arms.{arm}] table")
+    extra = []
+    process_config = config
+    if arm:
+        spec = arms[arm]
+        extra = ["--channel-prefix", spec["channel_prefix"]]
+        if spec.get("key_file"):
+            extra += ["--set", "security.key_file = '" + beside(spec["key_file"]) + "'"]
+        process_config = beside(spec.get("config", "")) or config
+    print("\t".join(["process", p, kind, process_config] + extra + args.get(p, [])))
+if len(set(processes)) != len(processes):
+    fail(f"hosts.{name}.processes: a process is named twice")
 for p, a in args.items():
     if p not in processes or not isinstance(a, list) or not all(isinstance(x, str) for x in a):
         fail(f"hosts.{name}.args.{p}: expected a list of strings for a process of this host")
-config = doc.get("config", "")
-if config and not os.path.isabs(config):
-    config = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), config))
-print("lcm_url\t" + doc.get("lcm_url", ""))
-print("config\t" + config)
-for p in processes:
-    print("\t".join(["process", p] + args.get(p, [])))
 PY
 )
 
-lcm_url="" config="" processes=()
-declare -A process_args=()
+lcm_url="" processes=()
+declare -A process_args=() kind_of=() config_of=()
 while IFS=$'\t' read -r -a fields; do
   case "${fields[0]}" in
     lcm_url) lcm_url=${fields[1]:-} ;;
-    config) config=${fields[1]:-} ;;
-    process) processes+=("${fields[1]}"); process_args[${fields[1]}]=$(printf '%s\t' "${fields[@]:2}") ;;
+    process) processes+=("${fields[1]}"); kind_of[${fields[1]}]=${fields[2]}; config_of[${fields[1]}]=${fields[3]}
+             process_args[${fields[1]}]=$(printf '%s\t' "${fields[@]:4}") ;;
   esac
 done <<<"$plan"
 [ -z "$lcm_url_override" ] || lcm_url=$lcm_url_override
-[ -z "$config_override" ] || config=$config_override
 for extra in "${extra_args[@]}"; do
   p=${extra%%=*}
   [ -n "${process_args[$p]+set}" ] || { echo "launch.sh: --arg $extra: '$p' does not run on this host (${processes[*]})" >&2; exit 2; }
@@ -122,7 +151,10 @@ binary_of() {  # the program of a process: --bin-dir, this checkout's build/, th
 }
 
 missing=()
-[ "$dry_run" = 1 ] || for p in "${processes[@]}"; do binary_of "$p" >/dev/null || missing+=("arm-$p"); done
+[ "$dry_run" = 1 ] || for p in "${processes[@]}"; do
+  binary_of "${kind_of[$p]}" >/dev/null || missing+=("arm-${kind_of[$p]}")
+done
+[ ${#missing[@]} -eq 0 ] || mapfile -t missing < <(printf '%s\n' "${missing[@]}" | sort -u)
 if [ ${#missing[@]} -gt 0 ]; then
   [ -z "$bin_dir" ] && [ -f "$root/CMakeLists.txt" ] || { echo "launch.sh: cannot find ${missing[*]}" >&2; exit 2; }
   echo "launch.sh: building ${missing[*]} into build/"
@@ -132,6 +164,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   arm_build "$root" "${missing[@]}"
 fi
 
+label_of() { case "$1" in *.*) echo "$1" ;; *) echo "arm-$1" ;; esac; }  # arm-plant; left.plant
 width=6  # "launch"
 for p in "${processes[@]}"; do [ ${#p} -le $width ] || width=${#p}; done
 say() { printf "%-${width}s | %s\n" launch "$*"; }
@@ -139,7 +172,8 @@ say() { printf "%-${width}s | %s\n" launch "$*"; }
 declare -a commands=()
 for p in "${processes[@]}"; do
   IFS=$'\t' read -r -a args <<<"${process_args[$p]}" || true
-  cmd=("$(binary_of "$p" || echo "arm-$p")")
+  cmd=("$(binary_of "${kind_of[$p]}" || echo "arm-${kind_of[$p]}")")
+  config=${config_override:-${config_of[$p]}}
   [ -z "$config" ] || cmd+=(--config "$config")
   [ -z "$lcm_url" ] || cmd+=(--lcm-url "$lcm_url")
   cmd+=("${args[@]}")
@@ -172,8 +206,8 @@ for i in "${!processes[@]}"; do
   prefixers+=($!)
   eval "exec ${commands[$i]}" >"$run_dir/$p" 2>&1 </dev/null &
   pids+=($!)
-  name_of[$!]=$p
-  say "started arm-$p (pid $!)"
+  name_of[$!]=$(label_of "$p")
+  say "started ${name_of[$!]} (pid $!)"
 done
 
 describe() {  # describe STATUS: how a process ended
@@ -186,7 +220,7 @@ while [ "$stopping" = 0 ]; do
   status=0
   wait -n -p done_pid "${pids[@]}" || status=$?
   [ -n "${done_pid:-}" ] || continue  # a signal interrupted wait
-  say "arm-${name_of[$done_pid]} $(describe "$status") while running: stopping the others"
+  say "${name_of[$done_pid]} $(describe "$status") while running: stopping the others"
   failed=1
   live=()
   for pid in "${pids[@]}"; do [ "$pid" = "$done_pid" ] || live+=("$pid"); done
@@ -204,10 +238,10 @@ for pid in "${pids[@]}"; do
   status=0
   wait "$pid" || status=$?
   if [ "$status" -eq 137 ]; then
-    say "arm-${name_of[$pid]} did not stop within ${stop_timeout} s after SIGTERM: killed"
+    say "${name_of[$pid]} did not stop within ${stop_timeout} s after SIGTERM: killed"
     failed=1
   else
-    say "arm-${name_of[$pid]} $(describe "$status")"
+    say "${name_of[$pid]} $(describe "$status")"
     [ "$status" -eq 0 ] || failed=1
   fi
 done

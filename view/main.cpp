@@ -9,6 +9,7 @@
 #include "arm_runtime/loop_clock.hpp"
 #include "arm_runtime/process_cli.hpp"
 #include "arm_runtime/signals.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "embedded_assets.hpp"
 #include "listen_address.hpp"
 #include "view_node.hpp"
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
     if (config.realtime.enabled) spdlog::info("arm-view: not a control loop; it runs without real-time scheduling");
     arm::StopSignals signals;  // before LCM starts its thread
     arm::LcmBus bus(config.lcm.url);
+    spdlog::info("arm-view: {}", arm::authenticateBus(bus, config));
     arm::view::ViewSettings settings;
     settings.geometry = config.geometry;
     settings.limits = config.limits;

@@ -2,6 +2,7 @@
 // and check what spans sections (config/validate.cpp).
 #include "arm_runtime/config.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -35,6 +36,7 @@ void readConfig(const toml::table& root, SystemConfig& config, ConfigKeys* catal
   readBridge(top.section("bridge"), config.bridge);
   readSafety(top.section("safety"), config.safety);
   readRealtime(top.section("realtime"), config.realtime);
+  readSecurity(top.section("security"), config.security);
   top.rejectUnknownKeys();
   validate(config);
 }
@@ -71,7 +73,13 @@ SystemConfig loadConfigFile(const std::string& path, const std::vector<std::stri
   if (!file) throw ConfigError("--config '" + path + "': cannot open the file");
   std::ostringstream text;
   text << file.rdbuf();
-  return parseConfig(text.str(), path, overrides);
+  SystemConfig config = parseConfig(text.str(), path, overrides);
+  // Key files named relative to the config file, so that a deployment's folder moves as a whole.
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  for (std::string* key : {&config.security.key_file, &config.security.accept_key_file}) {
+    if (!key->empty() && std::filesystem::path(*key).is_relative()) *key = (folder / *key).lexically_normal().string();
+  }
+  return config;
 }
 
 ConfigKeys listConfigKeys() {

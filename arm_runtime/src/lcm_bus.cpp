@@ -5,8 +5,10 @@
 #include <spdlog/spdlog.h>
 
 #include "arm_runtime/clock.hpp"
+#include "arm_runtime/message_auth.hpp"
 
 #include <cerrno>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -30,12 +32,16 @@ struct LcmBus::Subscription {
   int64_t latest_recv_utime = 0;
   bool pending = false;
   Delivery delivery = Delivery::Newest;
+  bool checked = false;  // signed: the bus's auth checks each message first
 
   // LCM's C frames are below: nothing may unwind through them.
   static void onMessage(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* user) noexcept {
     auto* self = static_cast<Subscription*>(user);
     const auto* data = static_cast<const uint8_t*>(rbuf->data);
     self->bus->last_recv_utime_ = rbuf->recv_utime;
+    if (self->checked && self->bus->auth_->check(self->channel, data, rbuf->data_size) != AuthVerdict::Accepted) {
+      return;
+    }
     self->bus->guarded(self->channel.c_str(), [&] {
       if (self->delivery == Delivery::Each) return self->handler(data, rbuf->data_size, rbuf->recv_utime);
       self->latest.assign(data, data + rbuf->data_size);
@@ -64,6 +70,7 @@ void LcmBus::subscribe(const std::string& channel, Handler handler, Delivery del
   subscription->channel = channel;
   subscription->handler = std::move(handler);
   subscription->delivery = delivery;
+  subscription->checked = auth_ != nullptr && auth_->covers(channel);
   subscription->latest.reserve(kInitialBufferBytes);
   subscription->lcm_subscription = lcm_subscribe(lcm_, channel.c_str(), &Subscription::onMessage, subscription.get());
   if (subscription->lcm_subscription == nullptr) {
@@ -73,7 +80,22 @@ void LcmBus::subscribe(const std::string& channel, Handler handler, Delivery del
   subscriptions_.push_back(std::move(subscription));
 }
 
+void LcmBus::setAuth(std::unique_ptr<MessageAuth> auth) {
+  auth_ = std::move(auth);
+  for (auto& subscription : subscriptions_) subscription->checked = auth_ != nullptr && auth_->covers(subscription->channel);
+}
+
 bool LcmBus::publish(const std::string& channel, const void* data, size_t size) {
+  if (auth_ != nullptr && auth_->covers(channel)) {
+    if (size > seal_buffer_.size()) seal_buffer_.resize(size);  // once, at the largest message
+    std::memcpy(seal_buffer_.data(), data, size);
+    return publishInPlace(channel, seal_buffer_.data(), size);
+  }
+  return lcm_publish(lcm_, channel.c_str(), data, static_cast<unsigned int>(size)) == 0;
+}
+
+bool LcmBus::publishInPlace(const std::string& channel, uint8_t* data, size_t size) {
+  if (auth_ != nullptr && auth_->covers(channel) && !auth_->seal(channel, data, size)) return false;
   return lcm_publish(lcm_, channel.c_str(), data, static_cast<unsigned int>(size)) == 0;
 }
 

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "arm_math/types.hpp"
+#include "arm_runtime/message_checks.hpp"
 
 namespace arm {
 namespace {
@@ -68,6 +69,9 @@ constexpr size_t kI8 = 1, kI32 = 4, kI64 = 8, kF64 = 8;
 constexpr int kN = kNumJoints;
 constexpr size_t kRealTimeFigures = 3 * kF64 + 4 * kI64 + 3 * kF64;  // plant and bridge status: round trip, ticks, jitter
 
+// Every status's authentication fields: auth, auth_key_id, auth_accept_key_id, the 5 counters, auth_key_error.
+void walkAuthFigures(WireWalk& walk) { walk.string().string().string().skip(5 * kI64).string(); }
+
 template <class Message>
 bool decodeWalked(Message& message, const WireWalk& walk, const uint8_t* data, size_t size) {
   return size <= kMaxStatusBytes && walk.complete() &&
@@ -88,6 +92,7 @@ bool decodeChecked(arm::controller_status_t& message, const uint8_t* data, size_
   walk.skip(7 * kI64);                                                       // states_received ... dropped_non_finite
   walk.skip(4 * kI64);                                                       // states_lost ... dropped_not_increasing
   walk.skip(3 * kF64 + kI64);                                                // handler_latency_*, handler_count
+  walkAuthFigures(walk);
   return decodeWalked(message, walk, data, size);
 }
 
@@ -97,6 +102,7 @@ bool decodeChecked(arm::plant_status_t& message, const uint8_t* data, size_t siz
   walk.skip(2 * kI64 + kF64 + 8 * kI64);                 // ticks, overruns, sim_time_s ... dropped_non_finite
   walk.skip(6 * kI64);                                   // commands_lost ... dropped_not_increasing
   walk.skip(kRealTimeFigures);                           // round_trip_* ... wakeup_jitter_*
+  walkAuthFigures(walk);
   return decodeWalked(message, walk, data, size);
 }
 
@@ -108,12 +114,13 @@ bool decodeChecked(arm::bridge_status_t& message, const uint8_t* data, size_t si
   walk.skip(kI64 + 2 * kF64 + 8 * kI64);                           // malformed_frames ... dropped_non_finite
   walk.string().skip(6 * kI64);                                    // command_session ... dropped_not_increasing
   walk.skip(kRealTimeFigures);                                     // round_trip_* ... wakeup_jitter_*
+  walkAuthFigures(walk);
   return decodeWalked(message, walk, data, size);
 }
 
 bool decodeChecked(arm::bridge_command_t& message, const uint8_t* data, size_t size) {
   WireWalk walk(data, size);
-  walk.skip(kI64).string().skip(kI32);  // utime, action, joint
+  walk.skip(kI64).string().skip(kI32).skip(kAuthWireBytes);  // utime, action, joint, auth
   return decodeWalked(message, walk, data, size);
 }
 
@@ -122,7 +129,7 @@ bool decodeChecked(arm::program_t& message, const uint8_t* data, size_t size) {
   WireWalk walk(data, size);
   int32_t moves = 0;
   walk.skip(kI64).string().countUpTo(arm::program_t::MAX_MOVES, moves);  // utime, name, num_moves
-  walk.skip(static_cast<size_t>(moves) * kMoveBytes);
+  walk.skip(static_cast<size_t>(moves) * kMoveBytes).skip(kAuthWireBytes);  // the moves, auth
   return decodeWalked(message, walk, data, size);
 }
 

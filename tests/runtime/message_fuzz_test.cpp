@@ -25,12 +25,13 @@ bool oracleAccepts(const Bytes& bytes) {
   writeBe64(hash, 0, Message::getHash());
   if (!std::equal(hash.begin(), hash.end(), bytes.begin())) return false;
   const int32_t count = readBe32(bytes, Layout::kCountOffset);
-  return count >= 0 && count <= 64 && bytes.size() == fixed + static_cast<size_t>(count) * Layout::kBytesPerJoint;
+  return count >= 0 && count <= 64 &&
+         bytes.size() == fixed + static_cast<size_t>(count) * Layout::kBytesPerJoint + kAuthWireBytes;
 }
 
 template <>
 bool oracleAccepts<arm::pose_target_t>(const Bytes& bytes) {
-  if (bytes.size() != 8 + 8 + 3 * 8 + 1) return false;
+  if (bytes.size() != 8 + 8 + 3 * 8 + 1 + kAuthWireBytes) return false;
   Bytes hash(8);
   writeBe64(hash, 0, arm::pose_target_t::getHash());
   return std::equal(hash.begin(), hash.end(), bytes.begin());

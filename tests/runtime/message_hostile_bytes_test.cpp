@@ -64,7 +64,7 @@ TEST(DecodeChecked, RejectsAWrongFingerprint) {
   // A joint_command_t with no joints is exactly as long as a joint_state_t with none: only the
   // fingerprint tells them apart.
   const Bytes command = encode(makeCommand(0));
-  ASSERT_EQ(command.size(), WireLayout<arm::joint_state_t>::kCountOffset + 4);
+  ASSERT_EQ(command.size(), WireLayout<arm::joint_state_t>::kCountOffset + 4 + kAuthWireBytes);
   expectRejectedQuietly<arm::joint_state_t>(command, "a joint_command_t");
   // The other way round, and a state whose fingerprint was replaced by the command's.
   const Bytes state0 = encode(makeState(0));

@@ -17,7 +17,8 @@ void expectLayoutMatches(const Message& original) {
   using Layout = WireLayout<Message>;
   SCOPED_TRACE(std::string(Message::getTypeName()) + " with num_joints " + std::to_string(original.num_joints));
   const Bytes bytes = encode(original);
-  ASSERT_EQ(bytes.size(), Layout::kCountOffset + 4 + static_cast<size_t>(original.num_joints) * Layout::kBytesPerJoint);
+  ASSERT_EQ(bytes.size(), Layout::kCountOffset + 4 + static_cast<size_t>(original.num_joints) * Layout::kBytesPerJoint +
+                              kAuthWireBytes);
   EXPECT_EQ(readBe32(bytes, Layout::kCountOffset), original.num_joints);
 
   Message decoded;

@@ -39,6 +39,8 @@ struct Options {
   double motion_timeout_s = 5.0;  // stop, pause, resume, speed: for the controller's answer
   std::string program_path;       // run: the program file
   double run_timeout_s = 3600.0;  // run: for the program to complete
+  std::string arm;                // --arm: an arm of the deployment file, for its prefix, key and config
+  std::string deployment_path;    // --deployment: the file --arm reads (tools/launch.sh's)
 };
 
 int ik(const Options& options);
@@ -55,6 +57,7 @@ int bridge(const Options& options);
 int jog(const Options& options);  // armctl bridge jog
 int log2csv(const Options& options);
 int plot(const Options& options);
+int keygen(const Options& options);  // armctl keygen FILE (output_path)
 
 // Angle given on the command line, in radians.
 double angleArg(const Options& options, double value);

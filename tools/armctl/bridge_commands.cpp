@@ -8,6 +8,7 @@
 
 #include "arm_runtime/arm_listener.hpp"
 #include "arm_runtime/clock.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "armctl.hpp"
 
 namespace arm::armctl {
@@ -115,6 +116,7 @@ int bridge(const Options& options) {
   const SystemConfig config = resolveConfig(options.common);
   const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
   LcmBus bus(config.lcm.url);
+  authenticateBus(bus, config);
   ArmListener listener(bus, channels);
   const int64_t deadline = monotonicNs() + kWaitForStatus_ns;
   if (options.action == "status") {

@@ -10,6 +10,7 @@
 #include "arm_math/angles.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/signals.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "operator_commands.hpp"
 
 namespace arm::armctl {
@@ -33,6 +34,7 @@ int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)
   const SystemConfig config = resolveConfig(options.common);
   StopSignals signals;
   LcmBus bus(config.lcm.url);
+  authenticateBus(bus, config);
   const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
   ArmListener listener(bus, channels);
   const int64_t start = monotonicNs();

@@ -12,6 +12,7 @@
 #include "arm_runtime/arm_listener.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/message_checks.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "armctl.hpp"
 #include "jog_law.hpp"
 
@@ -54,6 +55,7 @@ int jog(const Options& options) {
   const SystemConfig config = resolveConfig(options.common);
   const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
   LcmBus bus(config.lcm.url);
+  authenticateBus(bus, config);
   ArmListener listener(bus, channels);
   int64_t foreign_commands = 0;
   bus.subscribe(channels.command, [&](const uint8_t*, size_t, int64_t) { ++foreign_commands; }, LcmBus::Delivery::Each);

@@ -3,6 +3,7 @@
 
 #include "armctl.hpp"
 #include "bench_command.hpp"
+#include "deployment_arm.hpp"
 #include "arm_runtime/logging.hpp"
 #include "arm_runtime/process_cli.hpp"
 
@@ -26,6 +27,10 @@ int main(int argc, char** argv) {
   arm::armctl::Options o;
   arm::addCommonOptions(app, o.common);
   app.add_flag("--rad", o.rad, "Read angles on the command line as radians (default: degrees)");
+  app.add_option("--arm", o.arm, "An arm of the deployment file ([arms.NAME]): its channel prefix, key file and "
+                 "config, and the deployment's LCM URL; flags given here win");
+  app.add_option("--deployment", o.deployment_path, "The deployment file --arm reads (default: $ARM_DEPLOYMENT)")
+      ->envname("ARM_DEPLOYMENT");
   app.require_subcommand(1);
   app.fallthrough();  // common flags may follow the subcommand
 
@@ -115,8 +120,19 @@ int main(int argc, char** argv) {
   plot->add_option("-o,--output", o.output_path, "PNG file (default: LOG with the extension .png)");
   plot->add_option("--title", o.title, "Title of the picture");
 
+  auto* keygen = app.add_subcommand("keygen", "Write a new random key for [security] key_file (32 bytes, mode 0600); "
+                                    "never over an existing file");
+  keygen->add_option("FILE", o.output_path, "The key file to create")->required();
+
   return arm::runProcess(app, argc, argv, [&] {
     arm::setupLogging("armctl", o.common.log_level);
+    if (!o.arm.empty()) {
+      if (o.deployment_path.empty()) {
+        throw arm::ConfigError("--arm " + o.arm + ": name the deployment file with --deployment FILE (or ARM_DEPLOYMENT)");
+      }
+      arm::armctl::applyDeploymentArm(o.deployment_path, o.arm, o.common);
+    }
+    if (*keygen) return arm::armctl::keygen(o);
     if (*move) return arm::armctl::move(o);
     if (*move_joints) return arm::armctl::moveJoints(o);
     if (*run) return arm::armctl::runProgram(o);

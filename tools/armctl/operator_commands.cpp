@@ -7,6 +7,7 @@
 
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/message_checks.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "armctl.hpp"
 #include "operator_commands.hpp"
 
@@ -62,6 +63,7 @@ int motionCommand(const Options& options, int8_t action) {
   const SystemConfig config = resolveConfig(options.common);
   StopSignals signals;
   LcmBus bus(config.lcm.url);
+  authenticateBus(bus, config);
   const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
   ArmListener listener(bus, channels);
   const int status = sendMotion(bus, listener, channels, action, options.speed_percent / 100.0,

@@ -123,6 +123,13 @@ struct SafetyConfig {
   double conflict_window_ms = 100.0;          // two signs of a second controller within this: conflict
 };
 
+// [security]: signed messages (arm_runtime/message_auth.hpp). Without key_file nothing is signed or checked.
+struct SecurityConfig {
+  std::string key_file;         // 32 bytes, mode 0600 or narrower; a relative path is from the config file's folder
+  std::string accept_key_file;  // a second key, accepted but never used for sending, while keys are rotated
+  double max_clock_offset_s = 2.0;  // a signed message's counter (its sender's clock) may be this far from ours
+};
+
 struct SystemConfig {
   LcmConfig lcm;
   LoopConfig loop;
@@ -135,6 +142,7 @@ struct SystemConfig {
   BridgeConfig bridge;
   SafetyConfig safety;
   RealtimeConfig realtime;
+  SecurityConfig security;
 };
 
 // Parses TOML text into a config over the defaults. Unknown keys, wrong types and impossible values

@@ -16,6 +16,8 @@ typedef struct _lcm_t lcm_t;
 
 namespace arm {
 
+class MessageAuth;
+
 class LcmBus {
  public:
   using Handler = std::function<void(const uint8_t* data, size_t size, int64_t recv_utime)>;
@@ -34,8 +36,16 @@ class LcmBus {
   void subscribe(const std::string& channel, Handler handler, Delivery delivery = Delivery::Newest);
   // Called at the end of every handleReady() that took in at least one message.
   void onDrained(std::function<void()> drained) { drained_ = std::move(drained); }
-  // Returns false when LCM refused the message (the caller counts it).
+  // Returns false when LCM refused the message (the caller counts it). On a signed channel the bytes are copied
+  // and signed first.
   bool publish(const std::string& channel, const void* data, size_t size);
+  // The same, signing the caller's own buffer in place.
+  bool publishInPlace(const std::string& channel, uint8_t* data, size_t size);
+
+  // With a key: every message published on one of auth's channels is signed, and every message taken in on one
+  // is checked before its handler or the Newest selection sees it; a rejected one is counted by auth and dropped.
+  void setAuth(std::unique_ptr<MessageAuth> auth);
+  const MessageAuth* auth() const { return auth_.get(); }
 
   int fileno() const;
   // The caller's own poll() has just seen fileno() readable, so the next handleReady() need not ask again.
@@ -79,6 +89,8 @@ class LcmBus {
   RateLimiter failure_log_{1'000'000'000};
   std::vector<std::unique_ptr<Subscription>> subscriptions_;
   std::function<void()> drained_;
+  std::unique_ptr<MessageAuth> auth_;
+  std::vector<uint8_t> seal_buffer_;
 };
 
 // Encodes into a buffer kept from call to call, so publishing does not allocate once warm.
@@ -91,7 +103,7 @@ class Publisher {
     const int size = message.getEncodedSize();
     if (static_cast<size_t>(size) > buffer_.size()) buffer_.resize(static_cast<size_t>(size));
     if (message.encode(buffer_.data(), 0, size) != size) return false;
-    return bus_.publish(channel_, buffer_.data(), static_cast<size_t>(size));
+    return bus_.publishInPlace(channel_, buffer_.data(), static_cast<size_t>(size));
   }
 
   const std::string& channel() const { return channel_; }

@@ -79,12 +79,15 @@ struct WireLayout<arm::joint_target_t> {
   static constexpr size_t kBytesPerJoint = 8;            // position
 };
 
+// auth_t (sender, counter, MAC), the last field of every message that moves the arm (message_auth.hpp).
+inline constexpr size_t kAuthWireBytes = 8 + 8 + 32;
+
 // Decodes into a message kept by the caller, so that a warm message does not allocate.
 // Returns false for bytes that are not exactly one message of this type.
 template <class Message>
 bool decodeChecked(Message& message, const uint8_t* data, size_t size) {
   using Layout = WireLayout<Message>;
-  const size_t fixed = Layout::kCountOffset + 4;
+  const size_t fixed = Layout::kCountOffset + 4 + kAuthWireBytes;
   if (size < fixed || size > fixed + 64 * Layout::kBytesPerJoint) return false;
   uint8_t be[4];
   std::memcpy(be, data + Layout::kCountOffset, 4);

@@ -18,6 +18,7 @@ void readCan(TableReader can, CanConfig& out);
 void readBridge(TableReader bridge, BridgeConfig& out);
 void readSafety(TableReader safety, SafetyConfig& out);
 void readRealtime(TableReader realtime, RealtimeConfig& out);
+void readSecurity(TableReader security, SecurityConfig& out);
 
 // The checks that span keys, over the whole config once every section is read. Throws ConfigError.
 void validate(const SystemConfig& config);

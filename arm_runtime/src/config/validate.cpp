@@ -126,6 +126,10 @@ void validate(const SystemConfig& config) {
   checkActuationDelay(config.plant.deviations, config.loop);
   checkStateTimeout(config.controller, config.plant);
   if (config.can.protocol == "mit") checkMitPositionRange(config.can, config.limits);
+  if (config.security.key_file.empty() && !config.security.accept_key_file.empty()) {
+    throw ConfigError("security.accept_key_file = '" + config.security.accept_key_file +
+                      "' without security.key_file: a second key is for rotating the first");
+  }
 }
 
 }  // namespace arm

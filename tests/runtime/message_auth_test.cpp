@@ -1,0 +1,349 @@
+// Signed messages: the key file's checks, the MAC over channel and bytes, replays, the clock window, rotation and
+// reloading, the sender table, and LcmBus checking before any handler sees a message.
+#include "arm_runtime/message_auth.hpp"
+
+#include <arm/bridge_command_t.hpp>
+#include <arm/joint_command_t.hpp>
+#include <arm/joint_state_t.hpp>
+#include <arm/joint_target_t.hpp>
+#include <arm/motion_command_t.hpp>
+#include <arm/pose_target_t.hpp>
+#include <arm/program_t.hpp>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "allocation_counter.hpp"
+#include "arm_runtime/lcm_bus.hpp"
+
+namespace arm::message_auth_test {
+namespace {
+
+using Bytes = std::vector<uint8_t>;
+constexpr const char* kCommand = "ARM_COMMAND";
+
+class KeyFolder {
+ public:
+  KeyFolder() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "arm-auth-test.XXXXXX").string();
+    folder_ = mkdtemp(pattern.data());
+  }
+  ~KeyFolder() { std::filesystem::remove_all(folder_); }
+  // A key file of `size` bytes, all `fill`, with `mode`.
+  std::string write(const std::string& name, uint8_t fill, mode_t mode = 0600, size_t size = 32) const {
+    const std::string path = folder_ + "/" + name;
+    std::filesystem::remove(path);
+    std::ofstream(path, std::ios::binary) << std::string(size, static_cast<char>(fill));
+    chmod(path.c_str(), mode);
+    return path;
+  }
+  std::string path(const std::string& name) const { return folder_ + "/" + name; }
+
+ private:
+  std::string folder_;
+};
+
+SecurityConfig security(const std::string& key, const std::string& accept = "") {
+  SecurityConfig config;
+  config.key_file = key;
+  config.accept_key_file = accept;
+  return config;
+}
+
+std::vector<std::string> channels() { return signedChannels(Channels::withPrefix("")); }
+
+Bytes encodedCommand(int64_t seq = 1) {
+  arm::joint_command_t c{};
+  c.utime = 5;
+  c.seq = seq;
+  c.state_seq = seq;
+  c.num_joints = 3;
+  c.torque = {1.0, -2.0, 3.0};
+  c.position_ref = c.velocity_ref = c.stiffness = c.damping = {0.0, 0.0, 0.0};
+  Bytes bytes(static_cast<size_t>(c.getEncodedSize()));
+  c.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+Bytes sealed(MessageAuth& auth, const std::string& channel, Bytes bytes) {
+  EXPECT_TRUE(auth.seal(channel, bytes.data(), bytes.size()));
+  return bytes;
+}
+
+std::string errorOf(const std::string& path) {
+  try {
+    readKeyFile(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(KeyFile, ExactlyThirtyTwoBytesOfModeSixHundredOrNarrower) {
+  KeyFolder keys;
+  EXPECT_EQ(readKeyFile(keys.write("a.key", 7))[31], 7);
+  EXPECT_EQ(readKeyFile(keys.write("r.key", 7, 0400))[0], 7);
+  EXPECT_EQ(keyId(readKeyFile(keys.write("b.key", 7))).size(), 8u);
+  EXPECT_NE(keyId(readKeyFile(keys.write("c.key", 8))), keyId(readKeyFile(keys.write("d.key", 7))));
+}
+
+TEST(KeyFile, RefusesAFileOthersCanReadAWrongSizeAMissingFileAndAFolder) {
+  KeyFolder keys;
+  const std::string open = errorOf(keys.write("open.key", 1, 0644));
+  EXPECT_NE(open.find("mode 0644 lets others read or write it; it must be 0600 or narrower"), std::string::npos) << open;
+  EXPECT_NE(open.find("open.key"), std::string::npos) << open;
+  EXPECT_NE(errorOf(keys.write("group.key", 1, 0640)).find("mode 0640"), std::string::npos);
+  EXPECT_NE(errorOf(keys.write("short.key", 1, 0600, 31)).find("31 bytes; a key is exactly 32 bytes"), std::string::npos);
+  EXPECT_NE(errorOf(keys.path("none.key")).find("cannot open it"), std::string::npos);
+  std::filesystem::create_directory(keys.path("dir.key"));
+  EXPECT_NE(errorOf(keys.path("dir.key")).find("not a regular file"), std::string::npos);
+  EXPECT_THROW(MessageAuth(security(keys.write("bad.key", 1, 0644)), channels()), ConfigError);
+}
+
+// Every signed type ends in auth_t, so the seal's 48 bytes are the encoding's last: a field added after auth would
+// put the MAC in the middle of the message.
+template <class Message>
+void expectAuthIsLast(Message message) {
+  message.auth.sender = 0x0102030405060708;
+  message.auth.counter = 0x1112131415161718;
+  for (int i = 0; i < 32; ++i) message.auth.mac[i] = static_cast<int8_t>(0x40 + i);
+  Bytes bytes(static_cast<size_t>(message.getEncodedSize()));
+  ASSERT_EQ(message.encode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
+  const uint8_t* tail = bytes.data() + bytes.size() - kAuthBytes;
+  EXPECT_EQ(tail[0], 0x01);
+  EXPECT_EQ(tail[8], 0x11);
+  EXPECT_EQ(tail[15], 0x18);
+  EXPECT_EQ(tail[16], 0x40);
+  EXPECT_EQ(tail[47], 0x40 + 31);
+}
+
+TEST(SignedTypes, AuthIsTheLastFortyEightBytesOfEveryOne) {
+  arm::joint_state_t state{};
+  state.num_joints = 3;
+  state.position = state.velocity = state.torque = {0.1, 0.2, 0.3};
+  expectAuthIsLast(state);
+  arm::joint_command_t command{};
+  command.num_joints = 3;
+  command.torque = command.position_ref = command.velocity_ref = command.stiffness = command.damping = {1, 2, 3};
+  expectAuthIsLast(command);
+  expectAuthIsLast(arm::pose_target_t{});
+  arm::joint_target_t joints{};
+  joints.num_joints = 3;
+  joints.position = {1, 2, 3};
+  expectAuthIsLast(joints);
+  arm::bridge_command_t bridge{};
+  bridge.action = "arm";
+  expectAuthIsLast(bridge);
+  expectAuthIsLast(arm::motion_command_t{});
+  arm::program_t program{};
+  program.name = "p";
+  program.num_moves = 2;
+  program.moves.resize(2);
+  expectAuthIsLast(program);
+}
+
+TEST(MessageAuth, ASealedMessageIsAcceptedAndCarriesSenderAndCounter) {
+  KeyFolder keys;
+  ManualClock clock;
+  MessageAuth sender(security(keys.write("k", 1)), channels(), clock);
+  MessageAuth receiver(security(keys.path("k")), channels(), clock);
+  const Bytes bytes = sealed(sender, kCommand, encodedCommand());
+  EXPECT_EQ(receiver.check(kCommand, bytes.data(), bytes.size()), AuthVerdict::Accepted);
+  arm::joint_command_t decoded{};
+  ASSERT_EQ(decoded.decode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
+  EXPECT_EQ(decoded.auth.sender, sender.sender());
+  EXPECT_EQ(decoded.auth.counter, clock.wallUtime());
+  EXPECT_EQ(decoded.torque[1], -2.0) << "sealing touches only the auth bytes";
+  EXPECT_EQ(receiver.counters().accepted, 1);
+}
+
+TEST(MessageAuth, UnsignedShortAlteredWrongKeyAndAnotherChannelAreRejectedByReason) {
+  KeyFolder keys;
+  ManualClock clock;
+  MessageAuth sender(security(keys.write("k", 1)), channels(), clock);
+  MessageAuth stranger(security(keys.write("other", 2)), channels(), clock);
+  MessageAuth receiver(security(keys.path("k")), channels(), clock);
+  const Bytes plain = encodedCommand();
+  EXPECT_EQ(receiver.check(kCommand, plain.data(), plain.size()), AuthVerdict::Unsigned);
+  EXPECT_EQ(receiver.check(kCommand, plain.data(), 20), AuthVerdict::Unsigned);
+  Bytes altered = sealed(sender, kCommand, encodedCommand());
+  altered[40] ^= 0x01;  // a torque bit
+  EXPECT_EQ(receiver.check(kCommand, altered.data(), altered.size()), AuthVerdict::BadMac);
+  const Bytes forged = sealed(stranger, kCommand, encodedCommand());
+  EXPECT_EQ(receiver.check(kCommand, forged.data(), forged.size()), AuthVerdict::BadMac);
+  const Bytes other_arm = sealed(sender, "LEFT_ARM_COMMAND", encodedCommand());
+  EXPECT_EQ(receiver.check(kCommand, other_arm.data(), other_arm.size()), AuthVerdict::BadMac);
+  const AuthCounters& c = receiver.counters();
+  EXPECT_EQ(c.unsigned_messages, 2);
+  EXPECT_EQ(c.bad_mac, 3);
+  EXPECT_EQ(c.accepted, 0);
+}
+
+TEST(MessageAuth, AMessageSeenBeforeOrOlderThanItsSendersLastIsAReplay) {
+  KeyFolder keys;
+  ManualClock clock;
+  MessageAuth sender(security(keys.write("k", 1)), channels(), clock);
+  MessageAuth receiver(security(keys.path("k")), channels(), clock);
+  const Bytes first = sealed(sender, kCommand, encodedCommand(1));
+  const Bytes second = sealed(sender, kCommand, encodedCommand(2));  // the same microsecond: counter + 1
+  EXPECT_EQ(receiver.check(kCommand, second.data(), second.size()), AuthVerdict::Accepted);
+  EXPECT_EQ(receiver.check(kCommand, second.data(), second.size()), AuthVerdict::Replay);
+  EXPECT_EQ(receiver.check(kCommand, first.data(), first.size()), AuthVerdict::Replay);
+  EXPECT_EQ(receiver.counters().replay, 2);
+}
+
+TEST(MessageAuth, ACounterFartherFromTheClockThanTheWindowIsRejected) {
+  KeyFolder keys;
+  ManualClock sender_clock;
+  ManualClock receiver_clock;
+  MessageAuth sender(security(keys.write("k", 1)), channels(), sender_clock);
+  MessageAuth receiver(security(keys.path("k")), channels(), receiver_clock);  // window 2 s
+  const Bytes captured = sealed(sender, kCommand, encodedCommand());
+  receiver_clock.advance(2'500'000'000);
+  EXPECT_EQ(receiver.check(kCommand, captured.data(), captured.size()), AuthVerdict::OutsideWindow)
+      << "a message captured 2.5 s ago is refused even by a receiver that never saw it";
+  sender_clock.advance(5'000'000'000);  // the sender's clock is now 2.5 s ahead of the receiver's
+  const Bytes ahead = sealed(sender, kCommand, encodedCommand());
+  EXPECT_EQ(receiver.check(kCommand, ahead.data(), ahead.size()), AuthVerdict::OutsideWindow);
+  receiver_clock.advance(1'000'000'000);  // 1.5 s apart: within the window
+  EXPECT_EQ(receiver.check(kCommand, ahead.data(), ahead.size()), AuthVerdict::Accepted);
+  EXPECT_EQ(receiver.counters().outside_window, 2);
+}
+
+TEST(MessageAuth, TheSecondKeyIsAcceptedButNeverUsedForSending) {
+  KeyFolder keys;
+  ManualClock clock;
+  MessageAuth old_sender(security(keys.write("old", 1)), channels(), clock);
+  MessageAuth new_sender(security(keys.write("new", 2)), channels(), clock);
+  MessageAuth rotating(security(keys.path("new"), keys.path("old")), channels(), clock);
+  const Bytes from_old = sealed(old_sender, kCommand, encodedCommand());
+  const Bytes from_new = sealed(new_sender, kCommand, encodedCommand());
+  EXPECT_EQ(rotating.check(kCommand, from_old.data(), from_old.size()), AuthVerdict::Accepted);
+  EXPECT_EQ(rotating.check(kCommand, from_new.data(), from_new.size()), AuthVerdict::Accepted);
+  const Bytes from_rotating = sealed(rotating, kCommand, encodedCommand());
+  MessageAuth old_only(security(keys.path("old")), channels(), clock);
+  EXPECT_EQ(old_only.check(kCommand, from_rotating.data(), from_rotating.size()), AuthVerdict::BadMac)
+      << "the rotating host signs with its first key only";
+  EXPECT_EQ(rotating.keyId(), keyId(readKeyFile(keys.path("new"))));
+  EXPECT_EQ(rotating.acceptKeyId(), keyId(readKeyFile(keys.path("old"))));
+}
+
+TEST(MessageAuth, ChangedKeyFilesAreReadAgainWithinASecondAndABrokenOneKeepsTheKeysBefore) {
+  KeyFolder keys;
+  ManualClock clock;
+  const std::string key = keys.write("k", 1);
+  MessageAuth receiver(security(key, keys.path("accept")), channels(), clock);  // no second key yet
+  EXPECT_EQ(receiver.acceptKeyId(), "");
+  MessageAuth next(security(keys.write("next", 2)), channels(), clock);
+  const Bytes from_next = sealed(next, kCommand, encodedCommand());
+  EXPECT_EQ(receiver.check(kCommand, from_next.data(), from_next.size()), AuthVerdict::BadMac);
+
+  keys.write("accept", 2);  // the deployment's first step of a rotation: everyone accepts the next key
+  clock.advance(MessageAuth::kReloadCheckNs);
+  const Bytes again = sealed(next, kCommand, encodedCommand());
+  EXPECT_EQ(receiver.check(kCommand, again.data(), again.size()), AuthVerdict::Accepted);
+  EXPECT_EQ(receiver.acceptKeyId(), next.keyId());
+  EXPECT_EQ(receiver.counters().key_reloads, 1);
+
+  const std::string before = receiver.keyId();
+  keys.write("k", 3, 0644);  // a mistake: readable by others
+  clock.advance(MessageAuth::kReloadCheckNs);
+  receiver.reloadIfChanged();
+  EXPECT_EQ(receiver.keyId(), before);
+  EXPECT_NE(receiver.keyError().find("mode 0644"), std::string::npos) << receiver.keyError();
+  chmod(key.c_str(), 0600);  // mended: read at the next check, though its content did not change since
+  clock.advance(MessageAuth::kReloadCheckNs);
+  receiver.reloadIfChanged();
+  EXPECT_EQ(receiver.keyError(), "");
+  EXPECT_EQ(receiver.keyId(), keyId(readKeyFile(key)));
+}
+
+TEST(MessageAuth, ASenderForgottenForANewOneCannotBeReplayed) {
+  KeyFolder keys;
+  ManualClock clock;
+  const std::string key = keys.write("k", 1);
+  MessageAuth receiver(security(key), channels(), clock);
+  MessageAuth first(security(key), channels(), clock);
+  const Bytes first_message = sealed(first, kCommand, encodedCommand());
+  ASSERT_EQ(receiver.check(kCommand, first_message.data(), first_message.size()), AuthVerdict::Accepted);
+  for (int i = 0; i < MessageAuth::kMaxSenders; ++i) {  // as many new senders as the table holds
+    clock.advance(1000);
+    MessageAuth other(security(key), channels(), clock);
+    const Bytes m = sealed(other, kCommand, encodedCommand());
+    ASSERT_EQ(receiver.check(kCommand, m.data(), m.size()), AuthVerdict::Accepted);
+  }
+  EXPECT_EQ(receiver.check(kCommand, first_message.data(), first_message.size()), AuthVerdict::Replay);
+}
+
+TEST(MessageAuth, SealingAndCheckingDoNotAllocate) {
+  KeyFolder keys;
+  ManualClock clock;
+  MessageAuth sender(security(keys.write("k", 1)), channels(), clock);
+  MessageAuth receiver(security(keys.path("k")), channels(), clock);
+  Bytes bytes = encodedCommand();
+  int accepted = 0;
+  int64_t allocations = 0;
+  {
+    test::CountAllocations counting;
+    for (int i = 0; i < 100; ++i) {
+      clock.advance(10'000'000);  // past the reload check too: the key files' stamps are read, unchanged
+      sender.seal(kCommand, bytes.data(), bytes.size());
+      accepted += receiver.check(kCommand, bytes.data(), bytes.size()) == AuthVerdict::Accepted ? 1 : 0;
+    }
+    allocations = counting.count();
+  }
+  EXPECT_EQ(accepted, 100);
+  EXPECT_EQ(allocations, 0);
+}
+
+// LcmBus checks at arrival, before a Newest selection: forged messages after the good one do not hide it.
+TEST(LcmBusAuth, OnlyVerifiedMessagesReachTheHandlersAndForgeriesAfterTheGoodOneDoNotHideIt) {
+  KeyFolder keys;
+  const std::string key = keys.write("k", 1);
+  const std::string wrong = keys.write("wrong", 2);
+  LcmBus bus("memq://");
+  std::vector<int64_t> seqs;
+  bus.subscribe(kCommand, [&](const uint8_t* d, size_t n, int64_t) {
+    arm::joint_command_t c{};
+    if (c.decode(d, 0, static_cast<int>(n)) == static_cast<int>(n)) seqs.push_back(c.seq);
+  });
+  bus.setAuth(std::make_unique<MessageAuth>(security(key), channels()));
+  const Bytes good = encodedCommand(7);
+  ASSERT_TRUE(bus.publish(kCommand, good.data(), good.size()));  // signed by the bus's own key
+  // memq queues the bytes as published, and the bus checks them when it takes them in: switch keys to forge.
+  bus.setAuth(std::make_unique<MessageAuth>(security(wrong), channels()));
+  for (int i = 0; i < 20; ++i) {
+    const Bytes forged = encodedCommand(100 + i);
+    ASSERT_TRUE(bus.publish(kCommand, forged.data(), forged.size()));
+  }
+  bus.setAuth(nullptr);
+  const Bytes plain = encodedCommand(200);
+  ASSERT_TRUE(bus.publish(kCommand, plain.data(), plain.size()));
+  bus.setAuth(std::make_unique<MessageAuth>(security(key), channels()));
+  EXPECT_EQ(bus.handleReady(), 22);
+  EXPECT_EQ(seqs, std::vector<int64_t>{7});
+  EXPECT_EQ(bus.auth()->counters().bad_mac, 20);
+  EXPECT_EQ(bus.auth()->counters().unsigned_messages, 1);
+}
+
+TEST(LcmBusAuth, ChannelsOutsideTheSignedOnesAreNeitherSignedNorChecked) {
+  KeyFolder keys;
+  LcmBus bus("memq://");
+  int received = 0;
+  bus.subscribe("ARM_CONTROLLER_STATUS", [&](const uint8_t*, size_t, int64_t) { ++received; });
+  bus.setAuth(std::make_unique<MessageAuth>(security(keys.write("k", 1)), channels()));
+  const std::string text = "a status is not signed";
+  ASSERT_TRUE(bus.publish("ARM_CONTROLLER_STATUS", text.data(), text.size()));
+  EXPECT_EQ(bus.handleReady(), 1);
+  EXPECT_EQ(received, 1);
+  EXPECT_EQ(bus.auth()->counters().unsigned_messages, 0);
+}
+
+}  // namespace
+}  // namespace arm::message_auth_test
