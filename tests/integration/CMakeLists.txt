@@ -35,3 +35,13 @@ arm_add_gtest(arm_fault_injection_tests
   LABELS integration TIMEOUT 300)
 target_compile_definitions(arm_fault_injection_tests PRIVATE ARM_LOSSY_PROXY_BIN="$<TARGET_FILE:lossy_lcm_proxy>")
 add_dependencies(arm_fault_injection_tests arm-plant arm-controller lossy_lcm_proxy)
+
+# Who may move the arm (docs/safety.md): an attacker process on the bus, key rotation, four arms with their own keys.
+add_executable(bus_attacker bus_attacker.cpp)
+target_link_libraries(bus_attacker PRIVATE arm::runtime arm_warnings)
+arm_add_gtest(arm_authentication_tests
+  SOURCES authentication_test.cpp
+  LIBRARIES arm_integration_support
+  LABELS integration TIMEOUT 300)
+target_compile_definitions(arm_authentication_tests PRIVATE ARM_BUS_ATTACKER_BIN="$<TARGET_FILE:bus_attacker>")
+add_dependencies(arm_authentication_tests arm-plant arm-controller bus_attacker)

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "arm_runtime/clock.hpp"
+#include "arm_runtime/message_auth.hpp"
 
 namespace arm::test {
 
@@ -17,27 +18,56 @@ std::string privateLcmUrl(int port) {
   return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
 }
 
-ArmSystem::ArmSystem(const std::string& name, int port)
-    : name_(name), url_(privateLcmUrl(port)), dir_(testDirectory(name)), channels_(Channels::withPrefix("")) {
+ArmSystem::ArmSystem(const std::string& name, int port, const std::string& channel_prefix)
+    : name_(name),
+      url_(privateLcmUrl(port)),
+      dir_(testDirectory(name)),
+      channel_prefix_(channel_prefix),
+      channels_(Channels::withPrefix(channel_prefix)) {
   bus_ = std::make_unique<LcmBus>(url_);
   listener_ = std::make_unique<ArmListener>(*bus_, channels_);
 }
 
+void ArmSystem::useKey(const std::string& key_file, const std::string& accept_key_file) {
+  SystemConfig config;
+  config.lcm.channel_prefix = channel_prefix_;
+  config.security.key_file = key_file;
+  config.security.accept_key_file = accept_key_file;
+  authenticateBus(*bus_, config);
+  security_args_ = {"--set", "security.key_file = '" + key_file + "'"};
+  if (!accept_key_file.empty()) {
+    security_args_.insert(security_args_.end(), {"--set", "security.accept_key_file = '" + accept_key_file + "'"});
+  }
+}
+
+std::vector<std::string> ArmSystem::commonArgs(const std::string& url) const {
+  std::vector<std::string> args{"--lcm-url", url, "--config", config_};
+  if (!channel_prefix_.empty()) args.insert(args.end(), {"--channel-prefix", channel_prefix_});
+  args.insert(args.end(), security_args_.begin(), security_args_.end());
+  return args;
+}
+
 void ArmSystem::startPlant(bool lockstep, const std::vector<std::string>& extra) {
-  std::vector<std::string> argv{ARM_PLANT_BIN, "--lcm-url", plant_url_.empty() ? url_ : plant_url_, "--config", config_};
+  std::vector<std::string> argv{ARM_PLANT_BIN};
+  const std::vector<std::string> common = commonArgs(plant_url_.empty() ? url_ : plant_url_);
+  argv.insert(argv.end(), common.begin(), common.end());
   if (lockstep) argv.emplace_back("--lockstep");
   argv.insert(argv.end(), extra.begin(), extra.end());
   plant_ = std::make_unique<ChildProcess>(argv, dir_ + "/plant.log");
 }
 
 void ArmSystem::startController(const std::vector<std::string>& extra) {
-  std::vector<std::string> argv{ARM_CONTROLLER_BIN, "--lcm-url", url_, "--config", config_};
+  std::vector<std::string> argv{ARM_CONTROLLER_BIN};
+  const std::vector<std::string> common = commonArgs(url_);
+  argv.insert(argv.end(), common.begin(), common.end());
   argv.insert(argv.end(), extra.begin(), extra.end());
   controller_ = std::make_unique<ChildProcess>(argv, dir_ + "/controller" + std::to_string(++controller_starts_) + ".log");
 }
 
 std::unique_ptr<ChildProcess> ArmSystem::startExtraController(const std::string& log_name) {
-  const std::vector<std::string> argv{ARM_CONTROLLER_BIN, "--lcm-url", url_, "--config", config_};
+  std::vector<std::string> argv{ARM_CONTROLLER_BIN};
+  const std::vector<std::string> common = commonArgs(url_);
+  argv.insert(argv.end(), common.begin(), common.end());
   return std::make_unique<ChildProcess>(argv, dir_ + "/" + log_name + ".log");
 }
 

@@ -24,7 +24,12 @@ std::string privateLcmUrl(int port);
 
 class ArmSystem {
  public:
-  ArmSystem(const std::string& name, int port);
+  // channel_prefix: this arm's channels, so that several arms share one URL.
+  ArmSystem(const std::string& name, int port, const std::string& channel_prefix = "");
+
+  // The processes and this test's own bus sign and check with these key files ([security]): what the test sends
+  // is signed, and the states it hears are checked.
+  void useKey(const std::string& key_file, const std::string& accept_key_file = "");
 
   // The plant joins this URL instead of the test's (a proxy between them, for instance).
   void usePlantUrl(const std::string& url) { plant_url_ = url; }
@@ -70,12 +75,15 @@ class ArmSystem {
  private:
   template <class Message>
   int64_t sendUntilAcknowledged(const std::string& channel, Message& target);
+  std::vector<std::string> commonArgs(const std::string& url) const;
 
   std::string name_;
   std::string url_;
   std::string plant_url_;
   std::string config_ = ARM_DEFAULT_CONFIG;
   std::string dir_;
+  std::string channel_prefix_;
+  std::vector<std::string> security_args_;  // --set lines for the processes
   Channels channels_;
   std::unique_ptr<LcmBus> bus_;
   std::unique_ptr<ArmListener> listener_;
