@@ -265,6 +265,34 @@ TEST(DoctorRealtime, ReadsCapabilitiesFromProcStatus) {
   EXPECT_EQ(parseCapEff("Name:\tx\n"), 0u);
 }
 
+TEST(DoctorAuthentication, WarnsWhenOtherHostsCanReachAnArmWithoutAKey) {
+  Readings lan = healthyMachine();
+  lan.lcm = parseLcmUrl("udpm://239.255.76.67:7667?ttl=1", nullptr);
+  const Check c = checkAuthentication(lan);
+  EXPECT_EQ(c.level, Level::Warn);
+  EXPECT_NE(c.detail.find("ttl=1: any host that reaches the LCM URL can move the arm"), std::string::npos) << c.detail;
+  ASSERT_EQ(c.fix.size(), 2u);
+  EXPECT_EQ(c.fix[0].rfind("armctl keygen /etc/lcm-arm/arm.key", 0), 0u);
+  EXPECT_FALSE(anyFailure({c}));
+  const Check local = checkAuthentication(healthyMachine());  // ttl=0: this host only
+  EXPECT_EQ(local.level, Level::Ok);
+  EXPECT_NE(local.detail.find("unauthenticated"), std::string::npos);
+}
+
+TEST(DoctorAuthentication, AKeyIsNamedByItsIdAndAnUnusableOneFails) {
+  Readings keyed = healthyMachine();
+  keyed.lcm = parseLcmUrl("udpm://239.255.76.67:7667?ttl=1", nullptr);
+  keyed.key_file = "/etc/lcm-arm/arm.key";
+  keyed.key_id = "0a1b2c3d";
+  EXPECT_EQ(checkAuthentication(keyed).level, Level::Ok);
+  EXPECT_EQ(checkAuthentication(keyed).detail, "signed messages with key 0a1b2c3d from /etc/lcm-arm/arm.key");
+  keyed.key_problem = "security key file '/etc/lcm-arm/arm.key': mode 0644 lets others read or write it";
+  const Check broken = checkAuthentication(keyed);
+  EXPECT_EQ(broken.level, Level::Fail);
+  EXPECT_NE(broken.detail.find("mode 0644"), std::string::npos);
+  EXPECT_EQ(broken.fix.back(), "chmod 600 /etc/lcm-arm/arm.key");
+}
+
 TEST(DoctorVerdict, OnlyFailuresFail) {
   EXPECT_FALSE(anyFailure(evaluate(healthyMachine())));
   Readings warned = healthyMachine();

@@ -270,9 +270,34 @@ std::vector<Check> checkRealtime(const RealtimeReading& rt) {
   return checks;
 }
 
+Check checkAuthentication(const Readings& r) {
+  Check c{"authentication", Level::Ok, "", {}};
+  if (!r.key_file.empty()) {
+    if (!r.key_problem.empty()) {
+      c.level = Level::Fail;
+      c.detail = r.key_problem + ": the processes will not start";
+      c.fix = {"armctl keygen " + r.key_file + "   (a new key: then copy it to every host of the arm)",
+               "chmod 600 " + r.key_file};
+    } else {
+      c.detail = fmt::format("signed messages with key {} from {}", r.key_id, r.key_file);
+    }
+    return c;
+  }
+  if (r.lcm.ttl == 0) {
+    c.detail = "unauthenticated (no security.key_file); ttl=0 keeps LCM on this host, so only its users can move the arm";
+    return c;
+  }
+  c.level = Level::Warn;
+  c.detail = fmt::format("unauthenticated (no security.key_file) and ttl={}: any host that reaches the LCM URL can "
+                         "move the arm, or forge its state", r.lcm.ttl);
+  c.fix = {"armctl keygen /etc/lcm-arm/arm.key   (then copy it, mode 0600, to every host of the arm: scp -p)",
+           "[security] key_file = \"/etc/lcm-arm/arm.key\"   (in the config of every host)"};
+  return c;
+}
+
 std::vector<Check> evaluate(const Readings& r) {
   std::vector<Check> checks{checkMulticastRoute(r), checkLoopback(r), checkReceiveBuffers(r), checkSelfTest(r),
-                            checkCanInterface(r)};
+                            checkCanInterface(r), checkAuthentication(r)};
   for (auto& c : checkRealtime(r.realtime)) checks.push_back(std::move(c));
   return checks;
 }

@@ -87,6 +87,9 @@ struct Readings {
   InterfaceReading can;
   long can_bitrate_bps = 0;                   // can.bitrate_bps from the config
   RealtimeReading realtime;
+  std::string key_file;     // security.key_file; "" without a key
+  std::string key_id;       // the key's id, when it could be read
+  std::string key_problem;  // why it could not be, "" if it could
 };
 
 Check checkMulticastRoute(const Readings& r);
@@ -95,6 +98,8 @@ Check checkReceiveBuffers(const Readings& r);
 Check checkSelfTest(const Readings& r);
 Check checkCanInterface(const Readings& r);
 std::vector<Check> checkRealtime(const RealtimeReading& rt);
+// Who may move the arm: a warning when the URL reaches other hosts (ttl above 0) and no key is set.
+Check checkAuthentication(const Readings& r);
 
 std::vector<Check> evaluate(const Readings& r);
 bool anyFailure(const std::vector<Check>& checks);

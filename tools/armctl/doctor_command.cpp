@@ -8,6 +8,7 @@
 #include "armctl.hpp"
 #include "doctor_checks.hpp"
 #include "doctor_readings.hpp"
+#include "arm_runtime/message_auth.hpp"
 
 namespace arm::armctl {
 namespace {
@@ -53,7 +54,12 @@ int doctor(const Options& options) {
   read.check_can = options.can;
   read.can_interface = config.can.interface;
   read.can_bitrate_bps = static_cast<long>(config.can.bitrate_bps);
-  const doctor::Readings readings = doctor::readMachine(read);
+  doctor::Readings readings = doctor::readMachine(read);
+  readings.key_file = config.security.key_file;
+  if (!readings.key_file.empty()) {
+    AuthKey key{};
+    if (readKeyFile(readings.key_file, key, readings.key_problem)) readings.key_id = keyId(key);
+  }
   const auto checks = doctor::evaluate(readings);
   if (options.json) {
     printJson(readings, checks);

@@ -6,6 +6,7 @@
 #include "arm_runtime/arm_listener.hpp"
 #include "arm_math/angles.hpp"
 #include "arm_runtime/clock.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "arm_runtime/signals.hpp"
 #include "armctl.hpp"
 
@@ -15,6 +16,7 @@ int watch(const Options& options) {
   const SystemConfig config = resolveConfig(options.common);
   StopSignals signals;
   LcmBus bus(config.lcm.url);
+  authenticateBus(bus, config);  // with a key, only genuine states are shown
   ArmListener listener(bus, Channels::withPrefix(config.lcm.channel_prefix));
   const auto interval = static_cast<int64_t>(options.interval_s * 1e9);
   int64_t next = monotonicNs() + interval;
@@ -41,6 +43,15 @@ int watch(const Options& options) {
       if (s.motion_state != "running") line += " | " + s.motion_state;
       if (s.speed_override < 1.0) line += fmt::format(" | speed {:.0f}%", s.speed_override * 100.0);
       if (!s.message.empty()) line += " | " + s.message;
+      if (s.auth == "authenticated") {
+        line += " | signed, key " + s.auth_key_id;
+        const int64_t rejected = s.auth_rejected_unsigned + s.auth_rejected_bad_mac + s.auth_rejected_replay +
+                                 s.auth_rejected_window;
+        if (rejected > 0) {
+          line += fmt::format(", rejected {} unsigned, {} bad MAC, {} replay, {} window", s.auth_rejected_unsigned,
+                              s.auth_rejected_bad_mac, s.auth_rejected_replay, s.auth_rejected_window);
+        }
+      }
     } else {
       line += " | controller: none yet";
     }
