@@ -1,10 +1,16 @@
 // Google Benchmark micro-benchmarks of the functions every tick runs: IK, one controller tick (on a line and in a
 // program), one plant step, the ODrive codec, and the LCM encode and decode of the loop's two messages (into a kept
-// message, as the nodes do); and the planning of a program, which runs once when one is taken in.
+// message, as the nodes do); the MAC of a signed message; and the planning of a program, which runs once when one is
+// taken in.
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <benchmark/benchmark.h>
 
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +19,7 @@
 #include "arm_math/kinematics.hpp"
 #include "arm_math/seed_model.hpp"
 #include "arm_runtime/config.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "arm_runtime/message_checks.hpp"
 #include "motion_controller.hpp"
 
@@ -228,6 +235,70 @@ void BM_JointCommandDecodeChecked(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_JointCommandDecodeChecked);
+
+// Signed messages ([security] key_file): the MAC each sender adds and each receiver checks, on a key in a
+// temporary file that lives as long as the benchmark.
+class BenchKey {
+ public:
+  BenchKey() {
+    char pattern[] = "/tmp/arm-bench-key.XXXXXX";
+    const int fd = mkstemp(pattern);
+    const std::string bytes(32, '\x5a');
+    if (fd < 0 || write(fd, bytes.data(), bytes.size()) != 32) std::abort();
+    close(fd);
+    path_ = pattern;
+    config_.key_file = path_;
+    spdlog::set_level(spdlog::level::off);  // the forgery benchmark's rejections
+  }
+  ~BenchKey() { std::remove(path_.c_str()); }
+  const arm::SecurityConfig& config() const { return config_; }
+
+ private:
+  std::string path_;
+  arm::SecurityConfig config_;
+};
+
+std::vector<uint8_t> encodedCommand() {
+  const arm::joint_command_t m = sampleCommand();
+  std::vector<uint8_t> buffer(static_cast<size_t>(m.getEncodedSize()));
+  m.encode(buffer.data(), 0, static_cast<int>(buffer.size()));
+  return buffer;
+}
+
+void BM_SealJointCommand(benchmark::State& state) {
+  const BenchKey key;
+  arm::MessageAuth sender(key.config(), {"ARM_COMMAND"});
+  std::vector<uint8_t> buffer = encodedCommand();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sender.seal("ARM_COMMAND", buffer.data(), buffer.size()));
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(std::to_string(buffer.size()) + " bytes");
+}
+BENCHMARK(BM_SealJointCommand);
+
+// A receiver's check of a genuine message needs a new counter each time: seal and check together.
+void BM_SealAndCheckJointCommand(benchmark::State& state) {
+  const BenchKey key;
+  arm::MessageAuth sender(key.config(), {"ARM_COMMAND"});
+  arm::MessageAuth receiver(key.config(), {"ARM_COMMAND"});
+  std::vector<uint8_t> buffer = encodedCommand();
+  for (auto _ : state) {
+    sender.seal("ARM_COMMAND", buffer.data(), buffer.size());
+    benchmark::DoNotOptimize(receiver.check("ARM_COMMAND", buffer.data(), buffer.size()));
+  }
+}
+BENCHMARK(BM_SealAndCheckJointCommand);
+
+// What each message of a flood of forgeries costs the receiver: one MAC, then the rejection is counted.
+void BM_CheckForgedJointCommand(benchmark::State& state) {
+  const BenchKey key;
+  arm::MessageAuth receiver(key.config(), {"ARM_COMMAND"});
+  std::vector<uint8_t> buffer = encodedCommand();
+  for (size_t i = buffer.size() - arm::kAuthBytes; i < buffer.size(); ++i) buffer[i] = static_cast<uint8_t>(i);
+  for (auto _ : state) benchmark::DoNotOptimize(receiver.check("ARM_COMMAND", buffer.data(), buffer.size()));
+}
+BENCHMARK(BM_CheckForgedJointCommand);
 
 }  // namespace
 

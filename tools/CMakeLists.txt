@@ -41,6 +41,7 @@ add_executable(armctl
   armctl/bench_turnaround.cpp
   armctl/bench_lockstep.cpp
   armctl/bench_loop.cpp
+  armctl/bench_arms.cpp
   armctl/bench_vm.cpp
   armctl/bench_report.cpp
   armctl/lcm_echo.cpp

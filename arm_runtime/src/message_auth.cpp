@@ -75,6 +75,26 @@ AuthKey readKeyFile(const std::string& path) {
   return key;
 }
 
+std::string writeNewKeyFile(const std::string& path) {
+  if (sodium_init() < 0) throw ConfigError("security: libsodium could not start");
+  AuthKey key{};
+  randombytes_buf(key.data(), key.size());
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    throw ConfigError("key file '" + path + "': " + std::strerror(errno) +
+                      (errno == EEXIST ? " (a key is never overwritten: remove the old file first)" : ""));
+  }
+  const bool written = ::write(fd, key.data(), key.size()) == static_cast<ssize_t>(key.size()) && ::fsync(fd) == 0;
+  ::close(fd);
+  const std::string id = keyId(key);
+  sodium_memzero(key.data(), key.size());
+  if (!written) {
+    ::unlink(path.c_str());
+    throw ConfigError("key file '" + path + "': could not write the key");
+  }
+  return id;
+}
+
 std::string keyId(const AuthKey& key) {
   std::array<uint8_t, 16> hash{};
   crypto_generichash(hash.data(), hash.size(), key.data(), key.size(), nullptr, 0);

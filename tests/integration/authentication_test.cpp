@@ -24,7 +24,7 @@
 namespace arm::test::authentication_test {
 namespace {
 
-// Ports 7916 to 7921 are this file's.
+// Ports 7916 to 7919 are this file's.
 constexpr int kAttackPort = 7916;
 constexpr int kRotationPort = 7917;
 constexpr int kFourArmsPort = 7918;

@@ -73,5 +73,20 @@ TEST(Bench, JsonHasEveryStageAndConsistentFigures) {
   EXPECT_GT(ratio["p99"].get<double>(), 0.0);
 }
 
+// Stage arms: two signed arms at once on one URL, each with its own prefix and key, each moved and measured.
+TEST(Bench, TheArmsStageMeasuresEachSignedArm) {
+  const RunResult r = runCommand({ARM_ARMCTL_BIN, "bench", "--stages", "arms", "--arms", "2", "--duration", "2",
+                                  "--json", "--lcm-url", privateLcmUrl(7920)},
+                                 std::chrono::seconds(120), testDirectory("bench_arms") + "/armctl.log");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const auto begin = r.output.find('{');
+  const auto j = nlohmann::json::parse(r.output.substr(begin, r.output.rfind('}') - begin + 1));
+  for (const char* name : {"arm1", "arm2"}) {
+    expectSaneStage(j["stages"][name], name);
+    EXPECT_GE(j["stages"][name]["targets_accepted"].get<int64_t>(), 1) << name << ": its signed target was refused";
+  }
+  EXPECT_FALSE(j["stages"].contains("arm3"));
+}
+
 }  // namespace
 }  // namespace arm::test

@@ -44,6 +44,9 @@ int runBench(const Options& options, const BenchOptions& b) {
   if (wanted("lockstep")) results.push_back(bench::runLockstep(options, b, dir));
   if (wanted("loop")) results.push_back(bench::runLoop(options, b, dir, false));
   if (wanted("bridge")) results.push_back(runBridgeStage(options, b, dir));
+  if (wanted("arms")) {
+    for (StageResult& r : bench::runArms(options, b, dir)) results.push_back(std::move(r));
+  }
   bench::printReport(results, b, config.loop.rate_hz, dir);
   // The processes' logs matter only when a stage fails, and then its reason names them.
   const bool logs_named = std::any_of(results.begin(), results.end(), [&](const StageResult& r) {
@@ -65,7 +68,9 @@ void addBenchCommands(CLI::App& app, BenchOptions& o) {
   o.bench->add_flag("--json", o.json, "JSON output with the same figures");
   o.bench->add_flag("--vm", o.vm, "Run stage 3 (plant on CAN + bridge) in the qemu VM (tools/vm/run-in-vm.sh)");
   o.bench->add_option("--can", o.can, "Run stage 3 here on this CAN interface (e.g. vcan0)");
-  o.bench->add_option("--stages", o.stages, "Comma-separated subset of baseline,turnaround,lockstep,loop,bridge");
+  o.bench->add_option("--stages", o.stages, "Comma-separated subset of baseline,turnaround,lockstep,loop,bridge; "
+                      "also arms: several signed arms at once, free-running (not in the default set)");
+  o.bench->add_option("--arms", o.arms, "Stage arms: how many arms (default 4)")->check(CLI::Range(1, 16));
   o.bench->add_option("--bin-dir", o.bin_dir, "Folder of arm-plant, arm-controller and arm-bridge");
   o.echo = app.add_subcommand("lcm-echo", "(bench's floor) a bare LCM echo: republish every message it hears");
   o.echo->group("");  // hidden: only armctl bench starts it

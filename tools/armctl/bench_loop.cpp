@@ -19,20 +19,6 @@ namespace {
 
 constexpr int64_t kSecond_ns = 1'000'000'000;
 
-template <class Status>
-void copyRoundTrip(StageResult& r, const Status& s) {
-  r.round_trip_p50_us = s.round_trip_p50_us;
-  r.round_trip_p99_us = s.round_trip_p99_us;
-  r.round_trip_max_us = s.round_trip_max_us;
-  r.round_trips = s.round_trips;
-  r.ticks_on_time = s.ticks_on_time;
-  r.ticks_late = s.ticks_late;
-  r.ticks_missed = s.ticks_missed;
-  r.wakeup_jitter_p50_us = s.wakeup_jitter_p50_us;
-  r.wakeup_jitter_p99_us = s.wakeup_jitter_p99_us;
-  r.wakeup_jitter_max_us = s.wakeup_jitter_max_us;
-}
-
 // Moves the arm from target to target for the duration, sending a new pose every few seconds. The bench does
 // not listen meanwhile: on a 2-core machine a third process woken by every ARM_STATE and ARM_COMMAND (LCM's
 // multicast reaches every socket on the port) would slow the very loop it measures. A publish-only LCM

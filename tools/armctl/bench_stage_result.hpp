@@ -23,6 +23,21 @@ struct StageResult {
 
 StageResult skippedStage(const std::string& name, const std::string& why);
 
+// The real-time figures of a plant_status_t or bridge_status_t.
+template <class Status>
+void copyRoundTrip(StageResult& r, const Status& s) {
+  r.round_trip_p50_us = s.round_trip_p50_us;
+  r.round_trip_p99_us = s.round_trip_p99_us;
+  r.round_trip_max_us = s.round_trip_max_us;
+  r.round_trips = s.round_trips;
+  r.ticks_on_time = s.ticks_on_time;
+  r.ticks_late = s.ticks_late;
+  r.ticks_missed = s.ticks_missed;
+  r.wakeup_jitter_p50_us = s.wakeup_jitter_p50_us;
+  r.wakeup_jitter_p99_us = s.wakeup_jitter_p99_us;
+  r.wakeup_jitter_max_us = s.wakeup_jitter_max_us;
+}
+
 nlohmann::json toJson(const StageResult& r);
 StageResult stageFromJson(const std::string& name, const nlohmann::json& j);
 

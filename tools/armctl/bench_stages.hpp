@@ -5,6 +5,7 @@
 // the real arm-plant (free running) and arm-controller moving through targets, with the plant's own round-trip
 // figures. 4. bridge: the same with arm-plant --can and arm-bridge on a CAN interface, here (--can IFACE) or in
 // the qemu VM (--vm). And lockstep: arm-plant --lockstep with arm-controller, against LCM's back-to-back floor.
+// And arms: several signed arms on one host at once (--stages arms).
 #include <arm/pose_target_t.hpp>
 
 #include <string>
@@ -24,6 +25,8 @@ std::vector<StageResult> runTurnaround(const Options& options, const BenchOption
 StageResult runLockstep(const Options& options, const BenchOptions& bench, const std::string& dir);
 StageResult runLoop(const Options& options, const BenchOptions& bench, const std::string& dir, bool with_bridge);
 StageResult runBridgeInVm(const Options& options, const BenchOptions& bench, const std::string& dir);
+// Stage "arms": bench.arms arms at once, each free-running with its own prefix and key; one result per arm.
+std::vector<StageResult> runArms(const Options& options, const BenchOptions& bench, const std::string& dir);
 
 // The poses the stages move the arm through, in turn; utime is now.
 arm::pose_target_t benchTarget(size_t index);

@@ -33,6 +33,8 @@ using AuthKey = std::array<uint8_t, kAuthKeyBytes>;
 AuthKey readKeyFile(const std::string& path);
 // The same without throwing: false, with `problem` saying why.
 bool readKeyFile(const std::string& path, AuthKey& key, std::string& problem);
+// Writes a new random key to a file that must not exist yet, with mode 0600. Returns its id; throws ConfigError.
+std::string writeNewKeyFile(const std::string& path);
 // A key's name for the logs and the status: 8 hex digits of its BLAKE2b hash, which tells nothing of the key.
 std::string keyId(const AuthKey& key);
 
