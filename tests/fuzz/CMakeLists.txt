@@ -1,5 +1,6 @@
 # Fuzz targets: one per LCM type, through the processes' checked decode, one for the bridge's CAN receive path
-# (per protocol), and one for what arm-view takes in (a page's request, its channels' bytes). With ARM_FUZZ=ON (clang) each is a libFuzzer binary fuzz_<name> (tools/fuzz.sh runs them). In every
+# (per protocol), one for what arm-view takes in (a page's request, its channels' bytes), and one for signed
+# messages' check and seal. With ARM_FUZZ=ON (clang) each is a libFuzzer binary fuzz_<name> (tools/fuzz.sh runs them). In every
 # build each is also a replay binary that runs the committed corpus, tests/fuzz/corpus/<name>, as a test:
 # an input that once crashed stays a regression test, in the plain build and under tools/sanitize.sh.
 set(ARM_FUZZ_CORPUS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
@@ -41,6 +42,7 @@ arm_add_fuzz_target(bridge_can SOURCES bridge_can_fuzz.cpp LIBRARIES arm_bridge_
 arm_add_fuzz_target(bridge_can_mit SOURCES bridge_can_fuzz.cpp LIBRARIES arm_bridge_core arm::can arm::runtime
   DEFINITIONS ARM_FUZZ_MIT)
 arm_add_fuzz_target(view_input SOURCES view_input_fuzz.cpp LIBRARIES arm_view_core nlohmann_json::nlohmann_json)
+arm_add_fuzz_target(message_auth SOURCES message_auth_fuzz.cpp LIBRARIES arm::runtime)
 target_include_directories(fuzz_input_bridge_can PRIVATE ${PROJECT_SOURCE_DIR}/tests/can)
 target_include_directories(fuzz_input_bridge_can_mit PRIVATE ${PROJECT_SOURCE_DIR}/tests/can)
 if(ARM_FUZZ)

@@ -52,44 +52,65 @@ def string_variants(target, good, offset):
         write(target, "string_nul", good[:offset + 4] + b"\0" + good[offset + 5:])
 
 
+def unsigned(message):
+    """auth_t as a sender without a key leaves it: all zero. (lcm-gen 1.3's Python default for a byte array is a
+    str, which Python 3 cannot encode.)"""
+    message.auth.mac = bytes(32)
+    return message
+
+
+AUTH = 48  # auth_t, the last 48 bytes of every message that moves the arm
+
+
+def signed_variants(target, good):
+    """The auth tail as an attacker writes it: a sender, a counter and a MAC of noise; and a cut-off tail."""
+    write(target, "auth_forged", good[:-AUTH] + struct.pack(">qq", 0x1234, 1_700_000_000_000_000) + bytes(range(32)))
+    write(target, "auth_cut", good[:-20])
+
+
 def control_messages():
-    s = arm.joint_state_t()
+    s = unsigned(arm.joint_state_t())
     s.utime, s.seq, s.command_seq, s.num_joints = 1000, 1, 0, 3
     s.position, s.velocity, s.torque = [0.1, -0.2, 0.3], [0.0, 1.0, -1.0], [1.5, 0.5, 0.05]
     good = s.encode()
     hostile_variants("lcm_joint_state_t", good, 8 + 24)
-    write("lcm_joint_state_t", "nan", good[:-8] + struct.pack(">d", NAN))
+    signed_variants("lcm_joint_state_t", good)
+    write("lcm_joint_state_t", "nan", good[:-AUTH - 8] + struct.pack(">d", NAN) + good[-AUTH:])
     write("lcm_joint_state_t", "inf", good[:36] + struct.pack(">d", -INF) + good[44:])
 
-    c = arm.joint_command_t()
+    c = unsigned(arm.joint_command_t())
     c.utime, c.seq, c.state_seq, c.num_joints, c.torque = 1000, 2, 1, 3, [1.0, -2.0, 0.5]
     c.position_ref, c.velocity_ref, c.stiffness, c.damping = [0.1, 0.2, 0.3], [0.0, 0.5, 0.0], [40.0, 30.0, 1.0], [2.0, 1.5, 0.1]
     good = c.encode()
     hostile_variants("lcm_joint_command_t", good, 8 + 24)
-    write("lcm_joint_command_t", "nan", good[:-8] + struct.pack(">d", NAN))
+    signed_variants("lcm_joint_command_t", good)
+    write("lcm_joint_command_t", "nan", good[:-AUTH - 8] + struct.pack(">d", NAN) + good[-AUTH:])
 
-    t = arm.joint_target_t()
+    t = unsigned(arm.joint_target_t())
     t.utime, t.num_joints, t.position = 7, 3, [0.78, -1.04, 0.52]
     good = t.encode()
     hostile_variants("lcm_joint_target_t", good, 8 + 8)
-    write("lcm_joint_target_t", "inf", good[:-8] + struct.pack(">d", INF))
+    signed_variants("lcm_joint_target_t", good)
+    write("lcm_joint_target_t", "inf", good[:-AUTH - 8] + struct.pack(">d", INF) + good[-AUTH:])
 
-    p = arm.pose_target_t()
+    p = unsigned(arm.pose_target_t())
     p.utime, p.x, p.y, p.alpha, p.elbow = 9, 0.3, 0.1, 0.52, arm.pose_target_t.ELBOW_NEAREST
     good = p.encode()
     hostile_variants("lcm_pose_target_t", good)
+    signed_variants("lcm_pose_target_t", good)
     write("lcm_pose_target_t", "nan", good[:16] + struct.pack(">d", NAN) + good[24:])
 
-    m = arm.motion_command_t()
+    m = unsigned(arm.motion_command_t())
     m.utime, m.action, m.speed = 11, arm.motion_command_t.SET_SPEED, 0.25
     good = m.encode()
     hostile_variants("lcm_motion_command_t", good)
-    write("lcm_motion_command_t", "nan", good[:-8] + struct.pack(">d", NAN))
+    signed_variants("lcm_motion_command_t", good)
+    write("lcm_motion_command_t", "nan", good[:-AUTH - 8] + struct.pack(">d", NAN) + good[-AUTH:])
     write("lcm_motion_command_t", "unknown_action", good[:16] + bytes([9]) + good[17:])
     m.action, m.speed = arm.motion_command_t.STOP, 0.0
     write("lcm_motion_command_t", "stop", m.encode())
 
-    prog = arm.program_t()
+    prog = unsigned(arm.program_t())
     prog.utime, prog.name = 12, "pick and place"
     for kind, target in ((arm.program_move_t.POSE, [0.3, 0.1, 0.5]), (arm.program_move_t.ARC, [0.1, 0.3, 1.5]),
                          (arm.program_move_t.JOINT, [0.7, -1.0, 0.4])):
@@ -103,6 +124,7 @@ def control_messages():
     hostile_variants("lcm_program_t", good, count_at)
     write("lcm_program_t", "count_huge_33", good[:count_at] + struct.pack(">i", 33) + good[count_at + 4:])
     string_variants("lcm_program_t", good, 16)
+    signed_variants("lcm_program_t", good)
 
 
 def status_messages():
@@ -115,6 +137,7 @@ def status_messages():
     cs.tool_pose, cs.pose_error = [0.3, 0.1, 0.5], [0.0, 0.0, 0.02]
     cs.position_error_m, cs.trajectory_progress = 0.001, 0.5
     cs.motion_state, cs.speed_override, cs.speed_rate, cs.motion_reply = "pausing", 0.5, 0.3, "pausing: braking"
+    cs.auth, cs.auth_key_id, cs.auth_accept_key_id, cs.auth_rejected_bad_mac = "authenticated", "0a1b2c3d", "9f8e7d6c", 12
     good = cs.encode()
     hostile_variants("lcm_controller_status_t", good)
     string_variants("lcm_controller_status_t", good, 16)  # mode
@@ -125,6 +148,7 @@ def status_messages():
     ps = arm.plant_status_t()
     ps.utime, ps.model, ps.lockstep, ps.command_link, ps.message = 5, "seed", True, "active", "commands arrive"
     ps.sim_time_s, ps.last_command_age_us = 1.5, 900
+    ps.auth, ps.auth_key_error = "authenticated", "security key file '/etc/lcm-arm/arm.key': 31 bytes"
     good = ps.encode()
     hostile_variants("lcm_plant_status_t", good)
     string_variants("lcm_plant_status_t", good, 16)
@@ -135,6 +159,7 @@ def status_messages():
     bs.node_id, bs.axis_state = [1, 2, 3], ["CLOSED_LOOP_CONTROL"] * 3
     bs.axis_error, bs.axis_error_text, bs.feedback_age_us = [0, 0, 0], ["none"] * 3, [100, 200, -1]
     bs.last_error_frame, bs.bus_load, bs.bitrate_bps = "controller: rx buffer overflow", 0.69, 1e6
+    bs.auth = "unauthenticated"
     good = bs.encode()
     hostile_variants("lcm_bridge_status_t", good)
     string_variants("lcm_bridge_status_t", good, 16)
@@ -142,11 +167,12 @@ def status_messages():
     hostile_variants("lcm_bridge_status_t", good, count_at)
     write("lcm_bridge_status_t", "valid", good)
 
-    bc = arm.bridge_command_t()
+    bc = unsigned(arm.bridge_command_t())
     bc.utime, bc.action = 77, "arm"
     good = bc.encode()
     hostile_variants("lcm_bridge_command_t", good)
     string_variants("lcm_bridge_command_t", good, 16)
+    signed_variants("lcm_bridge_command_t", good)
 
 
 # ---- CAN scripts for bridge_can (the format of bridge_can_fuzz.cpp's Script) ------------------------------------
