@@ -150,19 +150,40 @@ bool MessageAuth::loadKeys(std::string& problem) {
       (has_accept && !readKeyFile(config_.accept_key_file, accept, problem))) {
     return false;
   }
-  crypto_auth_hmacsha512256_init(&key_, key.data(), key.size());
-  key_id_ = arm::keyId(key);
-  has_accept_key_ = has_accept;
-  accept_key_id_.clear();
-  if (has_accept) {
-    crypto_auth_hmacsha512256_init(&accept_key_, accept.data(), accept.size());
-    accept_key_id_ = arm::keyId(accept);
+  const std::string key_id = arm::keyId(key);
+  const std::string accept_id = has_accept ? arm::keyId(accept) : std::string();
+  // A key this reload takes away is still accepted for a while: a deployment swapping two files by two renames
+  // may be read between them, and its peers may still sign with the key that went, until their own next read.
+  const int64_t until_ns = clock_.monotonicNs() + kRetiredKeyGraceNs;
+  if (!key_id_.empty() && key_id_ != key_id && key_id_ != accept_id) retire(key_, key_id_, until_ns);
+  if (has_accept_key_ && accept_key_id_ != key_id && accept_key_id_ != accept_id) {
+    retire(accept_key_, accept_key_id_, until_ns);
   }
+  crypto_auth_hmacsha512256_init(&key_, key.data(), key.size());
+  key_id_ = key_id;
+  has_accept_key_ = has_accept;
+  accept_key_id_ = accept_id;
+  if (has_accept) crypto_auth_hmacsha512256_init(&accept_key_, accept.data(), accept.size());
   sodium_memzero(key.data(), key.size());
   sodium_memzero(accept.data(), accept.size());
   key_stamp_ = key_stamp;
   accept_stamp_ = accept_stamp;
   return true;
+}
+
+void MessageAuth::retire(const KeyState& key, const std::string& id, int64_t until_ns) {
+  RetiredKey* slot = std::min_element(retired_.begin(), retired_.end(), [](const RetiredKey& a, const RetiredKey& b) {
+    return a.until_ns < b.until_ns;
+  });
+  *slot = {key, id, until_ns};
+}
+
+bool MessageAuth::retiredKeyMatches(std::string_view channel, const uint8_t* data, size_t size) const noexcept {
+  const int64_t now_ns = clock_.monotonicNs();
+  for (const RetiredKey& retired : retired_) {
+    if (retired.until_ns > now_ns && macMatches(retired.state, channel, data, size)) return true;
+  }
+  return false;
 }
 
 void MessageAuth::reloadIfChanged() noexcept {
@@ -229,7 +250,8 @@ AuthVerdict MessageAuth::verdictOf(std::string_view channel, const uint8_t* data
   const int64_t counter = readBigEndian(auth + 8);
   if (sender == 0 && counter == 0) return AuthVerdict::Unsigned;
   // The MAC first: what a message without the key claims about its sender must not touch the replay table.
-  if (!macMatches(key_, channel, data, size) && !(has_accept_key_ && macMatches(accept_key_, channel, data, size))) {
+  if (!macMatches(key_, channel, data, size) && !(has_accept_key_ && macMatches(accept_key_, channel, data, size)) &&
+      !retiredKeyMatches(channel, data, size)) {
     return AuthVerdict::BadMac;
   }
   return counterVerdict(sender, counter, clock_.wallUtime());

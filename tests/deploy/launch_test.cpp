@@ -165,6 +165,36 @@ TEST(LaunchPlan, WithoutAFileEveryHostRunsTheWholeSimulatedSystem) {
   EXPECT_FALSE(contains(dev.output, "--lcm-url")) << dev.output;  // LCM's default: this host only
 }
 
+TEST(LaunchPlan, EachArmOfTheFourArmDeploymentRunsWithItsPrefixAndKey) {
+  const RunResult four = dryRun({std::string(ARM_DEPLOY_DIR) + "/four-arms.toml"}, "four-arms");
+  ASSERT_EQ(four.exit_status, 0) << four.output;
+  EXPECT_TRUE(contains(four.output, "left.plant left.controller right.plant right.controller front.plant")) << four.output;
+  for (const char* arm : {"left", "right", "front", "back"}) {
+    std::string prefix = arm;
+    for (char& c : prefix) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    const std::regex line("/arm-plant --config \\S+ --channel-prefix " + prefix + "_ --set security.key_file\\\\ =\\\\ \\\\'\\S+/deploy/keys/" + arm + ".key\\\\'");
+    EXPECT_TRUE(std::regex_search(four.output, line)) << arm << "\n" << four.output;
+  }
+}
+
+TEST(LaunchPlan, ABrokenArmsTableIsNamed) {
+  const std::string dir = testDirectory("launch-broken-arms");
+  const std::string path = dir + "/arms.toml";
+  std::ofstream(path) << "[arms.left]\nchannel_prefix = \"L_\"\n[hosts.a]\nprocesses = [\"right.plant\"]\n";
+  const RunResult unknown = dryRun({path, "--host", "a"}, "unknown-arm");
+  EXPECT_EQ(unknown.exit_status, 2);
+  EXPECT_TRUE(contains(unknown.output, "'right.plant' names arm 'right', which has no [arms.right] table")) << unknown.output;
+  std::ofstream(path) << "[arms.left]\nchannel_prefix = \"L_\"\n[arms.right]\nchannel_prefix = \"L_\"\n"
+                         "[hosts.a]\nprocesses = [\"left.plant\"]\n";
+  const RunResult same = dryRun({path, "--host", "a"}, "same-prefix");
+  EXPECT_EQ(same.exit_status, 2);
+  EXPECT_TRUE(contains(same.output, "two arms have the same channel_prefix")) << same.output;
+  std::ofstream(path) << "[arms.left]\nkey = \"x\"\n[hosts.a]\nprocesses = [\"left.plant\"]\n";
+  const RunResult typo = dryRun({path, "--host", "a"}, "arm-typo");
+  EXPECT_EQ(typo.exit_status, 2);
+  EXPECT_TRUE(contains(typo.output, "arms.left: unknown key 'key' (expected channel_prefix, key_file, config)")) << typo.output;
+}
+
 TEST(LaunchPlan, ABrokenDeploymentFileIsNamedWithTheKey) {
   const std::string dir = testDirectory("launch-broken");
   const std::string path = dir + "/broken.toml";

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <arm/joint_target_t.hpp>
@@ -197,6 +198,8 @@ TEST(Authentication, ARotatedKeyKeepsTheArmMoving) {
   EXPECT_GE(before.auth_key_reloads, 3);
   EXPECT_EQ(before.auth_key_error, "");
 
+  // A key a reload took away is accepted for a grace period after that reload, which the status above followed.
+  std::this_thread::sleep_for(std::chrono::nanoseconds(MessageAuth::kRetiredKeyGraceNs + 500'000'000));
   ArmSystem stale("auth_rotation_stale_operator", kRotationPort);
   stale.useKey(old_key);
   arm::joint_target_t refused{};
@@ -239,6 +242,36 @@ TEST(Authentication, FourArmsWithTheirOwnPrefixesAndKeysEachReachTheirOwnTarget)
     // Each arm hears only its own channels: nothing of the others reaches it, so nothing is rejected either.
     EXPECT_EQ(a.listener().status().auth_rejected_bad_mac, 0) << prefixes[i];
   }
+
+  // armctl --arm picks one arm of a deployment file: its prefix and its key, and the deployment's URL.
+  const std::string deployment = dir + "/arms.toml";
+  std::ofstream file(deployment);
+  file << "lcm_url = \"" << arms[0]->url() << "\"\n";
+  for (size_t i = 0; i < prefixes.size(); ++i) {
+    file << "[arms.arm" << i << "]\nchannel_prefix = \"" << prefixes[i] << "\"\nkey_file = \"" << prefixes[i]
+         << ".key\"\n";  // relative to the deployment file
+  }
+  file << "[hosts.\"*\"]\nprocesses = [\"arm0.plant\"]\n";
+  file.close();
+  const RunResult moved = runCommand({ARM_ARMCTL_BIN, "--deployment", deployment, "--arm", "arm2", "move-joints", "10",
+                                      "20", "30", "--timeout", "60"},
+                                     std::chrono::seconds(90), dir + "/armctl-arm2.log");
+  ASSERT_EQ(moved.exit_status, 0) << moved.output << arms[2]->diagnostics();
+  ArmSystem& moved_arm = *arms[2];
+  ASSERT_TRUE(moved_arm.waitFor([&] { return moved_arm.listener().status().targets_accepted == 2; }));
+  const double deg = M_PI / 180.0;
+  ASSERT_TRUE(moved_arm.waitFor([&] {
+    return near(moved_arm.listener().state().position, {10 * deg, 20 * deg, 30 * deg}, 2e-3);
+  })) << moved_arm.diagnostics();
+  for (size_t i : {0u, 1u, 3u}) {
+    EXPECT_EQ(arms[i]->listener().status().targets_accepted, 1) << prefixes[i] << " took arm2's target";
+    EXPECT_TRUE(near(arms[i]->listener().state().position, targets[i], 2e-3)) << prefixes[i];
+  }
+  const RunResult unknown = runCommand({ARM_ARMCTL_BIN, "--deployment", deployment, "--arm", "arm9", "watch"},
+                                       std::chrono::seconds(30));
+  EXPECT_EQ(unknown.exit_status, 2);
+  EXPECT_NE(unknown.output.find("has no [arms.arm9] (its arms: arm0, arm1, arm2, arm3)"), std::string::npos)
+      << unknown.output;
 }
 
 TEST(Authentication, AKeyFileOthersCanReadStopsTheProcessSayingSo) {

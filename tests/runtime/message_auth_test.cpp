@@ -264,6 +264,25 @@ TEST(MessageAuth, ChangedKeyFilesAreReadAgainWithinASecondAndABrokenOneKeepsTheK
   EXPECT_EQ(receiver.keyId(), keyId(readKeyFile(key)));
 }
 
+// Step 2 of a rotation swaps two files by two renames; a read between them sees the new key twice. The old key,
+// which the peers may still sign with, stays accepted for a grace period, then goes.
+TEST(MessageAuth, AKeyAReloadTakesAwayIsAcceptedForAGracePeriod) {
+  KeyFolder keys;
+  ManualClock clock;
+  MessageAuth old_sender(security(keys.write("old", 1)), channels(), clock);
+  const std::string key = keys.write("k", 1);
+  MessageAuth receiver(security(key, keys.write("accept", 2)), channels(), clock);
+  keys.write("k", 2);  // the first rename: signing with the next key, which is also the accepted one
+  clock.advance(MessageAuth::kReloadCheckNs);
+  receiver.reloadIfChanged();
+  ASSERT_EQ(receiver.keyId(), receiver.acceptKeyId());
+  const Bytes during = sealed(old_sender, kCommand, encodedCommand());
+  EXPECT_EQ(receiver.check(kCommand, during.data(), during.size()), AuthVerdict::Accepted);
+  clock.advance(MessageAuth::kRetiredKeyGraceNs);
+  const Bytes after = sealed(old_sender, kCommand, encodedCommand());
+  EXPECT_EQ(receiver.check(kCommand, after.data(), after.size()), AuthVerdict::BadMac);
+}
+
 TEST(MessageAuth, ASenderForgottenForANewOneCannotBeReplayed) {
   KeyFolder keys;
   ManualClock clock;

@@ -57,6 +57,7 @@ class MessageAuth {
  public:
   static constexpr int kMaxSenders = 64;  // senders remembered for replays; the oldest is forgotten first
   static constexpr int64_t kReloadCheckNs = 1'000'000'000;
+  static constexpr int64_t kRetiredKeyGraceNs = 3 * kReloadCheckNs;  // a key a reload took away, still accepted
 
   // Reads the key files (readKeyFile; a missing or empty accept_key_file is no second key). Throws ConfigError.
   MessageAuth(const SecurityConfig& config, std::vector<std::string> signed_channels,
@@ -75,7 +76,8 @@ class MessageAuth {
   int64_t sender() const { return sender_; }
 
   // Reads the key files again when they changed (at most once a second; seal and check call it): rotation
-  // without a restart. Files that cannot be read leave the keys as they were, and keyError() says why.
+  // without a restart. A key that a reload takes away is still accepted for kRetiredKeyGraceNs. Files that cannot
+  // be read leave the keys as they were, and keyError() says why.
   void reloadIfChanged() noexcept;
 
  private:
@@ -86,6 +88,11 @@ class MessageAuth {
     uint64_t inode = 0;
     bool operator==(const FileStamp&) const = default;
   };
+  struct RetiredKey {
+    KeyState state{};
+    std::string id;
+    int64_t until_ns = 0;  // monotonic; accepted before it
+  };
   struct SenderSeen {
     int64_t sender = 0;
     int64_t counter = 0;
@@ -95,6 +102,8 @@ class MessageAuth {
   static void computeMac(const KeyState& key, std::string_view channel, const uint8_t* data, size_t size,
                          uint8_t* mac) noexcept;
   static bool macMatches(const KeyState& key, std::string_view channel, const uint8_t* data, size_t size) noexcept;
+  void retire(const KeyState& key, const std::string& id, int64_t until_ns);
+  bool retiredKeyMatches(std::string_view channel, const uint8_t* data, size_t size) const noexcept;
   AuthVerdict verdictOf(std::string_view channel, const uint8_t* data, size_t size) noexcept;
   AuthVerdict counterVerdict(int64_t sender, int64_t counter, int64_t now_utime) noexcept;
   void count(AuthVerdict verdict, std::string_view channel) noexcept;
@@ -104,6 +113,7 @@ class MessageAuth {
   const ClockSource& clock_;
   KeyState key_{};
   KeyState accept_key_{};
+  std::array<RetiredKey, 2> retired_{};
   bool has_accept_key_ = false;
   std::string key_id_;
   std::string accept_key_id_;
