@@ -39,8 +39,15 @@ struct LcmBus::Subscription {
     auto* self = static_cast<Subscription*>(user);
     const auto* data = static_cast<const uint8_t*>(rbuf->data);
     self->bus->last_recv_utime_ = rbuf->recv_utime;
-    if (self->checked && self->bus->auth_->check(self->channel, data, rbuf->data_size) != AuthVerdict::Accepted) {
-      return;
+    if (self->checked) {
+      // LCM hands one message to every subscription of its channel: it is checked once, or its copy to a second
+      // subscription would be taken for a replay of the first.
+      LcmBus& bus = *self->bus;
+      if (bus.checked_data_ != rbuf->data) {
+        bus.checked_verdict_ = bus.auth_->check(self->channel, data, rbuf->data_size);
+        bus.checked_data_ = rbuf->data;
+      }
+      if (bus.checked_verdict_ != AuthVerdict::Accepted) return;
     }
     self->bus->guarded(self->channel.c_str(), [&] {
       if (self->delivery == Delivery::Each) return self->handler(data, rbuf->data_size, rbuf->recv_utime);
@@ -140,6 +147,7 @@ int LcmBus::handleReady(int max_messages) {
   bool waiting = std::exchange(readable_, false) || messageWaiting();
   while (waiting && handled < max_messages) {
     last_recv_utime_ = 0;
+    checked_data_ = nullptr;  // lcm_handle() dispatches one message: a new one
     if (lcm_handle(lcm_) != 0) break;
     ++handled;
     waiting = handled < max_messages && lookBehind() && messageWaiting();

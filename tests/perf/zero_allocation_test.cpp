@@ -26,6 +26,7 @@
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/loop_clock.hpp"
 #include "arm_runtime/logging.hpp"
+#include "arm_runtime/message_auth.hpp"
 #include "arm_system.hpp"
 #include "arm_can/make_motor_protocol.hpp"
 #include "bridge_node.hpp"
@@ -142,6 +143,13 @@ class PlantAndController {
     controller_.publishStatus(clock_.monotonicNs());
   }
 
+  // Both buses sign and check with a key ([security] key_file), as the processes do with one.
+  void sign(const std::string& key_file) {
+    config_.security.key_file = key_file;
+    authenticateBus(plant_bus_, config_);
+    authenticateBus(bus_, config_);
+  }
+
   LcmBus& bus() { return bus_; }
   const Channels& channels() const { return channels_; }
   PlantNode& plant() { return plant_; }
@@ -181,6 +189,18 @@ void expectNoAllocationInTheLoops(PlantAndController& loop) {
 TEST(ZeroAllocation, PlantAndControllerLoopsAllocateNothingOnceWarm) {
   PlantAndController loop(7890);
   expectNoAllocationInTheLoops(loop);
+}
+
+// Signed messages: every state, command and status of the loops sealed and checked, and a signed target.
+TEST(ZeroAllocation, SignedLoopsAllocateNothingOnceWarm) {
+  PlantAndController loop(7921);
+  const std::string key = test::testDirectory("zero_allocation_signed") + "/arm.key";
+  writeNewKeyFile(key);
+  loop.sign(key);
+  expectNoAllocationInTheLoops(loop);
+  ASSERT_NE(loop.bus().auth(), nullptr);
+  EXPECT_GE(loop.bus().auth()->counters().accepted, kWarmupTicks + kCountedTicks) << "the states were not checked";
+  EXPECT_EQ(loop.bus().auth()->counters().bad_mac + loop.bus().auth()->counters().unsigned_messages, 0);
 }
 
 // A program with blends, an arc and a dwell, its moves starting one after another inside the counted ticks, and a

@@ -351,6 +351,27 @@ TEST(LcmBusAuth, OnlyVerifiedMessagesReachTheHandlersAndForgeriesAfterTheGoodOne
   EXPECT_EQ(bus.auth()->counters().unsigned_messages, 1);
 }
 
+// Two subscriptions to one channel on one bus (a node and a listener, say) each get the message, checked once: a
+// second check would take it for a replay of the first.
+TEST(LcmBusAuth, TwoSubscriptionsToOneChannelBothGetEachMessage) {
+  KeyFolder keys;
+  LcmBus bus("memq://");
+  int first = 0;
+  int second = 0;
+  bus.subscribe(kCommand, [&](const uint8_t*, size_t, int64_t) { ++first; }, LcmBus::Delivery::Each);
+  bus.subscribe(kCommand, [&](const uint8_t*, size_t, int64_t) { ++second; });
+  bus.setAuth(std::make_unique<MessageAuth>(security(keys.write("k", 1)), channels()));
+  for (int i = 0; i < 3; ++i) {
+    const Bytes command = encodedCommand(i);
+    ASSERT_TRUE(bus.publish(kCommand, command.data(), command.size()));
+    EXPECT_EQ(bus.handleReady(), 1);
+  }
+  EXPECT_EQ(first, 3);
+  EXPECT_EQ(second, 3);
+  EXPECT_EQ(bus.auth()->counters().accepted, 3);
+  EXPECT_EQ(bus.auth()->counters().replay, 0);
+}
+
 TEST(LcmBusAuth, ChannelsOutsideTheSignedOnesAreNeitherSignedNorChecked) {
   KeyFolder keys;
   LcmBus bus("memq://");

@@ -17,6 +17,7 @@ typedef struct _lcm_t lcm_t;
 namespace arm {
 
 class MessageAuth;
+enum class AuthVerdict : uint8_t;
 
 class LcmBus {
  public:
@@ -91,6 +92,8 @@ class LcmBus {
   std::function<void()> drained_;
   std::unique_ptr<MessageAuth> auth_;
   std::vector<uint8_t> seal_buffer_;
+  const void* checked_data_ = nullptr;  // the message this lcm_handle() dispatches, once checked
+  AuthVerdict checked_verdict_{};
 };
 
 // Encodes into a buffer kept from call to call, so publishing does not allocate once warm.
