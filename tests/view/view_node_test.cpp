@@ -6,6 +6,12 @@
 
 #include <vector>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include "arm_runtime/message_auth.hpp"
 #include "arm_runtime/status_checks.hpp"
 #include "view_node.hpp"
 
@@ -66,6 +72,27 @@ TEST_F(ViewNodeTest, AClickBecomesAPoseTargetOnLcm) {
   EXPECT_DOUBLE_EQ(poses[0].alpha, 0.1);
   EXPECT_EQ(poses[0].elbow, arm::pose_target_t::ELBOW_UP);
   EXPECT_EQ(node.counters().targets_sent, 1);
+}
+
+// With a key the view's targets go out signed, as armctl's do: a receiver with the key accepts the one it sent.
+TEST_F(ViewNodeTest, WithAKeyItsTargetsAreSigned) {
+  const std::string key = (std::filesystem::temp_directory_path() / ("arm-view-test-" + std::to_string(getpid()) + ".key")).string();
+  std::filesystem::remove(key);
+  writeNewKeyFile(key);
+  SystemConfig config;
+  config.security.key_file = key;
+  authenticateBus(bus, config);
+  std::vector<uint8_t> sent;
+  bus.subscribe("ARM_TARGET", [&](const uint8_t* d, size_t n, int64_t) { sent.assign(d, d + n); }, LcmBus::Delivery::Each);
+  ViewNode node(settings(true), bus, clock);
+  node.onPageMessage(R"({"type":"pose_target","x":0.25,"y":0.15,"alpha":0.1,"elbow":"up"})", 0);
+  drain();
+  ASSERT_EQ(poses.size(), 1u) << "the bus's own check refused the view's signed target";
+  MessageAuth receiver(config.security, signedChannels(Channels::withPrefix("")));
+  ASSERT_FALSE(sent.empty());
+  EXPECT_EQ(receiver.check("ARM_TARGET", sent.data(), sent.size()), AuthVerdict::Accepted);
+  EXPECT_EQ(bus.auth()->counters().accepted, 1);
+  std::filesystem::remove(key);
 }
 
 TEST_F(ViewNodeTest, ATargetIsRepeatedWithTheSameIdUntilTheControllerNamesIt) {
