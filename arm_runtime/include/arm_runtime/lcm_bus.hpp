@@ -4,6 +4,7 @@
 // hidden allocation in LCM's typed handlers).
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <functional>
 #include <memory>
@@ -106,6 +107,12 @@ class Publisher {
     const int size = message.getEncodedSize();
     if (static_cast<size_t>(size) > buffer_.size()) buffer_.resize(static_cast<size_t>(size));
     if (message.encode(buffer_.data(), 0, size) != size) return false;
+    // A type that can be signed ends in auth_t: all zero unless the bus signs it, whatever the caller left there
+    // (lcm-gen's types do not initialise their fields).
+    if constexpr (requires { message.auth.mac; }) {
+      constexpr size_t kAuthTail = sizeof(message.auth.sender) + sizeof(message.auth.counter) + sizeof(message.auth.mac);
+      std::memset(buffer_.data() + size - kAuthTail, 0, kAuthTail);
+    }
     return bus_.publishInPlace(channel_, buffer_.data(), static_cast<size_t>(size));
   }
 
