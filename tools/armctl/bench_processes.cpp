@@ -27,6 +27,8 @@ std::vector<std::string> nodeArgs(const Options& options, const std::string& url
   std::vector<std::string> args{"--lcm-url", url, "--log-level", "warn"};
   if (!options.common.config_path.empty()) args.insert(args.end(), {"--config", options.common.config_path});
   for (const auto& o : options.common.overrides) args.insert(args.end(), {"--set", o});
+  // Unsigned: the bench's echoes and its own targets carry no MAC. Stage arms gives each arm a key of its own.
+  args.insert(args.end(), {"--set", "security.key_file = ''", "--set", "security.accept_key_file = ''"});
   if (options.common.realtime) args.emplace_back("--realtime");
   if (options.common.rt_priority) args.insert(args.end(), {"--rt-priority", std::to_string(*options.common.rt_priority)});
   return args;

@@ -15,7 +15,7 @@ inline constexpr int64_t kStartupTimeout_ns = 30'000'000'000;
 std::string selfPath();
 // arm-plant & co: --bin-dir, else next to armctl (installed), else the build tree's folders beside tools/.
 std::string findBinary(const std::string& name, const std::string& folder, const std::string& bin_dir);
-// The flags every node gets: the URL, and the config, overrides and real-time settings armctl was given.
+// The flags every node gets: the URL, and the config, overrides and real-time settings armctl was given; no key.
 std::vector<std::string> nodeArgs(const Options& options, const std::string& url);
 // `armctl lcm-echo` on the URL, under real time when the nodes are (--realtime, --rt-priority).
 std::vector<std::string> echoArgs(const Options& options, const std::string& url);
