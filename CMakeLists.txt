@@ -39,6 +39,7 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Boost.Beast, header-only: arm-view's server
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)  # crypto_auth: signed messages
+find_package(Threads REQUIRED)  # the key files' watcher
 
 add_library(arm_warnings INTERFACE)
 target_compile_options(arm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion

@@ -28,10 +28,12 @@ add_library(arm_runtime
   src/realtime.cpp
   src/loop_clock.cpp
   src/event_loop.cpp
+  src/key_file.cpp
+  src/key_ring.cpp
   src/message_auth.cpp)
 add_library(arm::runtime ALIAS arm_runtime)
 target_include_directories(arm_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(arm_runtime
-  PUBLIC arm::math arm::lcmtypes CLI11::CLI11 spdlog::spdlog PkgConfig::LCM PkgConfig::SODIUM
+  PUBLIC arm::math arm::lcmtypes CLI11::CLI11 spdlog::spdlog PkgConfig::LCM PkgConfig::SODIUM Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus arm::can arm_warnings)

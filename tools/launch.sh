@@ -12,7 +12,7 @@
 # override the file; --arg adds one argument to one process (--arg plant=--lockstep). --dry-run prints
 # the commands and starts nothing. Binaries come from --bin-dir, else this checkout's build/ (built on
 # first use), else PATH. A deployment may hold several arms: [arms.NAME] gives each its channel prefix,
-# and its own key file and config if it has them; a host then runs ARM.PROCESS (deploy/four-arms.toml).
+# and its own key files and config if it has them; a host then runs ARM.PROCESS (deploy/four-arms.toml).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 # wait -n -p (which process ended) is bash 5.1's; Debian 12 has 5.2.
@@ -76,9 +76,9 @@ for arm, spec in arms.items():
     if not isinstance(spec, dict):
         fail(f"arms.{arm}: expected a table")
     for key in spec:
-        if key not in ("channel_prefix", "key_file", "config"):
-            fail(f"arms.{arm}: unknown key '{key}' (expected channel_prefix, key_file, config)")
-    for key in ("channel_prefix", "key_file", "config"):
+        if key not in ("channel_prefix", "key_file", "accept_key_file", "config"):
+            fail(f"arms.{arm}: unknown key '{key}' (expected channel_prefix, key_file, accept_key_file, config)")
+    for key in ("channel_prefix", "key_file", "accept_key_file", "config"):
         if not isinstance(spec.get(key, ""), str):
             fail(f"arms.{arm}.{key} must be a string")
     if not spec.get("channel_prefix"):
@@ -113,8 +113,9 @@ for p in processes:
     if arm:
         spec = arms[arm]
         extra = ["--channel-prefix", spec["channel_prefix"]]
-        if spec.get("key_file"):
-            extra += ["--set", "security.key_file = '" + beside(spec["key_file"]) + "'"]
+        for key in ("key_file", "accept_key_file"):  # each arm its own keys, and its own rotation
+            if spec.get(key):
+                extra += ["--set", f"security.{key} = '" + beside(spec[key]) + "'"]
         process_config = beside(spec.get("config", "")) or config
     print("\t".join(["process", p, kind, process_config] + extra + args.get(p, [])))
 if len(set(processes)) != len(processes):

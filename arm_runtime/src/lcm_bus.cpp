@@ -21,6 +21,17 @@ namespace {
 constexpr int kLcmQueueCapacity = 1024;
 constexpr size_t kInitialBufferBytes = 4096;
 
+// LCM takes a subscription's channel as a regular expression: escaped, a prefix such as "lab.arm1." matches
+// itself only, not "labXarm1.", so no other arm's message reaches a handler (nor its MAC check).
+std::string exactChannel(const std::string& channel) {
+  std::string pattern;
+  for (const char c : channel) {
+    if (std::strchr(".^$|()[]{}*+?\\", c) != nullptr) pattern += '\\';
+    pattern += c;
+  }
+  return pattern;
+}
+
 }  // namespace
 
 struct LcmBus::Subscription {
@@ -35,7 +46,7 @@ struct LcmBus::Subscription {
   bool checked = false;  // signed: the bus's auth checks each message first
 
   // LCM's C frames are below: nothing may unwind through them.
-  static void onMessage(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* user) noexcept {
+  static void onMessage(const lcm_recv_buf_t* rbuf, const char* channel, void* user) noexcept {
     auto* self = static_cast<Subscription*>(user);
     const auto* data = static_cast<const uint8_t*>(rbuf->data);
     self->bus->last_recv_utime_ = rbuf->recv_utime;
@@ -44,7 +55,7 @@ struct LcmBus::Subscription {
       // subscription would be taken for a replay of the first.
       LcmBus& bus = *self->bus;
       if (bus.checked_data_ != rbuf->data) {
-        bus.checked_verdict_ = bus.auth_->check(self->channel, data, rbuf->data_size);
+        bus.checked_verdict_ = bus.auth_->check(channel, data, rbuf->data_size);
         bus.checked_data_ = rbuf->data;
       }
       if (bus.checked_verdict_ != AuthVerdict::Accepted) return;
@@ -79,7 +90,8 @@ void LcmBus::subscribe(const std::string& channel, Handler handler, Delivery del
   subscription->delivery = delivery;
   subscription->checked = auth_ != nullptr && auth_->covers(channel);
   subscription->latest.reserve(kInitialBufferBytes);
-  subscription->lcm_subscription = lcm_subscribe(lcm_, channel.c_str(), &Subscription::onMessage, subscription.get());
+  subscription->lcm_subscription =
+      lcm_subscribe(lcm_, exactChannel(channel).c_str(), &Subscription::onMessage, subscription.get());
   if (subscription->lcm_subscription == nullptr) {
     throw std::runtime_error("LCM could not subscribe to channel '" + channel + "'");
   }

@@ -31,7 +31,7 @@ class BridgeAuthTest : public BridgeTest {
     SystemConfig config = config_;
     config.security.key_file = key;
     lcm_.setAuth(nullptr);
-    authenticateBus(lcm_, config);
+    authenticateBus(lcm_, config, clock_);
   }
   std::string key_;
   std::string wrong_;

@@ -192,7 +192,7 @@ TEST(LaunchPlan, ABrokenArmsTableIsNamed) {
   std::ofstream(path) << "[arms.left]\nkey = \"x\"\n[hosts.a]\nprocesses = [\"left.plant\"]\n";
   const RunResult typo = dryRun({path, "--host", "a"}, "arm-typo");
   EXPECT_EQ(typo.exit_status, 2);
-  EXPECT_TRUE(contains(typo.output, "arms.left: unknown key 'key' (expected channel_prefix, key_file, config)")) << typo.output;
+  EXPECT_TRUE(contains(typo.output, "arms.left: unknown key 'key' (expected channel_prefix, key_file, accept_key_file, config)")) << typo.output;
 }
 
 TEST(LaunchPlan, ABrokenDeploymentFileIsNamedWithTheKey) {

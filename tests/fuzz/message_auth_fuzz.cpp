@@ -35,9 +35,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   arm::SecurityConfig config;
   config.key_file = key;
   const auto channels = arm::signedChannels(arm::Channels::withPrefix(""));
-  g_sender = std::make_unique<arm::MessageAuth>(config, channels, g_clock);
-  g_receiver = std::make_unique<arm::MessageAuth>(config, channels, g_clock);
-  unlink(key.c_str());  // read once: the reload check then finds no file and keeps the key
+  g_sender = std::make_unique<arm::MessageAuth>(config, channels, g_clock, arm::KeyRing::Watch::ByHand);
+  g_receiver = std::make_unique<arm::MessageAuth>(config, channels, g_clock, arm::KeyRing::Watch::ByHand);
+  unlink(key.c_str());  // read once, and never watched
   rmdir(folder);
   spdlog::set_level(spdlog::level::off);
   return 0;

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -93,6 +94,15 @@ TEST(Authentication, AnAttackerWithoutTheKeyCannotMoveTheArmAndEveryReasonIsCoun
   logger->signal(SIGINT);
   logger->wait(std::chrono::seconds(10));
   ASSERT_GT(std::filesystem::file_size(capture), 1000u);
+  // The captured processes stop and new ones start: to them the capture's senders are strangers, and by the time
+  // it is replayed, older than the window.
+  const int64_t old_seq = arm.listener().state().seq;
+  arm.plant().stop();
+  arm.controller().stop();
+  arm.startPlant(true, window);
+  arm.startController(window);
+  ASSERT_TRUE(arm.waitFor([&] { return arm.listener().state().seq < old_seq; })) << arm.diagnostics();
+  ASSERT_TRUE(arm.waitTicks(10)) << arm.diagnostics();
   ASSERT_TRUE(other.waitFor([&] { return other.listener().hasStatus(); })) << other.diagnostics();
   const std::vector<double> other_before = other.listener().state().position;
 
@@ -121,7 +131,7 @@ TEST(Authentication, AnAttackerWithoutTheKeyCannotMoveTheArmAndEveryReasonIsCoun
   EXPECT_EQ(s.mode, "holding");
   EXPECT_TRUE(near(arm.listener().state().position, second, 2e-3)) << arm.diagnostics();
   EXPECT_EQ(s.auth, "authenticated");
-  EXPECT_EQ(s.targets_accepted, 2) << "a forged or replayed target was taken";
+  EXPECT_EQ(s.targets_accepted, 1) << "a forged or replayed target was taken";
   EXPECT_EQ(s.targets_rejected, 0);
   EXPECT_EQ(s.dropped_undecodable + s.dropped_wrong_size + s.dropped_non_finite + s.dropped_out_of_range, 0)
       << "forgeries reached the message checks: the bus should have dropped them before";
@@ -139,9 +149,14 @@ TEST(Authentication, AnAttackerWithoutTheKeyCannotMoveTheArmAndEveryReasonIsCoun
 
   // The first rejection of each reason is in the log, and not every one (rate-limited).
   const std::string log = arm.controller().log();
-  for (const char* reason : {"unsigned", "bad MAC", "replay", "outside the clock window"}) {
-    EXPECT_NE(log.find(std::string("security: rejected a message on ARM_") ), std::string::npos);
-    EXPECT_NE(log.find(reason), std::string::npos) << reason << "\n" << log;
+  for (const char* reason : {": unsigned;", ": bad MAC", ": replay", ": counter outside the clock window"}) {
+    std::istringstream lines(log);
+    bool logged = false;
+    for (std::string line; std::getline(lines, line);) {
+      logged = logged || (line.find("security: rejected a message on ARM_") != std::string::npos &&
+                          line.find(reason) != std::string::npos);
+    }
+    EXPECT_TRUE(logged) << reason << "\n" << log;
   }
   EXPECT_LT(std::count(log.begin(), log.end(), '\n'), 400) << "rejections are logged at most once a second each";
 }
@@ -176,6 +191,12 @@ TEST(Authentication, ARotatedKeyKeepsTheArmMoving) {
   };
   ASSERT_TRUE(keys_are(old_id, "")) << arm.diagnostics();
   const int64_t target = arm.sendJointTarget({1.2, -0.9, 0.6});  // 8 s at 0.2 rad/s
+  const auto rejections = [&] {
+    const auto& s = arm.listener().status();
+    const auto& p = arm.listener().plantStatus();
+    return s.auth_rejected_bad_mac + s.auth_rejected_unsigned + s.auth_rejected_replay + s.auth_rejected_window +
+           p.auth_rejected_bad_mac + p.auth_rejected_unsigned + p.auth_rejected_replay + p.auth_rejected_window;
+  };
   ASSERT_TRUE(arm.waitFor([&] { return arm.listener().status().mode == "moving"; }));
 
   // Step 1: every process accepts the new key. Step 2: they sign with it and still accept the old one.
@@ -185,6 +206,7 @@ TEST(Authentication, ARotatedKeyKeepsTheArmMoving) {
   copyKey(old_key, accept);
   ASSERT_TRUE(keys_are(new_id, old_id)) << arm.diagnostics();
   EXPECT_EQ(arm.listener().status().mode, "moving") << "the rotation outlasted the move: make the move longer";
+  EXPECT_EQ(rejections(), 0) << "a process refused its peer's key during the rotation\n" << arm.diagnostics();
   ASSERT_TRUE(arm.waitFor([&] { return arm.targetSettled(target); })) << arm.diagnostics();
   EXPECT_EQ(arm.listener().status().mode, "holding");
   EXPECT_EQ(arm.listener().status().target_utime, target);
@@ -199,7 +221,7 @@ TEST(Authentication, ARotatedKeyKeepsTheArmMoving) {
   EXPECT_EQ(before.auth_key_error, "");
 
   // A key a reload took away is accepted for a grace period after that reload, which the status above followed.
-  std::this_thread::sleep_for(std::chrono::nanoseconds(MessageAuth::kRetiredKeyGraceNs + 500'000'000));
+  std::this_thread::sleep_for(std::chrono::nanoseconds(KeyRing::kRetiredKeyGrace_ns + 500'000'000));
   ArmSystem stale("auth_rotation_stale_operator", kRotationPort);
   stale.useKey(old_key);
   arm::joint_target_t refused{};

@@ -146,8 +146,8 @@ class PlantAndController {
   // Both buses sign and check with a key ([security] key_file), as the processes do with one.
   void sign(const std::string& key_file) {
     config_.security.key_file = key_file;
-    authenticateBus(plant_bus_, config_);
-    authenticateBus(bus_, config_);
+    authenticateBus(plant_bus_, config_, clock_);
+    authenticateBus(bus_, config_, clock_);
   }
 
   LcmBus& bus() { return bus_; }

@@ -41,6 +41,18 @@ bool readable(int fd) {
   return poll(&p, 1, 0) == 1 && (p.revents & POLLIN) != 0;
 }
 
+// A channel prefix with a dot: LCM reads subscriptions as regular expressions, the bus matches names exactly.
+TEST(LcmBus, AChannelNameMatchesItselfOnly) {
+  LcmBus bus("memq://");
+  Received got;
+  bus.subscribe("lab.arm1.ARM_STATE", got.handler(), LcmBus::Delivery::Each);
+  ASSERT_TRUE(publishText(bus, "labXarm1.ARM_STATE", "another arm's"));
+  ASSERT_TRUE(publishText(bus, "lab.arm1.ARM_STATE", "ours"));
+  bus.handleReady();
+  ASSERT_EQ(got.messages.size(), 1u);
+  EXPECT_EQ(got.messages[0], bytesOf("ours"));
+}
+
 TEST(LcmBus, DispatchesPublishedBytesToTheSubscriber) {
   LcmBus bus("memq://");
   Received got;

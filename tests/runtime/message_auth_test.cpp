@@ -11,11 +11,14 @@
 #include <arm/program_t.hpp>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/types.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -104,6 +107,17 @@ TEST(KeyFile, RefusesAFileOthersCanReadAWrongSizeAMissingFileAndAFolder) {
   std::filesystem::create_directory(keys.path("dir.key"));
   EXPECT_NE(errorOf(keys.path("dir.key")).find("not a regular file"), std::string::npos);
   EXPECT_THROW(MessageAuth(security(keys.write("bad.key", 1, 0644)), channels()), ConfigError);
+}
+
+// Someone else's 0600 file is someone else's key: root could read it, and its owner could swap it for their own.
+TEST(KeyFile, RefusesAFileOwnedBySomeoneElse) {
+  KeyFolder keys;
+  const std::string path = keys.write("theirs.key", 1);
+  const uid_t other = geteuid() == 0 ? 65534 : geteuid() + 1;
+  if (chown(path.c_str(), other, static_cast<gid_t>(-1)) != 0) GTEST_SKIP() << "chown needs root here";
+  const std::string problem = errorOf(path);
+  EXPECT_NE(problem.find("owned by uid " + std::to_string(other) + ", not by this process's user"), std::string::npos)
+      << problem;
 }
 
 // Every signed type ends in auth_t, so the seal's 48 bytes are the encoding's last: a field added after auth would
@@ -234,18 +248,26 @@ TEST(MessageAuth, TheSecondKeyIsAcceptedButNeverUsedForSending) {
   EXPECT_EQ(rotating.acceptKeyId(), keyId(readKeyFile(keys.path("old"))));
 }
 
-TEST(MessageAuth, ChangedKeyFilesAreReadAgainWithinASecondAndABrokenOneKeepsTheKeysBefore) {
+constexpr KeyRing::Watch kByHand = KeyRing::Watch::ByHand;
+
+// Anything checked: the receiver takes what its watcher handed over at its next check.
+void takeKeys(MessageAuth& receiver) {
+  const Bytes nothing(8 + kAuthBytes, 0);
+  receiver.check(kCommand, nothing.data(), nothing.size());
+}
+
+TEST(MessageAuth, ChangedKeyFilesAreReadAgainAndABrokenOneKeepsTheKeysBefore) {
   KeyFolder keys;
   ManualClock clock;
   const std::string key = keys.write("k", 1);
-  MessageAuth receiver(security(key, keys.path("accept")), channels(), clock);  // no second key yet
+  MessageAuth receiver(security(key, keys.path("accept")), channels(), clock, kByHand);  // no second key yet
   EXPECT_EQ(receiver.acceptKeyId(), "");
-  MessageAuth next(security(keys.write("next", 2)), channels(), clock);
+  MessageAuth next(security(keys.write("next", 2)), channels(), clock, kByHand);
   const Bytes from_next = sealed(next, kCommand, encodedCommand());
   EXPECT_EQ(receiver.check(kCommand, from_next.data(), from_next.size()), AuthVerdict::BadMac);
 
   keys.write("accept", 2);  // the deployment's first step of a rotation: everyone accepts the next key
-  clock.advance(MessageAuth::kReloadCheckNs);
+  receiver.checkKeyFiles();
   const Bytes again = sealed(next, kCommand, encodedCommand());
   EXPECT_EQ(receiver.check(kCommand, again.data(), again.size()), AuthVerdict::Accepted);
   EXPECT_EQ(receiver.acceptKeyId(), next.keyId());
@@ -253,15 +275,31 @@ TEST(MessageAuth, ChangedKeyFilesAreReadAgainWithinASecondAndABrokenOneKeepsTheK
 
   const std::string before = receiver.keyId();
   keys.write("k", 3, 0644);  // a mistake: readable by others
-  clock.advance(MessageAuth::kReloadCheckNs);
-  receiver.reloadIfChanged();
+  receiver.checkKeyFiles();
+  takeKeys(receiver);
   EXPECT_EQ(receiver.keyId(), before);
   EXPECT_NE(receiver.keyError().find("mode 0644"), std::string::npos) << receiver.keyError();
   chmod(key.c_str(), 0600);  // mended: read at the next check, though its content did not change since
-  clock.advance(MessageAuth::kReloadCheckNs);
-  receiver.reloadIfChanged();
+  receiver.checkKeyFiles();
+  takeKeys(receiver);
   EXPECT_EQ(receiver.keyError(), "");
   EXPECT_EQ(receiver.keyId(), keyId(readKeyFile(key)));
+  EXPECT_EQ(receiver.counters().key_reloads, 2);
+}
+
+TEST(MessageAuth, TheWatcherThreadReadsAChangedFileWithinAboutASecond) {
+  KeyFolder keys;
+  MessageAuth receiver(security(keys.write("k", 1), keys.path("accept")), channels());
+  MessageAuth next(security(keys.write("next", 2)), channels());
+  keys.write("accept", 2);
+  const Bytes bytes = sealed(next, kCommand, encodedCommand());
+  // Bounded only so that a broken watcher fails: the assertion is that it happens, not how fast.
+  for (int i = 0; i < 200 && receiver.acceptKeyId().empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    takeKeys(receiver);
+  }
+  EXPECT_EQ(receiver.acceptKeyId(), next.keyId());
+  EXPECT_EQ(receiver.check(kCommand, bytes.data(), bytes.size()), AuthVerdict::Accepted);
 }
 
 // Step 2 of a rotation swaps two files by two renames; a read between them sees the new key twice. The old key,
@@ -269,18 +307,57 @@ TEST(MessageAuth, ChangedKeyFilesAreReadAgainWithinASecondAndABrokenOneKeepsTheK
 TEST(MessageAuth, AKeyAReloadTakesAwayIsAcceptedForAGracePeriod) {
   KeyFolder keys;
   ManualClock clock;
-  MessageAuth old_sender(security(keys.write("old", 1)), channels(), clock);
+  MessageAuth old_sender(security(keys.write("old", 1)), channels(), clock, kByHand);
   const std::string key = keys.write("k", 1);
-  MessageAuth receiver(security(key, keys.write("accept", 2)), channels(), clock);
+  MessageAuth receiver(security(key, keys.write("accept", 2)), channels(), clock, kByHand);
   keys.write("k", 2);  // the first rename: signing with the next key, which is also the accepted one
-  clock.advance(MessageAuth::kReloadCheckNs);
-  receiver.reloadIfChanged();
+  receiver.checkKeyFiles();
+  takeKeys(receiver);
   ASSERT_EQ(receiver.keyId(), receiver.acceptKeyId());
   const Bytes during = sealed(old_sender, kCommand, encodedCommand());
   EXPECT_EQ(receiver.check(kCommand, during.data(), during.size()), AuthVerdict::Accepted);
-  clock.advance(MessageAuth::kRetiredKeyGraceNs);
+  clock.advance(KeyRing::kRetiredKeyGrace_ns);
   const Bytes after = sealed(old_sender, kCommand, encodedCommand());
   EXPECT_EQ(receiver.check(kCommand, after.data(), after.size()), AuthVerdict::BadMac);
+}
+
+// A receiver that starts refuses what was sent before it: a capture replayed into a restarted controller.
+TEST(MessageAuth, AReceiverRefusesWhatItsSendersSentBeforeItStarted) {
+  KeyFolder keys;
+  ManualClock clock;
+  MessageAuth sender(security(keys.write("k", 1)), channels(), clock, kByHand);
+  const Bytes captured = sealed(sender, kCommand, encodedCommand());
+  clock.advance(500'000'000);  // within the clock window
+  MessageAuth restarted(security(keys.path("k")), channels(), clock, kByHand);
+  EXPECT_EQ(restarted.check(kCommand, captured.data(), captured.size()), AuthVerdict::Replay);
+  const Bytes fresh = sealed(sender, kCommand, encodedCommand());
+  EXPECT_EQ(restarted.check(kCommand, fresh.data(), fresh.size()), AuthVerdict::Accepted);
+}
+
+// An NTP step or `date -s` on the host: senders and receivers already talking go on, a sender whose clock went
+// back starts as a new sender (its old counters ran ahead), and what was sent before the step stays refused.
+TEST(MessageAuth, AWallClockSteppedBackOrForwardStopsNothing) {
+  KeyFolder keys;
+  ManualClock clock;
+  MessageAuth plant(security(keys.write("k", 1)), channels(), clock, kByHand);
+  MessageAuth controller(security(keys.path("k")), channels(), clock, kByHand);
+  clock.advance(1'000'000);
+  const Bytes before_step = sealed(plant, kCommand, encodedCommand());
+  ASSERT_EQ(controller.check(kCommand, before_step.data(), before_step.size()), AuthVerdict::Accepted);
+  const int64_t old_sender = plant.sender();
+  for (const int64_t step_us : {-3'600'000'000LL, 7'200'000'000LL, -10'000'000LL}) {
+    clock.stepWall(step_us);
+    clock.advance(1'000'000);
+    const Bytes after = sealed(plant, kCommand, encodedCommand());
+    EXPECT_EQ(controller.check(kCommand, after.data(), after.size()), AuthVerdict::Accepted) << step_us;
+    MessageAuth started_later(security(keys.path("k")), channels(), clock, kByHand);
+    clock.advance(1'000'000);
+    const Bytes next = sealed(plant, kCommand, encodedCommand());
+    EXPECT_EQ(started_later.check(kCommand, next.data(), next.size()), AuthVerdict::Accepted)
+        << "a receiver that started after a step of " << step_us << " us refuses the running sender";
+    EXPECT_EQ(controller.check(kCommand, before_step.data(), before_step.size()), AuthVerdict::Replay);
+  }
+  EXPECT_NE(plant.sender(), old_sender) << "the steps back gave the plant a new sender id";
 }
 
 TEST(MessageAuth, ASenderForgottenForANewOneCannotBeReplayed) {
@@ -332,6 +409,7 @@ TEST(LcmBusAuth, OnlyVerifiedMessagesReachTheHandlersAndForgeriesAfterTheGoodOne
     arm::joint_command_t c{};
     if (c.decode(d, 0, static_cast<int>(n)) == static_cast<int>(n)) seqs.push_back(c.seq);
   });
+  auto receiver = std::make_unique<MessageAuth>(security(key), channels());  // started before anything was sent
   bus.setAuth(std::make_unique<MessageAuth>(security(key), channels()));
   const Bytes good = encodedCommand(7);
   ASSERT_TRUE(bus.publish(kCommand, good.data(), good.size()));  // signed by the bus's own key
@@ -344,7 +422,7 @@ TEST(LcmBusAuth, OnlyVerifiedMessagesReachTheHandlersAndForgeriesAfterTheGoodOne
   bus.setAuth(nullptr);
   const Bytes plain = encodedCommand(200);
   ASSERT_TRUE(bus.publish(kCommand, plain.data(), plain.size()));
-  bus.setAuth(std::make_unique<MessageAuth>(security(key), channels()));
+  bus.setAuth(std::move(receiver));
   EXPECT_EQ(bus.handleReady(), 22);
   EXPECT_EQ(seqs, std::vector<int64_t>{7});
   EXPECT_EQ(bus.auth()->counters().bad_mac, 20);

@@ -82,13 +82,13 @@ TEST_F(ViewNodeTest, WithAKeyItsTargetsAreSigned) {
   SystemConfig config;
   config.security.key_file = key;
   authenticateBus(bus, config);
+  MessageAuth receiver(config.security, signedChannels(Channels::withPrefix("")));  // a controller, started first
   std::vector<uint8_t> sent;
   bus.subscribe("ARM_TARGET", [&](const uint8_t* d, size_t n, int64_t) { sent.assign(d, d + n); }, LcmBus::Delivery::Each);
   ViewNode node(settings(true), bus, clock);
   node.onPageMessage(R"({"type":"pose_target","x":0.25,"y":0.15,"alpha":0.1,"elbow":"up"})", 0);
   drain();
   ASSERT_EQ(poses.size(), 1u) << "the bus's own check refused the view's signed target";
-  MessageAuth receiver(config.security, signedChannels(Channels::withPrefix("")));
   ASSERT_FALSE(sent.empty());
   EXPECT_EQ(receiver.check("ARM_TARGET", sent.data(), sent.size()), AuthVerdict::Accepted);
   EXPECT_EQ(bus.auth()->counters().accepted, 1);

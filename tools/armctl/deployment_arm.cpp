@@ -51,9 +51,11 @@ void applyDeploymentArm(const std::string& deployment_path, const std::string& a
     if (config.empty()) config = text(doc, "config", deployment_path);
     options.config_path = beside(deployment_path, config);
   }
-  const std::string key = beside(deployment_path, text(*spec, "key_file", where));
   // Before the command line's own --set lines, so that one of those still wins.
-  if (!key.empty()) options.overrides.insert(options.overrides.begin(), "security.key_file = '" + key + "'");
+  for (const char* key : {"accept_key_file", "key_file"}) {
+    const std::string path = beside(deployment_path, text(*spec, key, where));
+    if (!path.empty()) options.overrides.insert(options.overrides.begin(), "security." + std::string(key) + " = '" + path + "'");
+  }
 }
 
 }  // namespace arm::armctl

@@ -2,6 +2,7 @@
 // fixes it. Exit 0 when nothing fails (warnings allowed), 1 otherwise.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -59,6 +60,12 @@ int doctor(const Options& options) {
   if (!readings.key_file.empty()) {
     AuthKey key{};
     if (readKeyFile(readings.key_file, key, readings.key_problem)) readings.key_id = keyId(key);
+    // The second key, when its file holds one: a broken one stops the processes as the first would.
+    const std::string& accept = config.security.accept_key_file;
+    std::error_code absent;
+    if (readings.key_problem.empty() && !accept.empty() && std::filesystem::file_size(accept, absent) > 0 && !absent) {
+      readKeyFile(accept, key, readings.key_problem);
+    }
   }
   const auto checks = doctor::evaluate(readings);
   if (options.json) {

@@ -57,12 +57,16 @@ int jog(const Options& options) {
   LcmBus bus(config.lcm.url);
   authenticateBus(bus, config);
   ArmListener listener(bus, channels);
+  // Any controller counts, signed or not: one without the key still drives a bridge that has none.
+  LcmBus unchecked(config.lcm.url);
   int64_t foreign_commands = 0;
-  bus.subscribe(channels.command, [&](const uint8_t*, size_t, int64_t) { ++foreign_commands; }, LcmBus::Delivery::Each);
+  unchecked.subscribe(channels.command, [&](const uint8_t*, size_t, int64_t) { ++foreign_commands; },
+                      LcmBus::Delivery::Each);
   const int64_t listen_until = monotonicNs() + kListen_ns;
   while (monotonicNs() < listen_until || !listener.hasBridgeStatus()) {
     if (monotonicNs() > listen_until + 2 * kListen_ns) break;
     listener.spinOnce(20);
+    unchecked.handleReady();
   }
   if (!listener.hasBridgeStatus()) {
     std::cout << "no " << channels.bridge_status << " heard: is arm-bridge running on this LCM URL?\n";

@@ -11,6 +11,25 @@
 #include "armctl.hpp"
 
 namespace arm::armctl {
+namespace {
+
+// A status's keys (so that an operator sees each process take a rotated key), and what it rejected.
+template <class Status>
+std::string authText(const Status& s, bool separate = true) {
+  if (s.auth != "authenticated") return "";
+  std::string text = (separate ? " | signed, key " : ", signed, key ") + s.auth_key_id;
+  if (!s.auth_accept_key_id.empty()) text += " (also accepts " + s.auth_accept_key_id + ")";
+  const int64_t rejected = s.auth_rejected_unsigned + s.auth_rejected_bad_mac + s.auth_rejected_replay +
+                           s.auth_rejected_window;
+  if (rejected > 0) {
+    text += fmt::format(", rejected {} unsigned, {} bad MAC, {} replay, {} window", s.auth_rejected_unsigned,
+                        s.auth_rejected_bad_mac, s.auth_rejected_replay, s.auth_rejected_window);
+  }
+  if (!s.auth_key_error.empty()) text += ", KEY FILES: " + s.auth_key_error;
+  return text;
+}
+
+}  // namespace
 
 int watch(const Options& options) {
   const SystemConfig config = resolveConfig(options.common);
@@ -43,22 +62,16 @@ int watch(const Options& options) {
       if (s.motion_state != "running") line += " | " + s.motion_state;
       if (s.speed_override < 1.0) line += fmt::format(" | speed {:.0f}%", s.speed_override * 100.0);
       if (!s.message.empty()) line += " | " + s.message;
-      if (s.auth == "authenticated") {
-        line += " | signed, key " + s.auth_key_id;
-        const int64_t rejected = s.auth_rejected_unsigned + s.auth_rejected_bad_mac + s.auth_rejected_replay +
-                                 s.auth_rejected_window;
-        if (rejected > 0) {
-          line += fmt::format(", rejected {} unsigned, {} bad MAC, {} replay, {} window", s.auth_rejected_unsigned,
-                              s.auth_rejected_bad_mac, s.auth_rejected_replay, s.auth_rejected_window);
-        }
-      }
+      line += authText(s);
     } else {
       line += " | controller: none yet";
     }
-    if (listener.hasPlantStatus()) line += " | plant " + listener.plantStatus().command_link;
+    if (listener.hasPlantStatus()) {
+      line += " | plant " + listener.plantStatus().command_link + authText(listener.plantStatus(), false);
+    }
     if (listener.hasBridgeStatus()) {
       const auto& b = listener.bridgeStatus();
-      line += fmt::format(" | bridge {} load {:.0f}%", b.state, b.bus_load * 100.0);
+      line += fmt::format(" | bridge {} load {:.0f}%", b.state, b.bus_load * 100.0) + authText(b, false);
     }
     std::cout << line << "\n" << std::flush;
     ++printed;

@@ -35,6 +35,7 @@ class LcmBus {
   // flood of bad ones cannot hide a good one; a node that acts once per wake-up on the newest good one does
   // so in its drained() callback.
   enum class Delivery { Newest, Each };
+  // `channel` is a name, matched exactly (not LCM's regular expression).
   void subscribe(const std::string& channel, Handler handler, Delivery delivery = Delivery::Newest);
   // Called at the end of every handleReady() that took in at least one message.
   void onDrained(std::function<void()> drained) { drained_ = std::move(drained); }

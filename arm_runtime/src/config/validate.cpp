@@ -126,6 +126,10 @@ void validate(const SystemConfig& config) {
   checkActuationDelay(config.plant.deviations, config.loop);
   checkStateTimeout(config.controller, config.plant);
   if (config.can.protocol == "mit") checkMitPositionRange(config.can, config.limits);
+  if (config.security.max_clock_offset_s > 3600.0) {
+    throw ConfigError("security.max_clock_offset_s = " + std::to_string(config.security.max_clock_offset_s) +
+                      ": at most 3600 s; a window that wide lets a capture be replayed for an hour");
+  }
   if (config.security.key_file.empty() && !config.security.accept_key_file.empty()) {
     throw ConfigError("security.accept_key_file = '" + config.security.accept_key_file +
                       "' without security.key_file: a second key is for rotating the first");
