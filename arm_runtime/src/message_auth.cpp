@@ -66,8 +66,14 @@ MessageAuth::MessageAuth(const SecurityConfig& config, std::vector<std::string> 
       window_us_(static_cast<int64_t>(config.max_clock_offset_s * 1e6)),
       wall_offset_us_(clock.wallUtime() - clock.monotonicNs() / 1000),
       sender_(newSender()),
-      floor_(clock.wallUtime() - 1) {
+      start_floor_(clock.wallUtime() - 1) {
   counters_.key_reloads = keys_.reloads;
+}
+
+MessageAuth::~MessageAuth() {
+  sodium_memzero(&keys_.key, sizeof keys_.key);
+  sodium_memzero(&keys_.accept, sizeof keys_.accept);
+  for (RetiredKey& retired : keys_.retired) sodium_memzero(&retired.state, sizeof retired.state);
 }
 
 bool MessageAuth::covers(std::string_view channel) const {
@@ -83,9 +89,10 @@ void MessageAuth::followWallClock(int64_t wall_utime, int64_t now_ns) noexcept {
   const int64_t step = offset - wall_offset_us_;
   wall_offset_us_ = offset;  // drift, too: NTP slews the wall clock slowly, and that is no step
   if (step > -kWallStep_us && step < kWallStep_us) return;
-  // What this receiver started at, and the counters its floor holds, move with the clock: in its new time.
-  floor_ += step;
-  if (step < 0) new_sender_due_ = true;
+  // This receiver's start moves with its clock, into its new time. Its own counters no longer follow the clock: a
+  // new sender starts from it.
+  start_floor_ += step;
+  new_sender_due_ = true;
 }
 
 void MessageAuth::computeMac(const KeyState& key, std::string_view channel, const uint8_t* data, size_t size,
@@ -96,6 +103,7 @@ void MessageAuth::computeMac(const KeyState& key, std::string_view channel, cons
   crypto_auth_hmacsha512256_update(&state, &zero, 1);
   crypto_auth_hmacsha512256_update(&state, data, size - kMacBytes);
   crypto_auth_hmacsha512256_final(&state, mac);
+  sodium_memzero(&state, sizeof state);  // as good as the key
 }
 
 bool MessageAuth::macMatches(const KeyState& key, std::string_view channel, const uint8_t* data,
@@ -121,7 +129,7 @@ bool MessageAuth::seal(std::string_view channel, uint8_t* data, size_t size) noe
   const int64_t wall = clock_.wallUtime();
   takeNewKeys(now_ns);
   followWallClock(wall, now_ns);
-  if (new_sender_due_) {  // a new sender starts from the clock as it is now; the old one's counters ran ahead
+  if (new_sender_due_) {  // a new sender starts from the clock as it is now
     sender_ = newSender();
     last_counter_ = 0;
     new_sender_due_ = false;
@@ -152,31 +160,39 @@ AuthVerdict MessageAuth::verdictOf(std::string_view channel, const uint8_t* data
   followWallClock(wall, now_ns);
   // The MAC first: what a message without the key claims about its sender must not touch the replay table.
   if (!anyKeyMatches(channel, data, size, now_ns)) return AuthVerdict::BadMac;
-  return counterVerdict(sender, counter, wall);
+  return counterVerdict(sender, counter, wall, now_ns);
 }
 
-AuthVerdict MessageAuth::counterVerdict(int64_t sender, int64_t counter, int64_t now_utime) noexcept {
+AuthVerdict MessageAuth::counterVerdict(int64_t sender, int64_t counter, int64_t now_utime, int64_t now_ns) noexcept {
   auto* const begin = senders_.begin();
   auto* const end = begin + senders_seen_;
   auto* seen = std::find_if(begin, end, [sender](const SenderSeen& s) { return s.sender == sender; });
-  // A sender seen before: its own counter orders its messages, whatever either wall clock did since.
   if (seen != end) {
+    // A sender seen before: its own counter orders its messages, and has kept up with the time passed on this
+    // host's monotonic clock since its last one, whatever either wall clock did. So a message of it that never
+    // arrived cannot be sent in much later.
     if (counter <= seen->counter) return AuthVerdict::Replay;
+    const int64_t expected = seen->counter + (now_ns - seen->seen_ns) / 1000;
+    if (counter < expected - window_us_ || counter > expected + window_us_) return AuthVerdict::OutsideWindow;
     seen->counter = counter;
+    seen->seen_ns = now_ns;
     return AuthVerdict::Accepted;
   }
   if (counter < now_utime - window_us_ || counter > now_utime + window_us_) return AuthVerdict::OutsideWindow;
-  if (counter <= floor_) return AuthVerdict::Replay;
+  if (counter <= start_floor_ || counter <= forgotten_floor_) return AuthVerdict::Replay;
   if (senders_seen_ == kMaxSenders) {
     auto* oldest = std::min_element(begin, end, [](const SenderSeen& a, const SenderSeen& b) {
-      return a.counter < b.counter;
+      return a.seen_ns < b.seen_ns;
     });
-    // Its messages older than the window are refused anyway; newer ones by the floor.
-    if (oldest->counter >= now_utime - window_us_) floor_ = std::max(floor_, oldest->counter);
-    *oldest = {sender, counter};
+    // Its messages outside the window are refused anyway; those inside it by the floor. A counter far from this
+    // clock (a sender from before a step of it) must not raise the floor over every new sender.
+    if (oldest->counter >= now_utime - window_us_ && oldest->counter <= now_utime + window_us_) {
+      forgotten_floor_ = std::max(forgotten_floor_, oldest->counter);
+    }
+    *oldest = {sender, counter, now_ns};
     return AuthVerdict::Accepted;
   }
-  senders_[senders_seen_++] = {sender, counter};
+  senders_[senders_seen_++] = {sender, counter, now_ns};
   return AuthVerdict::Accepted;
 }
 

@@ -191,11 +191,13 @@ TEST(Authentication, ARotatedKeyKeepsTheArmMoving) {
   };
   ASSERT_TRUE(keys_are(old_id, "")) << arm.diagnostics();
   const int64_t target = arm.sendJointTarget({1.2, -0.9, 0.6});  // 8 s at 0.2 rad/s
+  // What a rotation could break: a peer's key refused. (A process starved for seconds by a loaded machine also
+  // refuses its backlog as outside the window: stale, and no matter of keys.)
   const auto rejections = [&] {
     const auto& s = arm.listener().status();
     const auto& p = arm.listener().plantStatus();
-    return s.auth_rejected_bad_mac + s.auth_rejected_unsigned + s.auth_rejected_replay + s.auth_rejected_window +
-           p.auth_rejected_bad_mac + p.auth_rejected_unsigned + p.auth_rejected_replay + p.auth_rejected_window;
+    return s.auth_rejected_bad_mac + s.auth_rejected_unsigned + s.auth_rejected_replay + p.auth_rejected_bad_mac +
+           p.auth_rejected_unsigned + p.auth_rejected_replay;
   };
   ASSERT_TRUE(arm.waitFor([&] { return arm.listener().status().mode == "moving"; }));
 

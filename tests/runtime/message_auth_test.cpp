@@ -321,6 +321,51 @@ TEST(MessageAuth, AKeyAReloadTakesAwayIsAcceptedForAGracePeriod) {
   EXPECT_EQ(receiver.check(kCommand, after.data(), after.size()), AuthVerdict::BadMac);
 }
 
+// The documented rotation read between the two renames of step 2: the old key is retired, accepted again as the
+// second key, and retired again at step 3. Its second retirement has a grace of its own.
+TEST(MessageAuth, AKeyRetiredAgainGetsAGraceOfItsOwn) {
+  KeyFolder keys;
+  ManualClock clock;
+  MessageAuth old_sender(security(keys.write("old", 1)), channels(), clock, kByHand);
+  MessageAuth receiver(security(keys.write("k", 1), keys.write("accept", 2)), channels(), clock, kByHand);
+  keys.write("k", 2);  // step 2, first rename: the old key goes (first retirement)
+  receiver.checkKeyFiles();
+  takeKeys(receiver);
+  keys.write("accept", 1);  // step 2, second rename: the old key is accepted again
+  receiver.checkKeyFiles();
+  takeKeys(receiver);
+  clock.advance(KeyRing::kRetiredKeyGrace_ns * 2);  // the first retirement's grace is long over
+  keys.write("accept", 0, 0600, 0);  // step 3: the accept file emptied, the old key goes again
+  receiver.checkKeyFiles();
+  takeKeys(receiver);
+  EXPECT_EQ(receiver.acceptKeyId(), "");
+  clock.advance(KeyRing::kRetiredKeyGrace_ns / 2);
+  const Bytes late_peer = sealed(old_sender, kCommand, encodedCommand());
+  EXPECT_EQ(receiver.check(kCommand, late_peer.data(), late_peer.size()), AuthVerdict::Accepted)
+      << "a peer still on the old key was refused within the grace of its second retirement";
+  clock.advance(KeyRing::kRetiredKeyGrace_ns);
+  const Bytes later = sealed(old_sender, kCommand, encodedCommand());
+  EXPECT_EQ(receiver.check(kCommand, later.data(), later.size()), AuthVerdict::BadMac);
+}
+
+// A message of a known sender that never arrived (lost, or dropped from a full queue) and is sent in an hour later
+// is no replay by its counter alone: the counter must have kept up with the time passed.
+TEST(MessageAuth, AKnownSendersMessageSentInMuchLaterIsRefused) {
+  KeyFolder keys;
+  ManualClock clock;
+  MessageAuth sender(security(keys.write("k", 1)), channels(), clock, kByHand);
+  MessageAuth receiver(security(keys.path("k")), channels(), clock, kByHand);
+  clock.advance(1'000'000);
+  const Bytes first = sealed(sender, kCommand, encodedCommand(1));
+  ASSERT_EQ(receiver.check(kCommand, first.data(), first.size()), AuthVerdict::Accepted);
+  clock.advance(1'000'000);
+  const Bytes lost = sealed(sender, kCommand, encodedCommand(2));  // heard by an attacker, not by the receiver
+  clock.advance(3'600'000'000'000);
+  EXPECT_EQ(receiver.check(kCommand, lost.data(), lost.size()), AuthVerdict::OutsideWindow);
+  const Bytes now = sealed(sender, kCommand, encodedCommand(3));
+  EXPECT_EQ(receiver.check(kCommand, now.data(), now.size()), AuthVerdict::Accepted);
+}
+
 // A receiver that starts refuses what was sent before it: a capture replayed into a restarted controller.
 TEST(MessageAuth, AReceiverRefusesWhatItsSendersSentBeforeItStarted) {
   KeyFolder keys;
@@ -351,6 +396,8 @@ TEST(MessageAuth, AWallClockSteppedBackOrForwardStopsNothing) {
     const Bytes after = sealed(plant, kCommand, encodedCommand());
     EXPECT_EQ(controller.check(kCommand, after.data(), after.size()), AuthVerdict::Accepted) << step_us;
     MessageAuth started_later(security(keys.path("k")), channels(), clock, kByHand);
+    EXPECT_NE(started_later.check(kCommand, before_step.data(), before_step.size()), AuthVerdict::Accepted)
+        << "a capture from before a step of " << step_us << " us was taken by a receiver started after it";
     clock.advance(1'000'000);
     const Bytes next = sealed(plant, kCommand, encodedCommand());
     EXPECT_EQ(started_later.check(kCommand, next.data(), next.size()), AuthVerdict::Accepted)
@@ -380,21 +427,28 @@ TEST(MessageAuth, ASenderForgottenForANewOneCannotBeReplayed) {
 TEST(MessageAuth, SealingAndCheckingDoNotAllocate) {
   KeyFolder keys;
   ManualClock clock;
-  MessageAuth sender(security(keys.write("k", 1)), channels(), clock);
-  MessageAuth receiver(security(keys.path("k")), channels(), clock);
+  MessageAuth sender(security(keys.write("k", 1)), channels(), clock, kByHand);
+  MessageAuth receiver(security(keys.path("k"), keys.path("accept")), channels(), clock, kByHand);
   Bytes bytes = encodedCommand();
+  Bytes forged = encodedCommand();
+  forged[forged.size() - kAuthBytes] = 0x01;  // a sender, and no MAC that any key made
+  keys.write("accept", 2);
+  receiver.checkKeyFiles();  // a new key set waits for the receiver's next check: taken inside the counted loop
   int accepted = 0;
   int64_t allocations = 0;
   {
     test::CountAllocations counting;
     for (int i = 0; i < 100; ++i) {
-      clock.advance(10'000'000);  // past the reload check too: the key files' stamps are read, unchanged
+      clock.advance(10'000'000);
       sender.seal(kCommand, bytes.data(), bytes.size());
       accepted += receiver.check(kCommand, bytes.data(), bytes.size()) == AuthVerdict::Accepted ? 1 : 0;
+      receiver.check(kCommand, forged.data(), forged.size());  // a rejection, logged once
     }
     allocations = counting.count();
   }
   EXPECT_EQ(accepted, 100);
+  EXPECT_EQ(receiver.counters().bad_mac, 100);
+  EXPECT_FALSE(receiver.acceptKeyId().empty()) << "the waiting key set was not taken";
   EXPECT_EQ(allocations, 0);
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // The keys a process signs and checks with, and the watcher of their files ([security] key_file, accept_key_file).
-// Once a second the watcher looks at the files; when they changed it reads them and hands the new keys over, and the
-// loop takes them at its next seal or check without a system call, an allocation or a lock. So keys rotate under a
-// running process, and the loop never touches a file.
+// Once a second the watcher reads the files; when what they hold changed it hands the new keys over through a
+// triple buffer, and the loop takes the newest at its next seal or check without a system call, an allocation or a
+// lock. So keys rotate under a running process, and the loop never touches a file.
 #include <sodium/crypto_auth_hmacsha512256.h>
 
 #include <array>
@@ -19,8 +19,9 @@ using KeyState = crypto_auth_hmacsha512256_state;  // a key absorbed once, copie
 
 struct RetiredKey {
   KeyState state{};
-  std::string id;        // "" for an empty slot
-  int64_t until_ns = 0;  // monotonic; accepted before it. 0 until the loop takes the key set
+  std::string id;            // "" for an empty slot
+  uint64_t retirement = 0;   // which retirement this is: a key retired again gets a grace of its own
+  int64_t until_ns = 0;      // monotonic; accepted before it. 0 until the loop takes the key set
 };
 
 // What the loop signs and checks with, handed over whole.
@@ -31,8 +32,8 @@ struct KeySet {
   std::string key_id;
   std::string accept_id;
   std::array<RetiredKey, 2> retired;  // keys a reload took away, still accepted for a while
-  std::string error;    // why changed files could not be read (the keys before stay); "" if they could
-  int64_t reloads = 0;  // times changed files were read
+  std::string error;    // why the files could not be read at the last look (the keys before stay); "" if they could
+  int64_t reloads = 0;  // times the files were read with new keys in them
 };
 
 class KeyRing {
@@ -41,7 +42,7 @@ class KeyRing {
   // A key that a reload takes away is still accepted this long: a deployment swapping two files by two renames may
   // be read between them, and the peers may still sign with it until their own next read.
   static constexpr int64_t kRetiredKeyGrace_ns = 3 * kCheckInterval_ns;
-  enum class Watch { Thread, ByHand };  // ByHand: the caller runs checkFiles() (tests)
+  enum class Watch { Thread, ByHand };  // ByHand: no thread; the caller runs checkFiles() (tests)
 
   // Reads the files: a missing or empty accept_key_file is no second key. Throws ConfigError.
   KeyRing(std::string key_file, std::string accept_key_file, Watch watch);
@@ -49,32 +50,28 @@ class KeyRing {
   KeyRing(const KeyRing&) = delete;
   KeyRing& operator=(const KeyRing&) = delete;
 
-  const KeySet& first() const { return watched_; }  // before any watching starts: the keys the files held
-  // The loop's side: swaps a newer key set into `keys` if there is one, and starts the grace of keys it retired.
+  const KeySet& first() const { return first_; }  // the keys the files held at construction
+  // The loop's side: swaps the newest key set into `keys` if there is one, and starts the grace of what it retired.
   bool take(KeySet& keys, int64_t now_ns) noexcept;
-  // The watcher's step: reads the files again when they changed, and hands the result over.
+  // The watcher's step: reads the files, and hands the keys over if they are not what it handed over last. With
+  // Watch::Thread only the thread calls it.
   void checkFiles();
 
  private:
-  struct FileStamp {
-    int64_t mtime_ns = -1;
-    int64_t size = -1;
-    uint64_t inode = 0;
-    bool operator==(const FileStamp&) const = default;
-  };
-  static FileStamp stampOf(const std::string& path);
-  bool load(KeySet& into, std::string& problem);
-  void retire(const KeyState& state, const std::string& id);
+  static constexpr unsigned kFresh = 4;  // in middle_: the slot there holds a set the loop has not taken
+  bool read(KeySet& into, std::string& problem);
   void watch();
 
   std::string key_file_;
   std::string accept_key_file_;
-  FileStamp key_stamp_;
-  FileStamp accept_stamp_;
-  KeySet watched_;      // the watcher's: the newest keys read, and the newest error
-  bool unsent_ = false;  // watched_ changed since it was last handed over
-  KeySet handoff_;      // the watcher's while ready_ is false, the loop's while it is true
-  std::atomic<bool> ready_{false};
+  KeySet first_;
+  KeySet watched_;  // the watcher's: the newest keys read, the newest error
+  uint64_t retirements_ = 0;
+  // The triple buffer: the watcher writes slots_[back_], the loop reads slots_[front_], middle_ passes one over.
+  std::array<KeySet, 3> slots_;
+  unsigned back_ = 0;
+  unsigned front_ = 1;
+  std::atomic<unsigned> middle_{2};
   std::mutex stop_mutex_;
   std::condition_variable stop_;
   bool stopping_ = false;

@@ -3,8 +3,10 @@
 // at each start, a counter that only grows (the sender's wall clock in us), and a MAC, libsodium's crypto_auth
 // (HMAC-SHA-512-256), over the channel name, a zero byte, and the encoding before the MAC. So a MAC made on one
 // arm's channel fails on every other channel. A sender's message is taken once: after it, only a newer counter of
-// that sender is. A sender not seen yet must be within the clock window, and newer than this receiver's start.
-// Without a key nothing is signed or checked. Once constructed, seal and check neither allocate, block nor throw.
+// that sender is, and one that has kept up with the time passed since (within the clock window). A sender not seen
+// yet must be within the clock window of this host's clock, and newer than this receiver's start.
+// Without a key nothing is signed or checked. Once constructed, seal and check make no system call, do not allocate
+// and do not throw; a rejection is logged, at most once a second for each reason, through the asynchronous logger.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -50,6 +52,9 @@ class MessageAuth {
   // Reads the key files (throws ConfigError); with KeyRing::Watch::Thread a thread watches them from then on.
   MessageAuth(const SecurityConfig& config, std::vector<std::string> signed_channels,
               const ClockSource& clock = systemClock(), KeyRing::Watch watch = KeyRing::Watch::Thread);
+  ~MessageAuth();
+  MessageAuth(const MessageAuth&) = delete;
+  MessageAuth& operator=(const MessageAuth&) = delete;
 
   bool covers(std::string_view channel) const;
   // Writes sender, counter and MAC into the last kAuthBytes of an encoded message. False when it is too short.
@@ -70,6 +75,7 @@ class MessageAuth {
   struct SenderSeen {
     int64_t sender = 0;
     int64_t counter = 0;
+    int64_t seen_ns = 0;  // this host's monotonic time when that counter was taken
   };
   static void computeMac(const KeyState& key, std::string_view channel, const uint8_t* data, size_t size,
                          uint8_t* mac) noexcept;
@@ -78,7 +84,7 @@ class MessageAuth {
   void followWallClock(int64_t wall_utime, int64_t now_ns) noexcept;
   bool anyKeyMatches(std::string_view channel, const uint8_t* data, size_t size, int64_t now_ns) const noexcept;
   AuthVerdict verdictOf(std::string_view channel, const uint8_t* data, size_t size) noexcept;
-  AuthVerdict counterVerdict(int64_t sender, int64_t counter, int64_t now_utime) noexcept;
+  AuthVerdict counterVerdict(int64_t sender, int64_t counter, int64_t now_utime, int64_t now_ns) noexcept;
   void count(AuthVerdict verdict, std::string_view channel) noexcept;
 
   SecurityConfig config_;
@@ -90,12 +96,13 @@ class MessageAuth {
   int64_t wall_offset_us_;  // wall clock minus monotonic at the last message: a jump in it is a step
   int64_t sender_ = 0;
   int64_t last_counter_ = 0;
-  bool new_sender_due_ = false;  // this host's wall clock stepped back: its counters would run ahead of it
+  bool new_sender_due_ = false;  // this host's wall clock stepped: its counters no longer follow it
   std::array<SenderSeen, kMaxSenders> senders_{};
   int senders_seen_ = 0;
-  // A sender not in the table must be newer than this: this receiver's start (what came before it may be a
-  // capture), or the last counter of a sender forgotten while its messages could still come.
-  int64_t floor_;
+  // A sender not in the table must be newer than both: this receiver's start on its own clock (what came before it
+  // may be a capture), and the last counter of a sender forgotten while its messages could still come.
+  int64_t start_floor_;
+  int64_t forgotten_floor_ = 0;
   AuthCounters counters_;
   std::array<RateLimiter, 5> reject_log_{RateLimiter{1'000'000'000}, RateLimiter{1'000'000'000},
                                          RateLimiter{1'000'000'000}, RateLimiter{1'000'000'000},
