@@ -31,7 +31,8 @@ KeyRing::KeyRing(std::string key_file, std::string accept_key_file, Watch watch)
   if (sodium_init() < 0) throw ConfigError("security: libsodium could not start");
   if (std::string problem; !read(watched_, problem)) throw ConfigError(problem);
   first_ = watched_;  // before the thread starts: from then on watched_ is the thread's
-  if (watch == Watch::Thread) {
+  by_hand_ = watch == Watch::ByHand;
+  if (!by_hand_) {
     // Every signal stays with the process's own threads: the watcher only reads files.
     sigset_t all;
     sigset_t before;
@@ -80,6 +81,10 @@ bool KeyRing::read(KeySet& into, std::string& problem) {
 }
 
 void KeyRing::checkFiles() {
+  if (by_hand_) checkFilesNow();  // the thread's own watched_ is not to be touched from another thread
+}
+
+void KeyRing::checkFilesNow() {
   // Read every time, rather than trusting file times: a file replaced within the same tick of the kernel's coarse
   // clock, on a reused inode, would look unchanged.
   KeySet next = watched_;
@@ -136,7 +141,7 @@ void KeyRing::watch() {
   while (!stop_.wait_for(lock, std::chrono::nanoseconds(kCheckInterval_ns), [this] { return stopping_; })) {
     lock.unlock();
     try {
-      checkFiles();
+      checkFilesNow();
     } catch (const std::exception& e) {  // out of memory, say: the keys stay as they are
       spdlog::error("security: the key files could not be checked: {}", e.what());
     }

@@ -54,13 +54,14 @@ class KeyRing {
   // The loop's side: swaps the newest key set into `keys` if there is one, and starts the grace of what it retired.
   bool take(KeySet& keys, int64_t now_ns) noexcept;
   // The watcher's step: reads the files, and hands the keys over if they are not what it handed over last. With
-  // Watch::Thread only the thread calls it.
+  // Watch::Thread the thread runs it, and a call from outside does nothing.
   void checkFiles();
 
  private:
   static constexpr unsigned kFresh = 4;  // in middle_: the slot there holds a set the loop has not taken
   bool read(KeySet& into, std::string& problem);
   void watch();
+  void checkFilesNow();
 
   std::string key_file_;
   std::string accept_key_file_;
@@ -76,6 +77,7 @@ class KeyRing {
   std::condition_variable stop_;
   bool stopping_ = false;
   std::thread watcher_;
+  bool by_hand_ = false;
 };
 
 }  // namespace arm

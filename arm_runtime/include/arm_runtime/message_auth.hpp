@@ -68,7 +68,7 @@ class MessageAuth {
   const std::string& keyError() const { return keys_.error; }  // why changed key files could not be read
   int64_t sender() const { return sender_; }
 
-  // With KeyRing::Watch::ByHand: reads the key files again if they changed; the next seal or check takes them.
+  // With KeyRing::Watch::ByHand: reads the key files again; the next seal or check takes keys that changed.
   void checkKeyFiles() { ring_.checkFiles(); }
 
  private:
