@@ -13,10 +13,10 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <arm/joint_target_t.hpp>
+#include <arm/motion_command_t.hpp>
 
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/message_auth.hpp"
@@ -222,19 +222,25 @@ TEST(Authentication, ARotatedKeyKeepsTheArmMoving) {
   EXPECT_GE(before.auth_key_reloads, 3);
   EXPECT_EQ(before.auth_key_error, "");
 
-  // A key a reload took away is accepted for a grace period after that reload, which the status above followed.
-  std::this_thread::sleep_for(std::chrono::nanoseconds(KeyRing::kRetiredKeyGrace_ns + 500'000'000));
+  // The old key stays accepted for a grace period after that reload. A stale operator's speed override of 100 %
+  // (harmless while it is still taken) is sent until the controller refuses it as a bad MAC.
   ArmSystem stale("auth_rotation_stale_operator", kRotationPort);
   stale.useKey(old_key);
-  arm::joint_target_t refused{};
-  refused.utime = wallUtime();
-  refused.num_joints = 3;
-  refused.position = {0.0, 0.0, 0.0};
-  std::vector<uint8_t> bytes(static_cast<size_t>(refused.getEncodedSize()));
-  refused.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-  stale.publishRaw(arm.channels().joint_target, bytes);  // signed with the old key by stale's bus
-  ASSERT_TRUE(arm.waitFor([&] { return arm.listener().status().auth_rejected_bad_mac > before.auth_rejected_bad_mac; }))
-      << arm.diagnostics();
+  arm::motion_command_t full_speed{};
+  full_speed.action = arm::motion_command_t::SET_SPEED;
+  full_speed.speed = 1.0;
+  int64_t last_sent = 0;
+  ASSERT_TRUE(arm.waitFor([&] {
+    if (arm.listener().status().auth_rejected_bad_mac > before.auth_rejected_bad_mac) return true;
+    if (monotonicNs() - last_sent > 200'000'000) {  // a new command each time: a new counter, not a repeat
+      full_speed.utime = wallUtime();
+      std::vector<uint8_t> bytes(static_cast<size_t>(full_speed.getEncodedSize()));
+      full_speed.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+      stale.publishRaw(arm.channels().motion, bytes);  // signed with the old key by stale's bus
+      last_sent = monotonicNs();
+    }
+    return false;
+  })) << arm.diagnostics();
   EXPECT_EQ(arm.listener().status().target_utime, target);
   EXPECT_EQ(arm.listener().status().mode, "holding");
   EXPECT_TRUE(arm.reachedJointTarget({0.2, 0.2, 0.2})) << arm.diagnostics();
