@@ -108,7 +108,8 @@ bool LcmBus::publish(const std::string& channel, const void* data, size_t size) 
   if (auth_ != nullptr && auth_->covers(channel)) {
     if (size > seal_buffer_.size()) seal_buffer_.resize(size);  // once, at the largest message
     std::memcpy(seal_buffer_.data(), data, size);
-    return publishInPlace(channel, seal_buffer_.data(), size);
+    if (!auth_->seal(channel, seal_buffer_.data(), size)) return false;
+    return lcm_publish(lcm_, channel.c_str(), seal_buffer_.data(), static_cast<unsigned int>(size)) == 0;
   }
   return lcm_publish(lcm_, channel.c_str(), data, static_cast<unsigned int>(size)) == 0;
 }

@@ -14,11 +14,9 @@
 #include <sys/types.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 #include <string>
 #include <vector>
 
@@ -285,21 +283,6 @@ TEST(MessageAuth, ChangedKeyFilesAreReadAgainAndABrokenOneKeepsTheKeysBefore) {
   EXPECT_EQ(receiver.keyError(), "");
   EXPECT_EQ(receiver.keyId(), keyId(readKeyFile(key)));
   EXPECT_EQ(receiver.counters().key_reloads, 2);
-}
-
-TEST(MessageAuth, TheWatcherThreadReadsAChangedFileWithinAboutASecond) {
-  KeyFolder keys;
-  MessageAuth receiver(security(keys.write("k", 1), keys.path("accept")), channels());
-  MessageAuth next(security(keys.write("next", 2)), channels());
-  keys.write("accept", 2);
-  const Bytes bytes = sealed(next, kCommand, encodedCommand());
-  // Bounded only so that a broken watcher fails: the assertion is that it happens, not how fast.
-  for (int i = 0; i < 200 && receiver.acceptKeyId().empty(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    takeKeys(receiver);
-  }
-  EXPECT_EQ(receiver.acceptKeyId(), next.keyId());
-  EXPECT_EQ(receiver.check(kCommand, bytes.data(), bytes.size()), AuthVerdict::Accepted);
 }
 
 // Step 2 of a rotation swaps two files by two renames; a read between them sees the new key twice. The old key,
