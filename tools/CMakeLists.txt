@@ -45,7 +45,8 @@ add_executable(armctl
   armctl/bench_vm.cpp
   armctl/bench_report.cpp
   armctl/lcm_echo.cpp
-  armctl/keygen_command.cpp)
+  armctl/keygen_command.cpp
+  armctl/bench_batch.cpp)
 target_link_libraries(armctl PRIVATE arm::runtime arm::subprocess nlohmann_json::nlohmann_json arm_warnings)
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")

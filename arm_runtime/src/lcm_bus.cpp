@@ -69,7 +69,8 @@ struct LcmBus::Subscription {
   }
 };
 
-LcmBus::LcmBus(const std::string& url) : lcm_(lcm_create(url.empty() ? nullptr : url.c_str())) {
+LcmBus::LcmBus(const std::string& url)
+    : lcm_(lcm_create(url.empty() ? nullptr : url.c_str())), in_process_(url.rfind("memq://", 0) == 0) {
   if (lcm_ == nullptr) {
     throw std::runtime_error("LCM could not start on URL '" + (url.empty() ? std::string("<default>") : url) +
                              "': check the URL, the multicast route (ip route add 224.0.0.0/4 dev lo) "
@@ -109,14 +110,29 @@ bool LcmBus::publish(const std::string& channel, const void* data, size_t size) 
     if (size > seal_buffer_.size()) seal_buffer_.resize(size);  // once, at the largest message
     std::memcpy(seal_buffer_.data(), data, size);
     if (!auth_->seal(channel, seal_buffer_.data(), size)) return false;
-    return lcm_publish(lcm_, channel.c_str(), seal_buffer_.data(), static_cast<unsigned int>(size)) == 0;
+    return send(channel, seal_buffer_.data(), size);
   }
-  return lcm_publish(lcm_, channel.c_str(), data, static_cast<unsigned int>(size)) == 0;
+  return send(channel, data, size);
 }
 
 bool LcmBus::publishInPlace(const std::string& channel, uint8_t* data, size_t size) {
   if (auth_ != nullptr && auth_->covers(channel) && !auth_->seal(channel, data, size)) return false;
-  return lcm_publish(lcm_, channel.c_str(), data, static_cast<unsigned int>(size)) == 0;
+  return send(channel, data, size);
+}
+
+bool LcmBus::send(const std::string& channel, const void* data, size_t size) {
+  if (lcm_publish(lcm_, channel.c_str(), data, static_cast<unsigned int>(size)) != 0) return false;
+  // memq:// queues a message only for a channel with a subscription, and its pipe is readable exactly while its
+  // queue is not empty: counting here answers messageWaiting() without a poll().
+  if (in_process_ && subscribedTo(channel)) ++in_process_queued_;
+  return true;
+}
+
+bool LcmBus::subscribedTo(const std::string& channel) const {
+  for (const auto& subscription : subscriptions_) {
+    if (subscription->channel == channel) return true;
+  }
+  return false;
 }
 
 void LcmBus::reportFailure(const char* channel, const char* what) noexcept {
@@ -131,6 +147,7 @@ void LcmBus::reportFailure(const char* channel, const char* what) noexcept {
 int LcmBus::fileno() const { return lcm_get_fileno(lcm_); }
 
 bool LcmBus::messageWaiting() const {
+  if (in_process_) return in_process_queued_ > 0;
   pollfd ready{lcm_get_fileno(lcm_), POLLIN, 0};
   return ::poll(&ready, 1, 0) > 0 && (ready.revents & POLLIN) != 0;
 }
@@ -162,6 +179,7 @@ int LcmBus::handleReady(int max_messages) {
     last_recv_utime_ = 0;
     checked_data_ = nullptr;  // lcm_handle() dispatches one message: a new one
     if (lcm_handle(lcm_) != 0) break;
+    if (in_process_) --in_process_queued_;
     ++handled;
     waiting = handled < max_messages && lookBehind() && messageWaiting();
   }

@@ -9,5 +9,7 @@ arm_add_gtest(arm_perf_integration_tests
   SOURCES realtime_test.cpp bench_smoke_test.cpp syscall_count_test.cpp
   LIBRARIES arm_integration_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 300)
-add_dependencies(arm_perf_integration_tests arm-plant arm-controller armctl)
+add_dependencies(arm_perf_integration_tests arm-plant arm-controller armctl arm-sim)
+target_compile_definitions(arm_perf_integration_tests PRIVATE ARM_SIM_BIN="$<TARGET_FILE:arm-sim>"
+  ARM_DEMO_SCENARIO="${PROJECT_SOURCE_DIR}/config/demo-scenario.toml")
 target_compile_definitions(arm_zero_allocation_tests PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")

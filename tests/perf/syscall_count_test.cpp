@@ -27,6 +27,7 @@
 
 #include "arm_runtime/lcm_bus.hpp"
 #include "arm_runtime/message_checks.hpp"
+#include "arm_subprocess/run_command.hpp"
 #include "arm_system.hpp"
 #include "file_wait.hpp"
 #include "test_directory.hpp"
@@ -195,6 +196,48 @@ TEST(SyscallCount, TheControllerMakesAtMostOneCallPerTickMoreThanABareLcmEcho) {
   EXPECT_GE(echo_calls.tick_path, 5.0) << "strace counted too little: was every thread attached?";
   // A few calls at the window's edges (a status in flight as strace detaches): 1 % of a call per tick.
   EXPECT_LE(controller_calls.tick_path, echo_calls.tick_path + 1.0 + 0.01);
+}
+
+struct SimCount {
+  Count count;
+  int64_t ticks = 0;
+};
+
+// arm-sim on `scenario` under `strace -f -c`, without a log (whose file writes are not the loop's).
+SimCount straceArmSim(const std::string& scenario, const std::string& dir, const std::string& name) {
+  const std::string summary = dir + "/" + name + ".strace";
+  const RunResult r = runCommand({"strace", "-f", "-c", "-o", summary, ARM_SIM_BIN, scenario, "--log", ""},
+                                 std::chrono::seconds(120), dir + "/" + name + ".log");
+  EXPECT_EQ(r.exit_status, 0) << r.output;
+  SimCount c{readStraceSummary(summary)};
+  const auto open = r.output.find(" simulated (");
+  EXPECT_NE(open, std::string::npos) << r.output;
+  if (open != std::string::npos) c.ticks = std::stoll(r.output.substr(open + 12));
+  std::cout << name << ": " << c.count.of("total") << " system calls over " << c.ticks << " ticks\n" << c.count.table;
+  return c;
+}
+
+// memq:// writes its notify pipe once for every message and reads it back once, so a tick of a state and a
+// command costs four calls; the controller's status (20 Hz) adds two each. What a tick costs beyond the start,
+// the difference of a long scenario and a short one, must be that and no more: no poll() before each message.
+TEST(SyscallCount, ArmSimMakesOnlyMemqsOwnCallsATick) {
+  const std::string dir = testDirectory("syscall_count_sim");
+  std::ofstream(dir + "/short.toml") << "[[move]]\npose = [0.30, 0.10, 30.0]\n";
+  const SimCount short_run = straceArmSim(dir + "/short.toml", dir, "short");
+  const SimCount long_run = straceArmSim(ARM_DEMO_SCENARIO, dir, "demo");
+  ASSERT_GT(long_run.ticks - short_run.ticks, 10'000);
+  const auto perTick = [&](const std::string& call) {
+    return static_cast<double>(long_run.count.of(call) - short_run.count.of(call)) /
+           static_cast<double>(long_run.ticks - short_run.ticks);
+  };
+  // futex is spdlog's logging thread woken for the runs' different numbers of log lines.
+  const double per_tick = perTick("total") - perTick("futex");
+  std::cout << "arm-sim, system calls per tick: " << per_tick << " (write " << perTick("write") << ", read "
+            << perTick("read") << ", poll " << perTick("poll") << ")\n";
+  EXPECT_GE(perTick("write"), 2.0) << "strace counted too little";
+  EXPECT_GE(perTick("read"), 2.0) << "strace counted too little";
+  EXPECT_EQ(long_run.count.of("poll"), short_run.count.of("poll"));
+  EXPECT_LE(per_tick, 4.0 + 2 * 20.0 / 1000.0 + 0.01);
 }
 
 }  // namespace

@@ -53,6 +53,34 @@ TEST(LcmBus, AChannelNameMatchesItselfOnly) {
   EXPECT_EQ(got.messages[0], bytesOf("ours"));
 }
 
+// memq:// has a notify pipe that is readable exactly while a message waits. The bus counts what it published on
+// a channel it hears instead of poll()ing that pipe before each lcm_handle() (arm-sim's two calls a tick), so its
+// count must match the pipe at every step: one too many and lcm_handle() would block on an empty pipe.
+TEST(LcmBus, OnMemqItCountsTheMessagesWaitingExactlyAsThePipeDoes) {
+  LcmBus bus("memq://");
+  int asked = 0, answered = 0;
+  bus.subscribe("ARM_ASK", [&](const uint8_t*, size_t, int64_t) {
+    ++asked;
+    publishText(bus, "ARM_ANSWER", "from inside a handler");
+  }, LcmBus::Delivery::Each);
+  bus.subscribe("ARM_ANSWER", [&](const uint8_t*, size_t, int64_t) { ++answered; }, LcmBus::Delivery::Each);
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(publishText(bus, "ARM_ASK", "ask"));
+  // Channels nobody here hears, a superstring and a longer name among them: memq drops them, they do not count.
+  for (const char* unheard : {"ARM_OTHER", "xARM_ASK", "ARM_ASK2"}) ASSERT_TRUE(publishText(bus, unheard, "dropped"));
+  int handled = 0;
+  while (const int n = bus.handleReady(1)) {
+    handled += n;
+    EXPECT_EQ(readable(bus.fileno()), handled < 6) << "after " << handled << " messages";
+  }
+  EXPECT_EQ(handled, 6);
+  EXPECT_EQ(asked, 3);
+  EXPECT_EQ(answered, 3);
+  EXPECT_EQ(bus.handleReady(), 0) << "nothing waits: it returns at once";
+  ASSERT_TRUE(publishText(bus, "ARM_ANSWER", "one more"));
+  EXPECT_EQ(bus.handleReady(), 1);
+  EXPECT_FALSE(readable(bus.fileno()));
+}
+
 TEST(LcmBus, DispatchesPublishedBytesToTheSubscriber) {
   LcmBus bus("memq://");
   Received got;

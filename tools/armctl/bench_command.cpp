@@ -42,6 +42,7 @@ int runBench(const Options& options, const BenchOptions& b) {
     for (StageResult& r : bench::runTurnaround(options, b, dir)) results.push_back(std::move(r));
   }
   if (wanted("lockstep")) results.push_back(bench::runLockstep(options, b, dir));
+  if (wanted("batch")) results.push_back(bench::runBatch(options, b, dir));
   if (wanted("loop")) results.push_back(bench::runLoop(options, b, dir, false));
   if (wanted("bridge")) results.push_back(runBridgeStage(options, b, dir));
   if (wanted("arms")) {
@@ -62,13 +63,13 @@ int runBench(const Options& options, const BenchOptions& b) {
 void addBenchCommands(CLI::App& app, BenchOptions& o) {
   o.bench = app.add_subcommand("bench", "Measure the loop against the LCM floor, in one run: raw ping-pong, the "
                                         "controller's turnaround against a bare LCM echo as a third process sees "
-                                        "them, lockstep's speed against LCM's back-to-back floor, plant + "
+                                        "them, lockstep's speed against LCM's back-to-back floor, arm-sim's against memq://'s, plant + "
                                         "controller, and with the bridge (--can or --vm)");
   o.bench->add_option("--duration", o.duration_s, "Seconds per stage (default 10)")->check(CLI::PositiveNumber);
   o.bench->add_flag("--json", o.json, "JSON output with the same figures");
   o.bench->add_flag("--vm", o.vm, "Run stage 3 (plant on CAN + bridge) in the qemu VM (tools/vm/run-in-vm.sh)");
   o.bench->add_option("--can", o.can, "Run stage 3 here on this CAN interface (e.g. vcan0)");
-  o.bench->add_option("--stages", o.stages, "Comma-separated subset of baseline,turnaround,lockstep,loop,bridge; "
+  o.bench->add_option("--stages", o.stages, "Comma-separated subset of baseline,turnaround,lockstep,batch,loop,bridge; "
                       "also arms: several signed arms at once, free-running (not in the default set)");
   o.bench->add_option("--arms", o.arms, "Stage arms: how many arms (default 4)")->check(CLI::Range(1, 16));
   o.bench->add_option("--bin-dir", o.bin_dir, "Folder of arm-plant, arm-controller and arm-bridge");

@@ -18,7 +18,7 @@ struct BenchOptions {
   bool json = false;
   bool vm = false;            // stage 3 in the qemu VM (tools/vm/run-in-vm.sh)
   std::string can;            // stage 3 here, on this CAN interface (a machine with vcan0)
-  std::string stages = "baseline,turnaround,lockstep,loop,bridge";  // "arms" only when asked for
+  std::string stages = "baseline,turnaround,lockstep,batch,loop,bridge";  // "arms" only when asked for
   int arms = 4;               // stage arms: how many
   std::string bin_dir;        // where arm-plant, arm-controller, arm-bridge are; default: next to armctl
   CLI::App* bench = nullptr;

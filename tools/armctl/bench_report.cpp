@@ -54,7 +54,7 @@ void printTable(const std::vector<StageResult>& results, const json& m, const Be
   std::cout << fmt::format("{:<10} {:>13} {:>9} {:>9} {:>8} {:>6} {:>7} {:>21} {:>14}\n", "stage", "round trip p50",
                            "p99", "max", "n", "late", "missed", "jitter p50/p99/max", "ctl p50/p99");
   for (const auto& r : results) {
-    if (r.turnaround || r.name == "lockstep") continue;
+    if (r.skipped.empty() && (r.turnaround || r.name == "lockstep" || r.name == "batch")) continue;
     if (!r.skipped.empty()) {
       std::cout << fmt::format("{:<10} skipped: {}\n", r.name, r.skipped);
       continue;
@@ -80,6 +80,14 @@ void printTable(const std::vector<StageResult>& results, const json& m, const Be
                              r.ticks_per_s, r.ticks_per_s / rate_hz, r.floor_round_trips_per_s,
                              r.floor_round_trips_per_s / rate_hz, 100.0 * r.ticks_per_s / r.floor_round_trips_per_s);
   }
+  for (const auto& r : results) {
+    if (r.name != "batch" || r.memq_floor_ticks_per_s <= 0) continue;
+    std::cout << fmt::format("batch: arm-sim {:.0f} ticks/s, {:.0f}x real time (target >= 500); memq://'s floor, a state "
+                             "and a command ping-ponged in one process: {:.0f}/s, {:.0f}x; arm-sim at {:.0f} % of the "
+                             "floor\n",
+                             r.sim_ticks_per_s, r.sim_ticks_per_s / rate_hz, r.memq_floor_ticks_per_s,
+                             r.memq_floor_ticks_per_s / rate_hz, 100.0 * r.sim_ticks_per_s / r.memq_floor_ticks_per_s);
+  }
 }
 
 }  // namespace
@@ -97,6 +105,9 @@ void printReport(const std::vector<StageResult>& results, const BenchOptions& be
               {"logs", logs_dir}};
   if (const json ratio = ratioOf(results, "loop", "baseline"); !ratio.is_null()) out["loop_over_baseline"] = ratio;
   if (const json ratio = ratioOf(results, "controller", "echo"); !ratio.is_null()) out["controller_over_echo"] = ratio;
+  for (const auto& r : results) {
+    if (r.name == "batch" && r.memq_floor_ticks_per_s > 0) out["batch_over_memq_floor"] = r.sim_ticks_per_s / r.memq_floor_ticks_per_s;
+  }
   std::cout << out.dump(2) << "\n";
 }
 

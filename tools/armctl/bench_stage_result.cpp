@@ -26,6 +26,8 @@ void forEachFigure(Result& r, Visit&& visit) {
   visit("controller_handler_p99_us", r.handler_p99_us);
   visit("lockstep_ticks_per_s", r.ticks_per_s);
   visit("floor_round_trips_per_s", r.floor_round_trips_per_s);
+  visit("sim_ticks_per_s", r.sim_ticks_per_s);
+  visit("memq_floor_ticks_per_s", r.memq_floor_ticks_per_s);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ struct StageResult {
   int64_t targets_accepted = 0;
   double handler_p50_us = 0, handler_p99_us = 0;  // the controller's state -> command (stages 2 and 3)
   double ticks_per_s = 0, floor_round_trips_per_s = 0;  // stage lockstep: its rate, and the LCM floor's
+  double sim_ticks_per_s = 0, memq_floor_ticks_per_s = 0;  // stage batch: arm-sim's rate, and memq://'s floor
 };
 
 StageResult skippedStage(const std::string& name, const std::string& why);

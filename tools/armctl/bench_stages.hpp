@@ -5,7 +5,7 @@
 // the real arm-plant (free running) and arm-controller moving through targets, with the plant's own round-trip
 // figures. 4. bridge: the same with arm-plant --can and arm-bridge on a CAN interface, here (--can IFACE) or in
 // the qemu VM (--vm). And lockstep: arm-plant --lockstep with arm-controller, against LCM's back-to-back floor.
-// And arms: several signed arms on one host at once (--stages arms).
+// And arms: several signed arms on one host at once (--stages arms). And batch: arm-sim against memq://'s floor.
 #include <arm/pose_target_t.hpp>
 
 #include <string>
@@ -23,6 +23,8 @@ StageResult runBaseline(const Options& options, const BenchOptions& bench, const
 // Stages "echo", "loop_echo" and "controller": their turnaround in the round_trip figures.
 std::vector<StageResult> runTurnaround(const Options& options, const BenchOptions& bench, const std::string& dir);
 StageResult runLockstep(const Options& options, const BenchOptions& bench, const std::string& dir);
+// arm-sim on the bench's moves, in turns with a bare ping-pong on memq:// for as many ticks, for bench.duration_s.
+StageResult runBatch(const Options& options, const BenchOptions& bench, const std::string& dir);
 StageResult runLoop(const Options& options, const BenchOptions& bench, const std::string& dir, bool with_bridge);
 StageResult runBridgeInVm(const Options& options, const BenchOptions& bench, const std::string& dir);
 // Stage "arms": bench.arms arms at once, each free-running with its own prefix and key; one result per arm.

@@ -81,10 +81,14 @@ class LcmBus {
     }
   }
   void reportFailure(const char* channel, const char* what) noexcept;
-  bool messageWaiting() const;  // one poll() with no timeout
+  bool send(const std::string& channel, const void* data, size_t size);
+  bool subscribedTo(const std::string& channel) const;
+  bool messageWaiting() const;  // one poll() with no timeout; on memq:// none, from the count of queued messages
   bool lookBehind() const;      // whether the message just taken in may have newer ones behind it
 
   lcm_t* lcm_;
+  bool in_process_;                 // memq://: every message is published through this bus
+  int64_t in_process_queued_ = 0;  // memq://: messages queued and not yet handled
   bool readable_ = false;
   int64_t catch_up_age_us_ = 0;
   int64_t last_recv_utime_ = 0;  // of the message lcm_handle() dispatched last; 0 when none of ours
