@@ -32,14 +32,14 @@ void printJson(const arm::sim::BatchResult& r, size_t as_expected, const std::st
   const nlohmann::json out = {{"moves", moves},          {"as_expected", as_expected}, {"ticks", r.ticks},
                               {"simulated_s", r.simulated_s}, {"wall_s", r.wall_s},  {"real_time_factor", speedUp(r)},
                               {"log", log_path},         {"log_failures", r.log_failures}};
-  std::cout << out.dump(2) << "\n";
+  std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"arm-sim: runs SCENARIO (a TOML list of [[move]] targets) with the plant and the controller in one "
-               "process on LCM memq://, in lockstep on a simulated clock, and writes every message to an LCM log. "
+               "process on LCM memq://, in lockstep on a simulated clock, and writes every message to an LCM log (--log). "
                "Exits 0 when every move ended as the scenario expects (reached, or rejected), 1 otherwise",
                "arm-sim"};
   arm::CommonOptions options;

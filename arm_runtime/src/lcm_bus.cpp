@@ -21,15 +21,16 @@ namespace {
 constexpr int kLcmQueueCapacity = 1024;
 constexpr size_t kInitialBufferBytes = 4096;
 
-// LCM takes a subscription's channel as a regular expression: escaped, a prefix such as "lab.arm1." matches
-// itself only, not "labXarm1.", so no other arm's message reaches a handler (nor its MAC check).
+// LCM takes a subscription's channel as a regular expression, between its own ^ and $: escaped, a prefix such as
+// "lab.arm1." matches itself only, not "labXarm1.", so no other arm's message reaches a handler (nor its MAC
+// check). The \z keeps "X\n" out as well, which $ alone lets match "X".
 std::string exactChannel(const std::string& channel) {
   std::string pattern;
   for (const char c : channel) {
     if (std::strchr(".^$|()[]{}*+?\\", c) != nullptr) pattern += '\\';
     pattern += c;
   }
-  return pattern;
+  return pattern + "\\z";
 }
 
 }  // namespace
@@ -70,7 +71,7 @@ struct LcmBus::Subscription {
 };
 
 LcmBus::LcmBus(const std::string& url)
-    : lcm_(lcm_create(url.empty() ? nullptr : url.c_str())), in_process_(url.rfind("memq://", 0) == 0) {
+    : lcm_(lcm_create(url.empty() ? nullptr : url.c_str())), memq_(url.rfind("memq://", 0) == 0) {
   if (lcm_ == nullptr) {
     throw std::runtime_error("LCM could not start on URL '" + (url.empty() ? std::string("<default>") : url) +
                              "': check the URL, the multicast route (ip route add 224.0.0.0/4 dev lo) "
@@ -91,6 +92,7 @@ void LcmBus::subscribe(const std::string& channel, Handler handler, Delivery del
   subscription->delivery = delivery;
   subscription->checked = auth_ != nullptr && auth_->covers(channel);
   subscription->latest.reserve(kInitialBufferBytes);
+  subscriptions_.reserve(subscriptions_.size() + 1);  // so that nothing throws once LCM holds the pointer
   subscription->lcm_subscription =
       lcm_subscribe(lcm_, exactChannel(channel).c_str(), &Subscription::onMessage, subscription.get());
   if (subscription->lcm_subscription == nullptr) {
@@ -110,21 +112,21 @@ bool LcmBus::publish(const std::string& channel, const void* data, size_t size) 
     if (size > seal_buffer_.size()) seal_buffer_.resize(size);  // once, at the largest message
     std::memcpy(seal_buffer_.data(), data, size);
     if (!auth_->seal(channel, seal_buffer_.data(), size)) return false;
-    return send(channel, seal_buffer_.data(), size);
+    return publishToLcm(channel, seal_buffer_.data(), size);
   }
-  return send(channel, data, size);
+  return publishToLcm(channel, data, size);
 }
 
 bool LcmBus::publishInPlace(const std::string& channel, uint8_t* data, size_t size) {
   if (auth_ != nullptr && auth_->covers(channel) && !auth_->seal(channel, data, size)) return false;
-  return send(channel, data, size);
+  return publishToLcm(channel, data, size);
 }
 
-bool LcmBus::send(const std::string& channel, const void* data, size_t size) {
+bool LcmBus::publishToLcm(const std::string& channel, const void* data, size_t size) {
   if (lcm_publish(lcm_, channel.c_str(), data, static_cast<unsigned int>(size)) != 0) return false;
   // memq:// queues a message only for a channel with a subscription, and its pipe is readable exactly while its
   // queue is not empty: counting here answers messageWaiting() without a poll().
-  if (in_process_ && subscribedTo(channel)) ++in_process_queued_;
+  if (memq_ && subscribedTo(channel)) ++memq_queued_;
   return true;
 }
 
@@ -147,7 +149,7 @@ void LcmBus::reportFailure(const char* channel, const char* what) noexcept {
 int LcmBus::fileno() const { return lcm_get_fileno(lcm_); }
 
 bool LcmBus::messageWaiting() const {
-  if (in_process_) return in_process_queued_ > 0;
+  if (memq_) return memq_queued_ > 0;
   pollfd ready{lcm_get_fileno(lcm_), POLLIN, 0};
   return ::poll(&ready, 1, 0) > 0 && (ready.revents & POLLIN) != 0;
 }
@@ -174,16 +176,19 @@ int LcmBus::handleReady(int max_messages) {
   int handled = 0;
   // lcm_handle() reads LCM's notify pipe and blocks on an empty one, so it runs only on a readable fd. The cap
   // keeps a flood from starving the loop, which polls its other fds before it comes back here.
-  bool waiting = std::exchange(readable_, false) || messageWaiting();
+  // On memq:// the count is exact, and a stale mark (a loop watching one bus twice) would block lcm_handle().
+  const bool marked = std::exchange(readable_, false);
+  bool waiting = memq_ ? messageWaiting() : marked || messageWaiting();
   while (waiting && handled < max_messages) {
     last_recv_utime_ = 0;
     checked_data_ = nullptr;  // lcm_handle() dispatches one message: a new one
     if (lcm_handle(lcm_) != 0) break;
-    if (in_process_) --in_process_queued_;
+    if (memq_) --memq_queued_;
     ++handled;
     waiting = handled < max_messages && lookBehind() && messageWaiting();
   }
-  for (auto& subscription : subscriptions_) {
+  for (size_t i = 0; i < subscriptions_.size(); ++i) {  // by index: a handler may subscribe
+    Subscription* subscription = subscriptions_[i].get();
     if (!subscription->pending) continue;
     subscription->pending = false;
     guarded(subscription->channel.c_str(), [&] {

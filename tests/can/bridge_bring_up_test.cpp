@@ -24,7 +24,9 @@ TEST_F(OdriveBringUpTest, ScanListsEveryNodeHeardAndTheConfiguredOnesThatAreSile
   drives_.silence(2);
   bridge_.scan(now_);
   for (int i = 0; i < 100; ++i) {
-    if (i % 50 == 0) ASSERT_TRUE(other_host_.send(odrive::encodeHeartbeat(7, {0, AxisState::Idle, 0, false})));
+    if (i % 50 == 0) {
+      ASSERT_TRUE(other_host_.send(odrive::encodeHeartbeat(7, {0, AxisState::Idle, 0, false})));
+    }
     tick();
   }
   EXPECT_FALSE(startsWith(bridge_.message(), "scan: nodes heard")) << "it listens for half a second";

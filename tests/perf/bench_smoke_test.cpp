@@ -64,14 +64,17 @@ TEST(Bench, JsonHasEveryStageAndConsistentFigures) {
               j["stages"]["controller"]["round_trip_p50_us"].get<double>() /
                   j["stages"]["echo"]["round_trip_p50_us"].get<double>(), 1e-9);
   // Lockstep through LCM, and the floor LCM sets for it: both ran, at some rate.
-  EXPECT_GT(j["stages"]["lockstep"]["lockstep_ticks_per_s"].get<double>(), 100.0);
-  EXPECT_GT(j["stages"]["lockstep"]["floor_round_trips_per_s"].get<double>(), 100.0);
+  const auto& lockstep = j.at("stages").at("lockstep");
+  ASSERT_FALSE(lockstep.contains("skipped")) << lockstep.dump();
+  EXPECT_GT(lockstep.at("lockstep_ticks_per_s").get<double>(), 100.0);
+  EXPECT_GT(lockstep.at("floor_round_trips_per_s").get<double>(), 100.0);
   // arm-sim, and the floor memq:// sets for it: both ran, at some rate, and the ratio is theirs.
-  EXPECT_GT(j["stages"]["batch"]["sim_ticks_per_s"].get<double>(), 100.0);
-  EXPECT_GT(j["stages"]["batch"]["memq_floor_ticks_per_s"].get<double>(), 100.0);
-  EXPECT_NEAR(j["batch_over_memq_floor"].get<double>(),
-              j["stages"]["batch"]["sim_ticks_per_s"].get<double>() /
-                  j["stages"]["batch"]["memq_floor_ticks_per_s"].get<double>(), 1e-9);
+  const auto& batch = j.at("stages").at("batch");
+  ASSERT_FALSE(batch.contains("skipped")) << batch.dump();
+  EXPECT_GT(batch.at("sim_ticks_per_s").get<double>(), 100.0);
+  EXPECT_GT(batch.at("memq_floor_ticks_per_s").get<double>(), 100.0);
+  EXPECT_NEAR(j.at("batch_over_memq_floor").get<double>(),
+              batch.at("sim_ticks_per_s").get<double>() / batch.at("memq_floor_ticks_per_s").get<double>(), 1e-9);
   const auto& ratio = j["loop_over_baseline"];
   EXPECT_NEAR(ratio["p50"].get<double>(),
               j["stages"]["loop"]["round_trip_p50_us"].get<double>() /

@@ -21,6 +21,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -203,16 +204,18 @@ struct SimCount {
   int64_t ticks = 0;
 };
 
-// arm-sim on `scenario` under `strace -f -c`, without a log (whose file writes are not the loop's).
+// arm-sim on `scenario` under `strace -f -c`, without a log (whose file writes are not the loop's), its status at
+// 20 Hz, and nothing but its JSON report on the output.
 SimCount straceArmSim(const std::string& scenario, const std::string& dir, const std::string& name) {
   const std::string summary = dir + "/" + name + ".strace";
-  const RunResult r = runCommand({"strace", "-f", "-c", "-o", summary, ARM_SIM_BIN, scenario, "--log", ""},
+  const RunResult r = runCommand({"strace", "-f", "-c", "-o", summary, ARM_SIM_BIN, scenario, "--log", "", "--json",
+                                  "--log-level", "off", "--set", "controller.status_rate_hz = 20"},
                                  std::chrono::seconds(120), dir + "/" + name + ".log");
   EXPECT_EQ(r.exit_status, 0) << r.output;
   SimCount c{readStraceSummary(summary)};
-  const auto open = r.output.find(" simulated (");
-  EXPECT_NE(open, std::string::npos) << r.output;
-  if (open != std::string::npos) c.ticks = std::stoll(r.output.substr(open + 12));
+  const auto report = nlohmann::json::parse(r.output, nullptr, false);
+  EXPECT_TRUE(report.is_object() && report.contains("ticks")) << r.output;
+  if (report.is_object() && report.contains("ticks")) c.ticks = report["ticks"].get<int64_t>();
   std::cout << name << ": " << c.count.of("total") << " system calls over " << c.ticks << " ticks\n" << c.count.table;
   return c;
 }
@@ -230,8 +233,9 @@ TEST(SyscallCount, ArmSimMakesOnlyMemqsOwnCallsATick) {
     return static_cast<double>(long_run.count.of(call) - short_run.count.of(call)) /
            static_cast<double>(long_run.ticks - short_run.ticks);
   };
-  // futex is spdlog's logging thread woken for the runs' different numbers of log lines.
-  const double per_tick = perTick("total") - perTick("futex");
+  // futex is spdlog's logging thread; the clocks are system calls only on a machine whose clock has no vDSO.
+  const double per_tick =
+      perTick("total") - perTick("futex") - perTick("clock_gettime") - perTick("gettimeofday");
   std::cout << "arm-sim, system calls per tick: " << per_tick << " (write " << perTick("write") << ", read "
             << perTick("read") << ", poll " << perTick("poll") << ")\n";
   EXPECT_GE(perTick("write"), 2.0) << "strace counted too little";

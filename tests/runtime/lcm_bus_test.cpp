@@ -55,30 +55,74 @@ TEST(LcmBus, AChannelNameMatchesItselfOnly) {
 
 // memq:// has a notify pipe that is readable exactly while a message waits. The bus counts what it published on
 // a channel it hears instead of poll()ing that pipe before each lcm_handle() (arm-sim's two calls a tick), so its
-// count must match the pipe at every step: one too many and lcm_handle() would block on an empty pipe.
-TEST(LcmBus, OnMemqItCountsTheMessagesWaitingExactlyAsThePipeDoes) {
-  LcmBus bus("memq://");
-  int asked = 0, answered = 0;
-  bus.subscribe("ARM_ASK", [&](const uint8_t*, size_t, int64_t) {
-    ++asked;
-    publishText(bus, "ARM_ANSWER", "from inside a handler");
-  }, LcmBus::Delivery::Each);
-  bus.subscribe("ARM_ANSWER", [&](const uint8_t*, size_t, int64_t) { ++answered; }, LcmBus::Delivery::Each);
-  for (int i = 0; i < 3; ++i) ASSERT_TRUE(publishText(bus, "ARM_ASK", "ask"));
-  // Channels nobody here hears, a superstring and a longer name among them: memq drops them, they do not count.
-  for (const char* unheard : {"ARM_OTHER", "xARM_ASK", "ARM_ASK2"}) ASSERT_TRUE(publishText(bus, unheard, "dropped"));
-  int handled = 0;
-  while (const int n = bus.handleReady(1)) {
-    handled += n;
-    EXPECT_EQ(readable(bus.fileno()), handled < 6) << "after " << handled << " messages";
+// count must match the pipe after every publication and every message taken in: one too many and lcm_handle()
+// would block on an empty pipe. The count is checked before each handleReady(), so a drift fails, never hangs.
+class MemqCount : public ::testing::Test {
+ protected:
+  void expectCountMatchesPipe(const std::string& when) {
+    EXPECT_EQ(bus_.memqQueued() > 0, readable(bus_.fileno())) << when << ": " << bus_.memqQueued() << " counted";
   }
-  EXPECT_EQ(handled, 6);
-  EXPECT_EQ(asked, 3);
-  EXPECT_EQ(answered, 3);
-  EXPECT_EQ(bus.handleReady(), 0) << "nothing waits: it returns at once";
-  ASSERT_TRUE(publishText(bus, "ARM_ANSWER", "one more"));
-  EXPECT_EQ(bus.handleReady(), 1);
-  EXPECT_FALSE(readable(bus.fileno()));
+  void publish(const std::string& channel, const std::string& when) {
+    ASSERT_TRUE(publishText(bus_, channel, when));
+    expectCountMatchesPipe("after publishing " + when);
+  }
+  // Takes the messages in one by one; stops rather than call handleReady() on a count the pipe contradicts.
+  int drainOneByOne() {
+    int handled = 0;
+    while (bus_.memqQueued() > 0 && readable(bus_.fileno())) {
+      EXPECT_EQ(bus_.handleReady(1), 1);
+      ++handled;
+      expectCountMatchesPipe("after message " + std::to_string(handled));
+    }
+    EXPECT_EQ(bus_.memqQueued(), 0);
+    return handled;
+  }
+  LcmBus bus_{"memq://"};
+};
+
+TEST_F(MemqCount, ChannelsNobodyHearsAreNotCountedNorIsWhatCameBeforeTheSubscription) {
+  publish("ARM_ASK", "before anyone subscribed");
+  int heard = 0;
+  bus_.subscribe("ARM_ASK", [&](const uint8_t*, size_t, int64_t) { ++heard; }, LcmBus::Delivery::Each);
+  // A superstring, a longer name, a trailing newline ($ alone would let "ARM_ASK\n" match "ARM_ASK").
+  for (const char* unheard : {"ARM_OTHER", "xARM_ASK", "ARM_ASK2", "ARM_ASK\n"}) publish(unheard, unheard);
+  publish("ARM_ASK", "ask");
+  EXPECT_EQ(drainOneByOne(), 1);
+  EXPECT_EQ(heard, 1);
+}
+
+TEST_F(MemqCount, HandlersThatPublishOrSubscribeWhileTheyRunAreCounted) {
+  int asked = 0, answered = 0, drained = 0, late = 0;
+  // Each, Newest and the end-of-wake-up callback all publish from inside handleReady(), as arm-sim's nodes do.
+  bus_.subscribe("ARM_ASK", [&](const uint8_t*, size_t, int64_t) {
+    ++asked;
+    publishText(bus_, "ARM_ANSWER", "from an Each handler");
+  }, LcmBus::Delivery::Each);
+  bus_.subscribe("ARM_ANSWER", [&](const uint8_t*, size_t, int64_t) {
+    if (++answered == 1) {
+      bus_.subscribe("ARM_LATE", [&](const uint8_t*, size_t, int64_t) { ++late; }, LcmBus::Delivery::Each);
+      publishText(bus_, "ARM_LATE", "to a subscription made in a handler");
+    }
+  });
+  bus_.onDrained([&] {
+    if (++drained <= 2) publishText(bus_, "ARM_ASK", "from the drained callback");
+  });
+  for (int i = 0; i < 3; ++i) publish("ARM_ASK", "ask " + std::to_string(i));
+  const int handled = drainOneByOne();
+  EXPECT_EQ(asked, 5);
+  EXPECT_EQ(answered, 5);
+  EXPECT_EQ(late, 1);
+  EXPECT_EQ(handled, 5 + 5 + 1);
+}
+
+TEST_F(MemqCount, AStaleReadableMarkDoesNotBlock) {
+  bus_.subscribe("ARM_ASK", [](const uint8_t*, size_t, int64_t) {}, LcmBus::Delivery::Each);
+  publish("ARM_ASK", "ask");
+  bus_.markReadable();
+  EXPECT_EQ(bus_.handleReady(), 1);
+  bus_.markReadable();  // as a loop watching one bus twice would, with nothing left
+  EXPECT_EQ(bus_.handleReady(), 0) << "nothing waits: it returns at once";
+  EXPECT_FALSE(readable(bus_.fileno()));
 }
 
 TEST(LcmBus, DispatchesPublishedBytesToTheSubscriber) {

@@ -461,6 +461,7 @@ TEST(LcmBusAuth, OnlyVerifiedMessagesReachTheHandlersAndForgeriesAfterTheGoodOne
   ASSERT_TRUE(bus.publish(kCommand, plain.data(), plain.size()));
   bus.setAuth(std::move(receiver));
   EXPECT_EQ(bus.handleReady(), 22);
+  EXPECT_EQ(bus.memqQueued(), 0) << "a rejected message is taken in like any other";
   EXPECT_EQ(seqs, std::vector<int64_t>{7});
   EXPECT_EQ(bus.auth()->counters().bad_mac, 20);
   EXPECT_EQ(bus.auth()->counters().unsigned_messages, 1);

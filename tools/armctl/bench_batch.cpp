@@ -30,7 +30,9 @@ constexpr auto kArmSimTimeout = std::chrono::minutes(5);
 template <class Message>
 std::vector<uint8_t> encoded(const Message& message) {
   std::vector<uint8_t> bytes(static_cast<size_t>(message.getEncodedSize()));
-  message.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  if (message.encode(bytes.data(), 0, static_cast<int>(bytes.size())) != static_cast<int>(bytes.size())) {
+    throw std::logic_error("armctl bench: a message of the floor did not encode");
+  }
   return bytes;
 }
 
@@ -71,12 +73,16 @@ Rate memqFloor(int64_t ticks) {
     field->assign(kNumJoints, 0.4);
   }
   MemqPingPong p{lcm.get(), encoded(state), encoded(command)};
-  lcm_subscribe(lcm.get(), "BENCH_STATE", &stateArrived, &p);
-  lcm_subscribe(lcm.get(), "BENCH_COMMAND", &commandArrived, &p);
+  if (lcm_subscribe(lcm.get(), "BENCH_STATE", &stateArrived, &p) == nullptr ||
+      lcm_subscribe(lcm.get(), "BENCH_COMMAND", &commandArrived, &p) == nullptr) {
+    throw std::runtime_error("armctl bench: LCM could not subscribe on memq://");
+  }
   const int64_t start = monotonicNs();
   lcm_publish(lcm.get(), "BENCH_STATE", p.state.data(), static_cast<unsigned int>(p.state.size()));
   // memq's pipe holds a byte whenever a message waits, and one always does: lcm_handle() never blocks here.
-  while (p.ticks < ticks) lcm_handle(lcm.get());
+  while (p.ticks < ticks) {
+    if (lcm_handle(lcm.get()) != 0) throw std::runtime_error("armctl bench: lcm_handle() failed on memq://");
+  }
   return {p.ticks, static_cast<double>(monotonicNs() - start) * 1e-9};
 }
 
@@ -93,16 +99,27 @@ std::string writeScenario(const std::string& dir) {
   return path;
 }
 
+// arm-sim's --json report: the last line that opens an object at its first column, to the last closing brace
+// (its log lines share the output). A discarded value when there is none.
+nlohmann::json reportIn(const std::string& output) {
+  const size_t line = output.rfind("\n{");
+  const size_t begin = line != std::string::npos ? line + 1 : output.rfind('{', 0) == 0 ? 0 : std::string::npos;
+  const size_t end = output.rfind('}');
+  if (begin == std::string::npos || end == std::string::npos || end < begin) return nlohmann::json::value_t::discarded;
+  return nlohmann::json::parse(output.substr(begin, end - begin + 1), nullptr, false);
+}
+
 // One arm-sim run: its ticks and its own wall time (without the process's start), from its --json report.
 Rate runArmSim(const std::vector<std::string>& argv, const std::string& log_path) {
   const RunResult run = runCommand(argv, kArmSimTimeout, log_path);
-  const auto json_start = run.output.rfind("\n{") == std::string::npos ? run.output.find('{') : run.output.rfind("\n{") + 1;
-  nlohmann::json report;
-  if (json_start != std::string::npos) report = nlohmann::json::parse(run.output.substr(json_start), nullptr, false);
-  if (run.exit_status != 0 || !report.is_object() || report.value("as_expected", size_t{0}) != kScenarioMoves) {
-    throw std::runtime_error("arm-sim did not run the bench's moves as expected (exit status " +
-                             std::to_string(run.exit_status) + "); see " + log_path);
-  }
+  const nlohmann::json report = reportIn(run.output);
+  auto fail = [&](const std::string& why) {
+    return std::runtime_error("arm-sim " + why + " (exit status " + std::to_string(run.exit_status) + "); see " +
+                              log_path);
+  };
+  if (!report.is_object() || !report.contains("ticks") || !report.contains("wall_s")) throw fail("gave no JSON report");
+  if (report.value("as_expected", size_t{0}) != kScenarioMoves) throw fail("did not run the bench's moves as expected");
+  if (run.exit_status != 0) throw fail("failed");
   return {report.at("ticks").get<int64_t>(), report.at("wall_s").get<double>()};
 }
 

@@ -72,7 +72,7 @@ void addBenchCommands(CLI::App& app, BenchOptions& o) {
   o.bench->add_option("--stages", o.stages, "Comma-separated subset of baseline,turnaround,lockstep,batch,loop,bridge; "
                       "also arms: several signed arms at once, free-running (not in the default set)");
   o.bench->add_option("--arms", o.arms, "Stage arms: how many arms (default 4)")->check(CLI::Range(1, 16));
-  o.bench->add_option("--bin-dir", o.bin_dir, "Folder of arm-plant, arm-controller and arm-bridge");
+  o.bench->add_option("--bin-dir", o.bin_dir, "Folder of arm-plant, arm-controller, arm-bridge and arm-sim");
   o.echo = app.add_subcommand("lcm-echo", "(bench's floor) a bare LCM echo: republish every message it hears");
   o.echo->group("");  // hidden: only armctl bench starts it
   o.echo->add_option("--listen", o.echo_channels.listen, "The channel it hears (default ARM_BENCH_PING)");

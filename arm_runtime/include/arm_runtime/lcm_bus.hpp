@@ -67,6 +67,9 @@ class LcmBus {
   // Handlers that threw: each is caught at the bus (nothing unwinds through LCM's C frames), counted and
   // logged at most once a second, and its message dropped.
   int64_t handlerFailures() const { return handler_failures_; }
+  // memq://: the messages queued and not yet taken in, counted as they are published (0 on other URLs). It
+  // stands in for a poll() of memq's pipe, so the bus is published on and handled from one thread.
+  int64_t memqQueued() const { return memq_queued_; }
 
  private:
   struct Subscription;
@@ -81,14 +84,14 @@ class LcmBus {
     }
   }
   void reportFailure(const char* channel, const char* what) noexcept;
-  bool send(const std::string& channel, const void* data, size_t size);
+  bool publishToLcm(const std::string& channel, const void* data, size_t size);
   bool subscribedTo(const std::string& channel) const;
   bool messageWaiting() const;  // one poll() with no timeout; on memq:// none, from the count of queued messages
   bool lookBehind() const;      // whether the message just taken in may have newer ones behind it
 
   lcm_t* lcm_;
-  bool in_process_;                 // memq://: every message is published through this bus
-  int64_t in_process_queued_ = 0;  // memq://: messages queued and not yet handled
+  bool memq_;                 // LCM's in-process provider: every message goes through this bus
+  int64_t memq_queued_ = 0;  // memq://: messages queued and not yet handled
   bool readable_ = false;
   int64_t catch_up_age_us_ = 0;
   int64_t last_recv_utime_ = 0;  // of the message lcm_handle() dispatched last; 0 when none of ours
