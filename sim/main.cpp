@@ -52,9 +52,9 @@ int main(int argc, char** argv) {
                                     "reads it");
   app.add_flag("--json", json, "Print the outcome of every move and the run's figures as JSON");
   return arm::runProcess(app, argc, argv, [&] {
+    arm::setupLogging("arm-sim", options.log_level);  // first: --log-level off keeps even config warnings out
     const arm::SystemConfig config = arm::resolveConfig(options);
     const auto moves = arm::sim::loadScenario(scenario_path);
-    arm::setupLogging("arm-sim", options.log_level);
     spdlog::info("arm-sim: {} moves from {}, model {}, law {}, {}", moves.size(), scenario_path,
                  arm::toString(config.dynamics.model), arm::toString(config.controller.law),
                  log_path.empty() ? std::string("no log") : "logging to " + log_path);

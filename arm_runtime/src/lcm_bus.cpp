@@ -23,7 +23,7 @@ constexpr size_t kInitialBufferBytes = 4096;
 
 // LCM takes a subscription's channel as a regular expression, between its own ^ and $: escaped, a prefix such as
 // "lab.arm1." matches itself only, not "labXarm1.", so no other arm's message reaches a handler (nor its MAC
-// check). The \z keeps "X\n" out as well, which $ alone lets match "X".
+// check). The \z keeps "X\n" and "X\r" out as well, which $ alone lets match "X".
 std::string exactChannel(const std::string& channel) {
   std::string pattern;
   for (const char c : channel) {
@@ -182,8 +182,12 @@ int LcmBus::handleReady(int max_messages) {
   while (waiting && handled < max_messages) {
     last_recv_utime_ = 0;
     checked_data_ = nullptr;  // lcm_handle() dispatches one message: a new one
-    if (lcm_handle(lcm_) != 0) break;
+    // memq takes the message off its queue before it dispatches it: a handler sees the count without it.
     if (memq_) --memq_queued_;
+    if (lcm_handle(lcm_) != 0) {
+      if (memq_) ++memq_queued_;  // memq fails only when its pipe read nothing: nothing was taken
+      break;
+    }
     ++handled;
     waiting = handled < max_messages && lookBehind() && messageWaiting();
   }

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <poll.h>
 
+#include <chrono>
+#include <future>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -69,14 +71,18 @@ class MemqCount : public ::testing::Test {
   // Takes the messages in one by one; stops rather than call handleReady() on a count the pipe contradicts.
   int drainOneByOne() {
     int handled = 0;
-    while (bus_.memqQueued() > 0 && readable(bus_.fileno())) {
-      EXPECT_EQ(bus_.handleReady(1), 1);
+    while (bus_.memqQueued() > 0 && readable(bus_.fileno()) && handled < kMaxMessages) {
+      if (bus_.handleReady(1) != 1) {
+        ADD_FAILURE() << "a message waits, and handleReady(1) took none in";
+        break;
+      }
       ++handled;
       expectCountMatchesPipe("after message " + std::to_string(handled));
     }
     EXPECT_EQ(bus_.memqQueued(), 0);
     return handled;
   }
+  static constexpr int kMaxMessages = 100;
   LcmBus bus_{"memq://"};
 };
 
@@ -84,8 +90,10 @@ TEST_F(MemqCount, ChannelsNobodyHearsAreNotCountedNorIsWhatCameBeforeTheSubscrip
   publish("ARM_ASK", "before anyone subscribed");
   int heard = 0;
   bus_.subscribe("ARM_ASK", [&](const uint8_t*, size_t, int64_t) { ++heard; }, LcmBus::Delivery::Each);
-  // A superstring, a longer name, a trailing newline ($ alone would let "ARM_ASK\n" match "ARM_ASK").
-  for (const char* unheard : {"ARM_OTHER", "xARM_ASK", "ARM_ASK2", "ARM_ASK\n"}) publish(unheard, unheard);
+  // A superstring, a longer name, line ends ($ alone would let "ARM_ASK\n" or "ARM_ASK\r" match "ARM_ASK").
+  for (const char* unheard : {"ARM_OTHER", "xARM_ASK", "ARM_ASK2", "ARM_ASK\n", "ARM_ASK\r", "ARM_ASK\r\n"}) {
+    publish(unheard, unheard);
+  }
   publish("ARM_ASK", "ask");
   EXPECT_EQ(drainOneByOne(), 1);
   EXPECT_EQ(heard, 1);
@@ -121,7 +129,14 @@ TEST_F(MemqCount, AStaleReadableMarkDoesNotBlock) {
   bus_.markReadable();
   EXPECT_EQ(bus_.handleReady(), 1);
   bus_.markReadable();  // as a loop watching one bus twice would, with nothing left
-  EXPECT_EQ(bus_.handleReady(), 0) << "nothing waits: it returns at once";
+  // Were the mark believed, lcm_handle() would block on the empty pipe: a message from here then frees it, so
+  // that the test fails instead of hanging.
+  auto stale = std::async(std::launch::async, [&] { return bus_.handleReady(); });
+  if (stale.wait_for(std::chrono::seconds(10)) == std::future_status::timeout) {
+    ADD_FAILURE() << "handleReady() blocked on an empty pipe";
+    publishText(bus_, "ARM_ASK", "to unblock it");
+  }
+  EXPECT_EQ(stale.get(), 0) << "nothing waits: it returns at once";
   EXPECT_FALSE(readable(bus_.fileno()));
 }
 
@@ -291,12 +306,15 @@ TEST(LcmBus, AFreshMessageIsDeliveredAloneAndAnOldOneAfterWhatWaitsBehindIt) {
   EXPECT_FALSE(readable(bus.fileno()));
 }
 
+// On UDP multicast (loopback, ttl=0, a port of its own): memq:// counts its messages and has no use for the mark.
 TEST(LcmBus, AReadableMarkSkipsTheCheckAndIsUsedOnce) {
-  LcmBus bus("memq://");
+  LcmBus bus("udpm://239.255.76.67:7922?ttl=0");
   Received got;
   bus.subscribe("ARM_LOG", got.handler());
   EXPECT_EQ(bus.handleReady(), 0) << "nothing waits: it returns at once";
   ASSERT_TRUE(publishText(bus, "ARM_LOG", "1"));
+  pollfd arrived{bus.fileno(), POLLIN, 0};
+  ASSERT_EQ(poll(&arrived, 1, 10'000), 1) << "the message did not come back by multicast loopback";
   bus.markReadable();  // as the event loop does once its poll() saw the fd readable
   EXPECT_EQ(bus.handleReady(), 1);
   EXPECT_EQ(bus.handleReady(), 0) << "the mark is spent: an empty bus is asked, never read blocking";

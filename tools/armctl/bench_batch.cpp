@@ -117,6 +117,7 @@ Rate runArmSim(const std::vector<std::string>& argv, const std::string& log_path
     return std::runtime_error("arm-sim " + why + " (exit status " + std::to_string(run.exit_status) + "); see " +
                               log_path);
   };
+  if (run.exit_status == -1) throw fail("did not finish within 5 minutes");
   if (!report.is_object() || !report.contains("ticks") || !report.contains("wall_s")) throw fail("gave no JSON report");
   if (report.value("as_expected", size_t{0}) != kScenarioMoves) throw fail("did not run the bench's moves as expected");
   if (run.exit_status != 0) throw fail("failed");
