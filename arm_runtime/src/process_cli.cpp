@@ -26,7 +26,10 @@ SystemConfig resolveConfig(const CommonOptions& options) {
   SystemConfig config = options.config_path.empty() ? parseConfig("", "<defaults>", options.overrides)
                                                     : loadConfigFile(options.config_path, options.overrides);
   if (options.lcm_url) config.lcm.url = *options.lcm_url;
-  if (options.channel_prefix) config.lcm.channel_prefix = *options.channel_prefix;
+  if (options.channel_prefix) {
+    checkChannelPrefix(*options.channel_prefix, "--channel-prefix");
+    config.lcm.channel_prefix = *options.channel_prefix;
+  }
   if (options.realtime) config.realtime.enabled = true;
   if (options.rt_priority) config.realtime.priority = *options.rt_priority;
   if (options.cpu) config.realtime.cpu = *options.cpu;

@@ -38,6 +38,8 @@ TEST(ConfigErrors, NameTheKeyAndTheValue) {
       {"[arm]\nlink_lengths_m = [0.2, 0.2, 0.02, 0.1]", {"'arm.link_lengths_m'", "0.1"}},
       {"[plant]\ninitial_position_rad = [0.0, \"x\", 0.0]", {"'plant.initial_position_rad[1]'", "\"x\""}},
       {"[lcm]\nurl = 5", {"'lcm.url'", "5"}},
+      {"[lcm]\nchannel_prefix = \"LEFT\\n\"", {"'lcm.channel_prefix'", "0x0a at byte 4", "printable"}},
+      {"[lcm]\nchannel_prefix = \"A\\u0000B_\"", {"'lcm.channel_prefix'", "0x00 at byte 1"}},
       {"loop = 5", {"'loop'", "5"}},
       {"[controller]\nreached = 1", {"'controller.reached'", "1"}},
       {"[controller]\nelbow = 1", {"'controller.elbow'", "1"}},

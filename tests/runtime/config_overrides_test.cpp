@@ -7,10 +7,27 @@
 #include <string>
 #include <vector>
 
+#include "arm_runtime/common_options.hpp"
 #include "config_test_support.hpp"
 
 namespace arm {
 namespace {
+
+// --channel-prefix is checked as the config key is: a line end in it would bend every channel's name.
+TEST(ConfigOverrides, AChannelPrefixFlagWithAControlCharacterIsRefusedNamingTheFlag) {
+  CommonOptions options;
+  options.channel_prefix = std::string("A\rB_");
+  try {
+    resolveConfig(options);
+    FAIL() << "a prefix with a carriage return was taken";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--channel-prefix"), std::string::npos) << what;
+    EXPECT_NE(what.find("0x0d at byte 1"), std::string::npos) << what;
+  }
+  options.channel_prefix = std::string("lab.arm1.");
+  EXPECT_EQ(resolveConfig(options).lcm.channel_prefix, "lab.arm1.");
+}
 
 TEST(ConfigOverrides, ApplyOverTheShippedFile) {
   const SystemConfig c = loadConfigFile(ARM_DEFAULT_CONFIG, {"controller.elbow = \"down\"", "loop.rate_hz = 500"});

@@ -41,6 +41,7 @@ void applyDeploymentArm(const std::string& deployment_path, const std::string& a
   const std::string where = deployment_path + ": arms." + arm;
   const std::string prefix = text(*spec, "channel_prefix", where);
   if (prefix.empty()) throw ConfigError(where + " has no channel_prefix");
+  checkChannelPrefix(prefix, where + ".channel_prefix");
   if (!options.channel_prefix) options.channel_prefix = prefix;
   if (!options.lcm_url) {
     const std::string url = text(doc, "lcm_url", deployment_path);

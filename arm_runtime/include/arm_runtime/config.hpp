@@ -150,6 +150,9 @@ struct SystemConfig {
 SystemConfig parseConfig(const std::string& toml_text, const std::string& source_name,
                          const std::vector<std::string>& overrides = {});
 SystemConfig loadConfigFile(const std::string& path, const std::vector<std::string>& overrides = {});
+// A channel prefix is printable: a control character (a NUL, a line end) would cut or bend every channel's name in
+// LCM. Throws ConfigError naming `source` (a config key or a flag) and the first such byte.
+void checkChannelPrefix(const std::string& prefix, const std::string& source);
 
 // The motion controller's part of the config.
 inline MotionControllerConfig motionControllerConfig(const SystemConfig& config) {
