@@ -18,20 +18,16 @@
 #include "lcm_echo.hpp"
 
 namespace arm::armctl::bench {
-namespace {
 
-// The same message as ARM_STATE, same size.
-arm::joint_state_t statePing() {
-  arm::joint_state_t ping{};
-  ping.num_joints = kNumJoints;
-  ping.position.assign(kNumJoints, 0.1);
-  ping.velocity.assign(kNumJoints, 0.2);
-  ping.torque.assign(kNumJoints, 0.3);
-  ping.command_seq = -1;
-  return ping;
+arm::joint_state_t benchState() {
+  arm::joint_state_t state{};
+  state.num_joints = kNumJoints;
+  state.position.assign(kNumJoints, 0.1);
+  state.velocity.assign(kNumJoints, 0.2);
+  state.torque.assign(kNumJoints, 0.3);
+  state.command_seq = -1;
+  return state;
 }
-
-}  // namespace
 
 StageResult runBaseline(const Options& options, const BenchOptions& bench, const SystemConfig& config,
                         const std::string& dir) {
@@ -49,7 +45,7 @@ StageResult runBaseline(const Options& options, const BenchOptions& bench, const
     meter.commandArrived(pong.seq, monotonicNs());
   });
   ChildProcess echo(echoArgs(options, url), dir + "/lcm-echo.log");  // as the loop runs
-  arm::joint_state_t ping = statePing();
+  arm::joint_state_t ping = benchState();
   Publisher<arm::joint_state_t> publisher(bus, kPingChannel);
   // Until the echo answers (it takes a moment to start), slowly.
   for (int i = 0; i < 100 && !got_pong; ++i) {

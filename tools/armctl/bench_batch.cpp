@@ -62,17 +62,12 @@ struct Rate {
 Rate memqFloor(int64_t ticks) {
   std::unique_ptr<lcm_t, void (*)(lcm_t*)> lcm(lcm_create("memq://"), lcm_destroy);
   if (!lcm) throw std::runtime_error("armctl bench: LCM could not start on memq://");
-  arm::joint_state_t state{};
-  state.num_joints = kNumJoints;
-  state.position.assign(kNumJoints, 0.1);
-  state.velocity.assign(kNumJoints, 0.2);
-  state.torque.assign(kNumJoints, 0.3);
   arm::joint_command_t command{};
   command.num_joints = kNumJoints;
   for (auto* field : {&command.torque, &command.position_ref, &command.velocity_ref, &command.stiffness, &command.damping}) {
     field->assign(kNumJoints, 0.4);
   }
-  MemqPingPong p{lcm.get(), encoded(state), encoded(command)};
+  MemqPingPong p{lcm.get(), encoded(benchState()), encoded(command)};
   if (lcm_subscribe(lcm.get(), "BENCH_STATE", &stateArrived, &p) == nullptr ||
       lcm_subscribe(lcm.get(), "BENCH_COMMAND", &commandArrived, &p) == nullptr) {
     throw std::runtime_error("armctl bench: LCM could not subscribe on memq://");

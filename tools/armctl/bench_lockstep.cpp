@@ -40,11 +40,7 @@ void answered(const lcm_recv_buf_t* /*rbuf*/, const char* /*channel*/, void* use
 double pingPongFloor(const Options& options, const std::string& url, double duration_s, const std::string& log_path) {
   std::unique_ptr<lcm_t, void (*)(lcm_t*)> lcm(lcm_create(url.c_str()), lcm_destroy);
   if (!lcm) throw std::runtime_error("armctl bench: LCM could not start on " + url);
-  arm::joint_state_t state{};
-  state.num_joints = kNumJoints;
-  state.position.assign(kNumJoints, 0.1);
-  state.velocity.assign(kNumJoints, 0.2);
-  state.torque.assign(kNumJoints, 0.3);
+  const arm::joint_state_t state = benchState();
   PingPong p{lcm.get(), std::vector<uint8_t>(static_cast<size_t>(state.getEncodedSize()))};
   state.encode(p.ping.data(), 0, static_cast<int>(p.ping.size()));
   lcm_subscribe(lcm.get(), kPongChannel, &answered, &p);

@@ -6,6 +6,7 @@
 // figures. 4. bridge: the same with arm-plant --can and arm-bridge on a CAN interface, here (--can IFACE) or in
 // the qemu VM (--vm). And lockstep: arm-plant --lockstep with arm-controller, against LCM's back-to-back floor.
 // And arms: several signed arms on one host at once (--stages arms). And batch: arm-sim against memq://'s floor.
+#include <arm/joint_state_t.hpp>
 #include <arm/pose_target_t.hpp>
 
 #include <string>
@@ -30,6 +31,8 @@ StageResult runBridgeInVm(const Options& options, const BenchOptions& bench, con
 // Stage "arms": bench.arms arms at once, each free-running with its own prefix and key; one result per arm.
 std::vector<StageResult> runArms(const Options& options, const BenchOptions& bench, const std::string& dir);
 
+// The message the floors exchange: a joint_state_t of the arm's joints, the size of ARM_STATE.
+arm::joint_state_t benchState();
 // The poses the stages move the arm through, in turn; utime is now.
 arm::pose_target_t benchTarget(size_t index);
 
