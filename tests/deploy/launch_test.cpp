@@ -115,7 +115,8 @@ TEST_F(Launch, AProcessThatCannotStartIsReported) {
   ChildProcess launch(devLaunchArgv({"--lcm-url", probe.url(), "--arg", "controller=--set", "--arg",
                                   "controller=loop.rate_hz=0"}),
                       probe.dir() + "/launch.log");
-  const auto status = launch.wait(std::chrono::seconds(30));
+  // Only bounds a failing run: on a loaded machine starting the others and stopping them again took 35 s.
+  const auto status = launch.wait(std::chrono::seconds(120));
   const std::string log = launch.log();
   ASSERT_TRUE(status.has_value()) << log;
   EXPECT_EQ(*status, 1) << log;

@@ -53,21 +53,29 @@ void ArmSystem::startPlant(bool lockstep, const std::vector<std::string>& extra)
   argv.insert(argv.end(), common.begin(), common.end());
   if (lockstep) argv.emplace_back("--lockstep");
   argv.insert(argv.end(), extra.begin(), extra.end());
+  plant_lockstep_ = lockstep;
   plant_ = std::make_unique<ChildProcess>(argv, dir_ + "/plant.log");
 }
 
-void ArmSystem::startController(const std::vector<std::string>& extra) {
+std::vector<std::string> ArmSystem::controllerArgs() const {
   std::vector<std::string> argv{ARM_CONTROLLER_BIN};
   const std::vector<std::string> common = commonArgs(url_);
   argv.insert(argv.end(), common.begin(), common.end());
+  if (plant_lockstep_) {
+    const std::vector<std::string> patience = lockstepPatience();
+    argv.insert(argv.end(), patience.begin(), patience.end());
+  }
+  return argv;
+}
+
+void ArmSystem::startController(const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = controllerArgs();
   argv.insert(argv.end(), extra.begin(), extra.end());
   controller_ = std::make_unique<ChildProcess>(argv, dir_ + "/controller" + std::to_string(++controller_starts_) + ".log");
 }
 
 std::unique_ptr<ChildProcess> ArmSystem::startExtraController(const std::string& log_name) {
-  std::vector<std::string> argv{ARM_CONTROLLER_BIN};
-  const std::vector<std::string> common = commonArgs(url_);
-  argv.insert(argv.end(), common.begin(), common.end());
+  const std::vector<std::string> argv = controllerArgs();
   return std::make_unique<ChildProcess>(argv, dir_ + "/" + log_name + ".log");
 }
 

@@ -42,6 +42,11 @@ class ArmSystem {
   static std::vector<std::string> patientPeers() {
     return {"--set", "controller.state_timeout_ms = 1000", "--set", "plant.command_timeout_ms = 1000"};
   }
+  // In lockstep simulated time waits for every process, so a stall moves nothing; but the controller's state
+  // timeout (50 ms, meant for a free-running 1 kHz loop) is wall time, and would take a descheduled plant for a
+  // dead one on a busy machine. A test of the timeout itself still sees it trip, a second later.
+  static std::vector<std::string> lockstepPatience() { return {"--set", "controller.state_timeout_ms = 1000"}; }
+  // With a lockstep plant the controller gets lockstepPatience() before `extra` (which may override it).
   void startPlant(bool lockstep, const std::vector<std::string>& extra = {});
   void startController(const std::vector<std::string>& extra = {});
   // One more controller beside controller(), which the test owns: two controllers at once.
@@ -76,6 +81,7 @@ class ArmSystem {
   template <class Message>
   int64_t sendUntilAcknowledged(const std::string& channel, Message& target);
   std::vector<std::string> commonArgs(const std::string& url) const;
+  std::vector<std::string> controllerArgs() const;
 
   std::string name_;
   std::string url_;
@@ -90,6 +96,7 @@ class ArmSystem {
   std::unique_ptr<ChildProcess> plant_;
   std::unique_ptr<ChildProcess> controller_;
   int controller_starts_ = 0;
+  bool plant_lockstep_ = false;
 };
 
 }  // namespace arm::test
