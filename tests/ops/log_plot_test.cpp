@@ -117,7 +117,7 @@ TEST_F(RecordedRun, Log2csvExportsEveryStateWithTheControllersView) {
     ASSERT_EQ(num(rows[i], "utime") - utime0, (num(rows[i], "seq") - seq0) * 1000.0) << "row " << i;
   }
 
-  // The end of the run: holding the target, at the elbow-up IK solution (README.md: armctl ik 0.3 0.1 30).
+  // The end of the run: holding the target, at the elbow-up IK solution (docs/armctl.md: armctl ik 0.3 0.1 30).
   const auto& last = rows.back();
   EXPECT_EQ(field(last, "mode"), "holding");
   EXPECT_EQ(field(last, "program_move"), "") << "a single target is no program";
