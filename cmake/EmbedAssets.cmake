@@ -1,4 +1,4 @@
-# cmake -DOUTPUT=file.cpp -DNAMESPACE=ns -DFUNCTION=name -DDIR=folder -DFILES=index.html,view.js -P EmbedAssets.cmake
+# cmake -DOUTPUT=file.cpp -DNAMESPACE=ns -DFUNCTION=name -DDIR=folder -DFILES=index.html,main.js -P EmbedAssets.cmake
 # Writes a C++ file holding each file of DIR as bytes, and a function returning them as a span of Asset
 # {url, content_type, body}: index.html is served at /, the others at /NAME. Bytes, not a string literal: no
 # length limit, no escaping.

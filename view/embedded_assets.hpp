@@ -2,7 +2,7 @@
 // The page's files, compiled in from view/assets by cmake/EmbedAssets.cmake.
 #include <span>
 
-#include "web_server.hpp"
+#include "asset.hpp"
 
 namespace arm::view {
 

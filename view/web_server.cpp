@@ -242,11 +242,9 @@ class WebServer::Impl::HttpSession : public std::enable_shared_from_this<HttpSes
       respond(request, http::status::ok, "application/json", server_.hooks.status_json());
       return;
     }
-    for (const Asset& asset : server_.assets) {
-      if (asset.path == path) {
-        respond(request, http::status::ok, asset.content_type, std::string(asset.body));
-        return;
-      }
+    if (const Asset* asset = findAsset(server_.assets, path)) {
+      respond(request, http::status::ok, asset->content_type, std::string(asset->body));
+      return;
     }
     respond(request, http::status::not_found, "text/plain; charset=utf-8", "no such page: " + std::string(path) + "\n");
   }

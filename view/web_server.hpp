@@ -9,16 +9,10 @@
 #include <string>
 #include <string_view>
 
+#include "asset.hpp"
 #include "listen_address.hpp"
 
 namespace arm::view {
-
-// A file compiled into the binary (view/assets, embedded by cmake/EmbedAssets.cmake).
-struct Asset {
-  std::string_view path;  // "/", "/view.js"
-  std::string_view content_type;
-  std::string_view body;
-};
 
 struct ServerCounters {
   int64_t http_requests = 0;

@@ -2,8 +2,8 @@
 # in a real browser is tests/browser.
 arm_add_gtest(arm_view_tests
   SOURCES listen_address_test.cpp outbound_queue_test.cpp frame_pacer_test.cpp page_requests_test.cpp
-    frame_json_test.cpp view_node_test.cpp
-  LIBRARIES arm_view_core nlohmann_json::nlohmann_json)
+    frame_json_test.cpp view_node_test.cpp view_assets_test.cpp
+  LIBRARIES arm_view_core arm_view_assets nlohmann_json::nlohmann_json)
 
 arm_add_gtest(arm_view_integration_tests
   SOURCES view_integration_test.cpp websocket_client.cpp

@@ -12,6 +12,7 @@
 
 #include "arm_system.hpp"
 #include "file_wait.hpp"
+#include "module_imports.hpp"
 #include "websocket_client.hpp"
 
 namespace arm::test {
@@ -238,10 +239,21 @@ TEST(ArmView, ServesThePageAndRefusesOtherSites) {
   const HttpReply page = httpGet(system.port(), "/");
   EXPECT_EQ(page.status, 200);
   EXPECT_NE(page.body.find("<canvas id=\"workspace\""), std::string::npos);
-  EXPECT_NE(page.body.find("view.js"), std::string::npos);
-  EXPECT_EQ(httpGet(system.port(), "/view.js").status, 200);
-  EXPECT_EQ(httpGet(system.port(), "/view.css").status, 200);
+  EXPECT_NE(page.body.find(R"(<script type="module" src="main.js">)"), std::string::npos);
+  // Each module the script imports, fetched as the browser does: JavaScript, or the browser would not run it.
+  const std::set<std::string> modules = modulesFromMain([&system](const std::string& path) {
+    const HttpReply module = httpGet(system.port(), path);
+    EXPECT_EQ(module.status, 200) << path;
+    EXPECT_EQ(module.content_type, "text/javascript; charset=utf-8") << path;
+    return module.body;
+  });
+  EXPECT_GE(modules.size(), 6U) << "main, socket, panel, canvas, charts and input at least";
+  const HttpReply styles = httpGet(system.port(), "/view.css");
+  EXPECT_EQ(styles.status, 200);
+  EXPECT_EQ(styles.content_type, "text/css; charset=utf-8");
   EXPECT_EQ(httpGet(system.port(), "/no-such-file").status, 404);
+  EXPECT_EQ(httpGet(system.port(), "/no-such-module.js").status, 404);
+  EXPECT_EQ(httpGet(system.port(), "/view.js").status, 404);  // the one script before the modules
   // A page of another site must not steer the arm through the visitor's browser.
   try {
     WebSocketClient foreign(system.port(), "http://evil.example");

@@ -35,7 +35,8 @@ HttpReply httpGet(uint16_t port, const std::string& target, const std::string& o
   beast::flat_buffer buffer;
   http::response<http::string_body> response;
   http::read(socket, buffer, response);
-  return {static_cast<int>(response.result_int()), response.body()};
+  return {static_cast<int>(response.result_int()), response.body(),
+          std::string(response[http::field::content_type])};
 }
 
 struct WebSocketClient::Impl {

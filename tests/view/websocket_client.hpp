@@ -12,6 +12,7 @@ namespace arm::test {
 struct HttpReply {
   int status = 0;
   std::string body;
+  std::string content_type;
 };
 // GET target from 127.0.0.1:port, with an Origin header when origin is not empty.
 HttpReply httpGet(uint16_t port, const std::string& target, const std::string& origin = "",
