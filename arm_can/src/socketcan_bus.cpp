@@ -1,5 +1,7 @@
 #include "arm_can/socketcan_bus.hpp"
 
+#include "arm_can/receive_time.hpp"
+
 #include <linux/can.h>
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
@@ -8,12 +10,20 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <time.h>
+
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
 
 namespace arm::can {
 namespace {
+
+int64_t nowNs(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
+}
 
 [[noreturn]] void fail(int fd, const std::string& what) {
   const std::string reason = std::strerror(errno);
@@ -46,6 +56,9 @@ SocketCanBus::SocketCanBus(const std::string& interface, const std::vector<CanFi
   if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &all_errors, sizeof all_errors) < 0) {
     fail(fd_, "CAN interface '" + interface + "': cannot enable error frames");
   }
+  // Without stamps (an old kernel) every frame is kNoReceiveTime, and the bridge uses its wake-up time.
+  const int on = 1;
+  stamped_ = setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) == 0;
   sockaddr_can address{};
   address.can_family = AF_CAN;
   address.can_ifindex = request.ifr_ifindex;
@@ -71,8 +84,20 @@ bool SocketCanBus::send(const CanFrame& frame) {
 }
 
 bool SocketCanBus::receive(CanFrame& frame) {
+  int64_t received_ns = 0;
+  return receive(frame, received_ns);
+}
+
+bool SocketCanBus::receive(CanFrame& frame, int64_t& received_ns) {
   can_frame raw{};
-  const ssize_t n = read(fd_, &raw, sizeof raw);
+  iovec data{&raw, sizeof raw};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+  msghdr message{};
+  message.msg_iov = &data;
+  message.msg_iovlen = 1;
+  message.msg_control = control;
+  message.msg_controllen = sizeof control;
+  const ssize_t n = recvmsg(fd_, &message, 0);
   if (n != static_cast<ssize_t>(sizeof raw)) {
     // the kernel reports the interface going down once, as ENETDOWN on the next read (and POLLERR)
     if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) pending_error_ = errno;
@@ -84,6 +109,17 @@ bool SocketCanBus::receive(CanFrame& frame) {
                          : (raw.can_id & CAN_EFF_FLAG ? raw.can_id & CAN_EFF_MASK : raw.can_id & CAN_SFF_MASK);
   frame.len = raw.len > 8 ? 8 : raw.len;
   std::memcpy(frame.data.data(), raw.data, 8);
+  received_ns = kNoReceiveTime;
+  for (cmsghdr* c = stamped_ ? CMSG_FIRSTHDR(&message) : nullptr; c != nullptr; c = CMSG_NXTHDR(&message, c)) {
+    if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
+    timespec stamp{};
+    std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+    // The stamp is CLOCK_REALTIME: read both clocks now, back to back, and carry the frame's age over.
+    const int64_t realtime_now = nowNs(CLOCK_REALTIME);
+    const int64_t monotonic_now = nowNs(CLOCK_MONOTONIC);
+    received_ns = monotonicFromRealtimeStamp(int64_t{stamp.tv_sec} * 1'000'000'000 + stamp.tv_nsec, realtime_now,
+                                             monotonic_now);
+  }
   return true;
 }
 

@@ -4,7 +4,8 @@
 // CAN_RAW_RECV_OWN_MSGS). A test can also inject frames into one endpoint (an error frame its controller
 // reports, a frame from a node the test plays by hand), make send() fail as with a full transmit queue
 // (setDown: ENOBUFS), take one endpoint's interface down as `ip link set vcan0 down` does (setLinkDown:
-// ENETDOWN, linkUp() false), and read back everything that went onto the wire. fd() is -1: tests call receive()/receiveFrames()/onFrame() directly.
+// ENETDOWN, linkUp() false), and read back everything that went onto the wire. A frame is received with the
+// network's time when it was delivered (setTime; kNoReceiveTime until a test sets one), as the kernel stamps it. fd() is -1: tests call receive()/receiveFrames()/onFrame() directly.
 #include <cerrno>
 #include <cstddef>
 #include <deque>
@@ -29,8 +30,13 @@ class FakeCanEndpoint final : public CanBus {
   bool send(const CanFrame& frame) override;
 
   bool receive(CanFrame& frame) override {
+    int64_t received_ns = 0;
+    return receive(frame, received_ns);
+  }
+  bool receive(CanFrame& frame, int64_t& received_ns) override {
     if (rx_.empty()) return false;
-    frame = rx_.front();
+    frame = rx_.front().frame;
+    received_ns = rx_.front().received_ns;
     rx_.pop_front();
     return true;
   }
@@ -44,7 +50,7 @@ class FakeCanEndpoint final : public CanBus {
   bool linkUp() const override { return !link_down_; }
 
   // A frame this endpoint receives as if it came from the bus (or, with frame.error, from its own controller).
-  void inject(const CanFrame& frame) { rx_.push_back(frame); }
+  inline void inject(const CanFrame& frame);
   // While down, send() refuses every frame as with a full transmit queue (ENOBUFS).
   void setDown(bool down) { down_ = down; }
   // The interface down or up again: while down, send() fails with ENETDOWN, nothing is received and linkUp() is
@@ -69,13 +75,15 @@ class FakeCanEndpoint final : public CanBus {
 
  private:
   friend class FakeCanNetwork;
-  void deliver(const CanFrame& frame) {
-    if (!link_down_) rx_.push_back(frame);
-  }
+  struct Received {
+    CanFrame frame;
+    int64_t received_ns;
+  };
+  inline void deliver(const CanFrame& frame);
 
   FakeCanNetwork& network_;
   std::string name_;
-  std::deque<CanFrame> rx_;
+  std::deque<Received> rx_;
   std::vector<CanFrame> sent_;
   std::size_t refused_ = 0;
   int error_ = 0;
@@ -94,6 +102,10 @@ class FakeCanNetwork {
     endpoints_.push_back(std::make_unique<FakeCanEndpoint>(*this, name));
     return *endpoints_.back();
   }
+
+  // The time every frame delivered from now on is received at (CLOCK_MONOTONIC ns, the nodes' clock).
+  void setTime(int64_t now_ns) { now_ns_ = now_ns; }
+  int64_t time() const { return now_ns_; }
 
   // The whole bus down (every send() fails) or up again.
   void setDown(bool down) { down_ = down; }
@@ -122,7 +134,14 @@ class FakeCanNetwork {
   std::vector<std::unique_ptr<FakeCanEndpoint>> endpoints_;
   std::vector<CanFrame> wire_;
   bool down_ = false;
+  int64_t now_ns_ = kNoReceiveTime;
 };
+
+inline void FakeCanEndpoint::inject(const CanFrame& frame) { rx_.push_back({frame, network_.time()}); }
+
+inline void FakeCanEndpoint::deliver(const CanFrame& frame) {
+  if (!link_down_) rx_.push_back({frame, network_.time()});
+}
 
 inline bool FakeCanEndpoint::send(const CanFrame& frame) {
   if (link_down_ || down_ || !network_.transmit(*this, frame)) {

@@ -1,5 +1,6 @@
 #pragma once
-// A raw SocketCAN socket: non-blocking, with receive filters and error frames enabled.
+// A raw SocketCAN socket: non-blocking, with receive filters and error frames enabled, and the kernel's receive
+// stamp on every frame (SO_TIMESTAMPNS), handed out on CLOCK_MONOTONIC (receive_time.hpp).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ class SocketCanBus final : public CanBus {
 
   bool send(const CanFrame& frame) override;
   bool receive(CanFrame& frame) override;
+  bool receive(CanFrame& frame, int64_t& received_ns) override;
   int fd() const override { return fd_; }
   int takeError() override;
   bool linkUp() const override;
@@ -31,6 +33,7 @@ class SocketCanBus final : public CanBus {
   std::string interface_;
   int fd_ = -1;
   int pending_error_ = 0;
+  bool stamped_ = false;  // the kernel stamps each frame
 };
 
 // An errno value of a CAN socket in words, e.g. "ENETDOWN: Network is down".
