@@ -1,5 +1,6 @@
 # arm-bridge: the CAN motor-driver bridge's node.
-add_library(arm_bridge_core bridge_node.cpp bridge_status.cpp bridge_bring_up.cpp axis_supervisor.cpp)
+add_library(arm_bridge_core bridge_node.cpp bridge_status.cpp bridge_operator.cpp bring_up.cpp
+            arming_supervisor.cpp bridge_fault.cpp can_link.cpp axis_supervisor.cpp)
 target_include_directories(arm_bridge_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_bridge_core PUBLIC arm::runtime arm::can PRIVATE arm_warnings)
 

@@ -94,24 +94,35 @@ bool AxisSupervisor::feedbackFresh(const AxisStatus& axis, int64_t now_ns) const
          now_ns - axis.last_heartbeat_ns <= heartbeat_timeout_ns_ && now_ns - axis.last_motion_ns <= encoder_timeout_ns_;
 }
 
-std::optional<std::string> AxisSupervisor::fault(bool armed, int64_t now_ns) const {
+Fault AxisSupervisor::fault(bool armed, int64_t now_ns) const {
+  Fault f;
   for (int i = 0; i < kNumJoints; ++i) {
     const AxisStatus& a = axis(i);
-    if (a.errors != 0) return name(i) + " reports axis error " + a.error_text;
+    f.axis = i;
+    if (a.errors != 0) {
+      f.code = FaultCode::AxisError;
+      f.errors = a.errors;
+      return f;
+    }
     if (!armed) continue;
     if (!feedbackFresh(a, now_ns) && answersOnly()) {
-      return name(i) + " went silent: no answer to the commands sent to it for more than " +
-             std::to_string(encoder_timeout_ns_ / 1'000'000) + " ms";
+      f.code = FaultCode::AxisNoAnswer;
+      f.value = encoder_timeout_ns_ / 1'000'000;
+      return f;
     }
     if (!feedbackFresh(a, now_ns)) {
       const bool no_heartbeat = now_ns - a.last_heartbeat_ns > heartbeat_timeout_ns_;
-      const int64_t timeout_ns = no_heartbeat ? heartbeat_timeout_ns_ : encoder_timeout_ns_;
-      return name(i) + " went silent: no " + (no_heartbeat ? "heartbeat" : "encoder estimate") + " for more than " +
-             std::to_string(timeout_ns / 1'000'000) + " ms";
+      f.code = no_heartbeat ? FaultCode::AxisNoHeartbeat : FaultCode::AxisNoEncoderEstimate;
+      f.value = (no_heartbeat ? heartbeat_timeout_ns_ : encoder_timeout_ns_) / 1'000'000;
+      return f;
     }
-    if (!a.closed_loop) return name(i) + " left closed-loop control: it reports " + a.state_name;
+    if (!a.closed_loop) {
+      f.code = FaultCode::AxisLeftClosedLoop;
+      f.axis_state = a.state_name;
+      return f;
+    }
   }
-  return std::nullopt;
+  return Fault{};
 }
 
 bool AxisSupervisor::allArmed(int64_t now_ns) const {
@@ -121,15 +132,16 @@ bool AxisSupervisor::allArmed(int64_t now_ns) const {
   return true;
 }
 
-std::string AxisSupervisor::notArmed(int64_t now_ns) const {
-  std::string missing;
+Fault AxisSupervisor::armingTimeout(int64_t timeout_ms, int64_t now_ns) const {
+  Fault f;
+  f.code = FaultCode::ArmingTimeout;
+  f.value = timeout_ms;
   for (int i = 0; i < kNumJoints; ++i) {
     const AxisStatus& a = axis(i);
     if (a.closed_loop && feedbackFresh(a, now_ns)) continue;
-    if (!missing.empty()) missing += "; ";
-    missing += name(i) + (a.last_heartbeat_ns < 0 ? " did not answer" : std::string(" is in ") + a.state_name);
+    f.not_armed[static_cast<size_t>(i)] = a.last_heartbeat_ns < 0 ? "" : a.state_name;
   }
-  return missing;
+  return f;
 }
 
 bool AxisSupervisor::takeMotionRound() {

@@ -12,6 +12,7 @@
 #include "arm_can/motor_protocol.hpp"
 #include "arm_math/types.hpp"
 #include "arm_runtime/config.hpp"
+#include "bridge_fault.hpp"
 
 namespace arm {
 
@@ -51,11 +52,13 @@ class AxisSupervisor {
   void disarmFramesSent(int i);
   bool answersOnly() const { return mode_ == can::FeedbackMode::Answers; }
 
-  // Why the axes are not fit to be driven, or nothing. An armed bridge also needs fresh feedback and
-  // closed-loop control on every axis; an arming one only the absence of errors.
-  std::optional<std::string> fault(bool armed, int64_t now_ns) const;
+  // Why the axes are not fit to be driven (FaultCode::None when they are). An armed bridge also needs fresh
+  // feedback and closed-loop control on every axis; an arming one only the absence of errors.
+  Fault fault(bool armed, int64_t now_ns) const;
   bool allArmed(int64_t now_ns) const;
-  std::string notArmed(int64_t now_ns) const;  // which axes keep arming from completing, in words
+  // Arming did not complete within timeout_ms: which axes keep it from completing.
+  Fault armingTimeout(int64_t timeout_ms, int64_t now_ns) const;
+  const can::MotorProtocol& protocol() const { return protocol_; }
   // True once per round: every axis has sent an estimate since the last call that returned true.
   bool takeMotionRound();
 

@@ -2,7 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <cerrno>
 #include <cmath>
 
 #include "arm_can/can_errors.hpp"
@@ -15,9 +14,6 @@
 namespace arm {
 namespace {
 
-constexpr int64_t kRearmInterval_ns = 200'000'000;  // arming requests are repeated until answered
-constexpr int64_t kLogInterval_ns = 1'000'000'000;
-constexpr int64_t kLoadWindow_ns = 1'000'000'000;
 constexpr int kMaxFramesPerWake = 256;
 
 CommandGateConfig gateConfig(const SystemConfig& config) {
@@ -34,35 +30,30 @@ CommandGateConfig gateConfig(const SystemConfig& config) {
   return gate;
 }
 
-}  // namespace
-
-const char* toString(BridgeState state) {
-  switch (state) {
-    case BridgeState::Arming: return "arming";
-    case BridgeState::Armed: return "armed";
-    case BridgeState::Idle: return "idle";
-    case BridgeState::Fault: return "fault";
-  }
-  return "unknown";
+ArmingSupervisor::Config armingConfig(const SystemConfig& config) {
+  ArmingSupervisor::Config arming;
+  arming.startup_timeout_ns = msToNs(config.bridge.startup_timeout_ms);
+  return arming;
 }
+
+}  // namespace
 
 BridgeNode::BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can,
                        std::unique_ptr<can::MotorProtocol> protocol, can::CandumpLog* can_log, const ClockSource& clock)
     : config_(config),
       channels_(Channels::withPrefix(config.lcm.channel_prefix)),
       bus_(bus),
-      can_(can),
       protocol_(std::move(protocol)),
-      can_log_(can_log),
       clock_(clock),
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.bridge_status),
       axes_(config.bridge, config.can, *protocol_),
+      link_(can, can_log, clock_, config.can.interface, config.can.bitrate_bps),
+      arming_(armingConfig(config)),
+      bring_up_(*protocol_, axes_, link_),
       gate_(gateConfig(config)),
       period_ns_(std::llround(config.loop.period_s() * 1e9)),
       answer_wait_ns_(msToNs(config.bridge.answer_wait_ms)),
-      load_(config.can.bitrate_bps, kLoadWindow_ns),
-      log_limiter_(kLogInterval_ns),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
   sizeForTheArm(state_msg_);
   sizeForTheArm(command_msg_);  // decoding into it then allocates nothing
@@ -73,29 +64,21 @@ BridgeNode::BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can
   bus_.subscribe(channels_.bridge_command, [this](const uint8_t* d, size_t n, int64_t) { onBridgeCommand(d, n); });
 }
 
-void BridgeNode::setState(BridgeState state, const std::string& message, int64_t now_ns) {
-  const bool changed = state != state_ || message != message_;
-  state_ = state;
-  message_ = message;
-  if (changed) {
-    if (state == BridgeState::Fault) {
-      spdlog::error("bridge {}: {}", toString(state), message);
-    } else {
-      spdlog::info("bridge {}: {}", toString(state), message);
-    }
-    publishStatus(now_ns);
-  }
+void BridgeNode::setState(BridgeState state, const std::string& note, int64_t now_ns) {
+  showChange(arming_.set(state, note), now_ns);
 }
 
-bool BridgeNode::send(const can::CanFrame& frame, int64_t now_ns) {
-  if (!can_.send(frame)) {
-    ++can_counters_.send_failures;
-    return false;
+void BridgeNode::showChange(bool changed, int64_t now_ns) {
+  if (!changed) return;
+  message_ = arming_.showsFault() ? faultText(arming_.fault(), {axes_, config_.can.interface, channels_.command})
+                                  : arming_.note();
+  const BridgeState state = arming_.state();
+  if (state == BridgeState::Fault) {
+    spdlog::error("bridge {}: {}", toString(state), message_);
+  } else {
+    spdlog::info("bridge {}: {}", toString(state), message_);
   }
-  ++can_counters_.frames_sent;
-  load_.count(frame, now_ns);
-  if (can_log_ != nullptr) can_log_->write(frame, clock_.utimeAt(now_ns));
-  return true;
+  publishStatus(now_ns);
 }
 
 void BridgeNode::sendArmFrames(int64_t now_ns, bool only_open_loop) {
@@ -110,38 +93,9 @@ void BridgeNode::sendArmFrames(int64_t now_ns, bool only_open_loop) {
 }
 
 void BridgeNode::start(int64_t now_ns) {
-  arming_started_ns_ = now_ns;
-  last_arm_request_ns_ = now_ns;
   axes_.restartArming();
   sendArmFrames(now_ns, /*only_open_loop=*/false);
-  setState(BridgeState::Arming, "putting every axis into closed-loop torque control", now_ns);
-}
-
-void BridgeNode::arm(int64_t now_ns) {
-  const LinkState link = gate_.state();
-  if (link == LinkState::Guarded || link == LinkState::Conflict) {
-    arm_deferred_ = true;
-    const std::string why = link == LinkState::Guarded
-                                ? "commands from a controller session that started before the bridge are arriving"
-                                : "two controllers are publishing " + channels_.command;
-    const BridgeState keep = state_ == BridgeState::Fault ? BridgeState::Fault : BridgeState::Idle;
-    return setState(keep, "arming deferred: " + why + " on " + channels_.command +
-                              "; the bridge arms once they stop (silent for " +
-                              std::to_string(static_cast<int>(config_.bridge.command_timeout_ms)) +
-                              " ms), and then follows only a fresh controller session", now_ns);
-  }
-  clearErrorsAndStart(now_ns);
-}
-
-void BridgeNode::clearErrorsAndStart(int64_t now_ns) {
-  arm_deferred_ = false;
-  can::CanFrame frames[can::kMaxFramesPerStep];
-  for (int i = 0; i < kNumJoints; ++i) {
-    const int n = protocol_->clearErrorsFrames(axes_.axis(i).mapping.node_id, frames);
-    for (int k = 0; k < n; ++k) send(frames[k], now_ns);
-  }
-  axes_.clearErrors();
-  start(now_ns);
+  showChange(arming_.startArming(now_ns, "putting every axis into closed-loop torque control"), now_ns);
 }
 
 void BridgeNode::sendEveryAxisIdle(int64_t now_ns) {
@@ -156,15 +110,10 @@ void BridgeNode::sendEveryAxisIdle(int64_t now_ns) {
   applied_command_seq_ = -1;
 }
 
-void BridgeNode::disarm(int64_t now_ns, const std::string& why) {
+void BridgeNode::fault(int64_t now_ns, const Fault& why) {
+  if (arming_.faulted()) return;  // the first cause is the one to fix
   sendEveryAxisIdle(now_ns);
-  setState(BridgeState::Idle, why, now_ns);
-}
-
-void BridgeNode::fault(int64_t now_ns, const std::string& why) {
-  if (state_ == BridgeState::Fault) return;  // the first cause is the one to fix
-  sendEveryAxisIdle(now_ns);
-  setState(BridgeState::Fault, why + "; every axis sent to IDLE. Recover with: armctl bridge arm", now_ns);
+  showChange(arming_.latch(why), now_ns);
 }
 
 can::MotorCommand BridgeNode::motorCommand(int i, const ActuatorCommand& c) const {
@@ -220,45 +169,33 @@ void BridgeNode::sendRound(int64_t now_ns) {
 }
 
 void BridgeNode::checkAxes(int64_t now_ns) {
-  if (state_ != BridgeState::Armed && state_ != BridgeState::Arming) return;
-  if (const auto why = axes_.fault(state_ == BridgeState::Armed, now_ns)) return fault(now_ns, *why);
-  if (state_ != BridgeState::Arming) return;
+  if (!arming_.active()) return;
+  const Fault why = axes_.fault(arming_.state() == BridgeState::Armed, now_ns);
+  if (why.code != FaultCode::None) return fault(now_ns, why);
+  if (arming_.state() != BridgeState::Arming) return;
   if (axes_.allArmed(now_ns)) return setState(BridgeState::Armed, "every axis in closed-loop torque control", now_ns);
-  if (now_ns - arming_started_ns_ > msToNs(config_.bridge.startup_timeout_ms)) {
-    return fault(now_ns, "arming failed within " + std::to_string(static_cast<int>(config_.bridge.startup_timeout_ms)) +
-                             " ms: " + axes_.notArmed(now_ns));
+  if (arming_.armingTimedOut(now_ns)) {
+    return fault(now_ns, axes_.armingTimeout(static_cast<int>(config_.bridge.startup_timeout_ms), now_ns));
   }
-  if (now_ns - last_arm_request_ns_ > kRearmInterval_ns) {
-    last_arm_request_ns_ = now_ns;
-    sendArmFrames(now_ns, /*only_open_loop=*/true);
-  }
+  if (arming_.rearmDue(now_ns)) sendArmFrames(now_ns, /*only_open_loop=*/true);
 }
 
 void BridgeNode::checkCanLink(int64_t now_ns) {
-  const int error = can_.takeError();
-  const std::string& iface = config_.can.interface;
-  if (error == ENETDOWN || error == ENODEV) {
-    if (!can_down_) {
-      can_down_ = true;
-      can_down_since_ns_ = now_ns;
-      sendEveryAxisIdle(now_ns);  // refused while the link is down: the drives' own watchdogs stop them
-    }
-    setState(BridgeState::Fault, "CAN interface " + iface + " is down (" + can::describeBusError(error) +
-                                     "): no frame reaches the drives, whose watchdogs stop them. When it is up "
-                                     "again, re-arm with: armctl bridge arm", now_ns);
-  } else if (error != 0) {
-    int64_t suppressed = 0;
-    if (log_limiter_.allow(now_ns, suppressed)) {
-      spdlog::warn("CAN interface {}: {} (a full transmit queue: is a node acknowledging?)", iface,
-                   can::describeBusError(error));
-    }
+  const LinkCheck link = link_.check(now_ns);
+  // Refused while the link is down: the drives' own watchdogs stop them.
+  if (link.went_down) sendEveryAxisIdle(now_ns);
+  if (link.down_error) {
+    Fault down;
+    down.code = FaultCode::CanDown;
+    down.value = link_.downError();
+    showChange(arming_.replace(down), now_ns);
   }
-  if (can_down_ && can_.linkUp()) {
-    can_down_ = false;
+  if (link.came_up) {
     sendEveryAxisIdle(now_ns);  // now they get through
-    const double down_s = static_cast<double>(now_ns - can_down_since_ns_) * 1e-9;
-    setState(BridgeState::Fault, "CAN interface " + iface + " is up again after " + fmt::format("{:.1f}", down_s) +
-                                     " s down; every axis sent to IDLE. Re-arm with: armctl bridge arm", now_ns);
+    Fault up;
+    up.code = FaultCode::CanUpAgain;
+    up.value = link_.downtimeNs();
+    showChange(arming_.replace(up), now_ns);
   }
 }
 
@@ -267,18 +204,19 @@ void BridgeNode::onTick(int64_t now_ns) {
   finishBringUp(now_ns);
   updateGate(now_ns);
   checkAxes(now_ns);
-  if (state_ == BridgeState::Arming) {
+  const BridgeState state = arming_.state();
+  if (state == BridgeState::Arming) {
     // Zero torque to every axis while arming: it feeds the watchdogs of the axes already in closed loop, which
     // would otherwise expire (WATCHDOG_TIMER_EXPIRED) while another node is still arming or not answering.
     sendCommands(now_ns, /*zero=*/true);
-  } else if (state_ == BridgeState::Armed) {
+  } else if (state == BridgeState::Armed) {
     // Silence of the followed controller since this arming counts: one heard before it does not disarm the
     // bridge at once, and commands refused (a foreign session, two controllers) do not keep it armed.
     const int64_t heard = last_followed_ns_;
-    const bool follow = gate_.tickAction() == GateAction::Apply && heard >= arming_started_ns_;
+    const bool follow = gate_.tickAction() == GateAction::Apply && heard >= arming_.armingStartedNs();
     // Answers that all come late keep the link alive but apply nothing: the last one applied ages out.
     const bool stale = now_ns - command_applied_ns_ > msToNs(config_.bridge.command_timeout_ms);
-    if (heard >= arming_started_ns_ && now_ns - heard > msToNs(config_.bridge.idle_timeout_ms)) {
+    if (heard >= arming_.armingStartedNs() && now_ns - heard > msToNs(config_.bridge.idle_timeout_ms)) {
       disarm(now_ns, "no ARM_COMMAND for more than " + std::to_string(static_cast<int>(config_.bridge.idle_timeout_ms)) +
                          " ms: every axis sent to IDLE. Re-arm with: armctl bridge arm");
     } else if (!follow || (stale && !axes_.answersOnly())) {
@@ -291,13 +229,16 @@ void BridgeNode::onTick(int64_t now_ns) {
   }
 }
 
-void BridgeNode::publishStateIfComplete(int64_t now_ns) {
+void BridgeNode::publishStateIfComplete(int64_t now_ns, int64_t received_ns) {
   // One state per round of encoder estimates, sent as soon as the last axis has reported, so that the
   // controller's answer reaches the drives before their next control tick (a fixed timer out of phase
   // with the drives would add up to a period of delay, which the lecture's gains do not tolerate).
   if (!axes_.takeMotionRound()) return;
   auto& m = state_msg_;
-  m.utime = clock_.utimeAt(now_ns);  // monotonic underneath: a wall-clock step does not reach the controller's dt
+  // Stamped when its last frame was received, not at this wake-up: a late wake-up holding several rounds
+  // publishes each at its own time, and the controller's dt and identification's dq/dt stay true. Monotonic
+  // underneath: a wall-clock step does not reach the controller's dt.
+  m.utime = clock_.utimeAt(received_ns);
   m.seq = seq_++;
   m.command_seq = applied_command_seq_;
   const JointVector q = axes_.positions_rad();
@@ -318,7 +259,7 @@ void BridgeNode::updateGate(int64_t now_ns) {
   if (gate_.previousState() == LinkState::Guarded) {
     spdlog::info("{} silent: the session that started before the bridge is over", channels_.command);
   }
-  if (arm_deferred_ && gate_.state() == LinkState::Waiting) clearErrorsAndStart(now_ns);
+  if (arming_.armingDeferred() && gate_.state() == LinkState::Waiting) clearErrorsAndStart(now_ns);
 }
 
 void BridgeNode::onCommand(const uint8_t* data, size_t size) {
@@ -333,18 +274,18 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
     publishStatus(now);
   }
   if (d.reason == GateReason::Conflict) {
-    return fault(now, "two controllers are publishing " + channels_.command +
-                          " (seq going back, or two answers to one state); following neither. Stop every controller "
-                          "but one");
+    Fault conflict;
+    conflict.code = FaultCode::ControllerConflict;
+    return fault(now, conflict);
   }
   if (d.action == GateAction::Apply || d.reason == GateReason::Late) last_followed_ns_ = now;
   if (d.action != GateAction::Apply) return;
   if (const char* why = unexpressible(d.command)) {
-    ++can_counters_.commands_unexpressible;
+    link_.countUnexpressible();
     command_ = ActuatorCommand{};  // refused whole: zero torque, never part of it
     command_seq_ = -1;             // and the state says no command is followed
     int64_t suppressed = 0;
-    if (log_limiter_.allow(now, suppressed)) {
+    if (unexpressible_warnings_.allow(now, suppressed)) {
       spdlog::warn("{} command refused, zero torque sent instead: {} ({} more since the last warning)",
                    protocol_->name(), why, suppressed);
     }
@@ -353,75 +294,39 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
     command_seq_ = command_msg_.seq;
     command_applied_ns_ = now;
   }
-  if (state_ != BridgeState::Armed) return;
+  if (arming_.state() != BridgeState::Armed) return;
   if (!axes_.answersOnly()) return sendCommands(now, /*zero=*/false);
   // Its answers make the next state: at once if a period has passed since the last round, else at the next tick.
   command_unsent_ = true;
   if (now - last_round_ns_ >= period_ns_) sendRound(now);
 }
 
-void BridgeNode::onBridgeCommand(const uint8_t* data, size_t size) {
-  if (!decodeChecked(bridge_command_msg_, data, size)) {  // status_checks.hpp: never throws nor over-allocates
-    drops_.count(DropReason::Undecodable);
-    return;
-  }
-  const int64_t now = lcm_now_ns_;
-  if (bridge_command_msg_.utime == operator_command_utime_) return publishStatus(now);  // a repeat
-  operator_command_utime_ = bridge_command_msg_.utime;
-  if (bridge_command_msg_.action == "arm") {
-    spdlog::info("operator: arm (clear errors and re-arm every axis)");
-    arm(now);
-  } else if (bridge_command_msg_.action == "disarm") {
-    spdlog::info("operator: disarm");
-    disarm(now, "disarmed by the operator");
-  } else if (bridge_command_msg_.action == "scan") {
-    scan(now);
-  } else if (bridge_command_msg_.action == "errors") {
-    readErrors(now);
-  } else if (bridge_command_msg_.action == "calibrate") {
-    calibrate(bridge_command_msg_.joint, now);
-  } else if (bridge_command_msg_.action == "set-zero") {
-    setZero(bridge_command_msg_.joint, now);
-  } else {
-    spdlog::warn("ignored bridge command '{}': expected \"arm\", \"disarm\", \"scan\", \"errors\", "
-                 "\"calibrate\" or \"set-zero\"", bridge_command_msg_.action);
-    publishStatus(now);  // acknowledged, so that the sender stops repeating it
-  }
-}
-
 void BridgeNode::onFrame(const can::CanFrame& frame, int64_t now_ns) {
-  ++can_counters_.frames_received;
-  load_.count(frame, now_ns);
-  if (can_log_ != nullptr) can_log_->write(frame, clock_.utimeAt(now_ns));
   if (frame.error) {
-    ++can_counters_.error_frames;
-    last_error_frame_ = can::describeErrorFrame(frame);
-    if (can::isBusOff(frame)) return fault(now_ns, "CAN " + last_error_frame_);
-    int64_t suppressed = 0;
-    if (log_limiter_.allow(now_ns, suppressed)) spdlog::warn("CAN error frame: {}", last_error_frame_);
-    return;
+    link_.errorFrame(frame, now_ns);
+    if (!can::isBusOff(frame)) return;
+    Fault bus_off;
+    bus_off.code = FaultCode::BusOff;
+    bus_off.frame = frame;
+    return fault(now_ns, bus_off);
   }
   can::DriveFeedback feedback;
   const can::DecodeResult result = protocol_->decode(frame, feedback);
   if (result == can::DecodeResult::NotOurs) return;
-  if (bring_up_ == BringUp::Scan) heard_[feedback.node_id] = true;
+  bring_up_.heard(feedback.node_id);
   if (result == can::DecodeResult::Malformed) {
     if (axes_.find(feedback.node_id) == nullptr) return;
-    ++can_counters_.malformed_frames;
-    int64_t suppressed = 0;
-    if (log_limiter_.allow(now_ns, suppressed)) {
-      spdlog::warn("malformed frame 0x{:03X} (len {}) from node {}", frame.id, frame.len, feedback.node_id);
-    }
-    return;
+    return link_.malformedFrame(frame, feedback.node_id, now_ns);
   }
   axes_.onFeedback(feedback, now_ns);
 }
 
 void BridgeNode::receiveFrames(int64_t now_ns) {
   can::CanFrame frame;
-  for (int n = 0; n < kMaxFramesPerWake && can_.receive(frame); ++n) {
+  int64_t received_ns = 0;
+  for (int n = 0; n < kMaxFramesPerWake && link_.receive(frame, received_ns, now_ns); ++n) {
     onFrame(frame, now_ns);
-    publishStateIfComplete(now_ns);
+    publishStateIfComplete(now_ns, received_ns);
   }
   checkCanLink(now_ns);
 }
@@ -444,20 +349,20 @@ int BridgeNode::run(int stop_fd, bool arm_on_start) {
     setState(BridgeState::Idle, "disarmed at start: arm every axis with: armctl bridge arm", clock_.nowNs());
   }
   EventLoop loop(clock_);
-  loop.watch(can_.fd(), [this](int64_t now) { receiveFrames(now); });
+  loop.watch(link_.fd(), [this](int64_t now) { receiveFrames(now); });
   // Its CAN tick sends the newest command: every command waiting is taken in first (the bus's catch-up age 0).
   loop.watch(bus_, [this](int64_t now) { handleLcm(now); });
   loop.every(tick_timer, [this](uint64_t, int64_t now) { onTick(now); });
   loop.every(status_timer, [this](uint64_t, int64_t now) { publishStatus(now); });
   const int status = loop.run(stop_fd);
   disarm(clock_.nowNs(), "arm-bridge stopped");
-  if (can_log_ != nullptr) {
-    can_log_->flush();
-    if (can_log_->dropped() > 0) spdlog::warn("--can-log: {} frames dropped from the log (its disk fell behind)", can_log_->dropped());
+  if (can::CandumpLog* log = link_.log(); log != nullptr) {
+    log->flush();
+    if (log->dropped() > 0) spdlog::warn("--can-log: {} frames dropped from the log (its disk fell behind)", log->dropped());
   }
   spdlog::info("arm-bridge: stopping; {} frames sent, {} received, {} send failures, {} error frames, {} states, "
-               "{} commands, {} handler failures", can_counters_.frames_sent, can_counters_.frames_received,
-               can_counters_.send_failures, can_counters_.error_frames, states_published_, gate_.counters().received,
+               "{} commands, {} handler failures", link_.counters().frames_sent, link_.counters().frames_received,
+               link_.counters().send_failures, link_.counters().error_frames, states_published_, gate_.counters().received,
                bus_.handlerFailures());
   spdlog::info("arm-bridge: {}; tick wake-up jitter {}", describeRoundTrip(round_trip_), describeLatency(tick_jitter_));
   return status;

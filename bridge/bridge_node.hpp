@@ -16,7 +16,6 @@
 #include <memory>
 #include <string>
 
-#include "arm_can/bus_load.hpp"
 #include "arm_can/can_bus.hpp"
 #include "arm_can/candump_log.hpp"
 #include "arm_can/motor_protocol.hpp"
@@ -27,22 +26,13 @@
 #include "arm_runtime/lcm_bus.hpp"
 #include "arm_runtime/loop_clock.hpp"
 #include "arm_runtime/round_trip_meter.hpp"
+#include "arming_supervisor.hpp"
 #include "axis_supervisor.hpp"
+#include "bring_up.hpp"
+#include "can_link.hpp"
+#include "warning_limiter.hpp"
 
 namespace arm {
-
-enum class BridgeState { Arming, Armed, Idle, Fault };
-const char* toString(BridgeState state);
-
-// What went over the bus, for the status.
-struct CanCounters {
-  int64_t frames_sent = 0;
-  int64_t frames_received = 0;
-  int64_t send_failures = 0;
-  int64_t error_frames = 0;
-  int64_t malformed_frames = 0;
-  int64_t commands_unexpressible = 0;  // refused whole: a field the protocol cannot carry
-};
 
 class BridgeNode {
  public:
@@ -59,10 +49,11 @@ class BridgeNode {
   // Handles the LCM messages waiting (ARM_COMMAND, ARM_BRIDGE_COMMAND) as of now_ns.
   void handleLcm(int64_t now_ns);
   void publishStatus(int64_t now_ns);
-  BridgeState state() const { return state_; }
+  BridgeState state() const { return arming_.state(); }
+  const Fault& fault() const { return arming_.fault(); }  // the latched cause, while in Fault
   const std::string& message() const { return message_; }
   const AxisStatus& axis(int i) const { return axes_.axis(i); }
-  double busLoad(int64_t now_ns) { return load_.load(now_ns); }
+  double busLoad(int64_t now_ns) { return link_.load(now_ns); }
 
   // Operator requests, as ARM_BRIDGE_COMMAND carries them. While commands from a session that started
   // before the bridge are arriving (start-up guard) or two controllers conflict, arming waits: it happens
@@ -84,11 +75,8 @@ class BridgeNode {
   void onBridgeCommand(const uint8_t* data, size_t size);
   void onFrame(const can::CanFrame& frame, int64_t now_ns);
   bool refuseWhileArmed(const std::string& action, int64_t now_ns);
-  // A bring-up step on one joint: the protocol's frames for it, or its refusal when it has none.
-  void jointStep(const std::string& action, int joint, int (can::MotorProtocol::*frames_of)(uint8_t, can::CanFrame*) const,
-                 const std::string& unsupported, const std::string& started, int64_t now_ns);
   void finishBringUp(int64_t now_ns);
-  bool send(const can::CanFrame& frame, int64_t now_ns);  // false when the interface refused it
+  bool send(const can::CanFrame& frame, int64_t now_ns) { return link_.send(frame, now_ns); }
   void sendArmFrames(int64_t now_ns, bool only_open_loop);
   void sendCommands(int64_t now_ns, bool zero);  // command_, or zero torque
   void sendCommand(int64_t now_ns, const ActuatorCommand& command, int64_t seq);  // `seq`: what the state reports
@@ -96,12 +84,13 @@ class BridgeNode {
   // Why the protocol cannot carry this command to some axis, or nullptr.
   const char* unexpressible(const ActuatorCommand& command) const;
   can::MotorCommand motorCommand(int axis, const ActuatorCommand& command) const;
-  void fault(int64_t now_ns, const std::string& why);
+  void fault(int64_t now_ns, const Fault& why);  // latched: the first cause is the one to fix
   void sendEveryAxisIdle(int64_t now_ns);  // zero torque, then IDLE, to every axis
-  void setState(BridgeState state, const std::string& message, int64_t now_ns);
+  void setState(BridgeState state, const std::string& note, int64_t now_ns);
+  void showChange(bool changed, int64_t now_ns);  // a new state or message: words it, logs it, publishes it
   void checkAxes(int64_t now_ns);
   void checkCanLink(int64_t now_ns);  // the interface down (fault) or back up (still fault, says to re-arm)
-  void publishStateIfComplete(int64_t now_ns);
+  void publishStateIfComplete(int64_t now_ns, int64_t received_ns);  // received_ns: the round's last frame
   void updateGate(int64_t now_ns);
   void clearErrorsAndStart(int64_t now_ns);
   const char* sessionName() const;  // the status's command_session
@@ -110,18 +99,16 @@ class BridgeNode {
   SystemConfig config_;
   Channels channels_;
   LcmBus& bus_;
-  can::CanBus& can_;
   std::unique_ptr<can::MotorProtocol> protocol_;
-  can::CandumpLog* can_log_;
   LoopClock clock_;
   Publisher<arm::joint_state_t> state_publisher_;
   Publisher<arm::bridge_status_t> status_publisher_;
 
   AxisSupervisor axes_;
-  BridgeState state_ = BridgeState::Arming;
-  std::string message_;
-  int64_t arming_started_ns_ = 0;
-  int64_t last_arm_request_ns_ = 0;
+  CanLink link_;
+  ArmingSupervisor arming_;
+  BringUp bring_up_;
+  std::string message_;  // the state's in words, made when it changes
   int64_t lcm_now_ns_ = 0;  // the loop's clock while handleLcm() runs the LCM handlers
 
   CommandGate gate_;
@@ -129,14 +116,9 @@ class BridgeNode {
   int64_t command_applied_ns_ = -1;  // when it was: a poll resends it only while it is younger than command_timeout
   int64_t command_seq_ = -1;
   int64_t last_followed_ns_ = -1;  // the newest command of the session followed (a late one too): the controller lives
-  bool arm_deferred_ = false;  // an arm request waits for ARM_COMMAND to fall silent
   int64_t period_ns_;
   int64_t answer_wait_ns_;
   int64_t last_round_ns_ = -1;   // drives that only answer: when the last round went out
-  enum class BringUp { None, Scan, Errors };
-  BringUp bring_up_ = BringUp::None;  // a step that listens for a while
-  int64_t bring_up_started_ns_ = 0;
-  std::array<bool, 256> heard_{};     // scan: the node ids that sent something (an MIT reply's byte 0)
   bool command_unsent_ = false;  // a command answering the newest state, not yet sent
 
   arm::joint_state_t state_msg_;
@@ -146,17 +128,12 @@ class BridgeNode {
   int64_t seq_ = 0;  // the next state's
   int64_t applied_command_seq_ = -1;
 
-  can::BusLoadMeter load_;
-  CanCounters can_counters_;
-  std::string last_error_frame_;
   int64_t states_published_ = 0;
   DropReporter drops_;
-  RateLimiter log_limiter_;
+  WarningLimiter unexpressible_warnings_;
   int64_t operator_command_utime_ = 0;
   RoundTripMeter round_trip_;
   LatencyHistogram tick_jitter_;
-  bool can_down_ = false;
-  int64_t can_down_since_ns_ = 0;
 };
 
 }  // namespace arm

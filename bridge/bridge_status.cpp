@@ -43,7 +43,7 @@ const char* BridgeNode::sessionName() const {
 void BridgeNode::publishStatus(int64_t now_ns) {
   auto& s = status_msg_;
   s.utime = clock_.utimeAt(now_ns);
-  s.state = toString(state_);
+  s.state = toString(arming_.state());
   s.message = message_;
   s.operator_command_utime = operator_command_utime_;
   s.protocol = protocol_->name();
@@ -58,14 +58,15 @@ void BridgeNode::publishStatus(int64_t now_ns) {
     const int64_t newest = std::max(axis.last_heartbeat_ns, axis.last_motion_ns);
     s.feedback_age_us[j] = newest < 0 ? -1 : (now_ns - newest) / 1000;
   }
-  s.frames_sent = can_counters_.frames_sent;
-  s.frames_received = can_counters_.frames_received;
-  s.send_failures = can_counters_.send_failures;
-  s.error_frames = can_counters_.error_frames;
-  s.last_error_frame = last_error_frame_;
-  s.malformed_frames = can_counters_.malformed_frames;
-  s.commands_unexpressible = can_counters_.commands_unexpressible;
-  s.bus_load = load_.load(now_ns);
+  const CanCounters& can = link_.counters();
+  s.frames_sent = can.frames_sent;
+  s.frames_received = can.frames_received;
+  s.send_failures = can.send_failures;
+  s.error_frames = can.error_frames;
+  s.last_error_frame = link_.lastErrorFrame();
+  s.malformed_frames = can.malformed_frames;
+  s.commands_unexpressible = can.commands_unexpressible;
+  s.bus_load = link_.load(now_ns);
   s.bitrate_bps = config_.can.bitrate_bps;
   s.states_published = states_published_;
   gate_.report(s);

@@ -30,5 +30,50 @@ TEST_F(BridgeTest, StateStampsFollowTheMonotonicClockThroughWallClockSteps) {
   EXPECT_LE(s.utime, stamps.back() + 1000);
 }
 
+// Under load the bridge wakes late, with several rounds of estimates waiting: each state is stamped with when
+// its round was received (the kernel's stamp; here the fake bus's), not with the wake-up that found it.
+TEST_F(BridgeByHandTest, StatesFoundByOneLateWakeUpKeepTheTimesTheirRoundsArrived) {
+  armByHand();
+  std::vector<arm::joint_state_t> states;
+  lcm_.subscribe(channels_.state, [&](const uint8_t* data, size_t size, int64_t) {
+    arm::joint_state_t m;
+    if (m.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) states.push_back(m);
+  }, LcmBus::Delivery::Each);  // every state, not only the newest
+  const int64_t first_round_ns = now_ + 200'000;  // 0.2 ms after the tick, then one round a period
+  for (int round = 0; round < 4; ++round) {
+    network_.setTime(first_round_ns + round * kMs);
+    const float turns = 0.01f * static_cast<float>(round + 1);
+    sendEstimates(1, turns, 0.0f);
+    sendEstimates(2, -turns, 0.0f);
+    sendEstimates(3, turns, 0.0f);
+  }
+  const int64_t wake_ns = first_round_ns + 3 * kMs + 700'000;  // long after the last round
+  bridge_.receiveFrames(wake_ns);
+  bridge_.handleLcm(wake_ns);
+  ASSERT_EQ(states.size(), 4u) << "one state per round";
+  const LoopClock loop_clock(clock_);  // the bridge's: built from the same clock, not advanced since
+  for (size_t k = 0; k < states.size(); ++k) {
+    const int64_t round_ns = first_round_ns + static_cast<int64_t>(k) * kMs;
+    EXPECT_EQ(states[k].utime, loop_clock.utimeAt(round_ns)) << "state " << k << ": its round's receive time";
+    EXPECT_NE(states[k].utime, loop_clock.utimeAt(wake_ns)) << "state " << k << ": not the wake-up's";
+    if (k > 0) EXPECT_GT(states[k].utime, states[k - 1].utime) << "state " << k;
+    if (k > 0) EXPECT_NE(states[k].position[0], states[k - 1].position[0]) << "state " << k << ": its own sample";
+  }
+}
+
+// A frame the bus did not stamp is taken as received at the wake-up that found it.
+TEST_F(BridgeByHandTest, AnUnstampedRoundIsStampedWithTheWakeUp) {
+  armByHand();
+  network_.setTime(can::kNoReceiveTime);
+  sendEstimates(1, 0.02f, 0.0f);
+  sendEstimates(2, 0.02f, 0.0f);
+  sendEstimates(3, 0.02f, 0.0f);
+  const int64_t wake_ns = now_ + 500'000;
+  bridge_.receiveFrames(wake_ns);
+  bridge_.handleLcm(wake_ns);
+  ASSERT_TRUE(state_.has_value());
+  EXPECT_EQ(state_->utime, LoopClock(clock_).utimeAt(wake_ns));
+}
+
 }  // namespace
 }  // namespace arm::test

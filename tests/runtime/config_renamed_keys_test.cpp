@@ -1,20 +1,19 @@
 // Keys renamed so that each limit has one spelling: the old spelling still works for one release, with a
 // warning that names the old and the new key; both spellings at once are refused.
 #include <gtest/gtest.h>
-#include <spdlog/sinks/ostream_sink.h>
-#include <spdlog/spdlog.h>
 
-#include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "arm_runtime/config.hpp"
+#include "captured_log.hpp"
 #include "config/key_catalog.hpp"
 #include "config_test_support.hpp"
 
 namespace arm {
 namespace {
+
+using test::CapturedLog;
 
 struct Rename {
   std::string section;
@@ -35,30 +34,6 @@ const std::vector<Rename> kRenames = {
 
 std::string dotted(const Rename& r, const std::string& key) { return r.section + "." + key; }
 std::string line(const Rename& r, const std::string& key) { return "[" + r.section + "]\n" + key + " = " + r.value; }
-
-// The default logger's output while it lives, one "level: message" per line.
-class CapturedLog {
- public:
-  CapturedLog() : previous_(spdlog::default_logger()) {
-    auto logger = std::make_shared<spdlog::logger>("captured", std::make_shared<spdlog::sinks::ostream_sink_st>(out_));
-    logger->set_pattern("%l: %v");
-    spdlog::set_default_logger(logger);
-  }
-  ~CapturedLog() { spdlog::set_default_logger(previous_); }
-  CapturedLog(const CapturedLog&) = delete;
-  CapturedLog& operator=(const CapturedLog&) = delete;
-
-  std::vector<std::string> lines() const {
-    std::vector<std::string> out;
-    std::istringstream in(out_.str());
-    for (std::string l; std::getline(in, l);) out.push_back(l);
-    return out;
-  }
-
- private:
-  std::ostringstream out_;
-  std::shared_ptr<spdlog::logger> previous_;
-};
 
 TEST(ConfigRenamedKeys, AreTheOnesTheReaderKnows) {
   std::vector<std::pair<std::string, std::string>> known, tested;
