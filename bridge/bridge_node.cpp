@@ -229,31 +229,6 @@ void BridgeNode::onTick(int64_t now_ns) {
   }
 }
 
-void BridgeNode::publishStateIfComplete(int64_t now_ns, int64_t received_ns) {
-  // One state per round of encoder estimates, sent as soon as the last axis has reported, so that the
-  // controller's answer reaches the drives before their next control tick (a fixed timer out of phase
-  // with the drives would add up to a period of delay, which the lecture's gains do not tolerate).
-  if (!axes_.takeMotionRound()) return;
-  auto& m = state_msg_;
-  // Stamped when its last frame was received, not at this wake-up: a late wake-up holding several rounds
-  // publishes each at its own time, and the controller's dt and identification's dq/dt stay true. Monotonic
-  // underneath: a wall-clock step does not reach the controller's dt.
-  m.utime = clock_.utimeAt(received_ns);
-  m.seq = seq_++;
-  m.command_seq = applied_command_seq_;
-  const JointVector q = axes_.positions_rad();
-  const JointVector w = axes_.velocities_rad_s();
-  for (int i = 0; i < kNumJoints; ++i) {
-    const auto j = static_cast<size_t>(i);
-    m.position[j] = q[i];
-    m.velocity[j] = w[i];
-    m.torque[j] = axes_.jointTorque(i);
-  }
-  round_trip_.statePublished(m.seq, now_ns);
-  if (state_publisher_.publish(m)) ++states_published_;
-  gate_.statePublished(m.seq);
-}
-
 void BridgeNode::updateGate(int64_t now_ns) {
   if (!gate_.update(now_ns)) return;
   if (gate_.previousState() == LinkState::Guarded) {

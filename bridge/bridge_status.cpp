@@ -1,5 +1,6 @@
-// ARM_BRIDGE_STATUS: what the bridge, its axes, its bus and its command gate are doing. Published from the
-// loop, so it is written into arrays and strings sized once: an axis error changes their contents only.
+// What the bridge publishes: ARM_STATE, once per round of feedback, and ARM_BRIDGE_STATUS, what the bridge, its
+// axes, its bus and its command gate are doing. Both go out from the loop, so they are written into arrays and
+// strings sized once: an axis error changes their contents only.
 #include <algorithm>
 
 #include "arm_runtime/latency_report.hpp"
@@ -12,6 +13,31 @@ namespace {
 constexpr size_t kTextCapacity = 256;
 
 }  // namespace
+
+void BridgeNode::publishStateIfComplete(int64_t now_ns, int64_t received_ns) {
+  // One state per round of encoder estimates, sent as soon as the last axis has reported, so that the
+  // controller's answer reaches the drives before their next control tick (a fixed timer out of phase
+  // with the drives would add up to a period of delay, which the lecture's gains do not tolerate).
+  if (!axes_.takeMotionRound()) return;
+  auto& m = state_msg_;
+  // Stamped when its last frame was received, not at this wake-up: a late wake-up holding several rounds
+  // publishes each at its own time, and the controller's dt and identification's dq/dt stay true. Monotonic
+  // underneath: a wall-clock step does not reach the controller's dt.
+  m.utime = clock_.utimeAt(received_ns);
+  m.seq = seq_++;
+  m.command_seq = applied_command_seq_;
+  const JointVector q = axes_.positions_rad();
+  const JointVector w = axes_.velocities_rad_s();
+  for (int i = 0; i < kNumJoints; ++i) {
+    const auto j = static_cast<size_t>(i);
+    m.position[j] = q[i];
+    m.velocity[j] = w[i];
+    m.torque[j] = axes_.jointTorque(i);
+  }
+  round_trip_.statePublished(m.seq, now_ns);
+  if (state_publisher_.publish(m)) ++states_published_;
+  gate_.statePublished(m.seq);
+}
 
 void BridgeNode::reserveStatus() {
   auto& s = status_msg_;

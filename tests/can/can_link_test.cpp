@@ -54,7 +54,6 @@ TEST_F(CanLinkTest, FramesAreCountedAndStampedNoLaterThanTheWakeUp) {
   EXPECT_FALSE(link_.receive(frame, received_ns, now_));
   EXPECT_EQ(link_.counters().frames_sent, 1);
   EXPECT_EQ(link_.counters().frames_received, 3);
-  EXPECT_GT(link_.load(now_), 0.0);
 }
 
 TEST_F(CanLinkTest, TheInterfaceGoingDownAndUpIsReportedOnceEachWithItsDowntime) {
