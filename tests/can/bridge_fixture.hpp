@@ -1,11 +1,10 @@
-// arm::BridgeNode in-process: LCM over "memq://", CAN over a fake bus. On the other endpoint the test plays
+// arm::BridgeNode in-process (bridge_chain.hpp): LCM over "memq://", CAN over a fake bus. On the other endpoint the test plays
 // the motor drivers, either by hand with the codec or with the plant's ODrive emulator (arm::OdriveEmulator)
 // stepping the seed model. Time is a number the test advances itself (1 ms per tick); nothing sleeps and
 // nothing reads the wall clock. Frame ids and bytes are worked out by hand: id = node << 5 | cmd, payloads
 // little-endian, floats IEEE 754 binary32.
 #pragma once
-#include "arm_can/make_motor_protocol.hpp"
-#include "bridge_node.hpp"
+#include "bridge_chain.hpp"
 
 #include <arm/bridge_command_t.hpp>
 #include <arm/bridge_status_t.hpp>
@@ -68,32 +67,13 @@ constexpr Bytes kClearNoIdentify{0, 0, 0, 0, 0, 0, 0, 0};
 class BridgeTest : public ::testing::Test {
  protected:
   explicit BridgeTest(const std::string& toml = "", bool emulate = true)
-      : config_(parseConfig(toml, "bridge_test.toml")),
-        channels_(Channels::withPrefix(config_.lcm.channel_prefix)),
-        lcm_("memq://"),
-        bridge_can_(network_.addEndpoint("bridge")),
-        drive_can_(network_.addEndpoint("drives")),
+      : chain_(parseConfig(toml, "bridge_test.toml")),
         other_host_(network_.addEndpoint("another host")),
-        bridge_(config_, lcm_, bridge_can_, can::makeMotorProtocol(config_.can), nullptr, clock_),
         drives_(config_.plant.can, config_.can, drive_can_),
         model_(config_.dynamics.seed),
         command_publisher_(lcm_, channels_.command),
         bridge_command_publisher_(lcm_, channels_.bridge_command),
         emulate_(emulate) {
-    lcm_.subscribe(channels_.bridge_status, [this](const uint8_t* data, size_t size, int64_t) {
-      arm::bridge_status_t message;
-      if (message.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) {
-        status_ = message;
-        ++statuses_received_;
-      }
-    });
-    lcm_.subscribe(channels_.state, [this](const uint8_t* data, size_t size, int64_t) {
-      arm::joint_state_t message;
-      if (message.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) {
-        state_ = message;
-        ++states_received_;
-      }
-    });
     next_heartbeat_ns_ = now_;
   }
 
@@ -115,15 +95,14 @@ class BridgeTest : public ::testing::Test {
 
   // ---- the bridge's side: CAN, then LCM (with this tick's command, if any), then the tick ---------------------
   void bridgeStep() {
-    bridge_.receiveFrames(now_);
-    bridge_.handleLcm(now_);  // the test's controller sees the state just published...
-    // ...and answers it, once per state as arm-controller does (more answers than states is a second controller)
-    if (command_ && state_ && state_->seq != answered_seq_) {
-      answered_seq_ = state_->seq;
-      publishCommand(*command_);
-    }
-    bridge_.handleLcm(now_);
-    bridge_.onTick(now_);
+    // The test's controller sees the state just published and answers it, once per state as arm-controller
+    // does (more answers than states is a second controller).
+    chain_.bridgeStep(now_, [this] {
+      if (command_ && state_ && state_->seq != answered_seq_) {
+        answered_seq_ = state_->seq;
+        publishCommand(*command_);
+      }
+    });
   }
 
   // One 1 ms tick of both sides; returns the frames the bridge sent in it.
@@ -198,15 +177,17 @@ class BridgeTest : public ::testing::Test {
     return status_.value_or(arm::bridge_status_t{});
   }
 
-  SystemConfig config_;
-  Channels channels_;
-  LcmBus lcm_;
-  FakeCanNetwork network_;
-  FakeCanEndpoint& bridge_can_;
-  FakeCanEndpoint& drive_can_;
+  BridgeChain<> chain_;
+  SystemConfig& config_ = chain_.config;
+  Channels& channels_ = chain_.channels;
+  LcmBus& lcm_ = chain_.lcm;
+  FakeCanNetwork& network_ = chain_.can.network;
+  FakeCanEndpoint& bridge_can_ = chain_.can.bridge;
+  FakeCanEndpoint& drive_can_ = chain_.can.drives;
   FakeCanEndpoint& other_host_;
-  ManualClock clock_;  // the bridge's utime stamps; its steps take now_ (the same origin)
-  BridgeNode bridge_;
+  ManualClock& clock_ = chain_.clock;  // the bridge's utime stamps; its steps take now_ (the same origin)
+  BridgeNode& bridge_ = chain_.bridge;
+  BridgeListener listener_{lcm_, channels_};
   OdriveEmulator drives_;
   SeedModel model_;
   JointState plant_;
@@ -221,10 +202,10 @@ class BridgeTest : public ::testing::Test {
   int64_t answered_seq_ = -1;
   std::optional<JointVector> command_;  // published on every tick while set
 
-  std::optional<arm::bridge_status_t> status_;
-  int statuses_received_ = 0;
-  std::optional<arm::joint_state_t> state_;
-  int states_received_ = 0;
+  std::optional<arm::bridge_status_t>& status_ = listener_.status;
+  int& statuses_received_ = listener_.statuses_received;
+  std::optional<arm::joint_state_t>& state_ = listener_.state;
+  int& states_received_ = listener_.states_received;
 };
 
 class BridgeByHandTest : public BridgeTest {

@@ -1,12 +1,11 @@
 // arm-plant --can in-process: CanPlantNode (the simulated arm behind emulated ODrive axes) and a real
-// BridgeNode on a fake CAN bus, each with its own in-memory LCM, on a test clock advanced 1 ms a tick.
+// BridgeNode on a fake CAN bus (bridge_chain.hpp), each with its own in-memory LCM, on a test clock advanced 1 ms
+// a tick.
 #include "can_plant_node.hpp"
 
 #include <gtest/gtest.h>
 
-#include "arm_can/make_motor_protocol.hpp"
-#include "bridge_node.hpp"
-#include "fake_can_bus.hpp"
+#include "bridge_chain.hpp"
 
 namespace arm::test {
 namespace {
@@ -16,13 +15,9 @@ constexpr int64_t kMs = 1'000'000;
 class CanPlantNodeTest : public ::testing::Test {
  protected:
   explicit CanPlantNodeTest(const CanPlantOptions& options = {})
-      : config_(parseConfig("", "can_plant_node_test.toml")),
-        plant_can_(network_.addEndpoint("plant")),
-        bridge_can_(network_.addEndpoint("bridge")),
+      : chain_(parseConfig("", "can_plant_node_test.toml")),
         plant_lcm_("memq://"),
-        bridge_lcm_("memq://"),
-        plant_(config_, options, plant_lcm_, plant_can_, clock_),
-        bridge_(config_, bridge_lcm_, bridge_can_, can::makeMotorProtocol(config_.can), nullptr, clock_) {
+        plant_(config_, options, plant_lcm_, plant_can_, clock_) {
     plant_.start(clock_.monotonicNs());
   }
 
@@ -32,9 +27,7 @@ class CanPlantNodeTest : public ::testing::Test {
     const int64_t now = clock_.monotonicNs();
     plant_.receiveFrames(now);
     plant_.onTick(1, now);
-    bridge_.receiveFrames(now);
-    bridge_.handleLcm(now);
-    bridge_.onTick(now);
+    chain_.bridgeStep(now);
   }
   bool tickUntil(const std::function<bool()>& done, int max_ticks) {
     for (int i = 0; i < max_ticks; ++i) {
@@ -44,15 +37,13 @@ class CanPlantNodeTest : public ::testing::Test {
     return false;
   }
 
-  SystemConfig config_;
-  ManualClock clock_;
-  can::testing::FakeCanNetwork network_;
-  can::testing::FakeCanEndpoint& plant_can_;
-  can::testing::FakeCanEndpoint& bridge_can_;
+  BridgeChain<> chain_;
+  const SystemConfig& config_ = chain_.config;
+  ManualClock& clock_ = chain_.clock;
+  can::testing::FakeCanEndpoint& plant_can_ = chain_.can.drives;
+  BridgeNode& bridge_ = chain_.bridge;
   LcmBus plant_lcm_;
-  LcmBus bridge_lcm_;
   CanPlantNode plant_;
-  BridgeNode bridge_;
 };
 
 TEST_F(CanPlantNodeTest, TheEmulatedDrivesArmUnderTheBridgeAndTheArmHangsOnZeroTorque) {

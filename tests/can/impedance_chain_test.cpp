@@ -9,10 +9,8 @@
 #include <cmath>
 #include <optional>
 
-#include "arm_can/make_motor_protocol.hpp"
-#include "bridge_node.hpp"
+#include "bridge_chain.hpp"
 #include "can_plant_node.hpp"
-#include "fake_can_bus.hpp"
 
 namespace arm::test {
 namespace {
@@ -22,19 +20,10 @@ constexpr int64_t kTick_ns = 1'000'000;
 class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
  protected:
   ImpedanceChainTest()
-      : config_(parseConfig(std::string("[can]\nprotocol = \"") + GetParam() + "\"\n", "impedance_chain_test.toml")),
-        plant_can_(network_.addEndpoint("plant")),
-        bridge_can_(network_.addEndpoint("bridge")),
+      : chain_(parseConfig(std::string("[can]\nprotocol = \"") + GetParam() + "\"\n", "impedance_chain_test.toml")),
         plant_lcm_("memq://"),
-        bridge_lcm_("memq://"),
         plant_(config_, CanPlantOptions{}, plant_lcm_, plant_can_, clock_),
-        bridge_(config_, bridge_lcm_, bridge_can_, can::makeMotorProtocol(config_.can), nullptr, clock_),
-        commands_(bridge_lcm_, Channels::withPrefix(config_.lcm.channel_prefix).command) {
-    bridge_lcm_.subscribe(Channels::withPrefix(config_.lcm.channel_prefix).state,
-                          [this](const uint8_t* d, size_t n, int64_t) {
-                            arm::joint_state_t s;
-                            if (s.decode(d, 0, static_cast<int>(n)) == static_cast<int>(n)) state_ = s;
-                          });
+        commands_(bridge_lcm_, chain_.channels.command) {
     plant_.start(clock_.monotonicNs());
   }
 
@@ -59,9 +48,8 @@ class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
     const int64_t now = clock_.monotonicNs();
     plant_.receiveFrames(now);
     plant_.onTick(1, now);
-    bridge_.receiveFrames(now);
-    bridge_.handleLcm(now);  // the newest state...
-    if (state_ && state_->seq != answered_) {  // ...answered at once
+    chain_.bridgeStep(now, [this] {
+      if (!state_ || state_->seq == answered_) return;  // the newest state, answered at once
       answered_ = state_->seq;
       arm::joint_command_t m;
       m.utime = 1;
@@ -70,22 +58,20 @@ class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
       sizeForTheArm(m);
       fill(m, hold());
       ASSERT_TRUE(commands_.publish(m));
-      bridge_.handleLcm(now);
-    }
-    bridge_.onTick(now);
+    });
   }
 
-  SystemConfig config_;
-  ManualClock clock_;
-  can::testing::FakeCanNetwork network_;
-  can::testing::FakeCanEndpoint& plant_can_;
-  can::testing::FakeCanEndpoint& bridge_can_;
+  BridgeChain<> chain_;
+  const SystemConfig& config_ = chain_.config;
+  ManualClock& clock_ = chain_.clock;
+  can::testing::FakeCanEndpoint& plant_can_ = chain_.can.drives;
+  LcmBus& bridge_lcm_ = chain_.lcm;
+  BridgeNode& bridge_ = chain_.bridge;
+  BridgeListener listener_{bridge_lcm_, chain_.channels};
+  std::optional<arm::joint_state_t>& state_ = listener_.state;
   LcmBus plant_lcm_;
-  LcmBus bridge_lcm_;
   CanPlantNode plant_;
-  BridgeNode bridge_;
   Publisher<arm::joint_command_t> commands_;
-  std::optional<arm::joint_state_t> state_;
   int64_t answered_ = -1;
   int64_t seq_ = 0;
   JointVector q_ref_{0.5, -0.8, 0.3};

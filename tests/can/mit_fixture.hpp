@@ -1,4 +1,4 @@
-// arm::BridgeNode speaking MIT mode in-process: LCM over "memq://", CAN over a fake bus, and on the other endpoint
+// arm::BridgeNode speaking MIT mode in-process (bridge_chain.hpp): LCM over "memq://", CAN over a fake bus, and on the other endpoint
 // the plant's MIT drive emulator (arm::MitEmulator) stepping the seed model. Time is a number the test advances
 // (1 ms per tick); nothing sleeps. Each tick: the drives hear the bus and answer, then the bridge takes the
 // answers (a state), the test's controller answers the state, and the bridge's tick polls every axis.
@@ -14,10 +14,7 @@
 
 #include "arm_can/mit_mode.hpp"
 #include "arm_math/seed_model.hpp"
-#include "arm_runtime/loop_clock.hpp"
-#include "arm_can/make_motor_protocol.hpp"
-#include "bridge_node.hpp"
-#include "fake_can_bus.hpp"
+#include "bridge_chain.hpp"
 #include "mit_emulator.hpp"
 
 namespace arm::test {
@@ -28,27 +25,10 @@ inline const char* const kMitConfig = "[can]\nprotocol = \"mit\"\n";
 class MitBridgeTest : public ::testing::Test {
  protected:
   explicit MitBridgeTest(const std::string& toml = kMitConfig)
-      : config_(parseConfig(toml, "mit_bridge_test.toml")),
-        channels_(Channels::withPrefix(config_.lcm.channel_prefix)),
-        lcm_("memq://"),
-        bridge_can_(network_.addEndpoint("bridge")),
-        drive_can_(network_.addEndpoint("drives")),
-        bridge_(config_, lcm_, bridge_can_, can::makeMotorProtocol(config_.can), nullptr, clock_),
+      : chain_(parseConfig(toml, "mit_bridge_test.toml")),
         drives_(config_.plant.can, config_.can, drive_can_),
         model_(config_.dynamics.seed),
-        command_publisher_(lcm_, channels_.command) {
-    lcm_.subscribe(channels_.bridge_status, [this](const uint8_t* data, size_t size, int64_t) {
-      arm::bridge_status_t message;
-      if (message.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) status_ = message;
-    });
-    lcm_.subscribe(channels_.state, [this](const uint8_t* data, size_t size, int64_t) {
-      arm::joint_state_t message;
-      if (message.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) {
-        state_ = message;
-        ++states_received_;
-      }
-    });
-  }
+        command_publisher_(lcm_, channels_.command) {}
 
   can::mit::Ranges ranges(int joint) const {
     const MitConfig& m = config_.can.mit;
@@ -62,14 +42,12 @@ class MitBridgeTest : public ::testing::Test {
     drives_.sendAnswers(plant_);
     const ActuatorCommand actuation = drives_.actuation(now_);
     model_.step(plant_, actuation.effortAt(plant_.position_rad, plant_.velocity_rad_s));
-    bridge_.receiveFrames(now_);
-    bridge_.handleLcm(now_);
-    if (command_ && state_ && state_->seq != answered_seq_) {
-      answered_seq_ = state_->seq;
-      publish(*command_, state_->seq);
-    }
-    bridge_.handleLcm(now_);
-    bridge_.onTick(now_);
+    chain_.bridgeStep(now_, [this] {
+      if (command_ && state_ && state_->seq != answered_seq_) {
+        answered_seq_ = state_->seq;
+        publish(*command_, state_->seq);
+      }
+    });
     now_ += kMitMs;
     return bridge_can_.takeSent();
   }
@@ -91,14 +69,16 @@ class MitBridgeTest : public ::testing::Test {
     ASSERT_EQ(bridge_.state(), BridgeState::Armed) << bridge_.message();
   }
 
-  SystemConfig config_;
-  Channels channels_;
-  ManualClock clock_;
-  LcmBus lcm_;
-  can::testing::FakeCanNetwork network_;
-  can::testing::FakeCanEndpoint& bridge_can_;
-  can::testing::FakeCanEndpoint& drive_can_;
-  BridgeNode bridge_;
+  BridgeChain<> chain_;
+  SystemConfig& config_ = chain_.config;
+  Channels& channels_ = chain_.channels;
+  ManualClock& clock_ = chain_.clock;
+  LcmBus& lcm_ = chain_.lcm;
+  can::testing::FakeCanNetwork& network_ = chain_.can.network;
+  can::testing::FakeCanEndpoint& bridge_can_ = chain_.can.bridge;
+  can::testing::FakeCanEndpoint& drive_can_ = chain_.can.drives;
+  BridgeNode& bridge_ = chain_.bridge;
+  BridgeListener listener_{lcm_, channels_};
   MitEmulator drives_;
   SeedModel model_;
   JointState plant_;
@@ -107,9 +87,9 @@ class MitBridgeTest : public ::testing::Test {
   std::optional<ActuatorCommand> command_;  // the test's controller: answers every state with this
   int64_t answered_seq_ = -1;
   int64_t command_seq_ = 0;
-  std::optional<arm::joint_state_t> state_;
-  std::optional<arm::bridge_status_t> status_;
-  int states_received_ = 0;
+  std::optional<arm::joint_state_t>& state_ = listener_.state;
+  std::optional<arm::bridge_status_t>& status_ = listener_.status;
+  int& states_received_ = listener_.states_received;
 };
 
 }  // namespace arm::test

@@ -1,6 +1,7 @@
 // A libFuzzer target for the bridge's whole CAN receive path: the input is a script of CAN frames (from the
 // drives, aimed at our nodes, error frames), clock ticks, operator requests, ARM_COMMANDs and bus outages, played
-// into a real arm::BridgeNode over the in-process fake bus (tests/can/fake_can_bus.hpp) and LCM memq://.
+// into a real arm::BridgeNode over the in-process chain (tests/can/bridge_chain.hpp: a fake bus, LCM memq://, a
+// ManualClock, so that a replay stamps its states as the run that found it did).
 // Every frame goes through the ODrive decoder and describeErrorFrame as in arm-bridge. After each step:
 // every torque frame the bridge sent is finite and within the configured limit, a non-zero torque goes out only
 // while armed, every ARM_STATE it published passes the controller's checks, and its status decodes.
@@ -21,9 +22,7 @@
 #include "arm_runtime/drop_reporter.hpp"
 #include "arm_runtime/message_checks.hpp"
 #include "arm_runtime/status_checks.hpp"
-#include "arm_can/make_motor_protocol.hpp"
-#include "bridge_node.hpp"
-#include "fake_can_bus.hpp"
+#include "bridge_chain.hpp"
 #include "fuzz_check.hpp"
 
 namespace {
@@ -73,13 +72,14 @@ constexpr const char* kConfig = "";
 #endif
 
 struct Harness {
-  arm::SystemConfig config = arm::parseConfig(kConfig, "fuzz.toml");
-  arm::Channels channels = arm::Channels::withPrefix(config.lcm.channel_prefix);
-  arm::LcmBus lcm{"memq://"};
-  arm::can::testing::FakeCanNetwork network;
-  arm::can::testing::FakeCanEndpoint& bridge_can = network.addEndpoint("bridge");
-  arm::can::testing::FakeCanEndpoint& drives = network.addEndpoint("drives");
-  arm::BridgeNode bridge{config, lcm, bridge_can, arm::can::makeMotorProtocol(config.can), nullptr, arm::systemClock()};
+  arm::test::BridgeChain<> chain{arm::parseConfig(kConfig, "fuzz.toml")};
+  arm::SystemConfig& config = chain.config;
+  arm::Channels& channels = chain.channels;
+  arm::LcmBus& lcm = chain.lcm;
+  arm::can::testing::FakeCanNetwork& network = chain.can.network;
+  arm::can::testing::FakeCanEndpoint& bridge_can = chain.can.bridge;
+  arm::can::testing::FakeCanEndpoint& drives = chain.can.drives;
+  arm::BridgeNode& bridge = chain.bridge;
   arm::Publisher<arm::joint_command_t> commands{lcm, channels.command};
   arm::joint_state_t state;
   arm::bridge_status_t status;

@@ -62,6 +62,8 @@ struct RingCanPair {
   FrameRing b_to_a;
   RingCanEndpoint a{b_to_a, a_to_b};
   RingCanEndpoint b{a_to_b, b_to_a};
+  RingCanEndpoint& bridge = a;  // the names tests/can/bridge_chain.hpp expects
+  RingCanEndpoint& drives = b;
 };
 
 }  // namespace arm::can::testing

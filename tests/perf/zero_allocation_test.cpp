@@ -28,8 +28,7 @@
 #include "arm_runtime/logging.hpp"
 #include "arm_runtime/message_auth.hpp"
 #include "arm_system.hpp"
-#include "arm_can/make_motor_protocol.hpp"
-#include "bridge_node.hpp"
+#include "../can/bridge_chain.hpp"
 #include "controller_node.hpp"
 #include "mit_emulator.hpp"
 #include "odrive_emulator.hpp"
@@ -264,10 +263,11 @@ TEST(ZeroAllocation, PhysicalArmLoopsAllocateNothingOnceWarm) {
 TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
   const SystemConfig config = configOn(7891);
   const Channels channels = Channels::withPrefix("");
-  LcmBus bus(config.lcm.url);
-  can::testing::RingCanPair can;
-  ManualClock clock;
-  BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol(config.can), nullptr, clock);
+  test::BridgeChain<can::testing::RingCanPair> chain(config, config.lcm.url);
+  LcmBus& bus = chain.lcm;
+  can::testing::RingCanPair& can = chain.can;
+  ManualClock& clock = chain.clock;
+  BridgeNode& bridge = chain.bridge;
   OdriveEmulator drives(config.plant.can, config.can, can.b);
   SeedModel model(config.dynamics.seed);
   JointState plant;
@@ -289,13 +289,13 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
       drives.sendHeartbeats();
     }
     const int64_t expected = commands.seen + 1;
-    bridge.receiveFrames(now);
-    const bool answered = pumpUntil({&bus}, [&] {
-      bridge.handleLcm(now);
-      controller.handleLcm(now);
-    }, [&] { return commands.seen >= expected; });
-    bridge.handleLcm(now);
-    bridge.onTick(now);
+    bool answered = false;
+    chain.bridgeStep(now, [&] {
+      answered = pumpUntil({&bus}, [&] {
+        bridge.handleLcm(now);
+        controller.handleLcm(now);
+      }, [&] { return commands.seen >= expected; });
+    });
     if (++ticks % kStatusEveryTicks == 0) {
       bridge.publishStatus(now);
       controller.publishStatus(now);
@@ -375,10 +375,11 @@ TEST(ZeroAllocation, BridgeOverMitDrivesWithDriveImpedanceAllocatesNothingOnceWa
                            "plant.actuation_delay_us = 0.0"});
   config.lcm.url = test::privateLcmUrl(7898);
   const Channels channels = Channels::withPrefix("");
-  LcmBus bus(config.lcm.url);
-  can::testing::RingCanPair can;
-  ManualClock clock;
-  BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol(config.can), nullptr, clock);
+  test::BridgeChain<can::testing::RingCanPair> chain(config, config.lcm.url);
+  LcmBus& bus = chain.lcm;
+  can::testing::RingCanPair& can = chain.can;
+  ManualClock& clock = chain.clock;
+  BridgeNode& bridge = chain.bridge;
   MitEmulator drives(config.plant.can, config.can, can.b, config.plant.torque_limit_Nm);
   const std::unique_ptr<DynamicsModel> model = makeDynamicsModel(config.dynamics);
   JointState plant;
@@ -398,13 +399,13 @@ TEST(ZeroAllocation, BridgeOverMitDrivesWithDriveImpedanceAllocatesNothingOnceWa
     model->step(plant, actuation.effortAt(plant.position_rad, plant.velocity_rad_s)
                            .cwiseMax(-config.plant.torque_limit_Nm).cwiseMin(config.plant.torque_limit_Nm));
     const int64_t expected = commands.seen + 1;
-    bridge.receiveFrames(now);
-    const bool answered = pumpUntil({&bus}, [&] {
-      bridge.handleLcm(now);
-      controller.handleLcm(now);
-    }, [&] { return commands.seen >= expected; });
-    bridge.handleLcm(now);
-    bridge.onTick(now);
+    bool answered = false;
+    chain.bridgeStep(now, [&] {
+      answered = pumpUntil({&bus}, [&] {
+        bridge.handleLcm(now);
+        controller.handleLcm(now);
+      }, [&] { return commands.seen >= expected; });
+    });
     if (++ticks % kStatusEveryTicks == 0) {
       bridge.publishStatus(now);
       controller.publishStatus(now);
