@@ -257,6 +257,25 @@ TEST(ZeroAllocation, PhysicalArmLoopsAllocateNothingOnceWarm) {
 }
 
 
+// The bridge's side of one tick with the controller answering its state over LCM, and every kStatusEveryTicks
+// both statuses: false if the answer never came.
+bool bridgeAndControllerTick(test::BridgeChain<can::testing::RingCanPair>& chain, ControllerNode& controller,
+                             const CommandWatch& commands, int64_t now, int64_t tick) {
+  const int64_t expected = commands.seen + 1;
+  bool answered = false;
+  chain.bridgeStep(now, [&] {
+    answered = pumpUntil({&chain.lcm}, [&] {
+      chain.bridge.handleLcm(now);
+      controller.handleLcm(now);
+    }, [&] { return commands.seen >= expected; });
+  });
+  if (tick % kStatusEveryTicks == 0) {
+    chain.bridge.publishStatus(now);
+    controller.publishStatus(now);
+  }
+  return answered;
+}
+
 // arm-bridge between the controller (LCM) and the plant's emulated ODrive axes (CAN, through fixed rings), on a
 // clock the test advances by 1 ms a tick: CAN receive and ARM_STATE, the controller's answer, the torque
 // frames, the watchdog tick and the status.
@@ -288,19 +307,7 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
       next_heartbeat += 100'000'000;
       drives.sendHeartbeats();
     }
-    const int64_t expected = commands.seen + 1;
-    bool answered = false;
-    chain.bridgeStep(now, [&] {
-      answered = pumpUntil({&bus}, [&] {
-        bridge.handleLcm(now);
-        controller.handleLcm(now);
-      }, [&] { return commands.seen >= expected; });
-    });
-    if (++ticks % kStatusEveryTicks == 0) {
-      bridge.publishStatus(now);
-      controller.publishStatus(now);
-    }
-    return answered;
+    return bridgeAndControllerTick(chain, controller, commands, now, ++ticks);
   };
 
   bridge.start(now);
@@ -398,19 +405,7 @@ TEST(ZeroAllocation, BridgeOverMitDrivesWithDriveImpedanceAllocatesNothingOnceWa
     const ActuatorCommand actuation = drives.actuation(now);
     model->step(plant, actuation.effortAt(plant.position_rad, plant.velocity_rad_s)
                            .cwiseMax(-config.plant.torque_limit_Nm).cwiseMin(config.plant.torque_limit_Nm));
-    const int64_t expected = commands.seen + 1;
-    bool answered = false;
-    chain.bridgeStep(now, [&] {
-      answered = pumpUntil({&bus}, [&] {
-        bridge.handleLcm(now);
-        controller.handleLcm(now);
-      }, [&] { return commands.seen >= expected; });
-    });
-    if (++ticks % kStatusEveryTicks == 0) {
-      bridge.publishStatus(now);
-      controller.publishStatus(now);
-    }
-    return answered;
+    return bridgeAndControllerTick(chain, controller, commands, now, ++ticks);
   };
 
   bridge.arm(now);
