@@ -64,3 +64,10 @@ set_tests_properties(vm.physical_arm_chain PROPERTIES LABELS vm TIMEOUT 900 PROC
 add_test(NAME vm.mit_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mit_chain_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(vm.mit_chain PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
   ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
+
+# The kernel's receive stamps on a real vcan0 (SO_TIMESTAMPNS, carried over to CLOCK_MONOTONIC), which arm-bridge
+# stamps each ARM_STATE with: frames read late keep their own, rising times of arrival. A few seconds.
+add_executable(can_stamp_probe can_stamp_probe.cpp)
+target_link_libraries(can_stamp_probe PRIVATE arm::can arm_warnings)
+arm_add_vm_test(vm.can_receive_stamps SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/can_stamps_guest.sh BINS can_stamp_probe
+  TIMEOUT 200)
