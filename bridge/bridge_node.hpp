@@ -7,12 +7,13 @@
 // Drives that stream their feedback (ODrive) set the rate: a command goes out as soon as it arrives. Drives
 // that only answer (MIT) are polled: every tick sends each axis the newest command (or a zero command), and the
 // answers make the next state, so a command acts at the tick after the state it answers.
+// The node holds the command path and wires the rest: ArmingSupervisor (the state and its latched fault code),
+// AxisSupervisor (each drive's feedback and checks), CanLink (the bus and its health) and BringUp.
 #include <arm/bridge_command_t.hpp>
 #include <arm/bridge_status_t.hpp>
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 
-#include <array>
 #include <memory>
 #include <string>
 

@@ -38,8 +38,8 @@ class RingCanEndpoint final : public CanBus {
  public:
   RingCanEndpoint(FrameRing& rx, FrameRing& tx) : rx_(rx), tx_(tx) {}
   bool send(const CanFrame& frame) override {
-    if (tx_.push(frame)) return true;
-    error_ = ENOBUFS;
+    if (!link_down_ && tx_.push(frame)) return true;
+    error_ = link_down_ ? ENETDOWN : ENOBUFS;
     return false;
   }
   bool receive(CanFrame& frame) override { return rx_.pop(frame); }
@@ -49,10 +49,13 @@ class RingCanEndpoint final : public CanBus {
     error_ = 0;
     return e;
   }
-  bool linkUp() const override { return true; }
+  bool linkUp() const override { return !link_down_; }
+  // The interface down (`ip link set vcan0 down`): every send fails with ENETDOWN until it is up again.
+  void setLinkDown(bool down) { link_down_ = down; }
 
  private:
   int error_ = 0;
+  bool link_down_ = false;
   FrameRing& rx_;
   FrameRing& tx_;
 };

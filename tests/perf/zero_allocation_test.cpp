@@ -338,6 +338,33 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
       << listener.bridgeStatus().axis_error_text[1];
 }
 
+// The CAN interface down under drives that are polled every tick: each tick's poll fails (ENETDOWN) and the bridge
+// checks its link again. Once faulted for it, that check compares fault codes and words nothing: the loop and its
+// status allocate nothing while the link stays down.
+TEST(ZeroAllocation, BridgeWithItsCanInterfaceDownAllocatesNothingOnceFaulted) {
+  SystemConfig config = parseConfig("[can]\nprotocol = \"mit\"\n", "mit-drives");
+  config.lcm.url = test::privateLcmUrl(7899);
+  test::BridgeChain<can::testing::RingCanPair> chain(config, config.lcm.url);
+  BridgeNode& bridge = chain.bridge;
+  int64_t now = chain.clock.monotonicNs();
+  int64_t ticks = 0;
+  auto tick = [&]() -> bool {
+    now += 1'000'000;
+    bridge.receiveFrames(now);
+    bridge.onTick(now);
+    if (++ticks % kStatusEveryTicks == 0) bridge.publishStatus(now);
+    return true;
+  };
+  bridge.arm(now);
+  chain.can.bridge.setLinkDown(true);
+  for (int i = 0; i < kWarmupTicks; ++i) tick();
+  ASSERT_EQ(bridge.state(), BridgeState::Fault) << bridge.message();
+  ASSERT_EQ(bridge.fault().code, FaultCode::CanDown) << bridge.message();
+  const int64_t allocations = allocationsOver(tick);
+  EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks with the CAN interface down";
+  EXPECT_NE(bridge.message().find("is down (ENETDOWN"), std::string::npos) << bridge.message();
+}
+
 // The counter itself: an allocation in the counted region is seen, whichever allocator it goes through.
 void* volatile g_escape = nullptr;  // keeps the compiler from eliding a new/delete or malloc/free pair
 
