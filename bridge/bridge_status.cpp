@@ -1,5 +1,6 @@
-// ARM_BRIDGE_STATUS: what the bridge, its axes, its bus and its command gate are doing. Published from the
-// loop, so it is written into arrays and strings sized once: an axis error changes their contents only.
+// What the bridge publishes: ARM_STATE, once per round of feedback, and ARM_BRIDGE_STATUS, what the bridge, its
+// axes, its bus and its command gate are doing. Both go out from the loop, so they are written into arrays and
+// strings sized once: an axis error changes their contents only.
 #include <algorithm>
 
 #include "arm_runtime/latency_report.hpp"
@@ -12,6 +13,31 @@ namespace {
 constexpr size_t kTextCapacity = 256;
 
 }  // namespace
+
+void BridgeNode::publishStateIfComplete(int64_t now_ns, int64_t received_ns) {
+  // One state per round of encoder estimates, sent as soon as the last axis has reported, so that the
+  // controller's answer reaches the drives before their next control tick (a fixed timer out of phase
+  // with the drives would add up to a period of delay, which the lecture's gains do not tolerate).
+  if (!axes_.takeMotionRound()) return;
+  auto& m = state_msg_;
+  // Stamped when its last frame was received, not at this wake-up: a late wake-up holding several rounds
+  // publishes each at its own time, and the controller's dt and identification's dq/dt stay true. Monotonic
+  // underneath: a wall-clock step does not reach the controller's dt.
+  m.utime = clock_.utimeAt(received_ns);
+  m.seq = seq_++;
+  m.command_seq = applied_command_seq_;
+  const JointVector q = axes_.positions_rad();
+  const JointVector w = axes_.velocities_rad_s();
+  for (int i = 0; i < kNumJoints; ++i) {
+    const auto j = static_cast<size_t>(i);
+    m.position[j] = q[i];
+    m.velocity[j] = w[i];
+    m.torque[j] = axes_.jointTorque(i);
+  }
+  round_trip_.statePublished(m.seq, now_ns);
+  if (state_publisher_.publish(m)) ++states_published_;
+  gate_.statePublished(m.seq);
+}
 
 void BridgeNode::reserveStatus() {
   auto& s = status_msg_;
@@ -43,7 +69,7 @@ const char* BridgeNode::sessionName() const {
 void BridgeNode::publishStatus(int64_t now_ns) {
   auto& s = status_msg_;
   s.utime = clock_.utimeAt(now_ns);
-  s.state = toString(state_);
+  s.state = toString(arming_.state());
   s.message = message_;
   s.operator_command_utime = operator_command_utime_;
   s.protocol = protocol_->name();
@@ -58,14 +84,15 @@ void BridgeNode::publishStatus(int64_t now_ns) {
     const int64_t newest = std::max(axis.last_heartbeat_ns, axis.last_motion_ns);
     s.feedback_age_us[j] = newest < 0 ? -1 : (now_ns - newest) / 1000;
   }
-  s.frames_sent = can_counters_.frames_sent;
-  s.frames_received = can_counters_.frames_received;
-  s.send_failures = can_counters_.send_failures;
-  s.error_frames = can_counters_.error_frames;
-  s.last_error_frame = last_error_frame_;
-  s.malformed_frames = can_counters_.malformed_frames;
-  s.commands_unexpressible = can_counters_.commands_unexpressible;
-  s.bus_load = load_.load(now_ns);
+  const CanCounters& can = link_.counters();
+  s.frames_sent = can.frames_sent;
+  s.frames_received = can.frames_received;
+  s.send_failures = can.send_failures;
+  s.error_frames = can.error_frames;
+  s.last_error_frame = link_.lastErrorFrame();
+  s.malformed_frames = can.malformed_frames;
+  s.commands_unexpressible = can.commands_unexpressible;
+  s.bus_load = link_.load(now_ns);
   s.bitrate_bps = config_.can.bitrate_bps;
   s.states_published = states_published_;
   gate_.report(s);

@@ -28,8 +28,7 @@
 #include "arm_runtime/logging.hpp"
 #include "arm_runtime/message_auth.hpp"
 #include "arm_system.hpp"
-#include "arm_can/make_motor_protocol.hpp"
-#include "bridge_node.hpp"
+#include "../can/bridge_chain.hpp"
 #include "controller_node.hpp"
 #include "mit_emulator.hpp"
 #include "odrive_emulator.hpp"
@@ -258,16 +257,36 @@ TEST(ZeroAllocation, PhysicalArmLoopsAllocateNothingOnceWarm) {
 }
 
 
+// The bridge's side of one tick with the controller answering its state over LCM, and every kStatusEveryTicks
+// both statuses: false if the answer never came.
+bool bridgeAndControllerTick(test::BridgeChain<can::testing::RingCanPair>& chain, ControllerNode& controller,
+                             const CommandWatch& commands, int64_t now, int64_t tick) {
+  const int64_t expected = commands.seen + 1;
+  bool answered = false;
+  chain.bridgeStep(now, [&] {
+    answered = pumpUntil({&chain.lcm}, [&] {
+      chain.bridge.handleLcm(now);
+      controller.handleLcm(now);
+    }, [&] { return commands.seen >= expected; });
+  });
+  if (tick % kStatusEveryTicks == 0) {
+    chain.bridge.publishStatus(now);
+    controller.publishStatus(now);
+  }
+  return answered;
+}
+
 // arm-bridge between the controller (LCM) and the plant's emulated ODrive axes (CAN, through fixed rings), on a
 // clock the test advances by 1 ms a tick: CAN receive and ARM_STATE, the controller's answer, the torque
 // frames, the watchdog tick and the status.
 TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
   const SystemConfig config = configOn(7891);
   const Channels channels = Channels::withPrefix("");
-  LcmBus bus(config.lcm.url);
-  can::testing::RingCanPair can;
-  ManualClock clock;
-  BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol(config.can), nullptr, clock);
+  test::BridgeChain<can::testing::RingCanPair> chain(config, config.lcm.url);
+  LcmBus& bus = chain.lcm;
+  can::testing::RingCanPair& can = chain.can;
+  ManualClock& clock = chain.clock;
+  BridgeNode& bridge = chain.bridge;
   OdriveEmulator drives(config.plant.can, config.can, can.b);
   SeedModel model(config.dynamics.seed);
   JointState plant;
@@ -288,19 +307,7 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
       next_heartbeat += 100'000'000;
       drives.sendHeartbeats();
     }
-    const int64_t expected = commands.seen + 1;
-    bridge.receiveFrames(now);
-    const bool answered = pumpUntil({&bus}, [&] {
-      bridge.handleLcm(now);
-      controller.handleLcm(now);
-    }, [&] { return commands.seen >= expected; });
-    bridge.handleLcm(now);
-    bridge.onTick(now);
-    if (++ticks % kStatusEveryTicks == 0) {
-      bridge.publishStatus(now);
-      controller.publishStatus(now);
-    }
-    return answered;
+    return bridgeAndControllerTick(chain, controller, commands, now, ++ticks);
   };
 
   bridge.start(now);
@@ -329,6 +336,33 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
   EXPECT_EQ(listener.bridgeStatus().state, "fault");
   EXPECT_NE(listener.bridgeStatus().axis_error_text[1].find("ESTOP_REQUESTED"), std::string::npos)
       << listener.bridgeStatus().axis_error_text[1];
+}
+
+// The CAN interface down under drives that are polled every tick: each tick's poll fails (ENETDOWN) and the bridge
+// checks its link again. Once faulted for it, that check compares fault codes and words nothing: the loop and its
+// status allocate nothing while the link stays down.
+TEST(ZeroAllocation, BridgeWithItsCanInterfaceDownAllocatesNothingOnceFaulted) {
+  SystemConfig config = parseConfig("[can]\nprotocol = \"mit\"\n", "mit-drives");
+  config.lcm.url = test::privateLcmUrl(7899);
+  test::BridgeChain<can::testing::RingCanPair> chain(config, config.lcm.url);
+  BridgeNode& bridge = chain.bridge;
+  int64_t now = chain.clock.monotonicNs();
+  int64_t ticks = 0;
+  auto tick = [&]() -> bool {
+    now += 1'000'000;
+    bridge.receiveFrames(now);
+    bridge.onTick(now);
+    if (++ticks % kStatusEveryTicks == 0) bridge.publishStatus(now);
+    return true;
+  };
+  bridge.arm(now);
+  chain.can.bridge.setLinkDown(true);
+  for (int i = 0; i < kWarmupTicks; ++i) tick();
+  ASSERT_EQ(bridge.state(), BridgeState::Fault) << bridge.message();
+  ASSERT_EQ(bridge.fault().code, FaultCode::CanDown) << bridge.message();
+  const int64_t allocations = allocationsOver(tick);
+  EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks with the CAN interface down";
+  EXPECT_NE(bridge.message().find("is down (ENETDOWN"), std::string::npos) << bridge.message();
 }
 
 // The counter itself: an allocation in the counted region is seen, whichever allocator it goes through.
@@ -375,10 +409,11 @@ TEST(ZeroAllocation, BridgeOverMitDrivesWithDriveImpedanceAllocatesNothingOnceWa
                            "plant.actuation_delay_us = 0.0"});
   config.lcm.url = test::privateLcmUrl(7898);
   const Channels channels = Channels::withPrefix("");
-  LcmBus bus(config.lcm.url);
-  can::testing::RingCanPair can;
-  ManualClock clock;
-  BridgeNode bridge(config, bus, can.a, can::makeMotorProtocol(config.can), nullptr, clock);
+  test::BridgeChain<can::testing::RingCanPair> chain(config, config.lcm.url);
+  LcmBus& bus = chain.lcm;
+  can::testing::RingCanPair& can = chain.can;
+  ManualClock& clock = chain.clock;
+  BridgeNode& bridge = chain.bridge;
   MitEmulator drives(config.plant.can, config.can, can.b, config.plant.torque_limit_Nm);
   const std::unique_ptr<DynamicsModel> model = makeDynamicsModel(config.dynamics);
   JointState plant;
@@ -397,19 +432,7 @@ TEST(ZeroAllocation, BridgeOverMitDrivesWithDriveImpedanceAllocatesNothingOnceWa
     const ActuatorCommand actuation = drives.actuation(now);
     model->step(plant, actuation.effortAt(plant.position_rad, plant.velocity_rad_s)
                            .cwiseMax(-config.plant.torque_limit_Nm).cwiseMin(config.plant.torque_limit_Nm));
-    const int64_t expected = commands.seen + 1;
-    bridge.receiveFrames(now);
-    const bool answered = pumpUntil({&bus}, [&] {
-      bridge.handleLcm(now);
-      controller.handleLcm(now);
-    }, [&] { return commands.seen >= expected; });
-    bridge.handleLcm(now);
-    bridge.onTick(now);
-    if (++ticks % kStatusEveryTicks == 0) {
-      bridge.publishStatus(now);
-      controller.publishStatus(now);
-    }
-    return answered;
+    return bridgeAndControllerTick(chain, controller, commands, now, ++ticks);
   };
 
   bridge.arm(now);
