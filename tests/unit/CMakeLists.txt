@@ -21,4 +21,5 @@ arm_add_gtest(arm_math_tests
     rigid_body_model_integrator_test.cpp
     rigid_body_model_payload_test.cpp
     loop_stability_test.cpp
+    momentum_observer_test.cpp
   LIBRARIES arm::math)
