@@ -4,6 +4,11 @@ add_library(arm_motion_controller motion_controller.cpp program_planner.cpp join
 target_include_directories(arm_motion_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_motion_controller PUBLIC arm::math PRIVATE arm_warnings)
 
+# The reflexes: supervision every tick (named faults with their joint, value and threshold), pure like the above.
+add_library(arm_reflexes reflexes.cpp oscillation_detector.cpp loop_delay_monitor.cpp)
+target_include_directories(arm_reflexes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(arm_reflexes PUBLIC arm::math PRIVATE arm_warnings)
+
 add_library(arm_controller_core velocity_loop_check.cpp controller_node.cpp program_message.cpp)
 target_include_directories(arm_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_controller_core PUBLIC arm_motion_controller arm::runtime PRIVATE arm_warnings)

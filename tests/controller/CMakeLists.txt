@@ -7,3 +7,12 @@ arm_add_gtest(arm_controller_tests
           bumpless_test.cpp physical_arm_test.cpp drive_impedance_delay_test.cpp
   LIBRARIES arm_controller_core arm_plant_core arm_sim_core)
 target_compile_definitions(arm_controller_tests PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
+# The reflexes: each trips at its threshold and not below, latches, and allocates nothing on the tick.
+arm_add_gtest(arm_reflex_tests
+  SOURCES reflexes_test.cpp reflexes_collision_test.cpp reflexes_allocation_test.cpp
+  LIBRARIES arm_reflexes arm_allocation_counter)
+# The reflexes on closed-loop runs of both models: nothing trips on the demo, unstable gains trip the oscillation.
+arm_add_gtest(arm_reflex_closed_loop_tests
+  SOURCES reflexes_closed_loop_test.cpp
+  LIBRARIES arm_reflexes arm_controller_core arm_plant_core)
+target_compile_definitions(arm_reflex_closed_loop_tests PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
