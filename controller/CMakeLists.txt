@@ -5,7 +5,7 @@ target_include_directories(arm_motion_controller PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(arm_motion_controller PUBLIC arm::math PRIVATE arm_warnings)
 
 # The reflexes: supervision every tick (named faults with their joint, value and threshold), pure like the above.
-add_library(arm_reflexes reflexes.cpp oscillation_detector.cpp loop_delay_monitor.cpp)
+add_library(arm_reflexes reflexes.cpp oscillation_detector.cpp loop_delay_monitor.cpp loop_delay_meter.cpp)
 target_include_directories(arm_reflexes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_reflexes PUBLIC arm::math PRIVATE arm_warnings)
 

@@ -1,10 +1,12 @@
 // Every reflex's path allocates nothing: the supervisor runs a fast move on the rigid-body model with every reflex
-// tripping in turn (and reset after each), lost and late states among them, under the counting allocator.
+// tripping in turn (and reset after each), lost and late states among them, its delay measured by a
+// LoopDelayMeter, under the counting allocator.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "allocation_counter.hpp"
+#include "loop_delay_meter.hpp"
 #include "arm_math/rigid_body_model.hpp"
 #include "reflexes.hpp"
 #include "reflexes_test_support.hpp"
@@ -18,6 +20,7 @@ TEST(ReflexesAllocation, NoReflexAllocatesOnTheTick) {
   config.following_error_time_s = 0.01;
   config.torque_saturation_time_s = 0.01;
   ReflexSupervisor supervisor(config, &model);
+  LoopDelayMeter meter;
   JointState state;
   ReflexInput in;
   in.torque_limit_Nm = {10.0, 5.0, 0.5};
@@ -41,12 +44,13 @@ TEST(ReflexesAllocation, NoReflexAllocatesOnTheTick) {
     if (phase == 2) in.velocity_rad_s[1] = 9.0;
     if (phase == 3) in.position_rad[2] = 9.0;
     if (phase == 5) in.reference_velocity_rad_s[0] -= swing(k, 2.0, 10.0);
-    in.loop_delay_ticks = phase == 6 ? 5 : 0;
     in.state_seq += (phase == 7 && k % 50 == 0) ? 5 : 1;
+    in.loop_delay_ticks = phase == 6 ? 5 : meter.delayTicks(in.state_seq, k - 1);  // the last command answered
     in.applied_torque_Nm = torque;
     if (phase == 0) in.applied_torque_Nm[0] += 6.0;  // a torque the arm did not feel: the observer sees a push
     if (phase == 4) in.applied_torque_Nm[0] = in.torque_limit_Nm[0];
     const ReflexResult& r = supervisor.update(in);
+    meter.sent(k, in.state_seq);
     if (r.tripped()) {
       ++trips;
       seen[static_cast<int>(r.reflex)] = true;
