@@ -95,7 +95,7 @@ SystemConfig physicalConfig(double delay_us) {
 }
 
 void print(const char* name, const Watched& w) {
-  std::printf("%-58s max |q - q_ref| %.4f rad, max |tau_ext estimate| %.3g N m, %s%s", name,
+  std::printf("%-56s max |q - q_ref| %.4f rad, max |tau_ext estimate| %.3g N m, %s%s", name,
               w.max_following_error_rad, w.max_external_Nm, w.result.tripped() ? "tripped: " : "nothing tripped",
               w.result.tripped() ? reflexName(w.result.reflex) : "");
   if (w.result.tripped()) {
@@ -158,43 +158,73 @@ TEST(ReflexesClosedLoop, TheDemoTripsNothingOnThePhysicalArmWithDelaysAndAPayloa
   }
 }
 
-// physical_arm_test.cpp's gains that oscillate: the lecture law on the rigid body, and computed torque at 1.2 of
-// the check's limit with 2 ticks of delay. The oscillation reflex alone (the others' thresholds out of reach) must
-// see each, after a joint move, before it has run for long.
-TEST(ReflexesClosedLoop, UnstableGainsTripTheOscillationReflex) {
-  struct Unstable {
+bool checkAccepts(const SystemConfig& config) {
+  for (const VelocityLoopCheck& check : checkVelocityLoops(config)) {
+    if (!check.stable) return false;
+  }
+  return true;
+}
+
+// Every reflex's threshold out of reach but the oscillation's.
+ReflexSupervisor::Config oscillationOnly(ReflexSupervisor::Config config) {
+  config.following_error_limit_rad.setConstant(1e9);
+  config.limits.velocity_max_rad_s.setConstant(1e9);
+  config.joint_limit_margin_rad.setConstant(1e9);
+  config.torque_saturation_fraction = 1e9;
+  config.collision_threshold_Nm.setConstant(1e9);
+  config.contact_threshold_Nm.setConstant(1e9);
+  return config;
+}
+
+// physical_arm_test.cpp's table of gains and delays, whose oscillation the start-up check predicts. Where it accepts
+// them, the demo trips nothing, even at 0.8 of the check's limit (the least margin, the longest ringing). Where it
+// refuses them (they oscillate), the oscillation reflex alone sees it after a joint move, and with every reflex on
+// something trips (which one first is printed).
+TEST(ReflexesClosedLoop, TheReflexesTripExactlyOnTheGainsTheStabilityCheckRefuses) {
+  struct Gains {
     const char* name;
+    bool physical;  // config/physical-arm.toml (rigid body), or the defaults (seed)
     ControlLaw law;
     int delay_ticks;
-    double bandwidth_scale;
+    double bandwidth_scale;  // computed torque: of the check's limit
   };
-  for (const Unstable& k : {Unstable{"lecture law on rigid_body, no delay", ControlLaw::Lecture, 0, 0.0},
-                            Unstable{"computed_torque, 2 ticks, 1.2 of the limit", ControlLaw::ComputedTorque, 2, 1.2}}) {
+  const std::vector<Gains> table = {
+      {"lecture on seed, 1 tick", false, ControlLaw::Lecture, 1, 0.0},
+      {"lecture on seed, 2 ticks", false, ControlLaw::Lecture, 2, 0.0},
+      {"lecture on rigid_body, no delay", true, ControlLaw::Lecture, 0, 0.0},
+      {"computed_torque on rigid_body, 2 ticks, default gains", true, ControlLaw::ComputedTorque, 2, 0.0},
+      {"computed_torque on rigid_body, 2 ticks, 0.8 of the limit", true, ControlLaw::ComputedTorque, 2, 0.8},
+      {"computed_torque on rigid_body, 2 ticks, 1.2 of the limit", true, ControlLaw::ComputedTorque, 2, 1.2},
+      {"computed_torque on seed, 1 tick, 0.8 of the limit", false, ControlLaw::ComputedTorque, 1, 0.8},
+      {"computed_torque on seed, 1 tick, 1.2 of the limit", false, ControlLaw::ComputedTorque, 1, 1.2},
+  };
+  for (const Gains& k : table) {
     SCOPED_TRACE(k.name);
-    SystemConfig c = physicalConfig(1000.0 * k.delay_ticks);
+    SystemConfig c = k.physical ? physicalConfig(1000.0 * k.delay_ticks) : parseConfig("", "defaults");
+    c.plant.deviations.actuation_delay_us = 1000.0 * k.delay_ticks;
     c.controller.law = k.law;
     c.controller.worst_case_delay_ticks = k.delay_ticks;
     if (k.bandwidth_scale > 0.0) {
       const VelocityLoopCheck check = checkVelocityLoops(c)[0];
       c.controller.computed_torque.velocity_bandwidth_hz *= k.bandwidth_scale * check.limit / check.loop_gain;
     }
-    for (const bool oscillation_only : {true, false}) {
-      ReflexSupervisor::Config config = supervisorConfig(c);
-      if (oscillation_only) {
-        config.following_error_limit_rad.setConstant(1e9);
-        config.limits.velocity_max_rad_s.setConstant(1e9);
-        config.joint_limit_margin_rad.setConstant(1e9);
-        config.torque_saturation_fraction = 1e9;
-        config.collision_threshold_Nm.setConstant(1e9);
-        config.contact_threshold_Nm.setConstant(1e9);
-      }
+    if (checkAccepts(c)) {
+      WatchedSim w(c, c, supervisorConfig(c));
+      runDemo(w);
+      std::printf("accepted: ");
+      print(k.name, w.watched());
+      EXPECT_FALSE(w.watched().result.tripped());
+      continue;
+    }
+    for (const bool only : {true, false}) {
+      const ReflexSupervisor::Config config = only ? oscillationOnly(supervisorConfig(c)) : supervisorConfig(c);
       WatchedSim w(c, c, config);
       w.sim.run(0.05);
       w.sim.controller().setJointTarget({degToRad(20.0), degToRad(-30.0), degToRad(15.0)}, 1);
       for (int i = 0; i < 5000 && !w.watched().result.tripped(); ++i) w.sim.step();
-      std::printf("%s%s: ", k.name, oscillation_only ? " (oscillation only)" : " (every reflex)");
-      print("", w.watched());
-      if (oscillation_only) {
+      std::printf("refused%s: ", only ? ", oscillation only" : ", every reflex");
+      print(k.name, w.watched());
+      if (only) {
         EXPECT_EQ(w.watched().result.reflex, Reflex::Oscillation);
         EXPECT_GT(w.watched().result.value, config.oscillation.floor_rad_s);
       } else {
