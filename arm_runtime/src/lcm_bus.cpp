@@ -4,7 +4,6 @@
 #include <poll.h>
 #include <spdlog/spdlog.h>
 
-#include "arm_runtime/clock.hpp"
 #include "arm_runtime/message_auth.hpp"
 
 #include <cerrno>
@@ -70,8 +69,8 @@ struct LcmBus::Subscription {
   }
 };
 
-LcmBus::LcmBus(const std::string& url)
-    : lcm_(lcm_create(url.empty() ? nullptr : url.c_str())), memq_(url.rfind("memq://", 0) == 0) {
+LcmBus::LcmBus(const std::string& url, const ClockSource& clock)
+    : lcm_(lcm_create(url.empty() ? nullptr : url.c_str())), clock_(clock), memq_(url.rfind("memq://", 0) == 0) {
   if (lcm_ == nullptr) {
     throw std::runtime_error("LCM could not start on URL '" + (url.empty() ? std::string("<default>") : url) +
                              "': check the URL, the multicast route (ip route add 224.0.0.0/4 dev lo) "
@@ -140,7 +139,7 @@ bool LcmBus::subscribedTo(const std::string& channel) const {
 void LcmBus::reportFailure(const char* channel, const char* what) noexcept {
   ++handler_failures_;
   int64_t suppressed = 0;
-  if (failure_log_.allow(monotonicNs(), suppressed)) {
+  if (failure_log_.allow(clock_.monotonicNs(), suppressed)) {
     spdlog::error("a handler on {} failed: {}; the message is dropped and the loop goes on ({} more since the last "
                   "report, {} in all)", channel, what, suppressed, handler_failures_);
   }
@@ -155,10 +154,10 @@ bool LcmBus::messageWaiting() const {
 }
 
 bool LcmBus::lookBehind() const {
-  // recv_utime is the kernel's receive stamp on the wall clock, read here from the vDSO: no system call. An
-  // age below zero is the wall clock stepped back: no telling, so look.
+  // recv_utime is the kernel's receive stamp on the wall clock, which the system clock reads from the vDSO: no
+  // system call. An age below zero is the wall clock stepped back: no telling, so look.
   if (last_recv_utime_ == 0) return true;
-  const int64_t age_us = wallUtime() - last_recv_utime_;
+  const int64_t age_us = clock_.wallUtime() - last_recv_utime_;
   return age_us < 0 || age_us >= catch_up_age_us_;
 }
 

@@ -14,6 +14,7 @@
 
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/logging.hpp"
+#include "arm_runtime/loop_clock.hpp"
 #include "arm_runtime/message_checks.hpp"
 
 namespace arm {
@@ -286,20 +287,23 @@ TEST(LcmBus, HandleReadyTakesInAtMostMaxMessages) {
 }
 
 TEST(LcmBus, AFreshMessageIsDeliveredAloneAndAnOldOneAfterWhatWaitsBehindIt) {
-  LcmBus bus("memq://");
+  ManualClock clock;
+  LcmBus bus("memq://", clock);
   Received got;
   bus.subscribe("ARM_LOG", got.handler());
-  // Younger than the catch-up age: the newest its sender has sent, delivered without looking for more.
-  bus.setCatchUpAge(60'000'000);
+  constexpr int64_t kCatchUpAge_us = 60'000'000;
+  bus.setCatchUpAge(kCatchUpAge_us);
   for (const char* text : {"1", "2", "3"}) ASSERT_TRUE(publishText(bus, "ARM_LOG", text));
+  // memq:// stamps a message with the wall clock as it is published: the bus's clock now reads just after.
+  clock.stepWall(wallUtime() - clock.wallUtime());
+  // Younger than the catch-up age: the newest its sender has sent, delivered without looking for more.
   EXPECT_EQ(bus.handleReady(), 1);
   ASSERT_EQ(got.messages.size(), 1u);
   EXPECT_EQ(got.messages[0], bytesOf("1"));
+  ASSERT_LT(clock.wallUtime() - got.recv_utimes[0], kCatchUpAge_us);
   EXPECT_TRUE(readable(bus.fileno())) << "the others wait for the loop's next poll";
   // Older than it: the loop fell behind, so what waits is taken in first and the newest delivered.
-  bus.setCatchUpAge(1);
-  while (wallUtime() - got.recv_utimes[0] < 10) {
-  }
+  clock.advance(kCatchUpAge_us * 1000);
   EXPECT_EQ(bus.handleReady(), 2);
   ASSERT_EQ(got.messages.size(), 2u);
   EXPECT_EQ(got.messages[1], bytesOf("3"));

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "arm_runtime/logging.hpp"
+#include "arm_runtime/loop_clock.hpp"
 
 typedef struct _lcm_t lcm_t;
 
@@ -24,8 +25,9 @@ class LcmBus {
  public:
   using Handler = std::function<void(const uint8_t* data, size_t size, int64_t recv_utime)>;
 
-  // url "" selects LCM's default. Throws std::runtime_error when LCM cannot start on that URL.
-  explicit LcmBus(const std::string& url);
+  // url "" selects LCM's default. `clock` tells a message's age (setCatchUpAge) and paces the failure log; a test
+  // passes a ManualClock. Throws std::runtime_error when LCM cannot start on that URL.
+  explicit LcmBus(const std::string& url, const ClockSource& clock = systemClock());
   ~LcmBus();
   LcmBus(const LcmBus&) = delete;
   LcmBus& operator=(const LcmBus&) = delete;
@@ -90,6 +92,7 @@ class LcmBus {
   bool lookBehind() const;      // whether the message just taken in may have newer ones behind it
 
   lcm_t* lcm_;
+  const ClockSource& clock_;
   bool memq_;                 // LCM's in-process provider: every message goes through this bus
   int64_t memq_queued_ = 0;  // memq://: messages queued and not yet handled
   bool readable_ = false;
