@@ -23,7 +23,6 @@ add_library(arm_runtime
   src/signals.cpp
   src/logging.cpp
   src/process_cli.cpp
-  src/arm_listener.cpp
   src/latency_report.cpp
   src/realtime.cpp
   src/loop_clock.cpp

@@ -1,4 +1,10 @@
 # Operator tools: armctl (the scripts beside this file need no build).
+# ArmListener, the view of a running arm that armctl and the tests read (arm_listener/arm_listener.hpp).
+add_library(arm_listener STATIC arm_listener/arm_listener.cpp)
+add_library(arm::listener ALIAS arm_listener)
+target_include_directories(arm_listener PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(arm_listener PUBLIC arm::runtime PRIVATE arm_warnings)
+
 # armctl doctor's checks are a library of their own so that tests can feed them fake readings.
 add_library(armctl_doctor STATIC armctl/doctor_checks.cpp armctl/doctor_parsing.cpp)
 target_include_directories(armctl_doctor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
@@ -47,7 +53,7 @@ add_executable(armctl
   armctl/lcm_echo.cpp
   armctl/keygen_command.cpp
   armctl/bench_batch.cpp)
-target_link_libraries(armctl PRIVATE arm::runtime arm::subprocess nlohmann_json::nlohmann_json arm_warnings)
+target_link_libraries(armctl PRIVATE arm::runtime arm::listener arm::subprocess nlohmann_json::nlohmann_json arm_warnings)
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")
 target_sources(armctl PRIVATE armctl/doctor_command.cpp armctl/doctor_readings.cpp)

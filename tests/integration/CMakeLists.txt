@@ -1,7 +1,7 @@
 # Integration tests: the real processes over real LCM on private URLs (ttl=0, one port per test).
 add_library(arm_integration_support STATIC test_directory.cpp arm_system.cpp file_wait.cpp)
 target_include_directories(arm_integration_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_integration_support PUBLIC arm::runtime arm::subprocess GTest::gtest)
+target_link_libraries(arm_integration_support PUBLIC arm::runtime arm::listener arm::subprocess GTest::gtest)
 target_compile_definitions(arm_integration_support PUBLIC
   ARM_PLANT_BIN="$<TARGET_FILE:arm-plant>"
   ARM_CONTROLLER_BIN="$<TARGET_FILE:arm-controller>"

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/arm_listener.hpp"
+#include "arm_listener/arm_listener.hpp"
 #include "arm_runtime/channels.hpp"
 #include "arm_runtime/lcm_bus.hpp"
 #include "arm_subprocess/child_process.hpp"

@@ -22,7 +22,7 @@
 #include "arm_can/odrive_cansimple.hpp"
 #include "arm_math/dynamics_config.hpp"
 #include "arm_math/seed_model.hpp"
-#include "arm_runtime/arm_listener.hpp"
+#include "arm_listener/arm_listener.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/loop_clock.hpp"
 #include "arm_runtime/logging.hpp"

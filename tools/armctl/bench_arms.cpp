@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "arm_runtime/arm_listener.hpp"
+#include "arm_listener/arm_listener.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/message_auth.hpp"
 #include "arm_subprocess/child_process.hpp"

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "arm_runtime/arm_listener.hpp"
+#include "arm_listener/arm_listener.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/message_auth.hpp"
 #include "armctl.hpp"

@@ -6,7 +6,7 @@
 
 #include <iostream>
 
-#include "arm_runtime/arm_listener.hpp"
+#include "arm_listener/arm_listener.hpp"
 #include "arm_math/angles.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/signals.hpp"

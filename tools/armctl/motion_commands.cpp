@@ -10,7 +10,7 @@
 #include <functional>
 #include <iostream>
 
-#include "arm_runtime/arm_listener.hpp"
+#include "arm_listener/arm_listener.hpp"
 #include "arm_math/angles.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/signals.hpp"

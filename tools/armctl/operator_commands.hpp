@@ -3,7 +3,7 @@
 // Ctrl-C.
 #include <cstdint>
 
-#include "arm_runtime/arm_listener.hpp"
+#include "arm_listener/arm_listener.hpp"
 #include "arm_runtime/channels.hpp"
 #include "arm_runtime/lcm_bus.hpp"
 #include "arm_runtime/signals.hpp"

@@ -1,4 +1,4 @@
-#include "arm_runtime/arm_listener.hpp"
+#include "arm_listener/arm_listener.hpp"
 
 
 #include <utility>
