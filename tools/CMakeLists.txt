@@ -30,6 +30,7 @@ add_executable(armctl
   armctl/kinematics_commands.cpp
   armctl/dynamics_command.cpp
   armctl/motion_commands.cpp
+  armctl/arm_session.cpp
   armctl/follow_target.cpp
   armctl/operator_commands.cpp
   armctl/program_command.cpp

@@ -6,9 +6,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "arm_listener/arm_listener.hpp"
 #include "arm_runtime/clock.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_session.hpp"
 #include "armctl.hpp"
 
 namespace arm::armctl {
@@ -113,11 +112,8 @@ void printStatus(const arm::bridge_status_t& s, bool json) {
 }  // namespace
 
 int bridge(const Options& options) {
-  const SystemConfig config = resolveConfig(options.common);
-  const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
-  LcmBus bus(config.lcm.url);
-  authenticateBus(bus, config);
-  ArmListener listener(bus, channels);
+  ArmSession session(options, ArmSession::CtrlC::Exit);
+  ArmListener& listener = session.listener;
   const int64_t deadline = monotonicNs() + kWaitForStatus_ns;
   if (options.action == "status") {
     while (monotonicNs() < deadline && !listener.hasBridgeStatus()) listener.spinOnce(50);
@@ -131,7 +127,7 @@ int bridge(const Options& options) {
       std::cout << "armctl bridge " << options.action << " needs the joint: 1, 2 or 3\n";
       return 2;  // a usage error, as CLI11 gives
     }
-    Publisher<arm::bridge_command_t> publisher(bus, channels.bridge_command);
+    Publisher<arm::bridge_command_t> publisher(session.bus, session.channels.bridge_command);
     int64_t last_send = 0;
     while (monotonicNs() < deadline &&
            !(listener.hasBridgeStatus() && listener.bridgeStatus().operator_command_utime == command.utime)) {
@@ -153,7 +149,7 @@ int bridge(const Options& options) {
     printStatus(listener.bridgeStatus(), options.json);
     return listener.bridgeStatus().state == "fault" ? kExitRejected : 0;
   }
-  std::cout << "no " << channels.bridge_status << " heard: is arm-bridge running on this LCM URL?\n";
+  std::cout << "no " << session.channels.bridge_status << " heard: is arm-bridge running on this LCM URL?\n";
   return kExitTimeout;
 }
 

@@ -6,11 +6,9 @@
 
 #include <iostream>
 
-#include "arm_listener/arm_listener.hpp"
 #include "arm_math/angles.hpp"
 #include "arm_runtime/clock.hpp"
-#include "arm_runtime/signals.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_session.hpp"
 #include "operator_commands.hpp"
 
 namespace arm::armctl {
@@ -29,34 +27,30 @@ std::string describeStatus(const arm::controller_status_t& s) {
 }  // namespace
 
 // Follows one target, identified by its utime, until the controller settles its fate.
-int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)>& send,
+int follow(const Options& options, int64_t id, const std::function<void(LcmBus&, const Channels&)>& send,
            const std::function<void(const arm::controller_status_t&)>& on_status) {
-  const SystemConfig config = resolveConfig(options.common);
-  StopSignals signals;
-  LcmBus bus(config.lcm.url);
-  authenticateBus(bus, config);
-  const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
-  ArmListener listener(bus, channels);
+  ArmSession session(options, ArmSession::CtrlC::Catch);
+  ArmListener& listener = session.listener;
   const int64_t start = monotonicNs();
   const auto deadline = start + static_cast<int64_t>(options.timeout_s * 1e9);
   int64_t last_send = 0;
   int64_t last_progress = start;
   bool acknowledged = false;
   while (monotonicNs() < deadline) {
-    if (signals.consume() != 0) {
+    if (session.signals().consume() != 0) {
       if (options.detach) {
         std::cout << "interrupted: detached, the controller goes on with the target\n";
         return kExitRejected;
       }
       std::cout << "interrupted: stopping the arm\n" << std::flush;
-      if (sendMotion(bus, listener, channels, arm::motion_command_t::STOP, 0.0, kStopWait_s) == 0) {
-        waitUntilStopped(listener, signals, kStopWait_s);
+      if (sendMotion(session, arm::motion_command_t::STOP, 0.0, kStopWait_s) == 0) {
+        waitUntilStopped(session, kStopWait_s);
       }
       return kExitRejected;
     }
     const int64_t now = monotonicNs();
     if (!acknowledged && now - last_send >= kResendInterval_ns) {
-      send(bus);
+      send(session.bus, session.channels);
       last_send = now;
     }
     listener.spinOnce(50);
@@ -95,7 +89,7 @@ int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)
   }
   if (!listener.hasStatus()) {
     std::cout << fmt::format("timed out after {} s: no {} heard; is arm-controller running on this LCM URL?\n",
-                             options.timeout_s, Channels::withPrefix(config.lcm.channel_prefix).controller_status);
+                             options.timeout_s, session.channels.controller_status);
   } else {
     std::cout << fmt::format("timed out after {} s: {}\n", options.timeout_s,
                              acknowledged ? "still " + listener.status().mode + ": " + describeStatus(listener.status())
@@ -103,6 +97,5 @@ int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)
   }
   return kExitTimeout;
 }
-
 
 }  // namespace arm::armctl

@@ -7,13 +7,15 @@
 #include <cstdint>
 #include <functional>
 
+#include "arm_runtime/channels.hpp"
 #include "arm_runtime/lcm_bus.hpp"
 #include "armctl.hpp"
 
 namespace arm::armctl {
 
-// `on_status` sees every status about the followed target, for progress of its own.
-int follow(const Options& options, int64_t id, const std::function<void(LcmBus&)>& send,
+// `send` publishes the target on the arm's channels; `on_status` sees every status about the followed target, for
+// progress of its own.
+int follow(const Options& options, int64_t id, const std::function<void(LcmBus&, const Channels&)>& send,
            const std::function<void(const arm::controller_status_t&)>& on_status = nullptr);
 
 }  // namespace arm::armctl

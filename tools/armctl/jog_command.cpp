@@ -8,11 +8,10 @@
 
 #include <iostream>
 
-#include "arm_listener/arm_listener.hpp"
 #include "arm_math/angles.hpp"
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/message_checks.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_session.hpp"
 #include "armctl.hpp"
 #include "jog_law.hpp"
 
@@ -52,11 +51,11 @@ int jog(const Options& options) {
     std::cout << "armctl bridge jog needs the joint (1 to 3) and --by ANGLE, not zero\n";
     return 2;
   }
-  const SystemConfig config = resolveConfig(options.common);
-  const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
-  LcmBus bus(config.lcm.url);
-  authenticateBus(bus, config);
-  ArmListener listener(bus, channels);
+  ArmSession session(options, ArmSession::CtrlC::Exit);
+  const SystemConfig& config = session.config;
+  const Channels& channels = session.channels;
+  LcmBus& bus = session.bus;
+  ArmListener& listener = session.listener;
   // Any controller counts, signed or not: one without the key still drives a bridge that has none.
   LcmBus unchecked(config.lcm.url);
   int64_t foreign_commands = 0;

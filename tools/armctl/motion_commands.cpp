@@ -10,10 +10,8 @@
 #include <functional>
 #include <iostream>
 
-#include "arm_listener/arm_listener.hpp"
 #include "arm_math/angles.hpp"
 #include "arm_runtime/clock.hpp"
-#include "arm_runtime/signals.hpp"
 #include "armctl.hpp"
 #include "follow_target.hpp"
 
@@ -39,8 +37,9 @@ int move(const Options& options) {
   target.elbow = elbowCode(options.elbow);
   std::cout << fmt::format("move to x {:.4f} m, y {:.4f} m, alpha {:.3f} deg, elbow {}\n", target.x, target.y,
                            radToDeg(target.alpha), options.elbow);
-  const std::string channel = Channels::withPrefix(resolveConfig(options.common).lcm.channel_prefix).pose_target;
-  return follow(options, target.utime, [&](LcmBus& bus) { Publisher<arm::pose_target_t>(bus, channel).publish(target); });
+  return follow(options, target.utime, [&](LcmBus& bus, const Channels& channels) {
+    Publisher<arm::pose_target_t>(bus, channels.pose_target).publish(target);
+  });
 }
 
 int moveJoints(const Options& options) {
@@ -50,8 +49,9 @@ int moveJoints(const Options& options) {
   for (const double v : options.values) target.position.push_back(angleArg(options, v));
   std::cout << fmt::format("move joints to ({:.3f}, {:.3f}, {:.3f}) deg\n", radToDeg(target.position[0]),
                            radToDeg(target.position[1]), radToDeg(target.position[2]));
-  const std::string channel = Channels::withPrefix(resolveConfig(options.common).lcm.channel_prefix).joint_target;
-  return follow(options, target.utime, [&](LcmBus& bus) { Publisher<arm::joint_target_t>(bus, channel).publish(target); });
+  return follow(options, target.utime, [&](LcmBus& bus, const Channels& channels) {
+    Publisher<arm::joint_target_t>(bus, channels.joint_target).publish(target);
+  });
 }
 
 }  // namespace arm::armctl

@@ -7,7 +7,6 @@
 
 #include "arm_runtime/clock.hpp"
 #include "arm_runtime/message_checks.hpp"
-#include "arm_runtime/message_auth.hpp"
 #include "armctl.hpp"
 #include "operator_commands.hpp"
 
@@ -18,13 +17,13 @@ constexpr int64_t kMotionResendInterval_ns = 100'000'000;
 
 }  // namespace
 
-int sendMotion(LcmBus& bus, ArmListener& listener, const Channels& channels, int8_t action, double speed,
-               double timeout_s) {
+int sendMotion(ArmSession& session, int8_t action, double speed, double timeout_s) {
+  ArmListener& listener = session.listener;
   arm::motion_command_t command;
   command.utime = wallUtime();
   command.action = action;
   command.speed = speed;
-  Publisher<arm::motion_command_t> publisher(bus, channels.motion);
+  Publisher<arm::motion_command_t> publisher(session.bus, session.channels.motion);
   const int64_t deadline = monotonicNs() + static_cast<int64_t>(timeout_s * 1e9);
   int64_t last_send = 0;
   while (monotonicNs() < deadline) {
@@ -39,14 +38,15 @@ int sendMotion(LcmBus& bus, ArmListener& listener, const Channels& channels, int
     return s.motion_refused ? kExitRejected : 0;
   }
   std::cout << fmt::format("timed out after {} s: no {} acknowledged the {}; is arm-controller running on this LCM "
-                           "URL?\n", timeout_s, channels.controller_status, motionActionName(action));
+                           "URL?\n", timeout_s, session.channels.controller_status, motionActionName(action));
   return kExitTimeout;
 }
 
-int waitUntilStopped(ArmListener& listener, StopSignals& signals, double timeout_s) {
+int waitUntilStopped(ArmSession& session, double timeout_s) {
+  ArmListener& listener = session.listener;
   const int64_t deadline = monotonicNs() + static_cast<int64_t>(timeout_s * 1e9);
   while (monotonicNs() < deadline) {
-    if (signals.consume() != 0) return kExitRejected;  // a second Ctrl-C: leave at once
+    if (session.signals().consume() != 0) return kExitRejected;  // a second Ctrl-C: leave at once
     listener.spinOnce(20);
     const auto& s = listener.status();
     if (s.motion_state != "stopping" && s.mode != "moving") {
@@ -60,16 +60,10 @@ int waitUntilStopped(ArmListener& listener, StopSignals& signals, double timeout
 }
 
 int motionCommand(const Options& options, int8_t action) {
-  const SystemConfig config = resolveConfig(options.common);
-  StopSignals signals;
-  LcmBus bus(config.lcm.url);
-  authenticateBus(bus, config);
-  const Channels channels = Channels::withPrefix(config.lcm.channel_prefix);
-  ArmListener listener(bus, channels);
-  const int status = sendMotion(bus, listener, channels, action, options.speed_percent / 100.0,
-                                options.motion_timeout_s);
+  ArmSession session(options, ArmSession::CtrlC::Catch);
+  const int status = sendMotion(session, action, options.speed_percent / 100.0, options.motion_timeout_s);
   if (status != 0 || action != arm::motion_command_t::STOP || !options.wait) return status;
-  return waitUntilStopped(listener, signals, options.motion_timeout_s + 10.0);
+  return waitUntilStopped(session, options.motion_timeout_s + 10.0);
 }
 
 }  // namespace arm::armctl

@@ -25,12 +25,12 @@ int runProgram(const Options& options) {
   program.utime = wallUtime();
   std::cout << fmt::format("program {}{}: {} moves\n", options.program_path,
                            program.name.empty() ? "" : " (" + program.name + ")", program.num_moves);
-  const std::string channel = Channels::withPrefix(resolveConfig(options.common).lcm.channel_prefix).program;
   Options run = options;
   run.timeout_s = options.run_timeout_s;
   int shown = 0;
   return follow(
-      run, program.utime, [&](LcmBus& bus) { Publisher<arm::program_t>(bus, channel).publish(program); },
+      run, program.utime,
+      [&](LcmBus& bus, const Channels& channels) { Publisher<arm::program_t>(bus, channels.program).publish(program); },
       [&](const arm::controller_status_t& s) {
         if (s.program_move == shown || s.program_move <= 0) return;
         shown = s.program_move;

@@ -3,11 +3,9 @@
 
 #include <iostream>
 
-#include "arm_listener/arm_listener.hpp"
 #include "arm_math/angles.hpp"
 #include "arm_runtime/clock.hpp"
-#include "arm_runtime/message_auth.hpp"
-#include "arm_runtime/signals.hpp"
+#include "arm_session.hpp"
 #include "armctl.hpp"
 
 namespace arm::armctl {
@@ -32,16 +30,13 @@ std::string authText(const Status& s, bool separate = true) {
 }  // namespace
 
 int watch(const Options& options) {
-  const SystemConfig config = resolveConfig(options.common);
-  StopSignals signals;
-  LcmBus bus(config.lcm.url);
-  authenticateBus(bus, config);  // with a key, only genuine states are shown
-  ArmListener listener(bus, Channels::withPrefix(config.lcm.channel_prefix));
+  ArmSession session(options, ArmSession::CtrlC::Catch);  // with a key, only genuine states are shown
+  ArmListener& listener = session.listener;
   const auto interval = static_cast<int64_t>(options.interval_s * 1e9);
   int64_t next = monotonicNs() + interval;
   int printed = 0;
   while (options.count == 0 || printed < options.count) {
-    if (signals.consume() != 0) break;
+    if (session.signals().consume() != 0) break;
     listener.spinOnce(20);
     if (monotonicNs() < next) continue;
     next += interval;
