@@ -10,7 +10,7 @@ set -euo pipefail
 prog=install-deps
 export PATH="$PATH:/usr/local/sbin:/usr/sbin:/sbin"
 
-# The newest kernel in /boot whose CAN modules are installed (run-in-vm.sh picks it the same way).
+# The newest kernel in /boot whose CAN modules are installed: the one run-in-vm.sh boots (it asks --kernel).
 pick_kernel() {
   local k ver
   for k in /boot/vmlinuz-*; do

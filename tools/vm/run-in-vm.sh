@@ -104,15 +104,9 @@ need_cmd perl perl-base
 strip_cmd=$(command -v strip || true)  # binutils; without it the binaries go in with their debug sections
 for t in candump cansend canplayer cangen; do need_cmd "$t" can-utils; done
 
-pick_kernel() {  # the newest kernel in /boot whose CAN modules are installed
-  local k ver
-  for k in /boot/vmlinuz-*; do
-    [ -e "$k" ] || continue
-    ver=${k#/boot/vmlinuz-}
-    [ -d "/lib/modules/$ver/kernel/drivers/net/can" ] && printf '%s\n' "$ver"
-  done | sort -V | tail -n 1
-}
-kver=${ARM_VM_KERNEL_VERSION:-$(pick_kernel)}
+# install-deps.sh --kernel picks it (the newest kernel in /boot whose CAN modules are installed), and prints nothing
+# when there is none.
+kver=${ARM_VM_KERNEL_VERSION:-$(bash "$here/install-deps.sh" --kernel 2>/dev/null || true)}
 [ -n "$kver" ] ||
   die "no /boot/vmlinuz-* with /lib/modules/<version>/kernel/drivers/net/can; install linux-image-amd64 (tools/vm/install-deps.sh)"
 kernel=/boot/vmlinuz-$kver
