@@ -7,6 +7,12 @@ set(ARM_RUN_IN_VM ${ARM_RUN_IN_VM} CACHE INTERNAL "tools/vm/run-in-vm.sh")
 # the base initramfs and the unpacked kernel, built on the first run and reused
 set(ARM_VM_CACHE_DIR ${CMAKE_BINARY_DIR}/vm-cache CACHE INTERNAL "cache of tools/vm/run-in-vm.sh")
 
+# What every VM test is: label vm, both processors, the shared cache of run-in-vm.sh.
+function(arm_vm_test_properties name timeout)
+  set_tests_properties(${name} PROPERTIES LABELS vm TIMEOUT ${timeout} PROCESSORS 2
+    ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
+endfunction()
+
 # arm_add_vm_test(<name> SCRIPT <guest script> [BINS <target>...] [FILES <host>:<guest>...] [TIMEOUT <s>])
 # A test whose verdict is the exit status of <guest script> run in the VM, with the binaries of the given
 # targets in /usr/local/bin. What the guest writes to /out, and its console.log, land in <name>.out in the
@@ -30,37 +36,33 @@ function(arm_add_vm_test name)
   endforeach()
   get_filename_component(script ${ARG_SCRIPT} ABSOLUTE)
   add_test(NAME ${name} COMMAND ${ARM_RUN_IN_VM} ${args} ${script})
-  set_tests_properties(${name} PROPERTIES LABELS vm TIMEOUT ${ARG_TIMEOUT} PROCESSORS 2
-    ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
+  arm_vm_test_properties(${name} ${ARG_TIMEOUT})
 endfunction()
 
-add_test(NAME vm.vcan_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_smoke.sh)
-set_tests_properties(vm.vcan_smoke PROPERTIES LABELS vm TIMEOUT 300 PROCESSORS 2
-  ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
+# arm_add_vm_host_test(<name> <script> <timeout s> [<arg>...]): a test whose script of this folder boots the VM
+# itself and checks the guest's evidence on the host.
+function(arm_add_vm_host_test name script timeout)
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
+  arm_vm_test_properties(${name} ${timeout})
+endfunction()
+
+arm_add_vm_host_test(vm.vcan_smoke vcan_smoke.sh 300)
 
 # The real-SocketCAN test of issue 3: controller, bridge and the plant's emulated ODrive axes over vcan0,
 # checked on the host (can_chain_test.sh). About 2 to 3 minutes under software emulation.
-add_test(NAME vm.can_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_chain_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(vm.can_chain PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
-  ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
+arm_add_vm_host_test(vm.can_chain can_chain_test.sh 900 ${CMAKE_BINARY_DIR})
 
 # Issue 5's CAN faults over a real vcan0: error frames, a rogue node's malformed frames, bus-off, and vcan0
 # down (for 10 of the bridge's statuses) and up again, each injected into the running chain; checked on the
 # host (can_faults_test.sh).
-add_test(NAME vm.can_faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_faults_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(vm.can_faults PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
-  ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
+arm_add_vm_host_test(vm.can_faults can_faults_test.sh 900 ${CMAKE_BINARY_DIR})
 
 # The physical arm (config/physical-arm.toml: rigid-body model, computed torque, one tick of actuation delay)
 # over a real vcan0 with the emulated drives free-running, not in lockstep: two moves reach and hold, and the
 # loop rate the emulator held is printed (physical_arm_chain_test.sh). About 2 to 4 minutes under emulation.
-add_test(NAME vm.physical_arm_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/physical_arm_chain_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(vm.physical_arm_chain PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
-  ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
+arm_add_vm_host_test(vm.physical_arm_chain physical_arm_chain_test.sh 900 ${CMAKE_BINARY_DIR})
 
 # Issue 15's MIT-mode chain over a real vcan0 (mit_chain_test.sh): the physical arm with can.protocol = "mit" and
 # the plant emulating MIT drives; the capture is decoded by an independent decoder (check_mit_candump.py), and a
 # silent motor must fault the bridge by name. About 3 minutes under emulation.
-add_test(NAME vm.mit_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mit_chain_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(vm.mit_chain PROPERTIES LABELS vm TIMEOUT 900 PROCESSORS 2
-  ENVIRONMENT "ARM_VM_CACHE_DIR=${ARM_VM_CACHE_DIR}")
+arm_add_vm_host_test(vm.mit_chain mit_chain_test.sh 900 ${CMAKE_BINARY_DIR})

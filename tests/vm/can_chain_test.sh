@@ -5,19 +5,14 @@
 # went IDLE when the controller died and faulted naming the node whose driver went silent.
 #   can_chain_test.sh BUILD_DIR           in a VM (this machine's kernel has no CAN)
 #   can_chain_test.sh BUILD_DIR --direct  on this machine's own vcan0 (tools/vcan.sh up), no VM
+# ARM_KEEP_OUT=DIR keeps the guest's evidence (logs, status snapshots, the bridge's --can-log) in DIR.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-build=$(cd "${1:?usage: can_chain_test.sh BUILD_DIR [--direct]}" && pwd)
-mode=${2:-vm}
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-
 # shellcheck source=tests/vm/run_chain_scenario.sh
 source "$here/run_chain_scenario.sh"
-run_chain_scenario can_chain_guest.sh "$build" "$mode"
+chain_test_start "$@"
+run_chain_scenario can_chain_guest.sh
 
-fail() { echo "FAIL: $*"; exit 1; }
 grep -q '^reached:' "$out/move.log" || fail "no move reached"
 [ "$(grep -c '^reached:' "$out/move.log")" -ge 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
 grep -q 'no ARM_COMMAND for more than' "$out/bridge-status-idle.json" || fail "idle for the wrong reason"

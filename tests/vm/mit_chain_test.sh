@@ -8,21 +8,11 @@
 # ARM_KEEP_OUT=DIR keeps the guest's evidence in DIR.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-build=$(cd "${1:?usage: mit_chain_test.sh BUILD_DIR [--direct]}" && pwd)
-mode=${2:-vm}
-if [ -n "${ARM_KEEP_OUT:-}" ]; then
-  out=$ARM_KEEP_OUT; mkdir -p "$out"
-else
-  out=$(mktemp -d)
-  trap 'rm -rf "$out"' EXIT
-fi
-
 # shellcheck source=tests/vm/run_chain_scenario.sh
 source "$here/run_chain_scenario.sh"
-run_chain_scenario mit_chain_guest.sh "$build" "$mode" physical-arm.toml
+chain_test_start "$@"
+run_chain_scenario mit_chain_guest.sh physical-arm.toml
 
-fail() { echo "FAIL: $*"; exit 1; }
 [ "$(grep -c '^reached:' "$out/move.log")" -eq 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
 grep -q '| holding ' "$out/watch-reached.log" || fail "not holding after the moves: $(cat "$out/watch-reached.log")"
 echo "reached: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/watch-reached.log")"

@@ -8,21 +8,11 @@
 # ARM_KEEP_OUT=DIR keeps the guest's evidence (logs, statuses, rate.txt) in DIR.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-build=$(cd "${1:?usage: physical_arm_chain_test.sh BUILD_DIR [--direct]}" && pwd)
-mode=${2:-vm}
-if [ -n "${ARM_KEEP_OUT:-}" ]; then
-  out=$ARM_KEEP_OUT; mkdir -p "$out"
-else
-  out=$(mktemp -d)
-  trap 'rm -rf "$out"' EXIT
-fi
-
 # shellcheck source=tests/vm/run_chain_scenario.sh
 source "$here/run_chain_scenario.sh"
-run_chain_scenario physical_arm_chain_guest.sh "$build" "$mode" physical-arm.toml
+chain_test_start "$@"
+run_chain_scenario physical_arm_chain_guest.sh physical-arm.toml
 
-fail() { echo "FAIL: $*"; exit 1; }
 [ -f "$out/rate.txt" ] || fail "no rate.txt from the guest"
 echo "emulator loop rate (guest wall time; 1 kHz nominal):"
 sed 's/^/  /' "$out/rate.txt"

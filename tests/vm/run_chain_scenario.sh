@@ -1,11 +1,34 @@
-# Sourced by the VM chain tests: runs one guest scenario of the chain (plant --can, bridge, controller,
-# armctl) over a real vcan0 and leaves its evidence in $out.
-#   run_chain_scenario GUEST_SCRIPT BUILD_DIR MODE [CONFIG]   MODE: vm (qemu, this kernel has no CAN) or --direct
+# shellcheck shell=bash
+# Sourced by the VM chain tests (each sets $here, tests/vm, first): how each starts, and one guest scenario of the
+# chain (plant --can, bridge, controller, armctl) over a real vcan0.
+#   chain_test_start "$@"                    the test's own arguments: BUILD_DIR [--direct]
+#   run_chain_scenario GUEST_SCRIPT [CONFIG]  runs it and leaves its evidence in $out
+#   fail MESSAGE                             the test's verdict: FAIL, exit 1
+
+# Sets root (the source tree), build (BUILD_DIR, absolute), mode (vm: in qemu, this kernel has no CAN; --direct: on
+# this machine's own vcan0, tools/vcan.sh up) and out, where the evidence goes: ARM_KEEP_OUT=DIR (or ARM_VM_OUT, an
+# older name) keeps it in DIR, else a temporary directory is removed at exit.
+chain_test_start() {
+  root=$(cd "$here/../.." && pwd)
+  build=$(cd "${1:?usage: $(basename "$0") BUILD_DIR [--direct]}" && pwd)
+  mode=${2:-vm}
+  local keep=${ARM_KEEP_OUT:-${ARM_VM_OUT:-}}
+  if [ -n "$keep" ]; then
+    out=$keep
+    mkdir -p "$out"
+  else
+    out=$(mktemp -d)
+    trap 'rm -rf "$out"' EXIT
+  fi
+}
+
+fail() { echo "FAIL: $*"; exit 1; }
+
 # CONFIG (default arm.toml) is the file of config/ the guest reads: in the VM it is at /etc/arm/CONFIG (beside
-# /etc/arm/arm.toml); with --direct the guest's ARM_CONFIG is config/CONFIG.
-# Needs $here (tests/vm), $root and $out; exits 1 with the guest's console when the scenario fails.
+# /etc/arm/arm.toml); with --direct the guest's ARM_CONFIG is config/CONFIG. Exits 1 with the guest's console when
+# the scenario fails.
 run_chain_scenario() {
-  local guest=$1 build=$2 mode=$3 config=${4:-arm.toml} status=0
+  local guest=$1 config=${2:-arm.toml} status=0
   if [ "$mode" = --direct ]; then
     ip link show vcan0 >/dev/null 2>&1 || { echo "no vcan0 here: run tools/vcan.sh up first"; exit 1; }
     PATH="$build/plant:$build/bridge:$build/controller:$build/tools:$PATH" ARM_CONFIG="$root/config/$config" \
