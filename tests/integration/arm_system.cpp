@@ -4,6 +4,8 @@
 #include <arm/pose_target_t.hpp>
 
 #include <cstdlib>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "arm_runtime/clock.hpp"
@@ -93,15 +95,26 @@ bool ArmSystem::waitTicks(int64_t ticks) {
 
 template <class Message>
 int64_t ArmSystem::sendUntilAcknowledged(const std::string& channel, Message& target) {
+  constexpr int kSends = 100;
+  constexpr std::chrono::milliseconds kResendInterval{300};
   Publisher<Message> publisher(*bus_, channel);
   target.utime = wallUtime();
   const int64_t id = target.utime;
   const auto acknowledged = [&] {
     return listener_->hasStatus() && (listener_->status().target_utime == id || listener_->status().last_rejected_utime == id);
   };
-  for (int attempt = 0; attempt < 100 && !acknowledged(); ++attempt) {
-    publisher.publish(target);
-    waitFor(acknowledged, std::chrono::milliseconds(300));
+  for (int sent = 0; sent < kSends && !acknowledged(); ++sent) {
+    if (!publisher.publish(target)) {
+      throw std::runtime_error("sending target " + std::to_string(id) + " on " + channel +
+                               " failed: the bus refused to publish it\n" + diagnostics());
+    }
+    waitFor(acknowledged, kResendInterval);
+  }
+  if (!acknowledged()) {
+    throw std::runtime_error("target " + std::to_string(id) + " on " + channel + " was never acknowledged: no " +
+                             channels_.controller_status + " named it after " + std::to_string(kSends) +
+                             " sends, " + std::to_string(kSends * kResendInterval.count() / 1000) + " s\n" +
+                             diagnostics());
   }
   return id;
 }

@@ -58,7 +58,8 @@ class ArmSystem {
   // Sends a target, repeating it until the controller acknowledges it; returns its id. This is the operator's
   // protocol, as armctl move runs it (a target may be sent before the controller has subscribed, or into a
   // flood that fills its socket's buffer), not a test's retry: a repeat carries the same utime, and the
-  // controller takes it as the same target (ControllerNode::isRepeat).
+  // controller takes it as the same target (ControllerNode::isRepeat). The test fails right there, by an exception
+  // that says which, when the bus refuses to publish the target or no status names it (taken or rejected) in 30 s.
   int64_t sendPoseTarget(double x, double y, double alpha, int8_t elbow = 0);
   int64_t sendJointTarget(const std::vector<double>& q);
   bool targetSettled(int64_t id) const;  // holding it, or rejected it
