@@ -240,14 +240,6 @@ bool Planner::plan(const ProgramMove* moves, int count, const JointVector& q_sta
 
 }  // namespace
 
-bool solveNear(const ArmGeometry& geometry, const Pose2d& pose, Elbow elbow, const JointVector& near, JointVector& q) {
-  const IkResult ik = inverseKinematics(geometry, pose, near[0]);
-  if (!ik.ok()) return false;
-  const JointVector& solution = ik.solution(elbow).q;
-  for (int i = 0; i < kNumJoints; ++i) q[i] = unwrapNear(solution[i], near[i]);
-  return true;
-}
-
 bool planProgram(const MotionControllerConfig& config, const ProgramMove* moves, int count, const JointVector& q_start,
                  ProgramPlan& plan, std::string& reason) {
   return Planner(config, plan, reason).plan(moves, count, q_start);

@@ -55,9 +55,6 @@ struct ProgramPlan {
 bool planProgram(const MotionControllerConfig& config, const ProgramMove* moves, int count, const JointVector& q_start,
                  ProgramPlan& plan, std::string& reason);
 
-// IK of a pose on one branch, the angles unwrapped next to `near`. False if out of reach.
-bool solveNear(const ArmGeometry& geometry, const Pose2d& pose, Elbow elbow, const JointVector& near, JointVector& q);
-
 // What the plan of one move does, in words: "straight line in (x, y, alpha), elbow up", for instance.
 std::string describeMove(const ProgramMove& move, const PlannedMove& planned);
 

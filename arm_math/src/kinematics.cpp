@@ -26,6 +26,14 @@ Pose2d forwardKinematics(const ArmGeometry& geometry, const JointVector& q) {
           q123};
 }
 
+bool solveNear(const ArmGeometry& geometry, const Pose2d& pose, Elbow elbow, const JointVector& near, JointVector& q) {
+  const IkResult ik = inverseKinematics(geometry, pose, near[0]);
+  if (!ik.ok()) return false;
+  const JointVector& solution = ik.solution(elbow).q;
+  for (int i = 0; i < kNumJoints; ++i) q[i] = unwrapNear(solution[i], near[i]);
+  return true;
+}
+
 ArmPoints armPoints(const ArmGeometry& geometry, const JointVector& q) {
   // Frame i sits on joint i; each link is a roto-translation from its parent frame.
   const auto base_to_1 = Rototranslation2d::make(q[0], 0.0, 0.0);

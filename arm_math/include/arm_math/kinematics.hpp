@@ -55,6 +55,9 @@ struct IkResult {
 // q1_hint is used when the wrist is exactly on joint 1 (L1 == L2), where q1 is free.
 IkResult inverseKinematics(const ArmGeometry& geometry, const Pose2d& pose, double q1_hint = 0.0);
 
+// IK of a pose on one branch, the angles unwrapped next to `near`. False if out of reach.
+bool solveNear(const ArmGeometry& geometry, const Pose2d& pose, Elbow elbow, const JointVector& near, JointVector& q);
+
 // The elbow branch a joint configuration is on.
 inline Elbow elbowOf(const JointVector& q) { return q[1] < 0.0 ? Elbow::Up : Elbow::Down; }
 
