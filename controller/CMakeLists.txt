@@ -4,7 +4,8 @@ add_library(arm_motion_controller motion_controller.cpp program_planner.cpp join
 target_include_directories(arm_motion_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_motion_controller PUBLIC arm::math PRIVATE arm_warnings)
 
-add_library(arm_controller_core velocity_loop_check.cpp controller_node.cpp program_message.cpp)
+add_library(arm_controller_core velocity_loop_check.cpp controller_node.cpp controller_status.cpp target_intake.cpp
+  motion_commands.cpp program_message.cpp)
 target_include_directories(arm_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_controller_core PUBLIC arm_motion_controller arm::runtime PRIVATE arm_warnings)
 

@@ -25,7 +25,6 @@ const char* toString(ControllerMode mode) {
     case ControllerMode::Idle: return "idle";
     case ControllerMode::Moving: return "moving";
     case ControllerMode::Holding: return "holding";
-    case ControllerMode::Rejected: return "rejected";
     case ControllerMode::Fault: return "fault";
   }
   return "unknown";
@@ -48,43 +47,59 @@ JointVector MotionController::update(const JointVector& q, const JointVector& w,
                                      bool followed, double t_s) {
   const double nominal_dt = config_.period_s;
   double dt = nominal_dt;
-  const bool first = !has_state_;
+  const bool first = feed_ != Feed::Live;
   if (!first) dt = std::clamp(t_s - last_t_s_, 0.0, kMaxPeriodsPerTick * nominal_dt);
-  has_state_ = true;
+  if (feed_ == Feed::Stale) {
+    // Fresh states after a fault: an unfinished or held target is approached again from where the arm is now.
+    if (target_kind_ != TargetKind::None && motion_ == Motion::Reached) motion_ = Motion::Running;
+    if (motion_ == Motion::Dropped) motion_ = Motion::Idle;
+    if (moving()) replan_ = true;
+  }
+  feed_ = Feed::Live;
   last_t_s_ = t_s;
   q_ = q;
   w_ = w;
-  if (first && mode_ == ControllerMode::Fault) {
-    // Fresh states after a fault: an unfinished or held target is approached again from where the arm is now.
-    mode_ = target_kind_ != TargetKind::None ? ControllerMode::Moving
-            : stopped_                      ? ControllerMode::Holding
-                                            : ControllerMode::Idle;
-    if (mode_ == ControllerMode::Moving) replan_ = true;
-  }
   if (first || !followed) return track(applied);
-  if (replan_) {
-    replan_ = false;
-    if (!replanFrom(moveIndex())) {
-      ++targets_dropped_;
-      dropTarget();
-    }
-  }
 
-  if (target_kind_ != TargetKind::None && mode_ == ControllerMode::Moving) {
+  if (target_kind_ != TargetKind::None && moving()) {
     const PathSample now = path().sample(trajectory_t_s_);
     trajectory_t_s_ += scaling_.advance(dt, now.velocity.norm(), now.acceleration, path().run(now.piece).limits);
     followPath();
-    if (stopping_ && scaling_.atRest()) {
+    if (motion_ == Motion::Stopping && scaling_.atRest()) {
       finishStop();
     } else if (trajectory_t_s_ >= path().duration_s() && targetReached()) {
-      mode_ = ControllerMode::Holding;
-      stopping_ = false;
+      motion_ = Motion::Reached;
       scaling_.release();
     }
   }
 
   command_ = law_.update(reference_, q_, w_, dt);
   return command_.torque_Nm;
+}
+
+void MotionController::prepare(const JointVector& q, bool followed) {
+  // update() with this state plays the path (it is not the first state, and the arm follows): start it from q.
+  if (!replan_ || feed_ != Feed::Live || !followed) return;
+  replan_ = false;
+  q_ = q;
+  if (!replanFrom(moveIndex())) {
+    ++targets_dropped_;
+    dropTarget();
+  }
+}
+
+ControllerMode MotionController::mode() const {
+  if (feed_ == Feed::Stale) return ControllerMode::Fault;
+  switch (motion_) {
+    case Motion::Idle: return ControllerMode::Idle;
+    case Motion::Running:
+    case Motion::Stopping:
+    case Motion::Pausing: return ControllerMode::Moving;
+    case Motion::Reached:
+    case Motion::Stopped:
+    case Motion::Dropped: return ControllerMode::Holding;
+  }
+  return ControllerMode::Idle;
 }
 
 bool MotionController::pathPoint(double t_s, const JointVector& near, JointVector& q) const {
@@ -140,7 +155,7 @@ JointVector MotionController::track(const JointVector& applied) {
   reference_.velocity_rad_s.setZero();
   reference_.acceleration_rad_s2.setZero();
   // A move not yet followed starts again from where the arm is when it is (planned once, when it is).
-  if (mode_ == ControllerMode::Moving) {
+  if (moving()) {
     replan_ = true;
     trajectory_t_s_ = 0.0;
     scaling_.restart();
@@ -151,21 +166,16 @@ JointVector MotionController::track(const JointVector& applied) {
   return command_.torque_Nm;
 }
 
-void MotionController::enterFault() {
-  mode_ = ControllerMode::Fault;
-  has_state_ = false;
-}
+void MotionController::enterFault() { feed_ = Feed::Stale; }
 
 std::string MotionController::stop() {
-  if (target_kind_ == TargetKind::None) return std::string("stop: nothing is moving (mode ") + toString(mode_) + ")";
-  if (mode_ != ControllerMode::Moving || !has_state_) {
+  if (target_kind_ == TargetKind::None) return std::string("stop: nothing is moving (mode ") + toString(mode()) + ")";
+  if (mode() != ControllerMode::Moving) {
     // Holding its target, or in a fault: nothing to brake, but the target must not be taken up again.
-    const ControllerMode was = mode_;
     finishStop();
-    if (was == ControllerMode::Fault) mode_ = ControllerMode::Fault;
     return "stopped: the target is dropped";
   }
-  stopping_ = true;
+  motion_ = Motion::Stopping;
   scaling_.brake();
   if (scaling_.atRest() || replan_) {
     finishStop();
@@ -175,17 +185,19 @@ std::string MotionController::stop() {
 }
 
 std::string MotionController::pause() {
-  if (target_kind_ == TargetKind::None || mode_ == ControllerMode::Holding) {
-    return std::string("pause: nothing is moving (mode ") + toString(mode_) + ")";
+  if (target_kind_ == TargetKind::None || mode() == ControllerMode::Holding) {
+    return std::string("pause: nothing is moving (mode ") + toString(mode()) + ")";
   }
-  if (stopping_) return "pause: the arm is already stopping";
-  if (scaling_.braking()) return scaling_.atRest() ? "pause: already paused" : "pause: already pausing";
+  if (motion_ == Motion::Stopping) return "pause: the arm is already stopping";
+  if (motion_ == Motion::Pausing) return scaling_.atRest() ? "pause: already paused" : "pause: already pausing";
+  motion_ = Motion::Pausing;
   scaling_.brake();
   return "pausing: braking along the path; resume plays on from where it stops";
 }
 
 std::string MotionController::resume() {
-  if (target_kind_ == TargetKind::None || !scaling_.braking() || stopping_) return "resume: nothing is paused";
+  if (target_kind_ == TargetKind::None || motion_ != Motion::Pausing) return "resume: nothing is paused";
+  motion_ = Motion::Running;
   scaling_.release();
   return "resuming along the same path";
 }
@@ -196,14 +208,15 @@ TargetDecision MotionController::setSpeedOverride(double fraction) {
 }
 
 MotionState MotionController::motionState() const {
-  if (target_kind_ == TargetKind::None || !scaling_.braking()) return MotionState::Running;
-  if (stopping_) return MotionState::Stopping;
+  if (target_kind_ == TargetKind::None) return MotionState::Running;
+  if (motion_ == Motion::Stopping) return MotionState::Stopping;
+  if (motion_ != Motion::Pausing) return MotionState::Running;
   return scaling_.atRest() ? MotionState::Paused : MotionState::Pausing;
 }
 
 void MotionController::finishStop() {
   dropTarget();
-  stopped_ = true;
+  motion_ = Motion::Stopped;
   // Held where the braking ended, at rest.
   reference_.velocity_rad_s.setZero();
   reference_.acceleration_rad_s2.setZero();
@@ -211,8 +224,7 @@ void MotionController::finishStop() {
 
 void MotionController::dropTarget() {
   target_kind_ = TargetKind::None;
-  mode_ = ControllerMode::Holding;
-  stopping_ = false;
+  motion_ = Motion::Dropped;
   replan_ = false;
   scaling_.release();
 }
@@ -237,7 +249,7 @@ TargetDecision MotionController::setProgram(const ProgramMove* moves, int count,
 }
 
 TargetDecision MotionController::accept(TargetKind kind, const ProgramMove* moves, int count, int64_t id) {
-  if (!has_state_) return {false, "no ARM_STATE received yet: the controller does not know where the arm is"};
+  if (!hasState()) return {false, "no ARM_STATE received yet: the controller does not know where the arm is"};
   const int spare = 1 - active_;
   std::string reason;
   if (!planProgram(config_, moves, count, q_, plans_[static_cast<size_t>(spare)], reason)) return {false, reason};
@@ -245,10 +257,9 @@ TargetDecision MotionController::accept(TargetKind kind, const ProgramMove* move
   std::copy(moves, moves + count, moves_.begin());
   move_count_ = count;
   first_move_ = 0;
-  stopped_ = false;
   target_kind_ = kind;
   target_id_ = id;
-  stopping_ = false;
+  motion_ = Motion::Running;
   replan_ = false;
   scaling_.release();
   scaling_.restart();
@@ -256,7 +267,6 @@ TargetDecision MotionController::accept(TargetKind kind, const ProgramMove* move
   progress_ = 0.0;
   move_ = 0;
   piece_ = 0;
-  mode_ = ControllerMode::Moving;
   if (kind != TargetKind::Program) return {true, describeMove(moves[0], plan().moves[0])};
   int blends = 0;
   for (int i = 0; i < path().pieceCount(); ++i) blends += path().piece(i).kind() == PathPiece::Kind::Blend ? 1 : 0;
@@ -281,9 +291,9 @@ bool MotionController::replanFrom(int from) {
     first.kind = ProgramMove::Kind::Joint;
     first.target = plan().moves[static_cast<size_t>(from - first_move_)].q_end;
     first.blend_radius = 0.0;  // it was in metres; this is a line in joint space
-    std::string again;
-    if (!planProgram(config_, moves_.data() + from, count, q_, next, again)) {
-      drop_reason_ += "; in joint space: " + again;
+    if (!planProgram(config_, moves_.data() + from, count, q_, next, replan_reason_)) {
+      drop_reason_ += "; in joint space: ";
+      drop_reason_ += replan_reason_;
       return false;
     }
   }

@@ -1,7 +1,8 @@
 #pragma once
 // The controller's logic without I/O: targets and programs, their path, IK and the joint cascade, and the
-// operator's stop, pause, resume and speed override. update() runs once per measured state; it does not allocate
-// and does not throw.
+// operator's stop, pause, resume and speed override. update() runs once per measured state; it does not plan, does
+// not allocate and does not throw. A move that must start again from where the arm is (after a fault, or while the
+// arm was not followed) is planned again by prepare(), which the node calls before update().
 #include <array>
 #include <cstdint>
 #include <string>
@@ -16,7 +17,8 @@
 
 namespace arm {
 
-enum class ControllerMode { Idle, Moving, Holding, Rejected, Fault };
+// The logic's mode. The status shows one more, "rejected", for a while after a refused target (controller_status).
+enum class ControllerMode { Idle, Moving, Holding, Fault };
 const char* toString(ControllerMode mode);
 
 enum class TargetKind { None, Pose, Joint, Program };
@@ -40,6 +42,10 @@ class MotionController {
   // the controller holds the measured position and sets its integrators so that its torque equals
   // `applied`: it starts, restarts and resumes without a jump, and cannot wind up meanwhile.
   JointVector update(const JointVector& q, const JointVector& w, const JointVector& applied, bool followed, double t_s);
+  // Before update() with the same state: if that tick is to play a move that starts again from where the arm is,
+  // plans it now from q; a move that cannot go on from there is dropped (targetsDropped(), dropReason()). Planning
+  // allocates only for a failure's reason.
+  void prepare(const JointVector& q, bool followed);
 
   // ARM_STATE went stale: mode Fault until the next state, which starts afresh (bumpless); an active
   // target or program is then approached again from the measured pose, from the move it was in.
@@ -63,8 +69,8 @@ class MotionController {
   double speedRate() const { return scaling_.rate(); }  // the path's present rate: the override, or less while braking
 
   // Running mode: Idle (no target yet: holding the first measured position), Moving or Holding.
-  ControllerMode mode() const { return mode_; }
-  bool hasState() const { return has_state_; }
+  ControllerMode mode() const;
+  bool hasState() const { return feed_ == Feed::Live; }
   TargetKind targetKind() const { return target_kind_; }
   int64_t targetId() const { return target_id_; }
   // The active move's target: the target itself, or the program's move now running.
@@ -109,6 +115,7 @@ class MotionController {
   // The reference while moving: position, and for a law with feed-forward its rates by central differences.
   void followPath();
   bool targetReached() const;
+  bool moving() const { return motion_ == Motion::Running || motion_ == Motion::Stopping || motion_ == Motion::Pausing; }
   void finishStop();  // braked to rest: the target is dropped and the arm holds where it is
   void dropTarget();
   JointVector track(const JointVector& applied);  // holds q, integrators set to give `applied`
@@ -116,14 +123,21 @@ class MotionController {
   MotionControllerConfig config_;
   JointLaw law_;
 
-  bool has_state_ = false;
+  // The states: none yet, coming (the controller knows where the arm is), or stale (a fault, until the next one).
+  enum class Feed { Waiting, Live, Stale };
+  Feed feed_ = Feed::Waiting;
   double last_t_s_ = 0.0;
   JointVector q_ = JointVector::Zero();
   JointVector w_ = JointVector::Zero();
   JointReference reference_;  // position q_ref, and the trajectory's velocity and acceleration
   ActuatorCommand command_;
 
-  ControllerMode mode_ = ControllerMode::Idle;
+  // The one motion state. Idle: no target yet (or after a fault, one that was dropped). Running, Stopping, Pausing:
+  // the move plays on, brakes for a stop, or brakes for a pause and stays at rest (the scaling brakes in the two).
+  // Reached: holding the target. Stopped, Dropped: holding where a stop ended, or where a dropped move was.
+  // It outlasts a fault: the move is taken up again, or the arm holds, from the next state.
+  enum class Motion { Idle, Running, Stopping, Pausing, Reached, Stopped, Dropped };
+  Motion motion_ = Motion::Idle;
   TargetKind target_kind_ = TargetKind::None;
   int64_t target_id_ = 0;
 
@@ -135,15 +149,14 @@ class MotionController {
   int first_move_ = 0;  // the active plan starts at this move (it was planned again from there)
   int move_ = 0;        // the move running, in the active plan
   int piece_ = 0;  // the piece of the path running
-  bool replan_ = false;  // the path is to start again from where the arm is, once the arm follows
+  bool replan_ = false;  // a request to prepare(): the path is to start again from where the arm is, once it follows
   std::string drop_reason_;
+  std::string replan_reason_;  // the joint-space attempt's reason, kept apart for drop_reason_
   int64_t targets_dropped_ = 0;
-  bool stopped_ = false;  // the last target ended in a stop: after a fault the arm holds (mode Holding), not Idle
 
   double trajectory_t_s_ = 0.0;  // the path's own time: it runs at scaling_'s rate
   double progress_ = 1.0;
   TimeScaling scaling_;
-  bool stopping_ = false;
 };
 
 }  // namespace arm

@@ -92,11 +92,11 @@ struct BatchRun::Nodes {
     const int64_t now = clock.monotonicNs();
     const int64_t seq = plant.seq();
     // Both nodes share the bus, so either's call may take in the other's message: both take this tick's time
-    // first. Then one message at a time, until the plant has stepped or nothing is left to answer.
+    // first. Then one message at a time, until the plant has stepped or nothing is left to answer; the controller
+    // answers what each took in.
     controller.handleLcm(now, 0);
     plant.handleLcm(now, 0);
-    while (plant.seq() == seq && plant.handleLcm(now, 1) > 0) {
-    }
+    while (plant.seq() == seq && plant.handleLcm(now, 1) > 0) controller.answerWakeUp();
     ++ticks;
     if (observer) observer(state, command);
     clock.advance(period_ns);

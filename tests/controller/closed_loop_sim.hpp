@@ -27,6 +27,7 @@ class Sim {
 
   void step() {
     const JointState& measured = arm_.measured();
+    controller_.prepare(measured.position_rad, followed_);  // as the node does, before the tick
     const JointVector torque =
         controller_.update(measured.position_rad, measured.velocity_rad_s, applied_, followed_, time());
     last_command_ = torque;

@@ -55,11 +55,11 @@ TEST(MotionController, IdleHoldsTheFirstMeasuredPosition) {
   EXPECT_LT(worst, 0.01) << "the arm moved by " << worst << " rad";
 }
 
+// The logic's modes; the status's own, with "rejected", are tested with the status writer.
 TEST(MotionController, ModeNamesAreTheContractsWords) {
   EXPECT_STREQ(toString(ControllerMode::Idle), "idle");
   EXPECT_STREQ(toString(ControllerMode::Moving), "moving");
   EXPECT_STREQ(toString(ControllerMode::Holding), "holding");
-  EXPECT_STREQ(toString(ControllerMode::Rejected), "rejected");
   EXPECT_STREQ(toString(ControllerMode::Fault), "fault");
 }
 

@@ -117,7 +117,9 @@ SystemConfig configOn(int port, const std::string& file = "") {
 class PlantAndController {
  public:
   explicit PlantAndController(int port, const std::string& config_file = "")
-      : config_(configOn(port, config_file)),
+      : PlantAndController(configOn(port, config_file)) {}
+  explicit PlantAndController(const SystemConfig& config)
+      : config_(config),
         channels_(Channels::withPrefix("")),
         plant_bus_(config_.lcm.url),
         bus_(config_.lcm.url),
@@ -148,6 +150,15 @@ class PlantAndController {
     config_.security.key_file = key_file;
     authenticateBus(plant_bus_, config_, clock_);
     authenticateBus(bus_, config_, clock_);
+  }
+
+  // The plant falls silent for `ms` loop periods: the controller only wakes, and faults past its state timeout.
+  void silence(int ms) {
+    for (int i = 0; i < ms; ++i) {
+      clock_.advance(1'000'000);
+      controller_.onWake(clock_.monotonicNs());
+      controller_.handleLcm(clock_.monotonicNs());
+    }
   }
 
   LcmBus& bus() { return bus_; }
@@ -249,6 +260,35 @@ TEST(ZeroAllocation, AProgramWithBlendsAndASpeedOverrideAllocatesNothingOnceWarm
   EXPECT_EQ(listener.status().target_type, arm::controller_status_t::TARGET_PROGRAM) << listener.status().message;
   EXPECT_GE(listener.status().program_move, 3) << "the counted ticks ran through a blend and a dwell into the arc";
   EXPECT_DOUBLE_EQ(listener.status().speed_override, 0.7);
+}
+
+// ARM_STATE goes stale in the middle of a move and comes back: the fault, its status, and the move planned again
+// from where the arm is (MotionController::prepare, before the tick) allocate nothing once a first fault has warmed
+// them. The status's words are made from codes into kept capacity.
+TEST(ZeroAllocation, AStaleStateAndTheMovePlannedAgainAllocateNothingOnceWarm) {
+  const int silent_ms = 80;  // past controller.state_timeout_ms (50)
+  SystemConfig config = configOn(7899);
+  // The plant's own link timeout is not what this counts (it formats its message when the link changes).
+  config.plant.command_timeout_ms = 2.0 * silent_ms;
+  PlantAndController loop(config);
+  for (int i = 0; i < kWarmupTicks; ++i) {
+    ASSERT_TRUE(loop.tick()) << "no command answered tick " << i << " of the warm-up";
+    if (i == 100) sendPoseTarget(loop.bus(), loop.channels(), 0.3, 0.1, 0.5236);
+    if (i == 200) loop.silence(silent_ms);
+  }
+  int ticks = 0;
+  const int64_t allocations = allocationsOver([&] {
+    if (++ticks == 100) loop.silence(silent_ms);
+    return loop.tick();
+  });
+  EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks with a stale state and a resume";
+
+  ArmListener listener(loop.bus(), loop.channels());
+  loop.publishStatuses();
+  ASSERT_TRUE(pumpUntil({&loop.bus()}, [&] { listener.spinOnce(0); }, [&] { return listener.hasStatus(); }));
+  EXPECT_EQ(listener.status().state_timeouts, 2);
+  EXPECT_EQ(listener.status().mode, "holding") << listener.status().message;
+  EXPECT_EQ(listener.status().target_type, arm::controller_status_t::TARGET_POSE) << "the move went on after the fault";
 }
 
 // The physical arm: the rigid-body plant with its delay line, and the computed-torque controller.
