@@ -59,7 +59,8 @@ JointVector MotionController::update(const JointVector& q, const JointVector& w,
   last_t_s_ = t_s;
   q_ = q;
   w_ = w;
-  if (first || !followed) return track(applied);
+  // A move to start again from here waits for prepare(): it is not played from where it was planned.
+  if (first || !followed || replan_) return track(applied);
 
   if (target_kind_ != TargetKind::None && moving()) {
     const PathSample now = path().sample(trajectory_t_s_);

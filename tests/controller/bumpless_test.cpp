@@ -116,6 +116,29 @@ TEST(Bumpless, AMoveNotFollowedStartsAgainFromWhereTheArmIs) {
   EXPECT_NEAR(tool.y, kTarget.y, 1e-3);
 }
 
+// The move after a fault is planned again by prepare(), before the tick; update() itself never plans, and holds
+// until it is.
+TEST(Bumpless, AfterAFaultTheMoveIsPlannedAgainByPrepareNotByTheTick) {
+  MotionController c(motionControllerConfig(defaults()));
+  const JointVector zero = JointVector::Zero();
+  const double dt = defaults().loop.period_s();
+  c.update(zero, zero, zero, true, 0.0);
+  ASSERT_TRUE(c.setPoseTarget(kTarget, ElbowChoice::Default, 5).accepted);
+  c.update(zero, zero, zero, true, dt);
+  c.enterFault();
+  c.update(zero, zero, zero, true, 2 * dt);  // fresh again: the first state holds
+  const double held = c.trajectoryProgress();
+  for (int i = 3; i < 10; ++i) c.update(zero, zero, zero, true, i * dt);
+  EXPECT_EQ(c.mode(), ControllerMode::Moving);
+  EXPECT_EQ(c.trajectoryProgress(), held) << "not prepared: the tick holds instead of planning";
+  EXPECT_EQ(c.qRef(), zero);
+  c.prepare(zero, true);
+  for (int i = 10; i < 100; ++i) c.update(zero, zero, zero, true, i * dt);
+  EXPECT_GT(c.trajectoryProgress(), 0.0) << "prepared: the move plays on from where the arm is";
+  EXPECT_NE(c.qRef(), zero);
+  EXPECT_EQ(c.targetsDropped(), 0);
+}
+
 TEST(Bumpless, AFaultKeepsTheTargetAndResumesItFromTheMeasuredPose) {
   const SystemConfig config = defaults();
   Sim sim(config);
