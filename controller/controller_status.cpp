@@ -50,7 +50,8 @@ const char* toString(StatusMode mode) {
 
 ControllerStatus::ControllerStatus(const SystemConfig& config, const Channels& channels, LcmBus& bus,
                                    const LoopClock& clock, const Sources& sources)
-    : config_(config),
+    : rejected_display_ns_(static_cast<int64_t>(config.controller.rejected_display_s * 1e9)),
+      state_timeout_ms_(static_cast<int>(config.controller.state_timeout_ms)),
       channels_(channels),
       bus_(bus),
       clock_(clock),
@@ -115,7 +116,7 @@ std::string_view ControllerStatus::words() {
       r = fmt::format_to_n(out, capacity,
                            "stale state: no {} for {} ms (controller.state_timeout_ms = {}); no commands until states "
                            "come again",
-                           channels_.state, note_ms_, static_cast<int>(config_.controller.state_timeout_ms));
+                           channels_.state, note_ms_, state_timeout_ms_);
       break;
     case Note::StateFreshAgain:
       r = fmt::format_to_n(out, capacity,
@@ -140,10 +141,9 @@ std::string_view ControllerStatus::words() {
 }
 
 StatusMode ControllerStatus::displayedMode(int64_t now_ns) const {
-  const int64_t display_ns = static_cast<int64_t>(config_.controller.rejected_display_s * 1e9);
   const ControllerMode mode = sources_.controller.mode();
   if (mode == ControllerMode::Fault) return StatusMode::Fault;
-  if (showing_rejection_ && now_ns - rejection_ns_ < display_ns) return StatusMode::Rejected;
+  if (showing_rejection_ && now_ns - rejection_ns_ < rejected_display_ns_) return StatusMode::Rejected;
   return shown(mode);
 }
 

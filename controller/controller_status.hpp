@@ -69,7 +69,8 @@ class ControllerStatus {
  private:
   enum class Note { None, Words, StateStale, StateFreshAgain, TargetDropped, Stopped, Paused };
 
-  SystemConfig config_;
+  int64_t rejected_display_ns_;  // controller.rejected_display_s
+  int state_timeout_ms_;         // controller.state_timeout_ms, for the stale state's words
   Channels channels_;
   LcmBus& bus_;
   const LoopClock& clock_;
