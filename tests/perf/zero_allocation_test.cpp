@@ -63,9 +63,12 @@ struct CommandWatch {
 
 // Handles LCM until `done`; false if it never happens (a bound on a lost message, not a timing assertion).
 // A template, not std::function: wrapping the callables would itself allocate inside the counted ticks.
+// `handle` runs once before the first poll: on a bus two nodes share, one node's handleLcm() may already have
+// taken in what the other must answer, and the socket then has nothing left to wake the poll.
 template <class Handle, class Done>
 bool pumpUntil(std::initializer_list<LcmBus*> buses, Handle&& handle, Done&& done) {
   const int64_t deadline = monotonicNs() + int64_t{kPumpTimeout_ms} * 1'000'000;
+  handle();
   while (!done()) {
     std::array<pollfd, 4> fds{};
     nfds_t n = 0;
