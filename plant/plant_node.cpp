@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "arm_runtime/clock.hpp"
@@ -38,14 +39,26 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
   sizeForTheArm(state_msg_);
   sizeForTheArm(command_msg_);  // decoding into it then allocates nothing
-  message_ = "waiting for the first command on " + channels_.command + "; brakes hold the arm";
+  const std::string timeout = std::to_string(static_cast<int>(config_.plant.command_timeout_ms)) + " ms";
+  link_notes_ = {
+      "waiting for the first command on " + channels_.command + "; brakes hold the arm",
+      "commands arriving on " + channels_.command,
+      "command timeout: no command for more than " + timeout + ", zero torque applied",
+      "conflict: two controllers are publishing " + channels_.command +
+          " (seq going back, or two answers to one state); brakes hold the arm. Stop every controller but one: "
+          "after " + timeout + " of silence the next command starts a fresh session",
+      "conflict over: " + channels_.command + " silent; waiting for the first command of a fresh session, brakes "
+          "hold the arm"};
+  size_t longest = 0;
+  for (const std::string& text : link_notes_) longest = std::max(longest, text.size());
+  status_msg_.message.reserve(longest);  // publishing any of them then allocates nothing
   // Every command is checked in order: a flood of bad ones cannot hide the controller's answer.
   bus_.subscribe(channels_.command, [this](const uint8_t* d, size_t n, int64_t) { onCommand(d, n); },
                  LcmBus::Delivery::Each);
 }
 
-void PlantNode::setMessage(const std::string& message, int64_t now_ns) {
-  message_ = message;
+void PlantNode::note(LinkNote note, int64_t now_ns) {
+  note_ = note;
   publishStatus(now_ns);
 }
 
@@ -72,24 +85,19 @@ void PlantNode::onCommand(const uint8_t* data, size_t size) {
 }
 
 void PlantNode::onLinkChanged(int64_t now_ns) {
-  const std::string timeout = std::to_string(static_cast<int>(config_.plant.command_timeout_ms)) + " ms";
   switch (gate_.state()) {
-    case LinkState::Active: return setMessage("commands arriving on " + channels_.command, now_ns);
+    case LinkState::Active: return note(LinkNote::Active, now_ns);
     case LinkState::Timeout:
-      spdlog::warn("no command for more than {}: applying zero torque", timeout);
-      return setMessage("command timeout: no command for more than " + timeout + ", zero torque applied", now_ns);
+      spdlog::warn("{}", text(LinkNote::Timeout));
+      return note(LinkNote::Timeout, now_ns);
     case LinkState::Conflict:
       holdStill();
       publishState(now_ns);
       spdlog::error("two controllers are publishing {}: following neither, brakes hold the arm", channels_.command);
-      return setMessage("conflict: two controllers are publishing " + channels_.command +
-                            " (seq going back, or two answers to one state); brakes hold the arm. Stop every "
-                            "controller but one: after " + timeout + " of silence the next command starts a fresh session",
-                        now_ns);
+      return note(LinkNote::Conflict, now_ns);
     case LinkState::Waiting:
       spdlog::info("{} silent after the conflict: waiting for a fresh controller session", channels_.command);
-      return setMessage("conflict over: " + channels_.command +
-                            " silent; waiting for the first command of a fresh session, brakes hold the arm", now_ns);
+      return note(LinkNote::ConflictOver, now_ns);
     case LinkState::Guarded: return;  // the plant does not guard sessions
   }
 }
@@ -154,7 +162,7 @@ void PlantNode::publishStatus(int64_t now_ns) {
   s.model = arm_.modelName();
   s.lockstep = options_.lockstep;
   s.command_link = toString(gate_.state());
-  s.message = message_;
+  s.message = text(note_);  // into its reserved capacity
   s.ticks = ticks_;
   s.overruns = overruns_;
   s.sim_time_s = static_cast<double>(seq_) * config_.loop.period_s();

@@ -42,7 +42,12 @@ class PlantNode {
   void step(int64_t command_seq);
   void holdStill();
   void publishState(int64_t now_ns);
-  void setMessage(const std::string& message, int64_t now_ns);
+  // What the status says of the command link, one text a link state, made once: a change of link on the tick
+  // picks one and allocates nothing.
+  enum class LinkNote { FirstCommand, Active, Timeout, Conflict, ConflictOver };
+  static constexpr size_t kLinkNotes = 5;
+  void note(LinkNote note, int64_t now_ns);
+  const std::string& text(LinkNote note) const { return link_notes_[static_cast<size_t>(note)]; }
 
   SystemConfig config_;
   PlantOptions options_;
@@ -68,7 +73,8 @@ class PlantNode {
   int64_t ticks_ = 0;
   int64_t overruns_ = 0;
   DropReporter drops_;
-  std::string message_;
+  std::array<std::string, kLinkNotes> link_notes_;
+  LinkNote note_ = LinkNote::FirstCommand;
   RoundTripMeter round_trip_;
   LatencyHistogram tick_jitter_;
 };

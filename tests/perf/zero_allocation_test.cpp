@@ -266,13 +266,12 @@ TEST(ZeroAllocation, AProgramWithBlendsAndASpeedOverrideAllocatesNothingOnceWarm
 
 // ARM_STATE goes stale in the middle of a move and comes back: the fault, its status, and the move planned again
 // from where the arm is (MotionController::prepare, before the tick) allocate nothing once a first fault has warmed
-// them. The status's words are made from codes into kept capacity.
+// them, nor does the plant's command link timing out and coming back. The statuses' words are made from codes into
+// kept capacity.
 TEST(ZeroAllocation, AStaleStateAndTheMovePlannedAgainAllocateNothingOnceWarm) {
   const int silent_ms = 80;  // past controller.state_timeout_ms (50)
-  SystemConfig config = configOn(7899);
-  // The plant's own link timeout is not what this counts (it formats its message when the link changes).
-  config.plant.command_timeout_ms = 2.0 * silent_ms;
-  PlantAndController loop(config);
+  // The plant's command link times out in the silence too, and comes back: its status picks a text made at start.
+  PlantAndController loop(configOn(7899));
   for (int i = 0; i < kWarmupTicks; ++i) {
     ASSERT_TRUE(loop.tick()) << "no command answered tick " << i << " of the warm-up";
     if (i == 100) sendPoseTarget(loop.bus(), loop.channels(), 0.3, 0.1, 0.5236);
@@ -287,8 +286,11 @@ TEST(ZeroAllocation, AStaleStateAndTheMovePlannedAgainAllocateNothingOnceWarm) {
 
   ArmListener listener(loop.bus(), loop.channels());
   loop.publishStatuses();
-  ASSERT_TRUE(pumpUntil({&loop.bus()}, [&] { listener.spinOnce(0); }, [&] { return listener.hasStatus(); }));
+  ASSERT_TRUE(pumpUntil({&loop.bus()}, [&] { listener.spinOnce(0); }, [&] {
+    return listener.hasStatus() && listener.hasPlantStatus();
+  }));
   EXPECT_EQ(listener.status().state_timeouts, 2);
+  EXPECT_EQ(listener.plantStatus().command_timeouts, 2) << "the plant's link timed out in each silence";
   EXPECT_EQ(listener.status().mode, "holding") << listener.status().message;
   EXPECT_EQ(listener.status().target_type, arm::controller_status_t::TARGET_POSE) << "the move went on after the fault";
 }
