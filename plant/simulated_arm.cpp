@@ -10,6 +10,7 @@ namespace arm {
 
 SimulatedArm::SimulatedArm(const SimulatedArmConfig& config)
     : model_(makeDynamicsModel(config.dynamics.withPayload(config.deviations.payload_kg))),
+      obstacle_(config.obstacle, config.geometry),
       deviations_(config.deviations),
       period_ns_(std::llround(config.period_s * 1e9)),
       delay_ns_(std::llround(config.deviations.actuation_delay_us * 1e3)),
@@ -96,18 +97,25 @@ JointVector SimulatedArm::torqueOver(int64_t from_ns, int64_t to_ns) {
   return sum / static_cast<double>(to_ns - from_ns);
 }
 
+JointVector SimulatedArm::withPush(const JointVector& actuators_Nm) const {
+  // The obstacle pushes with what it does at the start of each substep, as the actuators' torque is taken.
+  if (!obstacle_.enabled()) return actuators_Nm;  // without one the arm stays its model bit for bit
+  return actuators_Nm + obstacle_.contact(truth_.position_rad, truth_.velocity_rad_s).torque_Nm;
+}
+
 void SimulatedArm::step() {
   const int substeps = model_->substeps();
   const int64_t start = tick_ * period_ns_;
   if (substeps == 1) {
-    model_->step(truth_, torqueOver(start, start + period_ns_));
+    model_->step(truth_, withPush(torqueOver(start, start + period_ns_)));
   } else {
     for (int j = 0; j < substeps; ++j) {
       const int64_t from = start + period_ns_ * j / substeps;
       const int64_t to = start + period_ns_ * (j + 1) / substeps;
-      model_->substep(truth_, torqueOver(from, to));
+      model_->substep(truth_, withPush(torqueOver(from, to)));
     }
   }
+  if (obstacle_.enabled()) contact_ = obstacle_.contact(truth_.position_rad, truth_.velocity_rad_s);
   ++tick_;
   promoteUpTo(tick_ * period_ns_);
   measure();

@@ -12,6 +12,7 @@
 #include "arm_math/actuator_command.hpp"
 #include "arm_math/dynamics_model.hpp"
 #include "arm_runtime/config.hpp"
+#include "wall_obstacle.hpp"
 
 namespace arm {
 
@@ -22,11 +23,13 @@ struct SimulatedArmConfig {
   PlantDeviations deviations;
   JointVector initial_position_rad = JointVector::Zero();
   JointVector torque_limit_Nm = JointVector::Constant(20.0);  // what the actuators can give, impedance included
+  ArmGeometry geometry;          // where the tool point is, for the obstacle
+  WallObstacleConfig obstacle;   // off unless enabled
 };
 
 inline SimulatedArmConfig simulatedArmConfig(const SystemConfig& config) {
   return {config.loop.period_s(), config.dynamics, config.plant.deviations, config.plant.initial_position_rad,
-          config.plant.torque_limit_Nm};
+          config.plant.torque_limit_Nm, config.geometry, {}};
 }
 
 class SimulatedArm {
@@ -57,6 +60,8 @@ class SimulatedArm {
   const JointState& measured() const { return measured_; }   // what the encoders and the drives report
   // The actuators' torque now, at the end of the last tick: the command in force, its impedance at the true state.
   JointVector appliedTorque() const { return effort(active_, truth_); }
+  // The obstacle's push at the end of the last tick (nothing without one): not part of appliedTorque().
+  const WallContact& contact() const { return contact_; }
 
  private:
   struct Pending {
@@ -68,11 +73,14 @@ class SimulatedArm {
   // inside it.
   JointVector torqueOver(int64_t from_ns, int64_t to_ns);
   void promoteUpTo(int64_t now_ns);
+  JointVector withPush(const JointVector& actuators_Nm) const;  // plus the obstacle's torque, if there is one
   void measure();
 
   static constexpr size_t kQueueCapacity = 64;
 
   std::unique_ptr<DynamicsModel> model_;
+  WallObstacle obstacle_;
+  WallContact contact_;
   PlantDeviations deviations_;
   int64_t period_ns_;
   int64_t delay_ns_;
