@@ -24,7 +24,10 @@ done
 work=$(mktemp -d "${TMPDIR:-/tmp}/vcan_smoke.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
-# An LCM log with three events on channel ARM_SMOKE, for lcm-logplayer to publish in the guest.
+# An LCM log with three events on channel ARM_SMOKE, for lcm-logplayer to publish in the guest, and a fourth
+# half a second later: lcm-logger flushes its file only when an event arrives past --flush-interval since its last
+# flush, so under a loaded emulation hello-2, received within a millisecond of hello-1, would wait in its buffer for
+# the next event. The fourth is that event.
 # Event layout (big-endian): sync 0xEDA1DA01, int64 event number, int64 utime, int32 channel length,
 # int32 data length, channel, data.
 be32() { printf '%b' "$(printf '\\x%02x' $(($1 >> 24 & 255)) $(($1 >> 16 & 255)) $(($1 >> 8 & 255)) $(($1 & 255)))"; }
@@ -36,6 +39,7 @@ lcm_event() {  # lcm_event NUMBER UTIME CHANNEL DATA
   lcm_event 0 1000000 ARM_SMOKE "hello-0"
   lcm_event 1 1010000 ARM_SMOKE "hello-1"
   lcm_event 2 1020000 ARM_SMOKE "hello-2"
+  lcm_event 3 1520000 ARM_SMOKE "flush"
 } > "$work/smoke.lcmlog"
 
 cat > "$work/guest.sh" <<'GUEST'
