@@ -6,7 +6,8 @@ target_include_directories(arm_listener PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_listener PUBLIC arm::runtime PRIVATE arm_warnings)
 
 # armctl doctor's checks are a library of their own so that tests can feed them fake readings.
-add_library(armctl_doctor STATIC armctl/doctor_checks.cpp armctl/doctor_parsing.cpp)
+add_library(armctl_doctor STATIC armctl/doctor_checks.cpp armctl/doctor_parsing.cpp armctl/doctor_threads.cpp
+  armctl/proc_files.cpp)
 target_include_directories(armctl_doctor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
 target_link_libraries(armctl_doctor PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohmann_json arm_warnings)
 

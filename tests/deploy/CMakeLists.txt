@@ -1,7 +1,7 @@
 # Deploying it (label "ops"): armctl doctor, tools/launch.sh, the deploy/ files, and the multi-host
 # run in network namespaces. The namespace tests need root and iproute2's ip; without
 # them they print why and report "skipped" (exit 77).
-arm_add_gtest(doctor_checks_test SOURCES doctor_checks_test.cpp LIBRARIES armctl_doctor LABELS ops)
+arm_add_gtest(doctor_checks_test SOURCES doctor_checks_test.cpp doctor_threads_test.cpp LIBRARIES armctl_doctor LABELS ops)
 
 arm_add_gtest(launch_tests SOURCES launch_test.cpp LIBRARIES arm_integration_support LABELS ops TIMEOUT 300)
 target_compile_definitions(launch_tests PRIVATE

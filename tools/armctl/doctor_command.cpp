@@ -8,6 +8,7 @@
 
 #include "armctl.hpp"
 #include "doctor_checks.hpp"
+#include "doctor_threads.hpp"
 #include "doctor_readings.hpp"
 #include "arm_runtime/message_auth.hpp"
 
@@ -67,7 +68,10 @@ int doctor(const Options& options) {
       readKeyFile(accept, key, readings.key_problem);
     }
   }
-  const auto checks = doctor::evaluate(readings);
+  std::vector<doctor::Check> checks = doctor::evaluate(readings);
+  // Real time as it is in force now: the kernel's throttle, and the threads of the arm's processes running here.
+  checks.push_back(doctor::checkRtThrottle(doctor::readRtThrottle()));
+  for (auto& c : doctor::checkArmThreads(doctor::readArmProcesses())) checks.push_back(std::move(c));
   if (options.json) {
     printJson(readings, checks);
   } else {
