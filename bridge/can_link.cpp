@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <utility>
 
@@ -34,6 +35,11 @@ bool CanLink::receive(can::CanFrame& frame, int64_t& received_ns, int64_t now_ns
   if (!bus_.receive(frame, received_ns)) return false;
   // Unstamped (no kernel timestamp, or one the wall clock's step made unusable): the wake-up that found it.
   if (received_ns == can::kNoReceiveTime || received_ns > now_ns) received_ns = now_ns;
+  // Never before the frame read before it: the socket hands frames over in the order they came, so a stamp that
+  // would go back (a wall-clock step while they waited, a preemption between the clock readings, a frame older
+  // than a stamp can be carried over, then younger ones) is wrong, and ARM_STATE's utime must not go back.
+  received_ns = std::max(received_ns, last_received_ns_);
+  last_received_ns_ = received_ns;
   ++counters_.frames_received;
   load_.count(frame, now_ns);
   if (log_ != nullptr) log_->write(frame, clock_.utimeAt(now_ns));
@@ -68,12 +74,21 @@ LinkCheck CanLink::check(int64_t now_ns) {
 
 void CanLink::errorFrame(const can::CanFrame& frame, int64_t now_ns) {
   ++counters_.error_frames;
-  last_error_frame_ = can::describeErrorFrame(frame);
+  last_error_frame_ = frame;  // kept as it came: a flood of them builds no text
+  error_frame_unworded_ = true;
   if (can::isBusOff(frame)) return;
   int64_t suppressed = 0;
   if (error_frame_warnings_.allow(now_ns, suppressed)) {
-    spdlog::warn("CAN error frame: {} ({} more since the last warning)", last_error_frame_, suppressed);
+    spdlog::warn("CAN error frame: {} ({} more since the last warning)", can::describeErrorFrame(frame), suppressed);
   }
+}
+
+const std::string& CanLink::lastErrorFrame() {
+  if (error_frame_unworded_) {
+    last_error_words_ = can::describeErrorFrame(last_error_frame_);
+    error_frame_unworded_ = false;
+  }
+  return last_error_words_;
 }
 
 void CanLink::malformedFrame(const can::CanFrame& frame, int node_id, int64_t now_ns) {

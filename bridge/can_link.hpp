@@ -52,7 +52,9 @@ class CanLink {
   int64_t downtimeNs() const { return downtime_ns_; }     // of the last outage, once it came up
   const std::string& interface() const { return interface_; }
   const CanCounters& counters() const { return counters_; }
-  const std::string& lastErrorFrame() const { return last_error_frame_; }
+  // The last error frame in words, made when the status asks for it, once a new one came: not for every frame of
+  // a flood on the tick. "" before any.
+  const std::string& lastErrorFrame();
   double load(int64_t now_ns) { return load_.load(now_ns); }
   int fd() const { return bus_.fd(); }
   can::CandumpLog* log() const { return log_; }
@@ -64,7 +66,10 @@ class CanLink {
   std::string interface_;
   can::BusLoadMeter load_;
   CanCounters counters_;
-  std::string last_error_frame_;
+  can::CanFrame last_error_frame_{};
+  bool error_frame_unworded_ = false;  // a new one came since last_error_words_ were made
+  std::string last_error_words_;
+  int64_t last_received_ns_ = 0;  // frames come in order: no frame is taken as received before the one before it
   bool down_ = false;
   int down_error_ = 0;
   int64_t down_since_ns_ = 0;

@@ -46,6 +46,10 @@ int main(int argc, char** argv) {
       }
     }
     arm::can::SocketCanBus can(config.can.interface, filters);
+    if (!can.stamped()) {
+      spdlog::warn("arm-bridge: {} gives no receive stamps (SO_TIMESTAMPNS refused): each ARM_STATE is stamped with "
+                   "the wake-up that read its round, late by however long the loop was", config.can.interface);
+    }
     arm::LcmBus bus(config.lcm.url);
     spdlog::info("arm-bridge: {}", arm::authenticateBus(bus, config));
     arm::BridgeNode node(config, bus, can, std::move(protocol), can_log.get(), arm::systemClock());

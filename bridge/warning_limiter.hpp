@@ -12,15 +12,10 @@ class WarningLimiter {
   static constexpr int64_t kInterval_ns = 1'000'000'000;
   WarningLimiter() : limiter_(kInterval_ns) {}
   // True when this one may be logged now; `suppressed` then holds how many were held back since the last.
-  bool allow(int64_t now_ns, int64_t& suppressed) {
-    ++count_;
-    return limiter_.allow(now_ns, suppressed);
-  }
-  int64_t count() const { return count_; }  // every one, logged or not
+  bool allow(int64_t now_ns, int64_t& suppressed) { return limiter_.allow(now_ns, suppressed); }
 
  private:
   RateLimiter limiter_;
-  int64_t count_ = 0;
 };
 
 }  // namespace arm

@@ -44,8 +44,14 @@ bool LoopDelayMonitor::update(int64_t state_seq, int delay_ticks) noexcept {
     lost_total_ += lost;
     // Each lost state takes its place in the window; more than a window of them fills it.
     for (int64_t i = 0; i < std::min<int64_t>(lost, config_.window_ticks); ++i) push(true);
+  } else if (has_seq_ && state_seq == last_seq_) {
+    // The same state again: a lockstep plant resending it because no answer came in time. That is a late loop,
+    // not a restart.
+    continuous_ = false;
+    push(true);
+    return bad_ > config_.late_or_lost_limit;
   } else if (has_seq_) {
-    window_.fill(0);
+    window_.fill(0);  // a seq that goes back: the plant or bridge started again
     head_ = filled_ = bad_ = 0;
   }
   continuous_ = has_seq_ && state_seq == last_seq_ + 1;

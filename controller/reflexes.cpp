@@ -54,7 +54,12 @@ ReflexSupervisor::ReflexSupervisor(const Config& config, const DynamicsModel* mo
   if (!(config.contact_threshold_Nm.array() <= config.collision_threshold_Nm.array()).all()) {
     throw std::invalid_argument("reflexes: expected each contact threshold at or below its collision threshold");
   }
-  if (model != nullptr) observer_.emplace(*model, config.observer);
+  if (model != nullptr) {
+    // One tick of the supervisor is one of the observer: its period is the supervisor's, whatever the config says.
+    MomentumObserverConfig observer = config.observer;
+    observer.period_s = config.period_s;
+    observer_.emplace(*model, observer);
+  }
 }
 
 void ReflexSupervisor::reset() noexcept {

@@ -69,7 +69,7 @@ class ReflexSupervisor {
     // collision: the momentum observer's estimate beyond the lower threshold flags contact; beyond the upper one
     // it trips (libfranka's pair). The defaults suit the lecture's 20 N m actuators; an arm sets its own, above
     // what its model's error leaves (an unknown 0.1 kg at the physical arm's tip: up to 1.05, 0.53, 0.06 N m).
-    MomentumObserverConfig observer;
+    MomentumObserverConfig observer;  // its period_s is taken from period_s above
     JointVector contact_threshold_Nm = JointVector::Constant(2.0);
     JointVector collision_threshold_Nm = JointVector::Constant(5.0);
   };

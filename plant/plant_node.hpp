@@ -44,8 +44,8 @@ class PlantNode {
   void publishState(int64_t now_ns);
   // What the status says of the command link, one text a link state, made once: a change of link on the tick
   // picks one and allocates nothing.
-  enum class LinkNote { FirstCommand, Active, Timeout, Conflict, ConflictOver };
-  static constexpr size_t kLinkNotes = 5;
+  enum class LinkNote { FirstCommand, Active, Timeout, Conflict, ConflictOver, Count };
+  static constexpr auto kLinkNotes = static_cast<size_t>(LinkNote::Count);
   void note(LinkNote note, int64_t now_ns);
   const std::string& text(LinkNote note) const { return link_notes_[static_cast<size_t>(note)]; }
 

@@ -56,8 +56,40 @@ TEST_F(BridgeByHandTest, StatesFoundByOneLateWakeUpKeepTheTimesTheirRoundsArrive
     const int64_t round_ns = first_round_ns + static_cast<int64_t>(k) * kMs;
     EXPECT_EQ(states[k].utime, loop_clock.utimeAt(round_ns)) << "state " << k << ": its round's receive time";
     EXPECT_NE(states[k].utime, loop_clock.utimeAt(wake_ns)) << "state " << k << ": not the wake-up's";
-    if (k > 0) EXPECT_GT(states[k].utime, states[k - 1].utime) << "state " << k;
-    if (k > 0) EXPECT_NE(states[k].position[0], states[k - 1].position[0]) << "state " << k << ": its own sample";
+    if (k > 0) {
+      EXPECT_GT(states[k].utime, states[k - 1].utime) << "state " << k;
+      EXPECT_NE(states[k].position[0], states[k - 1].position[0]) << "state " << k << ": its own sample";
+    }
+  }
+}
+
+// Stamps that would go back (a wall-clock step while the frames waited, or a stamp too old to carry over, after
+// which younger ones follow) never make ARM_STATE's utime go back: the controller would drop those states.
+TEST_F(BridgeByHandTest, AStampThatWouldGoBackNeverMakesAStatesTimeGoBack) {
+  armByHand();
+  std::vector<arm::joint_state_t> states;
+  lcm_.subscribe(channels_.state, [&](const uint8_t* data, size_t size, int64_t) {
+    arm::joint_state_t m;
+    if (m.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) states.push_back(m);
+  }, LcmBus::Delivery::Each);
+  const int64_t first_ns = now_ + 200'000;
+  const std::vector<int64_t> stamps{first_ns + 2 * kMs, can::kNoReceiveTime, first_ns, first_ns + kMs};
+  for (size_t round = 0; round < stamps.size(); ++round) {
+    network_.setTime(stamps[round]);
+    const float turns = 0.01f * static_cast<float>(round + 1);
+    sendEstimates(1, turns, 0.0f);
+    sendEstimates(2, -turns, 0.0f);
+    sendEstimates(3, turns, 0.0f);
+  }
+  const int64_t wake_ns = first_ns + 3 * kMs;
+  bridge_.receiveFrames(wake_ns);
+  bridge_.handleLcm(wake_ns);
+  ASSERT_EQ(states.size(), stamps.size()) << "one state per round, none dropped";
+  const LoopClock loop_clock(clock_);
+  EXPECT_EQ(states[0].utime, loop_clock.utimeAt(first_ns + 2 * kMs)) << "the first keeps its own stamp";
+  for (size_t k = 1; k < states.size(); ++k) {
+    EXPECT_GE(states[k].utime, states[k - 1].utime) << "state " << k << " went back";
+    EXPECT_LE(states[k].utime, loop_clock.utimeAt(wake_ns)) << "state " << k << ": never after its wake-up";
   }
 }
 

@@ -152,8 +152,11 @@ TEST(ReflexesClosedLoop, TheDemoTripsNothingOnThePhysicalArmWithDelaysAndAPayloa
       print(name, w.watched());
       EXPECT_FALSE(w.watched().result.tripped());
       // The observer steps the plant's own model: with no payload its estimate is 0 bit for bit.
-      if (payload_fraction == 0.0) EXPECT_EQ(w.watched().max_external_Nm, 0.0);
-      if (payload_fraction > 0.0) EXPECT_LT(w.watched().max_external_Nm, supervisorConfig(controller).contact_threshold_Nm.minCoeff());
+      if (payload_fraction == 0.0) {
+        EXPECT_EQ(w.watched().max_external_Nm, 0.0);
+      } else {
+        EXPECT_LT(w.watched().max_external_Nm, supervisorConfig(controller).contact_threshold_Nm.minCoeff());
+      }
     }
   }
 }

@@ -178,6 +178,21 @@ TEST(Reflexes, LoopDelayCountsLostStatesAndNotARestart) {
   EXPECT_EQ(d.supervisor.config().loop_delay.late_or_lost_limit, 10);
 }
 
+TEST(Reflexes, LoopDelayCountsAStateSentAgainAsLateNotAsARestart) {
+  Config c;
+  c.loop_delay = {2, 100, 10};
+  ReflexDriver d(c);
+  d.input.loop_delay_ticks = 1;
+  d.ticks(200);
+  // A lockstep plant resends its state when no answer came in time: the same seq again, each time late.
+  for (int resend = 0; resend < 10; ++resend) {
+    --d.seq;
+    ASSERT_FALSE(d.tick().tripped()) << "resend " << resend + 1 << ": 10 are the limit";
+  }
+  --d.seq;
+  EXPECT_TRUE(trippedWith(d.tick(), Reflex::LoopDelay, 0, 11.0, 10.0)) << "the window was not wiped by a resend";
+}
+
 TEST(Reflexes, TheFirstReflexLatchesUntilReset) {
   Config c;
   c.following_error_time_s = 0.01;

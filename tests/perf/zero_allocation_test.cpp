@@ -388,7 +388,7 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
 // status allocate nothing while the link stays down.
 TEST(ZeroAllocation, BridgeWithItsCanInterfaceDownAllocatesNothingOnceFaulted) {
   SystemConfig config = parseConfig("[can]\nprotocol = \"mit\"\n", "mit-drives");
-  config.lcm.url = test::privateLcmUrl(7899);
+  config.lcm.url = test::privateLcmUrl(7923);
   test::BridgeChain<can::testing::RingCanPair> chain(config, config.lcm.url);
   BridgeNode& bridge = chain.bridge;
   int64_t now = chain.clock.monotonicNs();

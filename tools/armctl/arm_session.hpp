@@ -22,7 +22,7 @@ struct ArmSession {
   // Throws ConfigError for flags or a config that do not resolve, and what LcmBus and authenticateBus() throw.
   ArmSession(const Options& options, CtrlC ctrl_c);
 
-  StopSignals& signals() { return *stop_signals; }  // CtrlC::Catch only
+  StopSignals& signals() { return stop_signals.value(); }  // CtrlC::Catch only: throws otherwise
 
   const SystemConfig config;
   std::optional<StopSignals> stop_signals;

@@ -28,6 +28,7 @@ class SocketCanBus final : public CanBus {
   int fd() const override { return fd_; }
   int takeError() override;
   bool linkUp() const override;
+  bool stamped() const { return stamped_; }  // the kernel agreed to stamp each frame (SO_TIMESTAMPNS)
 
  private:
   std::string interface_;
