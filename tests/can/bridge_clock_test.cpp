@@ -6,6 +6,17 @@
 namespace arm::test {
 namespace {
 
+// Every ARM_STATE the bridge publishes from its construction on, not only the newest.
+struct EveryState {
+  EveryState(LcmBus& lcm, const Channels& channels) {
+    lcm.subscribe(channels.state, [this](const uint8_t* data, size_t size, int64_t) {
+      arm::joint_state_t m;
+      if (m.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) states.push_back(m);
+    }, LcmBus::Delivery::Each);
+  }
+  std::vector<arm::joint_state_t> states;
+};
+
 TEST_F(BridgeTest, StateStampsFollowTheMonotonicClockThroughWallClockSteps) {
   armWithEmulator();
   std::vector<int64_t> stamps;
@@ -34,11 +45,8 @@ TEST_F(BridgeTest, StateStampsFollowTheMonotonicClockThroughWallClockSteps) {
 // its round was received (the kernel's stamp; here the fake bus's), not with the wake-up that found it.
 TEST_F(BridgeByHandTest, StatesFoundByOneLateWakeUpKeepTheTimesTheirRoundsArrived) {
   armByHand();
-  std::vector<arm::joint_state_t> states;
-  lcm_.subscribe(channels_.state, [&](const uint8_t* data, size_t size, int64_t) {
-    arm::joint_state_t m;
-    if (m.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) states.push_back(m);
-  }, LcmBus::Delivery::Each);  // every state, not only the newest
+  EveryState every(lcm_, channels_);
+  const std::vector<arm::joint_state_t>& states = every.states;
   const int64_t first_round_ns = now_ + 200'000;  // 0.2 ms after the tick, then one round a period
   for (int round = 0; round < 4; ++round) {
     network_.setTime(first_round_ns + round * kMs);
@@ -67,11 +75,8 @@ TEST_F(BridgeByHandTest, StatesFoundByOneLateWakeUpKeepTheTimesTheirRoundsArrive
 // which younger ones follow) never make ARM_STATE's utime go back: the controller would drop those states.
 TEST_F(BridgeByHandTest, AStampThatWouldGoBackNeverMakesAStatesTimeGoBack) {
   armByHand();
-  std::vector<arm::joint_state_t> states;
-  lcm_.subscribe(channels_.state, [&](const uint8_t* data, size_t size, int64_t) {
-    arm::joint_state_t m;
-    if (m.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) states.push_back(m);
-  }, LcmBus::Delivery::Each);
+  EveryState every(lcm_, channels_);
+  const std::vector<arm::joint_state_t>& states = every.states;
   const int64_t first_ns = now_ + 200'000;
   const std::vector<int64_t> stamps{first_ns + 2 * kMs, can::kNoReceiveTime, first_ns, first_ns + kMs};
   for (size_t round = 0; round < stamps.size(); ++round) {
