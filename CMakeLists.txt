@@ -47,7 +47,11 @@ target_compile_options(arm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 
 add_subdirectory(lcmtypes)
 add_subdirectory(arm_math)
-add_subdirectory(arm_runtime)
+add_subdirectory(arm_loop)
+add_subdirectory(arm_lcm)
+add_subdirectory(arm_config)
+add_subdirectory(arm_signing)
+add_subdirectory(arm_safety)
 add_subdirectory(arm_can)
 add_subdirectory(arm_subprocess)
 add_subdirectory(plant)
@@ -65,7 +69,7 @@ endif()
 if(ARM_FUZZ)
   # The code the fuzz targets reach; tests/fuzz instruments the targets' own sources. They add -fsanitize=fuzzer
   # (the driver) when linking.
-  foreach(covered arm_math arm_runtime arm_can arm_bridge_core arm_view_core)
+  foreach(covered arm_math arm_loop arm_lcm arm_config arm_signing arm_safety arm_can arm_bridge_core arm_view_core)
     target_compile_options(${covered} PRIVATE -fsanitize=fuzzer-no-link)
   endforeach()
 endif()

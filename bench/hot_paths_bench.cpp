@@ -16,11 +16,12 @@
 #include <vector>
 
 #include "arm_can/odrive_cansimple.hpp"
+#include "arm_config/config.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
 #include "arm_math/kinematics.hpp"
 #include "arm_math/seed_model.hpp"
-#include "arm_runtime/config.hpp"
-#include "arm_runtime/message_auth.hpp"
-#include "arm_runtime/message_checks.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "motion_controller.hpp"
 
 namespace {

@@ -2,7 +2,7 @@
 
 #include <utility>
 
-#include "arm_runtime/clock.hpp"
+#include "arm_loop/clock.hpp"
 
 namespace arm {
 

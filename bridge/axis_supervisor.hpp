@@ -10,8 +10,8 @@
 
 #include "arm_can/joint_mapping.hpp"
 #include "arm_can/motor_protocol.hpp"
+#include "arm_config/config.hpp"
 #include "arm_math/types.hpp"
-#include "arm_runtime/config.hpp"
 #include "bridge_fault.hpp"
 
 namespace arm {

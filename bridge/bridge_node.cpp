@@ -5,11 +5,12 @@
 #include <cmath>
 
 #include "arm_can/can_errors.hpp"
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/event_loop.hpp"
-#include "arm_runtime/latency_report.hpp"
-#include "arm_runtime/periodic_timer.hpp"
-#include "arm_runtime/status_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
+#include "arm_lcm/status_checks.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/event_loop.hpp"
+#include "arm_loop/latency_report.hpp"
+#include "arm_loop/periodic_timer.hpp"
 
 namespace arm {
 namespace {

@@ -3,8 +3,8 @@
 // strings sized once: an axis error changes their contents only.
 #include <algorithm>
 
-#include "arm_runtime/latency_report.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_loop/latency_report.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "bridge_node.hpp"
 
 namespace arm {
@@ -100,7 +100,7 @@ void BridgeNode::publishStatus(int64_t now_ns) {
   drops_.report(s);
   reportRoundTrip(s, round_trip_);
   reportWakeupJitter(s, tick_jitter_);
-  fillAuthStatus(s, bus_.auth());
+  fillAuthStatus(s, messageAuthOf(bus_));
   status_publisher_.publish(s);
 }
 

@@ -8,7 +8,7 @@
 #include "arm_can/bus_load.hpp"
 #include "arm_can/can_bus.hpp"
 #include "arm_can/candump_log.hpp"
-#include "arm_runtime/loop_clock.hpp"
+#include "arm_loop/loop_clock.hpp"
 #include "warning_limiter.hpp"
 
 namespace arm {

@@ -5,12 +5,12 @@
 #include "arm_can/socketcan_bus.hpp"
 #include <spdlog/spdlog.h>
 
-#include "arm_runtime/logging.hpp"
-#include "arm_runtime/process_cli.hpp"
-#include "arm_runtime/realtime.hpp"
-#include "arm_runtime/signals.hpp"
-#include "arm_runtime/message_auth.hpp"
 #include "arm_can/make_motor_protocol.hpp"
+#include "arm_config/process_cli.hpp"
+#include "arm_loop/logging.hpp"
+#include "arm_loop/realtime.hpp"
+#include "arm_loop/signals.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "bridge_node.hpp"
 
 int main(int argc, char** argv) {

@@ -3,7 +3,7 @@
 // (as DropReporter does per reason). Each kind has its own, so that a flood of one does not hide the others.
 #include <cstdint>
 
-#include "arm_runtime/logging.hpp"
+#include "arm_loop/logging.hpp"
 
 namespace arm {
 

@@ -12,7 +12,7 @@ target_link_libraries(arm_reflexes PUBLIC arm::math PRIVATE arm_warnings)
 add_library(arm_controller_core velocity_loop_check.cpp controller_node.cpp controller_status.cpp target_intake.cpp
   motion_commands.cpp program_message.cpp)
 target_include_directories(arm_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_controller_core PUBLIC arm_motion_controller arm::runtime PRIVATE arm_warnings)
+target_link_libraries(arm_controller_core PUBLIC arm_motion_controller arm::lcm arm::signing arm::config PRIVATE arm_warnings)
 
 add_executable(arm-controller main.cpp)
 target_link_libraries(arm-controller PRIVATE arm_controller_core arm_warnings)

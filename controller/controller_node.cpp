@@ -5,10 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/event_loop.hpp"
-#include "arm_runtime/latency_report.hpp"
-#include "arm_runtime/status_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
+#include "arm_lcm/status_checks.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/event_loop.hpp"
+#include "arm_loop/latency_report.hpp"
 
 namespace arm {
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <vector>
 
+#include "arm_loop/latency_report.hpp"
 #include "arm_math/angles.hpp"
-#include "arm_runtime/latency_report.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_signing/message_auth.hpp"
 
 namespace arm {
 namespace {
@@ -234,7 +234,7 @@ void ControllerStatus::publish(int64_t now_ns) {
   s.handler_latency_p99_us = toUs(latency.percentile_ns(0.99));
   s.handler_latency_max_us = toUs(latency.max_ns());
   s.handler_count = latency.count();
-  fillAuthStatus(s, bus_.auth());
+  fillAuthStatus(s, messageAuthOf(bus_));
   publisher_.publish(s);
   if (mode != last_published_mode_ || !published_) {
     spdlog::info("mode {}{}{}", s.mode, s.message.empty() ? "" : ": ", s.message);

@@ -11,12 +11,12 @@
 #include <string>
 #include <string_view>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/config.hpp"
-#include "arm_runtime/drop_reporter.hpp"
-#include "arm_runtime/latency_histogram.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/loop_clock.hpp"
+#include "arm_config/config.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/drop_reporter.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_loop/latency_histogram.hpp"
+#include "arm_loop/loop_clock.hpp"
 #include "motion_commands.hpp"
 #include "motion_controller.hpp"
 #include "target_intake.hpp"

@@ -1,11 +1,11 @@
 // arm-controller: trajectory, IK and cascaded PID for the arm, driven by ARM_STATE over LCM.
 #include <spdlog/spdlog.h>
 
-#include "arm_runtime/logging.hpp"
-#include "arm_runtime/process_cli.hpp"
-#include "arm_runtime/realtime.hpp"
-#include "arm_runtime/signals.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_config/process_cli.hpp"
+#include "arm_loop/logging.hpp"
+#include "arm_loop/realtime.hpp"
+#include "arm_loop/signals.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "controller_node.hpp"
 #include "velocity_loop_check.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
 
 namespace arm {
 

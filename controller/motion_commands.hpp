@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <string>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/drop_reporter.hpp"
-#include "arm_runtime/logging.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/drop_reporter.hpp"
+#include "arm_loop/logging.hpp"
 #include "motion_controller.hpp"
 #include "target_intake.hpp"
 

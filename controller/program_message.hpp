@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
 #include "program_planner.hpp"
 
 namespace arm {

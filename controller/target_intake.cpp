@@ -4,7 +4,8 @@
 
 #include <algorithm>
 
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
 #include "program_message.hpp"
 
 namespace arm {

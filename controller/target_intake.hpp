@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/drop_reporter.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/drop_reporter.hpp"
 #include "motion_controller.hpp"
 
 namespace arm {

@@ -4,8 +4,8 @@
 #include <array>
 #include <string>
 
+#include "arm_config/config.hpp"
 #include "arm_math/loop_stability.hpp"
-#include "arm_runtime/config.hpp"
 
 namespace arm {
 

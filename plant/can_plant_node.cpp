@@ -7,11 +7,11 @@
 
 #include "mit_emulator.hpp"
 #include "odrive_emulator.hpp"
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/event_loop.hpp"
-#include "arm_runtime/latency_report.hpp"
-#include "arm_runtime/periodic_timer.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/event_loop.hpp"
+#include "arm_loop/latency_report.hpp"
+#include "arm_loop/periodic_timer.hpp"
+#include "arm_signing/message_auth.hpp"
 
 namespace arm {
 namespace {
@@ -109,7 +109,7 @@ void CanPlantNode::publishStatus(int64_t now_ns) {
   s.commands_received = drives_->framesReceived();
   s.last_command_age_us = -1;
   reportWakeupJitter(s, tick_jitter_);
-  fillAuthStatus(s, bus_.auth());
+  fillAuthStatus(s, messageAuthOf(bus_));
   status_publisher_.publish(s);
 }
 

@@ -5,11 +5,11 @@
 #include <arm/plant_status_t.hpp>
 
 #include "arm_can/can_bus.hpp"
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/config.hpp"
-#include "arm_runtime/latency_histogram.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/loop_clock.hpp"
+#include "arm_config/config.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_loop/latency_histogram.hpp"
+#include "arm_loop/loop_clock.hpp"
 #include <memory>
 
 #include "emulated_drives.hpp"

@@ -5,11 +5,11 @@
 #include <optional>
 
 #include "arm_can/socketcan_bus.hpp"
-#include "arm_runtime/logging.hpp"
-#include "arm_runtime/process_cli.hpp"
-#include "arm_runtime/realtime.hpp"
-#include "arm_runtime/signals.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_config/process_cli.hpp"
+#include "arm_loop/logging.hpp"
+#include "arm_loop/realtime.hpp"
+#include "arm_loop/signals.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "can_plant_node.hpp"
 #include "plant_node.hpp"
 

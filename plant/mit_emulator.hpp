@@ -10,7 +10,7 @@
 #include "arm_can/can_bus.hpp"
 #include "arm_can/joint_mapping.hpp"
 #include "arm_can/mit_mode.hpp"
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 #include "emulated_drives.hpp"
 
 namespace arm {

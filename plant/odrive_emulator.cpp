@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "arm_runtime/clock.hpp"
+#include "arm_loop/clock.hpp"
 
 namespace arm {
 

@@ -10,8 +10,8 @@
 #include "arm_can/can_bus.hpp"
 #include "arm_can/joint_mapping.hpp"
 #include "arm_can/odrive_cansimple.hpp"
+#include "arm_config/config.hpp"
 #include "arm_math/dynamics_model.hpp"
-#include "arm_runtime/config.hpp"
 #include "emulated_drives.hpp"
 
 namespace arm {

@@ -4,11 +4,12 @@
 
 #include <cmath>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/event_loop.hpp"
-#include "arm_runtime/latency_report.hpp"
-#include "arm_runtime/periodic_timer.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_lcm/message_conversions.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/event_loop.hpp"
+#include "arm_loop/latency_report.hpp"
+#include "arm_loop/periodic_timer.hpp"
+#include "arm_signing/message_auth.hpp"
 
 namespace arm {
 namespace {
@@ -165,7 +166,7 @@ void PlantNode::publishStatus(int64_t now_ns) {
   drops_.report(s);
   reportRoundTrip(s, round_trip_);
   reportWakeupJitter(s, tick_jitter_);
-  fillAuthStatus(s, bus_.auth());
+  fillAuthStatus(s, messageAuthOf(bus_));
   status_publisher_.publish(s);
 }
 

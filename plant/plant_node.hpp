@@ -6,13 +6,13 @@
 #include <arm/joint_state_t.hpp>
 #include <arm/plant_status_t.hpp>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/command_gate.hpp"
-#include "arm_runtime/config.hpp"
-#include "arm_runtime/drop_reporter.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/loop_clock.hpp"
-#include "arm_runtime/round_trip_meter.hpp"
+#include "arm_config/config.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/drop_reporter.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_loop/loop_clock.hpp"
+#include "arm_loop/round_trip_meter.hpp"
+#include "arm_safety/command_gate.hpp"
 #include "simulated_arm.hpp"
 
 namespace arm {

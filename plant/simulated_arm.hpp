@@ -9,9 +9,9 @@
 #include <random>
 #include <string>
 
+#include "arm_config/config.hpp"
 #include "arm_math/actuator_command.hpp"
 #include "arm_math/dynamics_model.hpp"
-#include "arm_runtime/config.hpp"
 
 namespace arm {
 

@@ -12,12 +12,12 @@
 #include <memory>
 #include <stdexcept>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/loop_clock.hpp"
-#include "arm_runtime/message_checks.hpp"
-#include "arm_runtime/status_checks.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/status_checks.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/loop_clock.hpp"
 #include "controller_node.hpp"
 #include "plant_node.hpp"
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 #include "scenario.hpp"
 
 namespace arm::sim {

@@ -6,8 +6,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "arm_runtime/logging.hpp"
-#include "arm_runtime/process_cli.hpp"
+#include "arm_config/process_cli.hpp"
+#include "arm_loop/logging.hpp"
 #include "batch_run.hpp"
 #include "scenario.hpp"
 

@@ -7,7 +7,7 @@
 #include <set>
 #include <toml++/toml.h>
 
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 
 namespace arm::sim {
 namespace {

@@ -3,7 +3,7 @@
 add_library(arm_listener STATIC arm_listener/arm_listener.cpp)
 add_library(arm::listener ALIAS arm_listener)
 target_include_directories(arm_listener PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_listener PUBLIC arm::runtime PRIVATE arm_warnings)
+target_link_libraries(arm_listener PUBLIC arm::lcm PRIVATE arm_warnings)
 
 # armctl doctor's checks are a library of their own so that tests can feed them fake readings.
 add_library(armctl_doctor STATIC armctl/doctor_checks.cpp armctl/doctor_parsing.cpp)
@@ -13,7 +13,7 @@ target_link_libraries(armctl_doctor PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohm
 # armctl bridge jog's law, a library of its own so that a test drives it against the simulated arm.
 add_library(armctl_jog STATIC armctl/jog_law.cpp)
 target_include_directories(armctl_jog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
-target_link_libraries(armctl_jog PUBLIC arm::runtime PRIVATE arm_warnings)
+target_link_libraries(armctl_jog PUBLIC arm::config PRIVATE arm_warnings)
 
 # armctl run's program files, a library of its own so that a test reads them.
 add_library(armctl_program STATIC armctl/program_file.cpp)
@@ -23,7 +23,7 @@ target_link_libraries(armctl_program PUBLIC arm::lcmtypes PRIVATE tomlplusplus::
 # armctl --arm's reading of a deployment file, a library of its own so that a test reads them.
 add_library(armctl_deployment STATIC armctl/deployment_arm.cpp)
 target_include_directories(armctl_deployment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
-target_link_libraries(armctl_deployment PUBLIC arm::runtime PRIVATE tomlplusplus::tomlplusplus arm_warnings)
+target_link_libraries(armctl_deployment PUBLIC arm::config PRIVATE tomlplusplus::tomlplusplus arm_warnings)
 
 add_executable(armctl
   armctl/main.cpp
@@ -54,7 +54,7 @@ add_executable(armctl
   armctl/lcm_echo.cpp
   armctl/keygen_command.cpp
   armctl/bench_batch.cpp)
-target_link_libraries(armctl PRIVATE arm::runtime arm::listener arm::subprocess nlohmann_json::nlohmann_json arm_warnings)
+target_link_libraries(armctl PRIVATE arm::lcm arm::signing arm::config arm::listener arm::subprocess nlohmann_json::nlohmann_json arm_warnings)
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")
 target_sources(armctl PRIVATE armctl/doctor_command.cpp armctl/doctor_readings.cpp)

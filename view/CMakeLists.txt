@@ -4,7 +4,7 @@
 add_library(arm_view_core asset.cpp arm_snapshot.cpp frame_json.cpp page_requests.cpp outbound_queue.cpp
   listen_address.cpp view_node.cpp)
 target_include_directories(arm_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_view_core PUBLIC arm::runtime PRIVATE nlohmann_json::nlohmann_json arm_warnings)
+target_link_libraries(arm_view_core PUBLIC arm::lcm arm::signing arm::config PRIVATE nlohmann_json::nlohmann_json arm_warnings)
 
 # The page, its script's ES modules and its styles, compiled into the binary so that the view works offline. A
 # module not listed here is a 404, which tests/view/view_assets_test.cpp catches from the imports.

@@ -2,9 +2,9 @@
 
 #include <utility>
 
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/status_checks.hpp"
 #include "arm_math/types.hpp"
-#include "arm_runtime/message_checks.hpp"
-#include "arm_runtime/status_checks.hpp"
 
 namespace arm::view {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
+#include "arm_lcm/channels.hpp"
 #include "arm_math/path_piece.hpp"
-#include "arm_runtime/channels.hpp"
 #include "page_requests.hpp"
 
 namespace arm::view {

@@ -4,12 +4,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/logging.hpp"
-#include "arm_runtime/loop_clock.hpp"
-#include "arm_runtime/process_cli.hpp"
-#include "arm_runtime/signals.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_config/process_cli.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/logging.hpp"
+#include "arm_loop/loop_clock.hpp"
+#include "arm_loop/signals.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "embedded_assets.hpp"
 #include "listen_address.hpp"
 #include "view_node.hpp"

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <variant>
 
+#include "arm_lcm/message_checks.hpp"
 #include "arm_math/angles.hpp"
-#include "arm_runtime/message_checks.hpp"
 
 namespace arm::view {
 namespace {

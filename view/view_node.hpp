@@ -7,10 +7,10 @@
 #include <string>
 #include <string_view>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/logging.hpp"
-#include "arm_runtime/loop_clock.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_loop/logging.hpp"
+#include "arm_loop/loop_clock.hpp"
 #include "arm_snapshot.hpp"
 #include "frame_json.hpp"
 #include "page_requests.hpp"

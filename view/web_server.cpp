@@ -17,8 +17,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/logging.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/logging.hpp"
 #include "frame_pacer.hpp"
 #include "outbound_queue.hpp"
 #include "page_requests.hpp"

@@ -1,7 +1,7 @@
 # arm-view's page in a real browser: node runs view.test.mjs, which drives Debian's chromium with playwright-core
 # (package.json; tools/test.sh runs npm ci here) against the real processes. lcm_tap lets it hear LCM.
 add_executable(lcm_tap lcm_tap.cpp)
-target_link_libraries(lcm_tap PRIVATE arm::runtime nlohmann_json::nlohmann_json arm_warnings)
+target_link_libraries(lcm_tap PRIVATE arm::lcm nlohmann_json::nlohmann_json arm_warnings)
 
 add_test(NAME browser.arm_view
   COMMAND ${CMAKE_COMMAND} -E env

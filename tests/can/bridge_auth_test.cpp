@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "arm_runtime/message_auth.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "bridge_fixture.hpp"
 
 namespace arm::test {
@@ -30,7 +30,7 @@ class BridgeAuthTest : public BridgeTest {
   void useKey(const std::string& key) {
     SystemConfig config = config_;
     config.security.key_file = key;
-    lcm_.setAuth(nullptr);
+    lcm_.setSigning(nullptr);
     authenticateBus(lcm_, config, clock_);
   }
   std::string key_;
@@ -51,7 +51,7 @@ TEST_F(BridgeAuthTest, SignedCommandsDriveTheMotorsAndForgedOnesAreCountedAndIgn
   useKey(wrong_);
   publishBridgeCommand("disarm");
   publishCommand(JointVector(9.0, 9.0, 9.0));
-  lcm_.setAuth(nullptr);
+  lcm_.setSigning(nullptr);
   publishBridgeCommand("disarm");
   publishCommand(JointVector(9.0, 9.0, 9.0));
   useKey(key_);

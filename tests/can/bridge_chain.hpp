@@ -12,7 +12,7 @@
 #include <utility>
 
 #include "arm_can/make_motor_protocol.hpp"
-#include "arm_runtime/loop_clock.hpp"
+#include "arm_loop/loop_clock.hpp"
 #include "bridge_node.hpp"
 #include "fake_can_bus.hpp"
 

@@ -1,5 +1,6 @@
 // arm::BridgeNode's LCM side: ARM_STATE from the encoder estimates, ARM_COMMAND to torque frames, bad commands
 // dropped and counted, and operator requests (the fixture: bridge_fixture.hpp).
+#include "arm_lcm/message_conversions.hpp"
 #include "bridge_fixture.hpp"
 
 namespace arm::test {

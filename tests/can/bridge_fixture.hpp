@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "arm_can/odrive_cansimple.hpp"
+#include "arm_lcm/message_conversions.hpp"
 #include "arm_math/seed_model.hpp"
 #include "odrive_emulator.hpp"
 #include "fake_can_bus.hpp"

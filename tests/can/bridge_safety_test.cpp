@@ -1,5 +1,6 @@
 // arm-bridge as the last line before the motors: the start-up guard, two controllers, lost commands and the
 // joint angle and velocity limits (the fixture: bridge_fixture.hpp).
+#include "arm_lcm/message_conversions.hpp"
 #include "bridge_fixture.hpp"
 
 namespace arm::test {

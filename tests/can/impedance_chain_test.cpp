@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "bridge_chain.hpp"
+#include "arm_lcm/message_conversions.hpp"
 #include "can_plant_node.hpp"
 
 namespace arm::test {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "arm_can/mit_mode.hpp"
-#include "arm_runtime/clock.hpp"
+#include "arm_loop/clock.hpp"
 #include "fake_can_bus.hpp"
 #include "mit_emulator.hpp"
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "arm_can/mit_mode.hpp"
+#include "arm_lcm/message_conversions.hpp"
 #include "arm_math/seed_model.hpp"
 #include "bridge_chain.hpp"
 #include "mit_emulator.hpp"

@@ -9,8 +9,8 @@
 #include <limits>
 #include <string>
 
+#include "arm_config/config.hpp"
 #include "arm_math/angles.hpp"
-#include "arm_runtime/config.hpp"
 #include "closed_loop_sim.hpp"
 #include "motion_controller.hpp"
 

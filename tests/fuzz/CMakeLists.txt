@@ -34,15 +34,15 @@ endfunction()
 
 foreach(message joint_state_t joint_command_t joint_target_t pose_target_t motion_command_t program_t
                 controller_status_t plant_status_t bridge_status_t bridge_command_t)
-  arm_add_fuzz_target(lcm_${message} SOURCES lcm_message_fuzz.cpp LIBRARIES arm::runtime
+  arm_add_fuzz_target(lcm_${message} SOURCES lcm_message_fuzz.cpp LIBRARIES arm::lcm
     DEFINITIONS ARM_FUZZ_MESSAGE=${message})
 endforeach()
 
-arm_add_fuzz_target(bridge_can SOURCES bridge_can_fuzz.cpp LIBRARIES arm_bridge_core arm::can arm::runtime)
-arm_add_fuzz_target(bridge_can_mit SOURCES bridge_can_fuzz.cpp LIBRARIES arm_bridge_core arm::can arm::runtime
+arm_add_fuzz_target(bridge_can SOURCES bridge_can_fuzz.cpp LIBRARIES arm_bridge_core arm::can)
+arm_add_fuzz_target(bridge_can_mit SOURCES bridge_can_fuzz.cpp LIBRARIES arm_bridge_core arm::can
   DEFINITIONS ARM_FUZZ_MIT)
 arm_add_fuzz_target(view_input SOURCES view_input_fuzz.cpp LIBRARIES arm_view_core nlohmann_json::nlohmann_json)
-arm_add_fuzz_target(message_auth SOURCES message_auth_fuzz.cpp LIBRARIES arm::runtime)
+arm_add_fuzz_target(message_auth SOURCES message_auth_fuzz.cpp LIBRARIES arm::signing)
 target_include_directories(fuzz_input_bridge_can PRIVATE ${PROJECT_SOURCE_DIR}/tests/can)
 target_include_directories(fuzz_input_bridge_can_mit PRIVATE ${PROJECT_SOURCE_DIR}/tests/can)
 if(ARM_FUZZ)

@@ -19,9 +19,10 @@
 
 #include "arm_can/mit_mode.hpp"
 #include "arm_can/odrive_cansimple.hpp"
-#include "arm_runtime/drop_reporter.hpp"
-#include "arm_runtime/message_checks.hpp"
-#include "arm_runtime/status_checks.hpp"
+#include "arm_lcm/drop_reporter.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
+#include "arm_lcm/status_checks.hpp"
 #include "bridge_chain.hpp"
 #include "fuzz_check.hpp"
 

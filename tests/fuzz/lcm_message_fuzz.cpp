@@ -20,8 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/drop_reporter.hpp"
-#include "arm_runtime/status_checks.hpp"
+#include "arm_lcm/drop_reporter.hpp"
+#include "arm_lcm/status_checks.hpp"
+#include "arm_math/types.hpp"
 #include "fuzz_check.hpp"
 
 // This file is built once per message type: the overloads for the other types stay unused there.

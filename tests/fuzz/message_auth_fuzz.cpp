@@ -1,4 +1,4 @@
-// A libFuzzer target for signed messages (arm_runtime/message_auth.hpp), on a fixed key: any bytes checked by a
+// A libFuzzer target for signed messages (arm_signing/message_auth.hpp), on a fixed key: any bytes checked by a
 // receiver give a verdict and are counted once; any bytes long enough, once sealed, are accepted once, refused
 // as a replay the second time, and refused as forged with one byte changed or on another channel.
 #include <sys/stat.h>
@@ -13,7 +13,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "arm_runtime/message_auth.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "fuzz_check.hpp"
 
 namespace {

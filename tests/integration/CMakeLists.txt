@@ -1,7 +1,7 @@
 # Integration tests: the real processes over real LCM on private URLs (ttl=0, one port per test).
 add_library(arm_integration_support STATIC test_directory.cpp arm_system.cpp file_wait.cpp)
 target_include_directories(arm_integration_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_integration_support PUBLIC arm::runtime arm::listener arm::subprocess GTest::gtest)
+target_link_libraries(arm_integration_support PUBLIC arm::lcm arm::signing arm::config arm::listener arm::subprocess GTest::gtest)
 target_compile_definitions(arm_integration_support PUBLIC
   ARM_PLANT_BIN="$<TARGET_FILE:arm-plant>"
   ARM_CONTROLLER_BIN="$<TARGET_FILE:arm-controller>"
@@ -28,7 +28,7 @@ add_dependencies(arm_physical_arm_integration_tests arm-plant arm-controller arm
 
 # Fault injection (docs/safety.md): kill, stop and resume, two controllers, garbage floods, a lossy link.
 add_executable(lossy_lcm_proxy lossy_lcm_proxy.cpp)
-target_link_libraries(lossy_lcm_proxy PRIVATE arm::runtime arm_warnings)
+target_link_libraries(lossy_lcm_proxy PRIVATE arm::lcm arm_warnings)
 arm_add_gtest(arm_fault_injection_tests
   SOURCES fault_injection_test.cpp flood_and_loss_test.cpp hostile_messages.cpp
   LIBRARIES arm_integration_support
@@ -38,7 +38,7 @@ add_dependencies(arm_fault_injection_tests arm-plant arm-controller lossy_lcm_pr
 
 # Who may move the arm (docs/safety.md): an attacker process on the bus, key rotation, four arms with their own keys.
 add_executable(bus_attacker bus_attacker.cpp)
-target_link_libraries(bus_attacker PRIVATE arm::runtime arm_warnings)
+target_link_libraries(bus_attacker PRIVATE arm::lcm arm::signing arm_warnings)
 arm_add_gtest(arm_authentication_tests
   SOURCES authentication_test.cpp
   LIBRARIES arm_integration_support

@@ -8,8 +8,8 @@
 #include <string>
 #include <thread>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_signing/message_auth.hpp"
 
 namespace arm::test {
 

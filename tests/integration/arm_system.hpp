@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "arm_listener/arm_listener.hpp"
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/lcm_bus.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
 #include "arm_subprocess/child_process.hpp"
 #include "arm_subprocess/run_command.hpp"
 #include "test_directory.hpp"

@@ -18,8 +18,8 @@
 #include <arm/joint_target_t.hpp>
 #include <arm/motion_command_t.hpp>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "arm_system.hpp"
 #include "test_directory.hpp"
 

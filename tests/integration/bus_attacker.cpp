@@ -22,10 +22,10 @@
 #include <utility>
 #include <vector>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/message_auth.hpp"
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_signing/message_auth.hpp"
 
 namespace {
 

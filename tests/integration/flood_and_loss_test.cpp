@@ -16,8 +16,8 @@
 #include <sstream>
 #include <thread>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_loop/clock.hpp"
 #include "arm_system.hpp"
 #include "hostile_messages.hpp"
 

@@ -5,7 +5,8 @@
 
 #include <limits>
 
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
 
 namespace arm::test {
 namespace {

@@ -5,7 +5,7 @@
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 
-#include "arm_runtime/channels.hpp"
+#include "arm_lcm/channels.hpp"
 
 #include <cstdint>
 #include <random>

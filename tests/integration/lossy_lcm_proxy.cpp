@@ -15,7 +15,7 @@
 #include <string_view>
 #include <unordered_map>
 
-#include "arm_runtime/signals.hpp"
+#include "arm_loop/signals.hpp"
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/clock.hpp"
+#include "arm_loop/clock.hpp"
 #include "arm_system.hpp"
 
 namespace arm::test {

@@ -10,9 +10,10 @@
 #include <limits>
 #include <random>
 
+#include "arm_lcm/drop_reporter.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
 #include "arm_math/kinematics.hpp"
-#include "arm_runtime/drop_reporter.hpp"
-#include "arm_runtime/message_checks.hpp"
 #include "arm_system.hpp"
 
 namespace arm::test {

@@ -7,11 +7,12 @@
 
 #include <vector>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/config.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/loop_clock.hpp"
-#include "arm_runtime/message_checks.hpp"
+#include "arm_config/config.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
+#include "arm_loop/loop_clock.hpp"
 #include "controller_node.hpp"
 
 namespace arm {

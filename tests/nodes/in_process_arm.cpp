@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "arm_runtime/message_checks.hpp"
-#include "arm_runtime/status_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/status_checks.hpp"
 
 namespace arm::test {
 namespace {

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/config.hpp"
-#include "arm_runtime/loop_clock.hpp"
+#include "arm_config/config.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_loop/loop_clock.hpp"
 #include "controller_node.hpp"
 #include "node_network.hpp"
 #include "plant_node.hpp"

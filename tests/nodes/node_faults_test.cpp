@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "arm_lcm/message_conversions.hpp"
 #include "arm_math/seed_model.hpp"
 #include "hostile_messages.hpp"
 #include "in_process_arm.hpp"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/lcm_bus.hpp"
+#include "arm_lcm/lcm_bus.hpp"
 
 namespace arm::test {
 

@@ -26,8 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_math/types.hpp"
 #include "arm_subprocess/run_command.hpp"
 #include "arm_system.hpp"
 #include "file_wait.hpp"

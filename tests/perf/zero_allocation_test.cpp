@@ -20,13 +20,13 @@
 
 #include "allocation_counter.hpp"
 #include "arm_can/odrive_cansimple.hpp"
+#include "arm_listener/arm_listener.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/logging.hpp"
+#include "arm_loop/loop_clock.hpp"
 #include "arm_math/dynamics_config.hpp"
 #include "arm_math/seed_model.hpp"
-#include "arm_listener/arm_listener.hpp"
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/loop_clock.hpp"
-#include "arm_runtime/logging.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "arm_system.hpp"
 #include "../can/bridge_chain.hpp"
 #include "controller_node.hpp"
@@ -208,9 +208,9 @@ TEST(ZeroAllocation, SignedLoopsAllocateNothingOnceWarm) {
   writeNewKeyFile(key);
   loop.sign(key);
   expectNoAllocationInTheLoops(loop);
-  ASSERT_NE(loop.bus().auth(), nullptr);
-  EXPECT_GE(loop.bus().auth()->counters().accepted, kWarmupTicks + kCountedTicks) << "the states were not checked";
-  EXPECT_EQ(loop.bus().auth()->counters().bad_mac + loop.bus().auth()->counters().unsigned_messages, 0);
+  ASSERT_NE(messageAuthOf(loop.bus()), nullptr);
+  EXPECT_GE(messageAuthOf(loop.bus())->counters().accepted, kWarmupTicks + kCountedTicks) << "the states were not checked";
+  EXPECT_EQ(messageAuthOf(loop.bus())->counters().bad_mac + messageAuthOf(loop.bus())->counters().unsigned_messages, 0);
 }
 
 // A program with blends, an arc and a dwell, its moves starting one after another inside the counted ticks, and a

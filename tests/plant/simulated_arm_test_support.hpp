@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 #include "simulated_arm.hpp"
 
 namespace arm {

@@ -1,6 +1,6 @@
 // The command gate, as the plant and the bridge use it: one controller followed, two refused, silence, late
 // answers, sessions that began before the node, and the torque limits, with the time passed in by hand.
-#include "arm_runtime/command_gate.hpp"
+#include "arm_safety/command_gate.hpp"
 
 #include <gtest/gtest.h>
 

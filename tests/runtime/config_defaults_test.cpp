@@ -1,6 +1,6 @@
-// arm_runtime config: the built-in defaults, the shipped config/arm.toml equal to them field by field, and
+// arm_config: the built-in defaults, the shipped config/arm.toml equal to them field by field, and
 // config/physical-arm.toml.
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 
 #include <gtest/gtest.h>
 

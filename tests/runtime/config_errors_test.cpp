@@ -1,6 +1,6 @@
-// arm_runtime config errors: each names the full dotted key and the bad value; invalid TOML gives the file and
+// arm_config errors: each names the full dotted key and the bad value; invalid TOML gives the file and
 // the line; a missing file names its path.
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// arm_runtime config: one TOML text that sets every key, each landing in its own field.
-#include "arm_runtime/config.hpp"
+// arm_config: one TOML text that sets every key, each landing in its own field.
+#include "arm_config/config.hpp"
 
 #include <gtest/gtest.h>
 

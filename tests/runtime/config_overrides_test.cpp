@@ -1,5 +1,5 @@
-// arm_runtime config: --set overrides over the shipped files and over text, merged, in order, and checked.
-#include "arm_runtime/config.hpp"
+// arm_config: --set overrides over the shipped files and over text, merged, in order, and checked.
+#include "arm_config/config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/common_options.hpp"
+#include "arm_config/common_options.hpp"
 #include "config_test_support.hpp"
 
 namespace arm {

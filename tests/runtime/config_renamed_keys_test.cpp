@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 #include "captured_log.hpp"
 #include "config/key_catalog.hpp"
 #include "config_test_support.hpp"

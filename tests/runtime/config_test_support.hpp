@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 
 // The shipped files, config/arm.toml and config/physical-arm.toml: the build gives their paths.
 #ifndef ARM_DEFAULT_CONFIG

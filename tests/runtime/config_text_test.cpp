@@ -1,6 +1,6 @@
-// arm_runtime config from TOML text: each key changes only its own field, integers where floats are expected,
+// arm_config from TOML text: each key changes only its own field, integers where floats are expected,
 // empty tables, and the inertia a rigid body joint needs.
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "arm_runtime/latency_histogram.hpp"
-#include "arm_runtime/round_trip_meter.hpp"
+#include "arm_loop/latency_histogram.hpp"
+#include "arm_loop/round_trip_meter.hpp"
 
 namespace arm {
 namespace {

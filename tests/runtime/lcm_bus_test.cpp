@@ -1,5 +1,5 @@
 // LcmBus over LCM's in-process provider ("memq://"), Publisher<T>, and the log RateLimiter.
-#include "arm_runtime/lcm_bus.hpp"
+#include "arm_lcm/lcm_bus.hpp"
 
 #include <arm/joint_state_t.hpp>
 #include <gtest/gtest.h>
@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/logging.hpp"
-#include "arm_runtime/loop_clock.hpp"
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/logging.hpp"
+#include "arm_loop/loop_clock.hpp"
 
 namespace arm {
 namespace {

@@ -1,5 +1,5 @@
 // A node's utime follows its monotonic clock: a step of the wall clock never reaches the stamps.
-#include "arm_runtime/loop_clock.hpp"
+#include "arm_loop/loop_clock.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Signed messages: the key file's checks, the MAC over channel and bytes, replays, the clock window, rotation and
 // reloading, the sender table, and LcmBus checking before any handler sees a message.
-#include "arm_runtime/message_auth.hpp"
+#include "arm_signing/message_auth.hpp"
 
 #include <arm/bridge_command_t.hpp>
 #include <arm/joint_command_t.hpp>
@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "arm_runtime/lcm_bus.hpp"
+#include "arm_lcm/lcm_bus.hpp"
 
 namespace arm::message_auth_test {
 namespace {
@@ -447,24 +447,24 @@ TEST(LcmBusAuth, OnlyVerifiedMessagesReachTheHandlersAndForgeriesAfterTheGoodOne
     if (c.decode(d, 0, static_cast<int>(n)) == static_cast<int>(n)) seqs.push_back(c.seq);
   });
   auto receiver = std::make_unique<MessageAuth>(security(key), channels());  // started before anything was sent
-  bus.setAuth(std::make_unique<MessageAuth>(security(key), channels()));
+  bus.setSigning(std::make_unique<MessageAuth>(security(key), channels()));
   const Bytes good = encodedCommand(7);
   ASSERT_TRUE(bus.publish(kCommand, good.data(), good.size()));  // signed by the bus's own key
   // memq queues the bytes as published, and the bus checks them when it takes them in: switch keys to forge.
-  bus.setAuth(std::make_unique<MessageAuth>(security(wrong), channels()));
+  bus.setSigning(std::make_unique<MessageAuth>(security(wrong), channels()));
   for (int i = 0; i < 20; ++i) {
     const Bytes forged = encodedCommand(100 + i);
     ASSERT_TRUE(bus.publish(kCommand, forged.data(), forged.size()));
   }
-  bus.setAuth(nullptr);
+  bus.setSigning(nullptr);
   const Bytes plain = encodedCommand(200);
   ASSERT_TRUE(bus.publish(kCommand, plain.data(), plain.size()));
-  bus.setAuth(std::move(receiver));
+  bus.setSigning(std::move(receiver));
   EXPECT_EQ(bus.handleReady(), 22);
   EXPECT_EQ(bus.memqQueued(), 0) << "a rejected message is taken in like any other";
   EXPECT_EQ(seqs, std::vector<int64_t>{7});
-  EXPECT_EQ(bus.auth()->counters().bad_mac, 20);
-  EXPECT_EQ(bus.auth()->counters().unsigned_messages, 1);
+  EXPECT_EQ(messageAuthOf(bus)->counters().bad_mac, 20);
+  EXPECT_EQ(messageAuthOf(bus)->counters().unsigned_messages, 1);
 }
 
 // Two subscriptions to one channel on one bus (a node and a listener, say) each get the message, checked once: a
@@ -476,7 +476,7 @@ TEST(LcmBusAuth, TwoSubscriptionsToOneChannelBothGetEachMessage) {
   int second = 0;
   bus.subscribe(kCommand, [&](const uint8_t*, size_t, int64_t) { ++first; }, LcmBus::Delivery::Each);
   bus.subscribe(kCommand, [&](const uint8_t*, size_t, int64_t) { ++second; });
-  bus.setAuth(std::make_unique<MessageAuth>(security(keys.write("k", 1)), channels()));
+  bus.setSigning(std::make_unique<MessageAuth>(security(keys.write("k", 1)), channels()));
   for (int i = 0; i < 3; ++i) {
     const Bytes command = encodedCommand(i);
     ASSERT_TRUE(bus.publish(kCommand, command.data(), command.size()));
@@ -484,8 +484,8 @@ TEST(LcmBusAuth, TwoSubscriptionsToOneChannelBothGetEachMessage) {
   }
   EXPECT_EQ(first, 3);
   EXPECT_EQ(second, 3);
-  EXPECT_EQ(bus.auth()->counters().accepted, 3);
-  EXPECT_EQ(bus.auth()->counters().replay, 0);
+  EXPECT_EQ(messageAuthOf(bus)->counters().accepted, 3);
+  EXPECT_EQ(messageAuthOf(bus)->counters().replay, 0);
 }
 
 TEST(LcmBusAuth, ChannelsOutsideTheSignedOnesAreNeitherSignedNorChecked) {
@@ -493,12 +493,12 @@ TEST(LcmBusAuth, ChannelsOutsideTheSignedOnesAreNeitherSignedNorChecked) {
   LcmBus bus("memq://");
   int received = 0;
   bus.subscribe("ARM_CONTROLLER_STATUS", [&](const uint8_t*, size_t, int64_t) { ++received; });
-  bus.setAuth(std::make_unique<MessageAuth>(security(keys.write("k", 1)), channels()));
+  bus.setSigning(std::make_unique<MessageAuth>(security(keys.write("k", 1)), channels()));
   const std::string text = "a status is not signed";
   ASSERT_TRUE(bus.publish("ARM_CONTROLLER_STATUS", text.data(), text.size()));
   EXPECT_EQ(bus.handleReady(), 1);
   EXPECT_EQ(received, 1);
-  EXPECT_EQ(bus.auth()->counters().unsigned_messages, 0);
+  EXPECT_EQ(messageAuthOf(bus)->counters().unsigned_messages, 0);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Message checks: check() on decoded messages: seq and utime ranges, the number of joints, non-finite values.
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Message checks: StreamOrder (new, repeated and out-of-order samples) and DropCounters (drops counted per reason).
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
 
 #include <gtest/gtest.h>
 

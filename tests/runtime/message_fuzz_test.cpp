@@ -1,6 +1,6 @@
 // Message checks: random and mutated bytes never crash decodeChecked, and it accepts exactly what an oracle
 // written from the wire format alone accepts.
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Message checks: hostile bytes (joint counts, more than 64 joints, wrong fingerprints, empty and wrong-sized
 // buffers) are refused quietly, without throwing or a huge allocation.
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Message checks: WireLayout and decodeChecked against lcm-gen's own encoder, every field round-tripped, and a
 // warm message decoded without allocating.
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
 
 #include <gtest/gtest.h>
 

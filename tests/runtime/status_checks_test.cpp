@@ -1,6 +1,6 @@
 // Status checks: the layout walk accepts exactly what lcm-gen's encoder writes, and rejects truncations,
 // hostile array and string lengths and embedded NULs without throwing or allocating much.
-#include "arm_runtime/status_checks.hpp"
+#include "arm_lcm/status_checks.hpp"
 
 #include <gtest/gtest.h>
 

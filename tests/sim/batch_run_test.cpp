@@ -13,9 +13,9 @@
 #include <iterator>
 #include <string>
 
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/message_checks.hpp"
 #include "arm_math/kinematics.hpp"
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/message_checks.hpp"
 #include "arm_subprocess/run_command.hpp"
 #include "scenario.hpp"
 #include "test_directory.hpp"

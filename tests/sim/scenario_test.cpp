@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 #include "test_directory.hpp"
 
 namespace arm::sim {

@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <string>
 
-#include "arm_runtime/message_auth.hpp"
-#include "arm_runtime/status_checks.hpp"
+#include "arm_lcm/status_checks.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "view_node.hpp"
 
 namespace arm::view {
@@ -91,7 +91,7 @@ TEST_F(ViewNodeTest, WithAKeyItsTargetsAreSigned) {
   ASSERT_EQ(poses.size(), 1u) << "the bus's own check refused the view's signed target";
   ASSERT_FALSE(sent.empty());
   EXPECT_EQ(receiver.check("ARM_TARGET", sent.data(), sent.size()), AuthVerdict::Accepted);
-  EXPECT_EQ(bus.auth()->counters().accepted, 1);
+  EXPECT_EQ(messageAuthOf(bus)->counters().accepted, 1);
   std::filesystem::remove(key);
 }
 

@@ -8,8 +8,8 @@
 
 #include <cstdint>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/lcm_bus.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
 
 namespace arm {
 

@@ -1,7 +1,7 @@
 #include "arm_session.hpp"
 
-#include "arm_runtime/common_options.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_config/common_options.hpp"
+#include "arm_signing/message_auth.hpp"
 
 namespace arm::armctl {
 namespace {

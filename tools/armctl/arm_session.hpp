@@ -7,10 +7,10 @@
 #include <string>
 
 #include "arm_listener/arm_listener.hpp"
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/config.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/signals.hpp"
+#include "arm_config/config.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_loop/signals.hpp"
 #include "armctl.hpp"
 
 namespace arm::armctl {

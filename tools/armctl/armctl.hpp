@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/common_options.hpp"
+#include "arm_config/common_options.hpp"
 
 namespace arm::armctl {
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "arm_listener/arm_listener.hpp"
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "arm_subprocess/child_process.hpp"
 #include "bench_processes.hpp"
 #include "bench_stages.hpp"

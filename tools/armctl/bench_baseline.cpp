@@ -6,12 +6,12 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/latency_report.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/message_checks.hpp"
-#include "arm_runtime/periodic_timer.hpp"
-#include "arm_runtime/round_trip_meter.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/latency_report.hpp"
+#include "arm_loop/periodic_timer.hpp"
+#include "arm_loop/round_trip_meter.hpp"
 #include "arm_subprocess/child_process.hpp"
 #include "bench_processes.hpp"
 #include "bench_stages.hpp"

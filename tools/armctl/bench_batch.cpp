@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/clock.hpp"
+#include "arm_loop/clock.hpp"
 #include "arm_subprocess/run_command.hpp"
 #include "bench_processes.hpp"
 #include "bench_stages.hpp"

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "arm_runtime/realtime.hpp"
+#include "arm_loop/realtime.hpp"
 #include "bench_report.hpp"
 #include "bench_stages.hpp"
 #include "lcm_echo.hpp"

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "arm_listener/arm_listener.hpp"
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/lcm_bus.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_loop/clock.hpp"
 #include "arm_subprocess/child_process.hpp"
 #include "bench_processes.hpp"
 #include "bench_stages.hpp"

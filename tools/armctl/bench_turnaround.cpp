@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/latency_histogram.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/latency_histogram.hpp"
 #include "arm_subprocess/child_process.hpp"
 #include "bench_processes.hpp"
 #include "bench_stages.hpp"

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "arm_runtime/clock.hpp"
+#include "arm_loop/clock.hpp"
 #include "arm_session.hpp"
 #include "armctl.hpp"
 

@@ -4,7 +4,7 @@
 // command line gives itself wins over the file.
 #include <string>
 
-#include "arm_runtime/common_options.hpp"
+#include "arm_config/common_options.hpp"
 
 namespace arm::armctl {
 

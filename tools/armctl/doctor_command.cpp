@@ -9,7 +9,7 @@
 #include "armctl.hpp"
 #include "doctor_checks.hpp"
 #include "doctor_readings.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_signing/message_auth.hpp"
 
 namespace arm::armctl {
 namespace {

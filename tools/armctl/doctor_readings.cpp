@@ -20,7 +20,7 @@
 #include <system_error>
 #include <thread>
 
-#include "arm_runtime/lcm_bus.hpp"
+#include "arm_lcm/lcm_bus.hpp"
 #include "arm_subprocess/run_command.hpp"
 
 namespace arm::doctor {

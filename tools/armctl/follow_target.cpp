@@ -6,8 +6,8 @@
 
 #include <iostream>
 
+#include "arm_loop/clock.hpp"
 #include "arm_math/angles.hpp"
-#include "arm_runtime/clock.hpp"
 #include "arm_session.hpp"
 #include "operator_commands.hpp"
 

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <functional>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/lcm_bus.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
 #include "armctl.hpp"
 
 namespace arm::armctl {

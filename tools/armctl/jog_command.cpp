@@ -8,9 +8,10 @@
 
 #include <iostream>
 
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
+#include "arm_loop/clock.hpp"
 #include "arm_math/angles.hpp"
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/message_checks.hpp"
 #include "arm_session.hpp"
 #include "armctl.hpp"
 #include "jog_law.hpp"

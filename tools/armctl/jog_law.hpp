@@ -5,7 +5,7 @@
 // before its model has been checked, so the jogged joint may never push harder than the limit the operator gave
 // (it sags instead).
 #include "arm_math/dynamics_model.hpp"
-#include "arm_runtime/config.hpp"
+#include "arm_config/config.hpp"
 
 #include <memory>
 

@@ -1,7 +1,7 @@
 // armctl keygen FILE: a new random key for [security] key_file, written with mode 0600, never over a file.
 #include <iostream>
 
-#include "arm_runtime/message_auth.hpp"
+#include "arm_signing/message_auth.hpp"
 #include "armctl.hpp"
 
 namespace arm::armctl {

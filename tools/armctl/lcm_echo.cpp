@@ -4,10 +4,10 @@
 
 #include <iostream>
 
-#include "arm_runtime/event_loop.hpp"
-#include "arm_runtime/lcm_bus.hpp"
-#include "arm_runtime/realtime.hpp"
-#include "arm_runtime/signals.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_loop/event_loop.hpp"
+#include "arm_loop/realtime.hpp"
+#include "arm_loop/signals.hpp"
 #include "bench_processes.hpp"
 
 namespace arm::armctl::bench {

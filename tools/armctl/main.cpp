@@ -4,8 +4,8 @@
 #include "armctl.hpp"
 #include "bench_command.hpp"
 #include "deployment_arm.hpp"
-#include "arm_runtime/logging.hpp"
-#include "arm_runtime/process_cli.hpp"
+#include "arm_config/process_cli.hpp"
+#include "arm_loop/logging.hpp"
 
 namespace {
 

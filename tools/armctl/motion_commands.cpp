@@ -10,8 +10,8 @@
 #include <functional>
 #include <iostream>
 
+#include "arm_loop/clock.hpp"
 #include "arm_math/angles.hpp"
-#include "arm_runtime/clock.hpp"
 #include "armctl.hpp"
 #include "follow_target.hpp"
 

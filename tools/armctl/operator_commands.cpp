@@ -5,8 +5,8 @@
 
 #include <iostream>
 
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/message_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_loop/clock.hpp"
 #include "armctl.hpp"
 #include "operator_commands.hpp"
 

@@ -5,9 +5,9 @@
 
 #include <iostream>
 
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/clock.hpp"
-#include "arm_runtime/lcm_bus.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_lcm/lcm_bus.hpp"
+#include "arm_loop/clock.hpp"
 #include "armctl.hpp"
 #include "follow_target.hpp"
 #include "program_file.hpp"

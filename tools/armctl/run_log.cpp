@@ -6,8 +6,9 @@
 
 #include <iostream>
 
-#include "arm_runtime/message_checks.hpp"
-#include "arm_runtime/status_checks.hpp"
+#include "arm_lcm/message_checks.hpp"
+#include "arm_lcm/message_conversions.hpp"
+#include "arm_lcm/status_checks.hpp"
 #include "log_reader.hpp"
 
 namespace arm::armctl {

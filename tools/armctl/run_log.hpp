@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "arm_config/config.hpp"
+#include "arm_lcm/channels.hpp"
 #include "arm_math/kinematics.hpp"
-#include "arm_runtime/channels.hpp"
-#include "arm_runtime/config.hpp"
 
 namespace arm::armctl {
 

@@ -1,0 +1,68 @@
+#include "arm_config/process_cli.hpp"
+
+#include <iostream>
+
+#include "arm_loop/logging.hpp"
+
+namespace arm {
+
+void addCommonOptions(CLI::App& app, CommonOptions& options) {
+  app.add_option("--config", options.config_path, "TOML config file (default: built-in defaults, as in config/arm.toml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--set", options.overrides, "Override one config key, TOML syntax, e.g. --set loop.rate_hz=500")
+      ->take_all();
+  app.add_option("--lcm-url", options.lcm_url, "LCM URL (default: LCM's own, host-local with ttl=0)");
+  app.add_option("--channel-prefix", options.channel_prefix, "Prefix for every LCM channel name");
+  app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error, critical or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_flag("--realtime", options.realtime,
+               "Real time: lock memory, SCHED_FIFO (realtime.priority), pin to realtime.cpu; exit 2 if refused");
+  app.add_option("--rt-priority", options.rt_priority, "SCHED_FIFO priority with --realtime (1-99)")
+      ->check(CLI::Range(1, 99));
+  app.add_option("--cpu", options.cpu, "Pin to this CPU with --realtime (-1: no pinning)")->check(CLI::Range(-1, 1023));
+}
+
+SystemConfig resolveConfig(const CommonOptions& options) {
+  SystemConfig config = options.config_path.empty() ? parseConfig("", "<defaults>", options.overrides)
+                                                    : loadConfigFile(options.config_path, options.overrides);
+  if (options.lcm_url) config.lcm.url = *options.lcm_url;
+  if (options.channel_prefix) {
+    checkChannelPrefix(*options.channel_prefix, "--channel-prefix");
+    config.lcm.channel_prefix = *options.channel_prefix;
+  }
+  if (options.realtime) config.realtime.enabled = true;
+  if (options.rt_priority) config.realtime.priority = *options.rt_priority;
+  if (options.cpu) config.realtime.cpu = *options.cpu;
+  return config;
+}
+
+int runProcess(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+  setupStartupLogging(app.get_name());
+  try {
+    return body();
+  } catch (const RealtimeError& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const ConfigError& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace arm

@@ -1,0 +1,94 @@
+#include "arm_signing/key_file.hpp"
+
+#include <fcntl.h>
+#include <sodium.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "arm_config/config.hpp"
+
+namespace arm {
+namespace {
+
+std::string octal(mode_t mode) {
+  char text[8];
+  std::snprintf(text, sizeof text, "%04o", static_cast<unsigned>(mode & 07777));
+  return text;
+}
+
+std::string problemWith(const std::string& path, int fd, AuthKey& key) {
+  struct stat info {};
+  if (fstat(fd, &info) != 0) return std::string("cannot stat it: ") + std::strerror(errno);
+  if (!S_ISREG(info.st_mode)) return "not a regular file";
+  // Someone else's file is someone else's key, even at mode 0600: root reads it, and whoever owns it signs.
+  if (info.st_uid != geteuid() && info.st_uid != 0) {
+    return "owned by uid " + std::to_string(info.st_uid) + ", not by this process's user (uid " +
+           std::to_string(geteuid()) + ") or root";
+  }
+  if ((info.st_mode & 077) != 0) {
+    return "mode " + octal(info.st_mode) + " lets others read or write it; it must be 0600 or narrower (chmod 600 '" +
+           path + "')";
+  }
+  if (info.st_size != static_cast<off_t>(key.size())) {
+    return std::to_string(info.st_size) + " bytes; a key is exactly 32 bytes (armctl keygen FILE makes one)";
+  }
+  if (::read(fd, key.data(), key.size()) != static_cast<ssize_t>(key.size())) return "could not read its 32 bytes";
+  return "";
+}
+
+}  // namespace
+
+bool readKeyFile(const std::string& path, AuthKey& key, std::string& problem) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) {
+    problem = std::string("cannot open it: ") + std::strerror(errno);
+  } else {
+    problem = problemWith(path, fd, key);
+    ::close(fd);
+  }
+  if (problem.empty()) return true;
+  sodium_memzero(key.data(), key.size());
+  problem = "security key file '" + path + "': " + problem;
+  return false;
+}
+
+AuthKey readKeyFile(const std::string& path) {
+  AuthKey key{};
+  std::string problem;
+  if (!readKeyFile(path, key, problem)) throw ConfigError(problem);
+  return key;
+}
+
+std::string writeNewKeyFile(const std::string& path) {
+  if (sodium_init() < 0) throw ConfigError("security: libsodium could not start");
+  AuthKey key{};
+  randombytes_buf(key.data(), key.size());
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    throw ConfigError("key file '" + path + "': " + std::strerror(errno) +
+                      (errno == EEXIST ? " (a key is never overwritten: remove the old file first)" : ""));
+  }
+  const bool written = ::write(fd, key.data(), key.size()) == static_cast<ssize_t>(key.size()) && ::fsync(fd) == 0;
+  ::close(fd);
+  const std::string id = keyId(key);
+  sodium_memzero(key.data(), key.size());
+  if (!written) {
+    ::unlink(path.c_str());
+    throw ConfigError("key file '" + path + "': could not write the key");
+  }
+  return id;
+}
+
+std::string keyId(const AuthKey& key) {
+  std::array<uint8_t, 16> hash{};
+  crypto_generichash(hash.data(), hash.size(), key.data(), key.size(), nullptr, 0);
+  char text[9];
+  std::snprintf(text, sizeof text, "%02x%02x%02x%02x", hash[0], hash[1], hash[2], hash[3]);
+  return text;
+}
+
+}  // namespace arm
