@@ -2,4 +2,4 @@
 add_library(arm_safety src/command_gate.cpp)
 add_library(arm::safety ALIAS arm_safety)
 target_include_directories(arm_safety PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(arm_safety PUBLIC arm::math PRIVATE arm_warnings)
+target_link_libraries(arm_safety PUBLIC arm::math arm::loop PRIVATE arm_warnings)

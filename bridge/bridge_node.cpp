@@ -159,7 +159,7 @@ void BridgeNode::sendRound(int64_t now_ns) {
   // command timeout, zero (every answer late: the controller is as good as silent).
   // The guard works on a copy: command_ stays what the controller sent, so gains scaled for one state do not
   // shrink again at the next poll.
-  const bool stale = now_ns - command_applied_ns_ > msToNs(config_.bridge.command_timeout_ms);
+  const bool stale = !command_applied_.armed() || command_applied_.expired(now_ns);
   if (stale || !command_.hasImpedance()) {
     sendCommands(now_ns, /*zero=*/stale);
   } else {
@@ -213,11 +213,11 @@ void BridgeNode::onTick(int64_t now_ns) {
   } else if (state == BridgeState::Armed) {
     // Silence of the followed controller since this arming counts: one heard before it does not disarm the
     // bridge at once, and commands refused (a foreign session, two controllers) do not keep it armed.
-    const int64_t heard = last_followed_ns_;
+    const int64_t heard = followed_.armedAtNs();
     const bool follow = gate_.tickAction() == GateAction::Apply && heard >= arming_.armingStartedNs();
     // Answers that all come late keep the link alive but apply nothing: the last one applied ages out.
-    const bool stale = now_ns - command_applied_ns_ > msToNs(config_.bridge.command_timeout_ms);
-    if (heard >= arming_.armingStartedNs() && now_ns - heard > msToNs(config_.bridge.idle_timeout_ms)) {
+    const bool stale = !command_applied_.armed() || command_applied_.expired(now_ns);
+    if (heard >= arming_.armingStartedNs() && followed_.expired(now_ns)) {
       disarm(now_ns, "no ARM_COMMAND for more than " + std::to_string(static_cast<int>(config_.bridge.idle_timeout_ms)) +
                          " ms: every axis sent to IDLE. Re-arm with: armctl bridge arm");
     } else if (!follow || (stale && !axes_.answersOnly())) {
@@ -254,7 +254,7 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
     conflict.code = FaultCode::ControllerConflict;
     return fault(now, conflict);
   }
-  if (d.action == GateAction::Apply || d.reason == GateReason::Late) last_followed_ns_ = now;
+  if (d.action == GateAction::Apply || d.reason == GateReason::Late) followed_.arm(now);
   if (d.action != GateAction::Apply) return;
   if (const char* why = unexpressible(d.command)) {
     link_.countUnexpressible();
@@ -268,7 +268,7 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
   } else {
     command_ = d.command;
     command_seq_ = command_msg_.seq;
-    command_applied_ns_ = now;
+    command_applied_.arm(now);
   }
   if (arming_.state() != BridgeState::Armed) return;
   if (!axes_.answersOnly()) return sendCommands(now, /*zero=*/false);

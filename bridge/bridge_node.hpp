@@ -24,6 +24,8 @@
 #include "arm_lcm/channels.hpp"
 #include "arm_lcm/drop_reporter.hpp"
 #include "arm_lcm/lcm_bus.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/deadline.hpp"
 #include "arm_loop/loop_clock.hpp"
 #include "arm_loop/round_trip_meter.hpp"
 #include "arm_safety/command_gate.hpp"
@@ -114,9 +116,11 @@ class BridgeNode {
 
   CommandGate gate_;
   ActuatorCommand command_;  // the newest command let through, limited
-  int64_t command_applied_ns_ = -1;  // when it was: a poll resends it only while it is younger than command_timeout
+  // Armed when it was: a poll resends it only while it is younger than command_timeout; never applied is stale.
+  Deadline command_applied_{msToNs(config_.bridge.command_timeout_ms)};
   int64_t command_seq_ = -1;
-  int64_t last_followed_ns_ = -1;  // the newest command of the session followed (a late one too): the controller lives
+  // Armed at the newest command of the session followed (a late one too): the controller lives.
+  Deadline followed_{msToNs(config_.bridge.idle_timeout_ms)};
   int64_t period_ns_;
   int64_t answer_wait_ns_;
   int64_t last_round_ns_ = -1;   // drives that only answer: when the last round went out

@@ -69,7 +69,7 @@ void ControllerNode::onState(const uint8_t* data, size_t size) {
   state_pending_ = true;
   state_is_new_ = state_is_new_ || order == StreamOrder::Verdict::New;
   ++counters_.states_received;
-  last_state_ns_ = now;
+  state_deadline_.arm(now);
   if (state_stale_) {
     state_stale_ = false;
     status_.noteStateFreshAgain((now - stale_since_ns_) / 1'000'000);
@@ -139,17 +139,15 @@ void ControllerNode::publishStatus(int64_t now_ns) {
 }
 
 int ControllerNode::checkStateFresh(int64_t now_ns) {
-  const int64_t timeout_ns = msToNs(config_.controller.state_timeout_ms);
-  if (last_state_ns_ < 0 || state_stale_) return -1;
-  const int64_t silent_ns = now_ns - last_state_ns_;
-  if (silent_ns <= timeout_ns) return static_cast<int>((timeout_ns - silent_ns) / 1'000'000) + 1;
+  if (!state_deadline_.armed() || state_stale_) return -1;
+  if (!state_deadline_.expired(now_ns)) return static_cast<int>(state_deadline_.remaining(now_ns) / 1'000'000) + 1;
   state_stale_ = true;
-  stale_since_ns_ = last_state_ns_;
+  stale_since_ns_ = state_deadline_.armedAtNs();
   ++counters_.state_timeouts;
   state_order_.reset();  // a plant started again counts its seq from 0
   intake_.forgetDeferred();
   controller_.enterFault();
-  status_.noteStateStale(silent_ns / 1'000'000);
+  status_.noteStateStale((now_ns - stale_since_ns_) / 1'000'000);
   spdlog::error("{}", status_.words());
   publishStatus(now_ns);
   return -1;

@@ -10,6 +10,8 @@
 #include "arm_lcm/channels.hpp"
 #include "arm_lcm/drop_reporter.hpp"
 #include "arm_lcm/lcm_bus.hpp"
+#include "arm_loop/clock.hpp"
+#include "arm_loop/deadline.hpp"
 #include "arm_loop/latency_histogram.hpp"
 #include "arm_loop/loop_clock.hpp"
 #include "controller_status.hpp"
@@ -78,7 +80,7 @@ class ControllerNode {
   int64_t command_seq_ = 0;
 
   StreamOrder state_order_;
-  int64_t last_state_ns_ = -1;  // when the last valid state came; -1 before the first
+  Deadline state_deadline_{msToNs(config_.controller.state_timeout_ms)};  // armed at the last valid state
   bool state_stale_ = false;
   int64_t stale_since_ns_ = 0;
 };

@@ -62,7 +62,7 @@ GateDecision CommandGate::refuse(GateReason reason) {
 }
 
 bool CommandGate::startSession(int64_t seq, int64_t state_seq, int64_t now_ns) {
-  last_heard_ns_ = now_ns;
+  silence_.arm(now_ns);
   signs_ = 0;
   last_seq_ = seq;
   last_state_seq_ = state_seq;
@@ -122,18 +122,18 @@ GateDecision CommandGate::onCommand(int64_t seq, int64_t state_seq, const Actuat
   changed_ = false;
   ++counters_.received;
   // A session that fell silent ended before this command, which may start the next one.
-  if (state_ == LinkState::Active && now_ns - last_heard_ns_ > config_.silence_ns) update(now_ns);
+  if (state_ == LinkState::Active && silence_.expired(now_ns)) update(now_ns);
   const bool no_session = state_ == LinkState::Waiting || state_ == LinkState::Timeout;
   if (state_seq > newest_published_) {
     if (state_ == LinkState::Guarded || (no_session && config_.guard_foreign_sessions)) {
-      last_heard_ns_ = now_ns;
+      silence_.arm(now_ns);
       setState(LinkState::Guarded);
       return refuse(GateReason::Foreign);
     }
     ++counters_.stale;  // not a command of ours at all: it does not keep a session alive either
     return refuse(GateReason::Unpublished);
   }
-  last_heard_ns_ = now_ns;
+  silence_.arm(now_ns);
   if (state_ == LinkState::Conflict) return refuse(GateReason::InConflict);
   if (state_ == LinkState::Guarded) return refuse(GateReason::Foreign);
 
@@ -166,7 +166,7 @@ GateDecision CommandGate::onCommand(int64_t seq, int64_t state_seq, const Actuat
 
 bool CommandGate::update(int64_t now_ns) {
   changed_ = false;
-  if (last_heard_ns_ < 0 || now_ns - last_heard_ns_ <= config_.silence_ns) return false;
+  if (!silence_.expired(now_ns)) return false;
   switch (state_) {
     case LinkState::Active:
       ++counters_.timeouts;

@@ -17,6 +17,7 @@
 // descheduled are not taken for silence.
 #include <cstdint>
 
+#include "arm_loop/deadline.hpp"
 #include "arm_math/torque_guard.hpp"
 
 namespace arm {
@@ -80,7 +81,7 @@ struct CommandGateConfig {
 
 class CommandGate {
  public:
-  explicit CommandGate(const CommandGateConfig& config) : config_(config) {}
+  explicit CommandGate(const CommandGateConfig& config) : config_(config), silence_(config.silence_ns) {}
 
   // The node published a state (also the same seq again, in lockstep).
   void statePublished(int64_t state_seq);
@@ -100,9 +101,9 @@ class CommandGate {
   LinkState previousState() const { return previous_; }  // before the last change
   const CommandCounters& counters() const { return counters_; }
   // When the newest command was heard; -1 before the first.
-  int64_t lastHeardNs() const { return last_heard_ns_; }
+  int64_t lastHeardNs() const { return silence_.armedAtNs(); }
   // -1 before the first command of a session.
-  int64_t ageNs(int64_t now_ns) const { return state_ == LinkState::Waiting ? -1 : now_ns - last_heard_ns_; }
+  int64_t ageNs(int64_t now_ns) const { return state_ == LinkState::Waiting ? -1 : now_ns - silence_.armedAtNs(); }
 
   // Fills a status message's command counters.
   template <class Status>
@@ -136,7 +137,7 @@ class CommandGate {
   LinkState state_ = LinkState::Waiting;
   LinkState previous_ = LinkState::Waiting;
   bool changed_ = false;
-  int64_t last_heard_ns_ = -1;
+  Deadline silence_;  // armed at the newest command heard
   int64_t last_seq_ = -1;
   int64_t last_state_seq_ = -1;
   int64_t newest_published_ = -1;
