@@ -198,7 +198,6 @@ int LcmBus::handleReady(int max_messages) {
       subscription->handler(subscription->latest.data(), subscription->latest.size(), subscription->latest_recv_utime);
     });
   }
-  if (handled > 0 && drained_) guarded("(end of the messages waiting)", drained_);
   return handled;
 }
 

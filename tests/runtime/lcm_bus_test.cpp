@@ -101,8 +101,8 @@ TEST_F(MemqCount, ChannelsNobodyHearsAreNotCountedNorIsWhatCameBeforeTheSubscrip
 }
 
 TEST_F(MemqCount, HandlersThatPublishOrSubscribeWhileTheyRunAreCounted) {
-  int asked = 0, answered = 0, drained = 0, late = 0;
-  // Each, Newest and the end-of-wake-up callback all publish from inside handleReady(), as arm-sim's nodes do.
+  int asked = 0, answered = 0, late = 0;
+  // Each and Newest handlers both publish from inside handleReady(), as arm-sim's nodes do.
   bus_.subscribe("ARM_ASK", [&](const uint8_t*, size_t, int64_t) {
     ++asked;
     publishText(bus_, "ARM_ANSWER", "from an Each handler");
@@ -113,15 +113,12 @@ TEST_F(MemqCount, HandlersThatPublishOrSubscribeWhileTheyRunAreCounted) {
       publishText(bus_, "ARM_LATE", "to a subscription made in a handler");
     }
   });
-  bus_.onDrained([&] {
-    if (++drained <= 2) publishText(bus_, "ARM_ASK", "from the drained callback");
-  });
   for (int i = 0; i < 3; ++i) publish("ARM_ASK", "ask " + std::to_string(i));
   const int handled = drainOneByOne();
-  EXPECT_EQ(asked, 5);
-  EXPECT_EQ(answered, 5);
+  EXPECT_EQ(asked, 3);
+  EXPECT_EQ(answered, 3);
   EXPECT_EQ(late, 1);
-  EXPECT_EQ(handled, 5 + 5 + 1);
+  EXPECT_EQ(handled, 3 + 3 + 1);
 }
 
 TEST_F(MemqCount, AStaleReadableMarkDoesNotBlock) {
@@ -157,16 +154,12 @@ TEST(LcmBus, DispatchesPublishedBytesToTheSubscriber) {
 TEST(LcmBus, AHandlerThatThrowsIsCaughtCountedAndTheOtherMessagesStillArrive) {
   LcmBus bus("memq://");
   Received got;
-  int drained = 0;
   bus.subscribe("ARM_BAD", [](const uint8_t*, size_t size, int64_t) {
     if (size == 3) throw std::runtime_error("bad size");
     throw 42;  // not even a std::exception
   }, LcmBus::Delivery::Each);
   bus.subscribe("ARM_NEWEST", [](const uint8_t*, size_t, int64_t) { throw std::logic_error("newest"); });
   bus.subscribe("ARM_TEST", got.handler(), LcmBus::Delivery::Each);
-  bus.onDrained([&] {
-    if (++drained == 1) throw std::runtime_error("drained");
-  });
   ASSERT_TRUE(publishText(bus, "ARM_BAD", "abc"));
   ASSERT_TRUE(publishText(bus, "ARM_TEST", "one"));
   ASSERT_TRUE(publishText(bus, "ARM_BAD", "abcde"));
@@ -176,11 +169,11 @@ TEST(LcmBus, AHandlerThatThrowsIsCaughtCountedAndTheOtherMessagesStillArrive) {
   ASSERT_TRUE(publishText(bus, "ARM_TEST", "four"));
   EXPECT_EQ(bus.handleReady(), 7);
   EXPECT_EQ(got.messages.size(), 4u) << "the messages after a failing handler are handled";
-  EXPECT_EQ(bus.handlerFailures(), 4) << "two on ARM_BAD, one on ARM_NEWEST, one in the drained callback";
+  EXPECT_EQ(bus.handlerFailures(), 3) << "two on ARM_BAD, one on ARM_NEWEST";
   ASSERT_TRUE(publishText(bus, "ARM_TEST", "next"));
   EXPECT_EQ(bus.handleReady(), 1);
-  EXPECT_EQ(drained, 2);
-  EXPECT_EQ(bus.handlerFailures(), 4);
+  EXPECT_EQ(got.messages.size(), 5u);
+  EXPECT_EQ(bus.handlerFailures(), 3);
 }
 
 TEST(LcmBus, HandleReadyReturnsAtOnceWhenNothingIsWaiting) {
@@ -235,28 +228,20 @@ TEST(LcmBus, AHandlerSeesOnlyTheNewestOfTheMessagesWaiting) {
   EXPECT_EQ(got.messages.size(), 1u) << "nothing is dispatched twice";
 }
 
-TEST(LcmBus, EachDeliveryHandsOverEveryWaitingMessageInOrderThenCallsDrainedOnce) {
+TEST(LcmBus, EachDeliveryHandsOverEveryWaitingMessageInOrder) {
   // A flood of garbage must not hide the one good message among it: with Delivery::Each the handler sees
-  // all of them, and the node acts on the newest good one in drained().
+  // all of them, and the node acts on the newest good one once handleReady() returns.
   LcmBus bus("memq://");
   Received got;
-  int drained = 0;
-  size_t seen_when_drained = 0;
   bus.subscribe("ARM_STATE", got.handler(), LcmBus::Delivery::Each);
-  bus.onDrained([&] {
-    ++drained;
-    seen_when_drained = got.messages.size();
-  });
   for (const char* text : {"garbage", "good", "garbage again"}) ASSERT_TRUE(publishText(bus, "ARM_STATE", text));
   EXPECT_EQ(bus.handleReady(), 3);
   ASSERT_EQ(got.messages.size(), 3u);
   EXPECT_EQ(got.messages[0], bytesOf("garbage"));
   EXPECT_EQ(got.messages[1], bytesOf("good"));
   EXPECT_EQ(got.messages[2], bytesOf("garbage again"));
-  EXPECT_EQ(drained, 1);
-  EXPECT_EQ(seen_when_drained, 3u) << "drained() comes after every message was handed over";
   EXPECT_EQ(bus.handleReady(), 0);
-  EXPECT_EQ(drained, 1) << "no drained() for a wake-up that took in nothing";
+  EXPECT_EQ(got.messages.size(), 3u) << "nothing is handed over twice";
 }
 
 TEST(LcmBus, MessagesHandledOneAtATimeAreAllDeliveredInOrder) {

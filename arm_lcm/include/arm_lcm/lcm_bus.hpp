@@ -34,12 +34,10 @@ class LcmBus final : public PolledSource {
   // Newest: the handler sees only the newest message of its channel among those one handleReady() takes in,
   // so a loop that fell behind acts on the latest. Each: the handler sees every message in order, so that a
   // flood of bad ones cannot hide a good one; a node that acts once per wake-up on the newest good one does
-  // so in its drained() callback.
+  // so once handleReady() has returned.
   enum class Delivery { Newest, Each };
   // `channel` is a name, matched exactly (not LCM's regular expression).
   void subscribe(const std::string& channel, Handler handler, Delivery delivery = Delivery::Newest);
-  // Called at the end of every handleReady() that took in at least one message.
-  void onDrained(std::function<void()> drained) { drained_ = std::move(drained); }
   // Returns false when LCM refused the message (the caller counts it). On a signed channel the bytes are copied
   // and signed first.
   bool publish(const std::string& channel, const void* data, size_t size);
@@ -100,7 +98,6 @@ class LcmBus final : public PolledSource {
   int64_t handler_failures_ = 0;
   RateLimiter failure_log_{1'000'000'000};
   std::vector<std::unique_ptr<Subscription>> subscriptions_;
-  std::function<void()> drained_;
   std::unique_ptr<BusSigning> signing_;
   std::vector<uint8_t> seal_buffer_;
   const void* checked_data_ = nullptr;  // the message this lcm_handle() dispatches, once checked
