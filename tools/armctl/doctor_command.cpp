@@ -10,7 +10,7 @@
 #include "doctor_checks.hpp"
 #include "doctor_threads.hpp"
 #include "doctor_readings.hpp"
-#include "arm_runtime/message_auth.hpp"
+#include "arm_signing/message_auth.hpp"
 
 namespace arm::armctl {
 namespace {
