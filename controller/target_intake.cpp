@@ -6,6 +6,7 @@
 
 #include "arm_lcm/message_checks.hpp"
 #include "arm_lcm/message_conversions.hpp"
+#include "arm_lcm/status_checks.hpp"
 #include "program_message.hpp"
 
 namespace arm {
