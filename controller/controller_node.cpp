@@ -52,8 +52,11 @@ int ControllerNode::handleLcm(int64_t now_ns, int max_messages) {
 }
 
 void ControllerNode::answerWakeUp() {
-  answerNewestState();
-  if (motion_.ackDue()) publishStatus(lcm_now_ns_);  // the motion commands of this wake-up, answered at once
+  // Guarded as the handlers are: nothing the answer throws ends the process.
+  bus_.guarded(channels_.state.c_str(), [this] {
+    answerNewestState();
+    if (motion_.ackDue()) publishStatus(lcm_now_ns_);  // the motion commands of this wake-up, answered at once
+  });
 }
 
 void ControllerNode::onState(const uint8_t* data, size_t size) {

@@ -33,7 +33,8 @@ class ControllerNode {
   int handleLcm(int64_t now_ns, int max_messages = 256);
   // handleLcm()'s second half: the newest state's command and the statuses the wake-up calls for; nothing when
   // nothing waits for an answer. On a bus shared with another node, whose own handleLcm() may take this node's
-  // messages in, the caller answers them before that node goes on (arm-sim's lockstep on one memq:// bus).
+  // messages in, the caller answers them before that node goes on (arm-sim's lockstep on one memq:// bus). What it
+  // throws is caught and counted as a handler's failure (LcmBus::handlerFailures).
   void answerWakeUp();
   // Faults when ARM_STATE has been silent past controller.state_timeout_ms. Returns the ms until it would.
   int checkStateFresh(int64_t now_ns);

@@ -37,7 +37,9 @@ TEST(ViewAssets, EachModuleIsServedAsJavaScript) {
     EXPECT_FALSE(module->body.empty()) << name;
   }
   for (const Asset& asset : embeddedAssets()) {
-    if (isModule(asset)) EXPECT_EQ(asset.content_type, kJavaScript) << asset.path;
+    if (isModule(asset)) {
+      EXPECT_EQ(asset.content_type, kJavaScript) << asset.path;
+    }
   }
 }
 

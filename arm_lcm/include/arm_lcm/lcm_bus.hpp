@@ -70,8 +70,8 @@ class LcmBus final : public PolledSource {
   // stands in for a poll() of memq's pipe, so the bus is published on and handled from one thread.
   int64_t memqQueued() const { return memq_queued_; }
 
- private:
-  struct Subscription;
+  // Runs `call` as a handler of `channel` runs: what it throws is caught, counted in handlerFailures() and logged.
+  // For what a node does after handleReady() with the messages its handlers took in (the controller's answer).
   template <class Call>
   void guarded(const char* channel, Call&& call) noexcept {
     try {
@@ -82,6 +82,9 @@ class LcmBus final : public PolledSource {
       reportFailure(channel, "an exception that is not a std::exception");
     }
   }
+
+ private:
+  struct Subscription;
   void reportFailure(const char* channel, const char* what) noexcept;
   bool publishToLcm(const std::string& channel, const void* data, size_t size);
   bool subscribedTo(const std::string& channel) const;
