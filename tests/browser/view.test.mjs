@@ -139,7 +139,11 @@ test("arm-view in a real browser", { timeout: 420_000 }, async (t) => {
   // script ran up to 20 s late here).
   const lowly = ["nice", "-n", "19"];
   const plant = watch("plant", start("plant", [...lowly, `${build}/plant/arm-plant`, ...common, "--lockstep"]));
-  const controller = watch("controller", start("controller", [...lowly, `${build}/controller/arm-controller`, ...common]));
+  // Simulated time waits for both in lockstep; the state timeout (50 ms, for a free-running loop) would take a
+  // niced plant on a busy machine for a dead one, as tests/integration's ArmSystem says of its lockstep arms.
+  const patient = ["--set", "controller.state_timeout_ms=1000"];
+  const controller = watch("controller", start("controller",
+    [...lowly, `${build}/controller/arm-controller`, ...common, ...patient]));
   const viewUrl = await new Promise((resolve, reject) => {
     const timer = setTimeout(() => reject(new Error("arm-view printed no URL")), TIMEOUT_MS);
     const view = start("view", [`${build}/view/arm-view`, ...common, "--listen", "127.0.0.1:0", "--control"], (line) => {
