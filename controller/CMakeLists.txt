@@ -5,14 +5,16 @@ target_include_directories(arm_motion_controller PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(arm_motion_controller PUBLIC arm::math PRIVATE arm_warnings)
 
 # The reflexes: supervision every tick (named faults with their joint, value and threshold), pure like the above.
-add_library(arm_reflexes reflexes.cpp oscillation_detector.cpp loop_delay_monitor.cpp loop_delay_meter.cpp)
+# The reactions and the guard that ties them to the state stream and the operator's recovery.
+add_library(arm_reflexes reflexes.cpp oscillation_detector.cpp loop_delay_monitor.cpp loop_delay_meter.cpp
+  reflex_reaction.cpp reflex_guard.cpp)
 target_include_directories(arm_reflexes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_reflexes PUBLIC arm::math PRIVATE arm_warnings)
+target_link_libraries(arm_reflexes PUBLIC arm::math arm_motion_controller PRIVATE fmt::fmt arm_warnings)
 
-add_library(arm_controller_core velocity_loop_check.cpp controller_node.cpp controller_status.cpp target_intake.cpp
+add_library(arm_controller_core velocity_loop_check.cpp fallback_check.cpp controller_node.cpp controller_status.cpp target_intake.cpp
   motion_commands.cpp program_message.cpp)
 target_include_directories(arm_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_controller_core PUBLIC arm_motion_controller arm::lcm arm::signing arm::config PRIVATE arm_warnings)
+target_link_libraries(arm_controller_core PUBLIC arm_motion_controller arm_reflexes arm::lcm arm::signing arm::config PRIVATE arm_warnings)
 
 add_executable(arm-controller main.cpp)
 target_link_libraries(arm-controller PRIVATE arm_controller_core arm_warnings)

@@ -10,8 +10,14 @@
 #include "arm_loop/clock.hpp"
 #include "arm_loop/event_loop.hpp"
 #include "arm_loop/latency_report.hpp"
+#include "fallback_check.hpp"
 
 namespace arm {
+namespace {
+
+ReflexSettings reflexSettingsOf(const SystemConfig&) { return {}; }
+
+}  // namespace
 
 ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const ClockSource& clock)
     : config_(config),
@@ -19,10 +25,11 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const Cl
       bus_(bus),
       clock_(clock),
       controller_(motionControllerConfig(config)),
+      reflexes_(reflexSettingsOf(config), motionControllerConfig(config), toleratedDelayTicks(config)),
       intake_(channels_, controller_, drops_),
-      motion_(channels_, controller_, intake_, drops_),
+      motion_(channels_, controller_, intake_, reflexes_, drops_),
       status_(config, channels_, bus, clock_,
-              {controller_, intake_, motion_, drops_, handler_latency_, counters_}),
+              {controller_, intake_, motion_, reflexes_, drops_, handler_latency_, counters_}),
       command_publisher_(bus, channels_.command) {
   sizeForTheArm(command_msg_);
   state_msg_.position.reserve(kNumJoints);
@@ -81,7 +88,7 @@ void ControllerNode::onState(const uint8_t* data, size_t size) {
 }
 
 void ControllerNode::onTarget(TargetKind kind, const uint8_t* data, size_t size, int64_t recv_utime) {
-  answerTarget(intake_.take(kind, data, size, recv_utime, lcm_now_ns_, state_stale_));
+  answerTarget(intake_.take(kind, data, size, recv_utime, lcm_now_ns_, state_stale_, latchedReflex()));
 }
 
 void ControllerNode::answerTarget(TargetIntake::Outcome outcome) {
@@ -109,15 +116,22 @@ void ControllerNode::answerNewestState() {
   state_is_new_ = false;
   // A repeated sample (the plant resending in lockstep) gets the same answer again.
   if (is_new || counters_.commands_sent == 0) {
-    const JointVector q = toJointVector(state_msg_.position);
-    const bool followed = state_msg_.command_seq >= 0;
-    controller_.prepare(q, followed);  // a move to start again from here is planned before the tick
-    controller_.update(q, toJointVector(state_msg_.velocity), toJointVector(state_msg_.torque), followed,
-                       static_cast<double>(state_msg_.utime) * 1e-6);
+    ObservedState state;
+    state.position_rad = toJointVector(state_msg_.position);
+    state.velocity_rad_s = toJointVector(state_msg_.velocity);
+    state.torque_Nm = toJointVector(state_msg_.torque);
+    state.seq = state_msg_.seq;
+    state.command_seq = state_msg_.command_seq;
+    state.utime = state_msg_.utime;
+    if (reflexes_.tick(controller_, state, is_new, static_cast<double>(state_msg_.utime) * 1e-6) !=
+        ReflexGuard::Event::None) {
+      onReflex();
+    }
     command_msg_.utime = clock_.utimeAt(lcm_now_ns_);
     command_msg_.seq = command_seq_++;
     command_msg_.state_seq = state_msg_.seq;
-    fill(command_msg_, controller_.command());
+    fill(command_msg_, reflexes_.command(controller_));
+    reflexes_.sent(command_msg_.seq, command_msg_.state_seq);
     status_.noteMotionProgress();
   }
   if (command_publisher_.publish(command_msg_)) ++counters_.commands_sent;
@@ -128,6 +142,18 @@ void ControllerNode::answerNewestState() {
   }
   if (status_.changed(lcm_now_ns_)) publishStatus(lcm_now_ns_);
   publishStatusIfDue(lcm_now_ns_, 0);
+}
+
+void ControllerNode::onReflex() {
+  intake_.forgetDeferred();
+  status_.noteReflex();
+  const size_t length = describeReflex(reflexes_, reflex_text_.data(), reflex_text_.size());
+  const ReflexResult& r = reflexes_.result();
+  // One line with everything needed afterwards; the log is asynchronous and the line's arguments fit its buffer.
+  spdlog::error("{} (state seq {}, utime {}; external torque {:.3f} {:.3f} {:.3f} N m)",
+                std::string_view(reflex_text_.data(), length), state_msg_.seq, state_msg_.utime,
+                r.external_torque_Nm[0], r.external_torque_Nm[1], r.external_torque_Nm[2]);
+  publishStatus(lcm_now_ns_);  // at once, not at the next periodic status
 }
 
 void ControllerNode::publishStatusIfDue(int64_t now_ns, int64_t late_ns) {

@@ -1,8 +1,9 @@
 #pragma once
 // arm-controller's wiring: every ARM_STATE of a wake-up is checked and the newest good one gets one ARM_COMMAND;
 // targets go to the TargetIntake, motion commands to MotionCommands, and ControllerStatus publishes
-// ARM_CONTROLLER_STATUS at a fixed rate and at once on a change of mode. A tick reads top to bottom: wake (the
-// freshness check, a status that is due), take the messages in, answer the newest state, publish what changed.
+// ARM_CONTROLLER_STATUS at a fixed rate and at once on a change of mode or a reflex. A tick reads top to bottom: wake
+// (the freshness check, a status that is due), take the messages in, answer the newest state (the reflexes see it
+// first; while one is latched its reaction answers instead of the main law), publish what changed.
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 
@@ -17,6 +18,7 @@
 #include "controller_status.hpp"
 #include "motion_commands.hpp"
 #include "motion_controller.hpp"
+#include "reflex_guard.hpp"
 #include "target_intake.hpp"
 
 namespace arm {
@@ -53,6 +55,9 @@ class ControllerNode {
   void onMotion(const uint8_t* data, size_t size, int64_t recv_utime);
   void answerTarget(TargetIntake::Outcome outcome);
   void answerNewestState();  // the newest good state taken in by this wake-up gets its one command
+  // A reflex tripped on this state, or its stop escalated (ReflexGuard::tick): the status and the log say so.
+  void onReflex();
+  Reflex latchedReflex() const { return reflexes_.latched() ? reflexes_.result().reflex : Reflex::None; }
   // Sent once the status is `late_ns` past due.
   void publishStatusIfDue(int64_t now_ns, int64_t late_ns);
 
@@ -62,6 +67,7 @@ class ControllerNode {
   LoopClock clock_;
   int64_t lcm_now_ns_ = 0;  // the loop's time while handleLcm() runs the handlers
   MotionController controller_;
+  ReflexGuard reflexes_;
   DropReporter drops_;
   TargetIntake intake_;
   MotionCommands motion_;
@@ -79,6 +85,7 @@ class ControllerNode {
   bool state_is_new_ = false;          // ...with a new seq (not only the same sample again)
   arm::joint_command_t command_msg_;
   int64_t command_seq_ = 0;
+  std::array<char, 320> reflex_text_{};  // the reflex's log line, made without allocating
 
   StreamOrder state_order_;
   Deadline state_deadline_{msToNs(config_.controller.state_timeout_ms)};  // armed at the last valid state

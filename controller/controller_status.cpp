@@ -57,7 +57,11 @@ ControllerStatus::ControllerStatus(const SystemConfig& config, const Channels& c
       clock_(clock),
       sources_(sources),
       publisher_(bus, channels.controller_status),
-      waiting_text_("waiting for " + channels.state) {}
+      waiting_text_("waiting for " + channels.state) {
+  // The longest names, so that the first reflex does not allocate.
+  msg_.reflex.reserve(32);
+  msg_.reflex_reaction.reserve(16);
+}
 
 void ControllerStatus::noteWords(const std::string& words) {
   note_ = Note::Words;
@@ -131,6 +135,7 @@ std::string_view ControllerStatus::words() {
       r = fmt::format_to_n(out, capacity, "stopped: holding at x {:.4f} m, y {:.4f} m, alpha {:.4f} rad", note_pose_.x,
                            note_pose_.y, note_pose_.alpha);
       break;
+    case Note::Reflex: r.size = describeReflex(sources_.reflexes, out, capacity); break;
     case Note::Paused:
       r = fmt::format_to_n(out, capacity, "paused at {:.0f}% of the move; resume plays on along the same path",
                            note_progress_ * 100.0);
@@ -142,7 +147,7 @@ std::string_view ControllerStatus::words() {
 
 StatusMode ControllerStatus::displayedMode(int64_t now_ns) const {
   const ControllerMode mode = sources_.controller.mode();
-  if (mode == ControllerMode::Fault) return StatusMode::Fault;
+  if (mode == ControllerMode::Fault || sources_.reflexes.latched()) return StatusMode::Fault;
   if (showing_rejection_ && now_ns - rejection_ns_ < rejected_display_ns_) return StatusMode::Rejected;
   return shown(mode);
 }
@@ -185,7 +190,8 @@ void ControllerStatus::publish(int64_t now_ns) {
   assign(s.q_ref, c.qRef());
   assign(s.q, c.q());
   assign(s.q_error, c.qRef() - c.q());
-  assign(s.torque, c.torque());
+  const ReflexGuard& reflexes = sources_.reflexes;
+  assign(s.torque, reflexes.overridesLaw() ? reflexes.command().torque_Nm : c.torque());
   const Pose2d tool = c.toolPose();
   s.tool_pose[0] = tool.x;
   s.tool_pose[1] = tool.y;
@@ -235,6 +241,20 @@ void ControllerStatus::publish(int64_t now_ns) {
   s.handler_latency_max_us = toUs(latency.max_ns());
   s.handler_count = latency.count();
   fillAuthStatus(s, messageAuthOf(bus_));
+  const ReflexResult& reflex = reflexes.result();
+  if (reflex.tripped()) {
+    s.reflex = reflexName(reflex.reflex);
+    s.reflex_reaction = reactionName(reflexes.reaction().reaction());
+  } else {
+    s.reflex.clear();
+    s.reflex_reaction.clear();
+  }
+  s.reflex_joint = reflex.tripped() ? reflex.joint : 0;
+  s.reflex_value = reflex.value;
+  s.reflex_threshold = reflex.threshold;
+  s.reflex_utime = reflexes.tripUtime();
+  s.contact = reflex.contact ? 1 : 0;
+  assign(s.external_torque, reflex.external_torque_Nm);
   publisher_.publish(s);
   if (mode != last_published_mode_ || !published_) {
     spdlog::info("mode {}{}{}", s.mode, s.message.empty() ? "" : ": ", s.message);

@@ -1,6 +1,6 @@
 #pragma once
-// Writes ARM_CONTROLLER_STATUS: the mode as shown (the logic's, or "rejected" for controller.rejected_display_s after
-// a refused target), the message, the active target and path, the last motion command's answer and the counters.
+// Writes ARM_CONTROLLER_STATUS: the mode as shown (the logic's, "fault" while a reflex is latched, or "rejected" for
+// controller.rejected_display_s after a refused target), the reflex and the external torque estimate, the message, the active target and path, the last motion command's answer and the counters.
 // Owns the status message (kept from publish to publish, so a warm one does not allocate) and what its message
 // says, as a code: the text is made here, when the status is published. Before the first state the message reads
 // "waiting for ARM_STATE", whatever was noted.
@@ -19,6 +19,7 @@
 #include "arm_loop/loop_clock.hpp"
 #include "motion_commands.hpp"
 #include "motion_controller.hpp"
+#include "reflex_guard.hpp"
 #include "target_intake.hpp"
 
 namespace arm {
@@ -42,6 +43,7 @@ class ControllerStatus {
     const MotionController& controller;
     const TargetIntake& intake;
     const MotionCommands& motion;
+    const ReflexGuard& reflexes;
     const DropReporter& drops;
     const LatencyHistogram& handler_latency;
     const ControllerCounters& counters;
@@ -53,6 +55,7 @@ class ControllerStatus {
   void noteWords(const std::string& words);  // a target's acceptance, or a motion command's reply
   void noteStateStale(int64_t silent_ms);
   void noteStateFreshAgain(int64_t stale_ms);
+  void noteReflex() { note_ = Note::Reflex; }  // the guard's latched reflex
   void noteDecision(const TargetDecisionRecord& decision, int64_t now_ns);
   // After a tick: a dropped target, or a stop or pause come to rest, says so.
   void noteMotionProgress();
@@ -67,7 +70,7 @@ class ControllerStatus {
   void publish(int64_t now_ns);
 
  private:
-  enum class Note { None, Words, StateStale, StateFreshAgain, TargetDropped, Stopped, Paused };
+  enum class Note { None, Words, StateStale, StateFreshAgain, TargetDropped, Stopped, Paused, Reflex };
 
   int64_t rejected_display_ns_;  // controller.rejected_display_s
   int state_timeout_ms_;         // controller.state_timeout_ms, for the stale state's words

@@ -7,6 +7,7 @@
 #include "arm_loop/signals.hpp"
 #include "arm_signing/message_auth.hpp"
 #include "controller_node.hpp"
+#include "fallback_check.hpp"
 #include "velocity_loop_check.hpp"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,8 @@ int main(int argc, char** argv) {
     arm::setupLogging("arm-controller", options.log_level);
     spdlog::info("arm-controller: law {} on model {}; {}", arm::toString(config.controller.law),
                  arm::toString(config.dynamics.model), arm::enforceStableVelocityLoops(config));
+    spdlog::info("arm-controller: {}; states later than {} ticks are late for the loop_delay reflex",
+                 arm::enforceStableFallback(config, arm::ReflexSettings{}), arm::toleratedDelayTicks(config));
     arm::StopSignals signals;  // before LCM starts its thread
     spdlog::info("arm-controller: {}", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
     arm::LcmBus bus(config.lcm.url);

@@ -10,8 +10,8 @@
 namespace arm {
 
 MotionCommands::MotionCommands(const Channels& channels, MotionController& controller, TargetIntake& intake,
-                               DropReporter& drops)
-    : channels_(channels), controller_(controller), intake_(intake), drops_(drops) {}
+                               ReflexGuard& reflexes, DropReporter& drops)
+    : channels_(channels), controller_(controller), intake_(intake), reflexes_(reflexes), drops_(drops) {}
 
 MotionCommands::Outcome MotionCommands::take(const uint8_t* data, size_t size, int64_t recv_utime, int64_t now_ns) {
   auto& m = msg_;
@@ -73,6 +73,7 @@ std::string MotionCommands::apply(const arm::motion_command_t& m, bool& refused)
            " is older than the newest motion command's (" + std::to_string(newest_utime_) +
            "): a replay, or a sender whose clock is behind";
   }
+  if (m.action == arm::motion_command_t::RECOVER) return recover(refused);
   if (m.action == arm::motion_command_t::RESUME) {
     intake_.clearDeferredPause();
     return controller_.resume();
@@ -80,6 +81,29 @@ std::string MotionCommands::apply(const arm::motion_command_t& m, bool& refused)
   const TargetDecision decision = controller_.setSpeedOverride(m.speed);
   refused = !decision.accepted;
   return decision.message;
+}
+
+std::string MotionCommands::recover(bool& refused) {
+  const ReflexResult tripped = reflexes_.result();
+  const char* reaction = reactionName(reflexes_.reaction().reaction());
+  switch (reflexes_.recover()) {
+    case Recovery::NothingToRecover: return "recover: no reflex to recover from";
+    case Recovery::StillMoving:
+      refused = true;
+      return fmt::format("recover refused: a joint moves at {:.3g} rad/s, above rest ({:.3g} rad/s): the {} reflex "
+                         "stays until the arm is at rest",
+                         reflexes_.recoveryValue(), reflexes_.settings().reaction.rest_velocity_rad_s,
+                         reflexName(tripped.reflex));
+    case Recovery::StillInContact:
+      refused = true;
+      return fmt::format("recover refused: an external torque of {:.3g} N m is above its contact threshold: the {} "
+                         "reflex stays until the contact is gone",
+                         reflexes_.recoveryValue(), reflexName(tripped.reflex));
+    case Recovery::Recovered: break;
+  }
+  controller_.abandon();
+  return fmt::format("recovered from the {} reflex ({}): holding where the arm is; targets are taken again",
+                     reflexName(tripped.reflex), reaction);
 }
 
 }  // namespace arm

@@ -1,8 +1,9 @@
 #pragma once
-// The operator's motion commands (ARM_MOTION: stop, pause, resume, speed override), every one taken in, in order.
+// The operator's motion commands (ARM_MOTION: stop, pause, resume, speed override, recover), every one taken in, in
+// order.
 // Owns the command last taken, which the status acknowledges by its utime, and the reply to it. A repeat (the same
-// utime) is answered, not done again; resumes and overrides older than the newest are refused, stops and pauses
-// never. Before the first state a stop drops the target waiting for it and a pause makes it start paused.
+// utime) is answered, not done again; resumes, overrides and recovers older than the newest are refused, stops
+// and pauses never; a recover is refused too while its reflex's cause is there (ReflexGuard::recover). Before the first state a stop drops the target waiting for it and a pause makes it start paused.
 #include <arm/motion_command_t.hpp>
 
 #include <cstdint>
@@ -12,13 +13,15 @@
 #include "arm_lcm/drop_reporter.hpp"
 #include "arm_loop/logging.hpp"
 #include "motion_controller.hpp"
+#include "reflex_guard.hpp"
 #include "target_intake.hpp"
 
 namespace arm {
 
 class MotionCommands {
  public:
-  MotionCommands(const Channels& channels, MotionController& controller, TargetIntake& intake, DropReporter& drops);
+  MotionCommands(const Channels& channels, MotionController& controller, TargetIntake& intake, ReflexGuard& reflexes,
+                 DropReporter& drops);
 
   enum class Outcome {
     Nothing,  // dropped: undecodable or not fit
@@ -45,10 +48,12 @@ class MotionCommands {
 
  private:
   std::string apply(const arm::motion_command_t& command, bool& refused);
+  std::string recover(bool& refused);
 
   Channels channels_;
   MotionController& controller_;
   TargetIntake& intake_;
+  ReflexGuard& reflexes_;
   DropReporter& drops_;
   arm::motion_command_t msg_;
   int64_t newest_utime_ = 0;

@@ -185,6 +185,10 @@ std::string MotionController::stop() {
   return "stopping: braking along the path";
 }
 
+void MotionController::abandon() {
+  if (target_kind_ != TargetKind::None) finishStop();
+}
+
 std::string MotionController::pause() {
   if (target_kind_ == TargetKind::None || mode() == ControllerMode::Holding) {
     return std::string("pause: nothing is moving (mode ") + toString(mode()) + ")";

@@ -61,6 +61,9 @@ class MotionController {
   // Holding). pause(): brake the same way and keep the target; resume() plays on along the same path. A new target
   // runs at once, unpaused. The override scales the speed of the active move and every later one.
   std::string stop();
+  // A reflex took the arm over: the target is dropped at once, without braking along the path, and the arm is held
+  // where it is (mode Holding) when the main law takes over again.
+  void abandon();
   std::string pause();
   std::string resume();
   TargetDecision setSpeedOverride(double fraction);

@@ -44,6 +44,7 @@ ReflexSupervisor::ReflexSupervisor(const Config& config, const DynamicsModel* mo
     : config_(config),
       following_error_ticks_(0),
       torque_saturation_ticks_(0),
+      precedence_ticks_(0),
       oscillation_(config.oscillation, config.period_s),
       loop_delay_(config.loop_delay) {
   if (!(config.period_s > 0.0)) {
@@ -51,6 +52,7 @@ ReflexSupervisor::ReflexSupervisor(const Config& config, const DynamicsModel* mo
   }
   following_error_ticks_ = ticksOf(config.following_error_time_s, config.period_s, "following_error_time_s");
   torque_saturation_ticks_ = ticksOf(config.torque_saturation_time_s, config.period_s, "torque_saturation_time_s");
+  precedence_ticks_ = ticksOf(config.collision_precedence_s, config.period_s, "collision_precedence_s");
   if (!(config.contact_threshold_Nm.array() <= config.collision_threshold_Nm.array()).all()) {
     throw std::invalid_argument("reflexes: expected each contact threshold at or below its collision threshold");
   }
@@ -64,11 +66,13 @@ ReflexSupervisor::ReflexSupervisor(const Config& config, const DynamicsModel* mo
 
 void ReflexSupervisor::reset() noexcept {
   result_ = ReflexResult{};
+  ticks_since_trip_ = 0;
   following_error_ = {};
   torque_saturation_ = {};
   oscillation_.reset();
   loop_delay_.reset();
   has_state_ = false;
+  was_actuated_ = false;
 }
 
 void ReflexSupervisor::trip(Reflex reflex, int joint_index, double value, double threshold) noexcept {
@@ -84,20 +88,37 @@ const ReflexResult& ReflexSupervisor::update(const ReflexInput& input) noexcept 
   observe(input);
   check(input);
   if (loop_delay_trips) trip(Reflex::LoopDelay, -1, loop_delay_.lateOrLost(), config_.loop_delay.late_or_lost_limit);
+  if (result_.tripped()) ++ticks_since_trip_;
+  checkCollision();
+  has_state_ = true;
+  was_actuated_ = input.actuated;
+  return result_;
+}
+
+void ReflexSupervisor::checkCollision() noexcept {
+  const bool supersedes = result_.tripped() && result_.reflex != Reflex::Collision && ticks_since_trip_ <= precedence_ticks_;
+  if (result_.tripped() && !supersedes) return;
   for (int i = 0; i < kNumJoints; ++i) {
     const double r = result_.external_torque_Nm[i];
-    if (std::abs(r) > config_.collision_threshold_Nm[i]) trip(Reflex::Collision, i, r, sideOf(r, config_.collision_threshold_Nm[i]));
+    const double limit = config_.collision_threshold_Nm[i];
+    if (std::abs(r) <= limit) continue;
+    if (supersedes) {
+      result_.preceded_by = result_.reflex;
+      result_.preceded_by_joint = result_.joint;
+      result_.reflex = Reflex::None;  // so that trip() takes the collision
+    }
+    trip(Reflex::Collision, i, r, sideOf(r, limit));
+    return;
   }
-  has_state_ = true;
-  return result_;
 }
 
 void ReflexSupervisor::observe(const ReflexInput& input) noexcept {
   if (!observer_) return;
   if (!has_state_) {
     observer_->reset(input.position_rad, input.velocity_rad_s);
-  } else if (!loop_delay_.continuous()) {
-    observer_->reanchor(input.position_rad, input.velocity_rad_s);  // one tick's prediction cannot span a gap
+  } else if (!loop_delay_.continuous() || !input.actuated || !was_actuated_) {
+    // One tick's prediction cannot span a gap, nor a tick whose torque was not the applied one.
+    observer_->reanchor(input.position_rad, input.velocity_rad_s);
   } else {
     observer_->update(input.position_rad, input.velocity_rad_s, input.applied_torque_Nm);
   }
@@ -109,7 +130,7 @@ void ReflexSupervisor::check(const ReflexInput& in) noexcept {
   const JointVector error = in.position_rad - in.reference_position_rad;
   for (int i = 0; i < kNumJoints; ++i) {
     const double limit = config_.following_error_limit_rad[i];
-    const bool beyond = in.has_reference && std::abs(error[i]) > limit;
+    const bool beyond = in.has_reference && in.actuated && std::abs(error[i]) > limit;
     if (following_error_.hold(i, beyond, following_error_ticks_)) trip(Reflex::FollowingError, i, error[i], sideOf(error[i], limit));
   }
   for (int i = 0; i < kNumJoints; ++i) {
@@ -127,7 +148,7 @@ void ReflexSupervisor::check(const ReflexInput& in) noexcept {
   for (int i = 0; i < kNumJoints; ++i) {
     const double tau = in.applied_torque_Nm[i];
     const double at = config_.torque_saturation_fraction * in.torque_limit_Nm[i];
-    if (torque_saturation_.hold(i, std::abs(tau) >= at, torque_saturation_ticks_)) trip(Reflex::TorqueSaturation, i, tau, sideOf(tau, at));
+    if (torque_saturation_.hold(i, in.actuated && std::abs(tau) >= at, torque_saturation_ticks_)) trip(Reflex::TorqueSaturation, i, tau, sideOf(tau, at));
   }
   const JointVector velocity_error =
       in.has_reference ? JointVector(in.velocity_rad_s - in.reference_velocity_rad_s) : in.velocity_rad_s;

@@ -34,6 +34,10 @@ struct ReflexInput {
   JointVector applied_torque_Nm = JointVector::Zero();
   JointVector torque_limit_Nm = JointVector::Constant(20.0);
   int64_t state_seq = 0;
+  // The plant or bridge applies the controller's commands (the state's command_seq >= 0). When it does not (its
+  // brakes hold the arm, or the drives are disarmed) the torque on the arm is not the applied one: the observer
+  // starts again at the next actuated state, and following_error and torque_saturation are not counted.
+  bool actuated = true;
   // The loop's delay in ticks as the controller measures it for this state; negative when unknown.
   int loop_delay_ticks = -1;
 };
@@ -46,6 +50,10 @@ struct ReflexResult {
   // Every tick, latched or not: some |external torque| is above its contact (lower) threshold, and the estimate.
   bool contact = false;
   JointVector external_torque_Nm = JointVector::Zero();
+  // A collision found within collision_precedence_s of another reflex is that reflex's cause, and takes its place:
+  // the reflex that tripped first, and its joint (1..3, 0), are kept here. None otherwise.
+  Reflex preceded_by = Reflex::None;
+  int preceded_by_joint = 0;
 
   bool tripped() const { return reflex != Reflex::None; }
 };
@@ -72,6 +80,9 @@ class ReflexSupervisor {
     MomentumObserverConfig observer;  // its period_s is taken from period_s above
     JointVector contact_threshold_Nm = JointVector::Constant(2.0);
     JointVector collision_threshold_Nm = JointVector::Constant(5.0);
+    // The observer lags a contact by about 1 / K; what a hard contact does meanwhile (a light link whipping past its
+    // velocity limit, a torque saturating) trips first. A collision found this soon after is named instead.
+    double collision_precedence_s = 0.04;
   };
 
   // `model` is the controller's model of the arm, for the momentum observer; without one (nullptr) the collision
@@ -94,18 +105,22 @@ class ReflexSupervisor {
     bool hold(int i, bool on, int64_t limit) noexcept;
   };
   void trip(Reflex reflex, int joint_index, double value, double threshold) noexcept;
+  void checkCollision() noexcept;
   void check(const ReflexInput& input) noexcept;
   void observe(const ReflexInput& input) noexcept;
 
   Config config_;
   int64_t following_error_ticks_;
   int64_t torque_saturation_ticks_;
+  int64_t precedence_ticks_;
+  int64_t ticks_since_trip_ = 0;
   std::optional<MomentumObserver> observer_;  // none without a model
   OscillationDetector oscillation_;
   LoopDelayMonitor loop_delay_;
   Persistence following_error_;
   Persistence torque_saturation_;
   bool has_state_ = false;
+  bool was_actuated_ = false;  // the state before was actuated: the torque over the tick was the applied one
   ReflexResult result_;
 };
 

@@ -38,6 +38,9 @@ std::string describe(const TargetDecisionRecord& d, const std::string& state_cha
              std::to_string(d.detail) + "): a replay, or a sender whose clock is behind";
     case Refusal::StateStale:
       return "the controller is in fault (stale " + state_channel + "): no target until states come again";
+    case Refusal::ReflexLatched:
+      return std::string("the ") + reflexName(static_cast<Reflex>(d.detail)) +
+             " reflex stopped the arm: no target until it is recovered (armctl recover)";
     case Refusal::SupersededByStop: return "a stop came after it: the target is not taken";
     case Refusal::Invalid: break;
   }
@@ -55,7 +58,7 @@ void TargetIntake::startWake() {
 }
 
 TargetIntake::Outcome TargetIntake::take(TargetKind kind, const uint8_t* data, size_t size, int64_t recv_utime,
-                                         int64_t now_ns, bool stale) {
+                                         int64_t now_ns, bool stale, Reflex reflex) {
   if (recv_utime >= 0) target_recv_utime_ = recv_utime;  // a replay keeps the arrival of the last one taken
   pause_due_ = false;
   if (defer(kind, data, size, stale)) return Outcome::Nothing;
@@ -78,6 +81,10 @@ TargetIntake::Outcome TargetIntake::take(TargetKind kind, const uint8_t* data, s
     detail = newest_target_utime_;
   }
   if (refusal == Refusal::None && stale) refusal = Refusal::StateStale;
+  if (refusal == Refusal::None && reflex != Reflex::None) {
+    refusal = Refusal::ReflexLatched;
+    detail = static_cast<int64_t>(reflex);
+  }
   if (refusal != Refusal::None) return decide(kind, id, false, refusal, detail, program_unfit_);
   newest_target_utime_ = id;
   if (supersededByStop()) return decide(kind, id, false, Refusal::SupersededByStop, 0, program_unfit_);

@@ -16,6 +16,7 @@
 #include "arm_lcm/channels.hpp"
 #include "arm_lcm/drop_reporter.hpp"
 #include "motion_controller.hpp"
+#include "reflexes.hpp"
 
 namespace arm {
 
@@ -28,6 +29,7 @@ enum class Refusal {
   UnknownElbow,      // detail: the elbow code
   NotIncreasing,     // detail: the newest target's utime
   StateStale,
+  ReflexLatched,     // detail: the Reflex that tripped
   SupersededByStop,  // it reached this host before a stop of the same wake-up
   Invalid,           // a check with no words of its own
   Described,         // text: the program's check or the controller's plan says why
@@ -63,9 +65,11 @@ class TargetIntake {
   void noteStop(int64_t recv_utime) { wake_stop_recv_utime_ = recv_utime; }
   void notePauseOrResume(bool pause, int64_t recv_utime) { wake_pause_ = {pause, recv_utime}; }
 
-  // A target as it arrived; `stale` says ARM_STATE has gone silent. The caller answers the outcome; when
-  // pauseDue() is set, a pause of this wake-up came after the accepted target and applies to it.
-  Outcome take(TargetKind kind, const uint8_t* data, size_t size, int64_t recv_utime, int64_t now_ns, bool stale);
+  // A target as it arrived; `stale` says ARM_STATE has gone silent, `reflex` which reflex is latched (None if none).
+  // The caller answers the outcome; when pauseDue() is set, a pause of this wake-up came after the accepted target
+  // and applies to it.
+  Outcome take(TargetKind kind, const uint8_t* data, size_t size, int64_t recv_utime, int64_t now_ns, bool stale,
+               Reflex reflex = Reflex::None);
   bool pauseDue() const { return pause_due_; }
 
   // The target waiting for the first state, once a state has been answered: taken in as if it came now. When

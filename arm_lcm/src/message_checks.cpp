@@ -69,7 +69,7 @@ std::optional<DropReason> check(const arm::motion_command_t& command) {
     return DropReason::NonFinite;
   }
   if (command.utime <= 0 || command.action < arm::motion_command_t::STOP ||
-      command.action > arm::motion_command_t::SET_SPEED) {
+      command.action > arm::motion_command_t::RECOVER) {
     return DropReason::OutOfRange;
   }
   return std::nullopt;

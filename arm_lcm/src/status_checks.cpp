@@ -93,6 +93,8 @@ bool decodeChecked(arm::controller_status_t& message, const uint8_t* data, size_
   walk.skip(4 * kI64);                                                       // states_lost ... dropped_not_increasing
   walk.skip(3 * kF64 + kI64);                                                // handler_latency_*, handler_count
   walkAuthFigures(walk);
+  walk.string().skip(kI32 + 2 * kF64 + kI64).string();                       // reflex ... reflex_reaction
+  walk.skip(kI8 + kN * kF64);                                                // contact, external_torque
   return decodeWalked(message, walk, data, size);
 }
 

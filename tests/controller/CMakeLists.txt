@@ -16,3 +16,8 @@ arm_add_gtest(arm_reflex_closed_loop_tests
   SOURCES reflexes_closed_loop_test.cpp
   LIBRARIES arm_reflexes arm_controller_core arm_plant_core)
 target_compile_definitions(arm_reflex_closed_loop_tests PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
+# The reactions, in-process over the simulated arm: a wall, ten ticks of delay, a controller answering late.
+arm_add_gtest(arm_reflex_reaction_tests
+  SOURCES reflex_reactions_test.cpp
+  LIBRARIES arm_reflexes arm_controller_core arm_plant_core)
+target_compile_definitions(arm_reflex_reaction_tests PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")

@@ -166,16 +166,43 @@ TEST(Reflexes, LoopDelayCountsLostStatesAndNotARestart) {
   ReflexDriver d(c);
   d.input.loop_delay_ticks = 0;
   d.ticks(200);
-  d.seq += 10;  // ten states lost: the limit
+  d.seq += 10;  // ten states lost: the next one answers a command from before them, 10 ticks late: the limit
+  d.input.loop_delay_ticks = 10;
   EXPECT_FALSE(d.tick().tripped());
+  d.input.loop_delay_ticks = 0;
   d.ticks(100);
   d.seq = 0;  // the plant restarted: its seq starts again, nothing is lost
   EXPECT_FALSE(d.ticks(100).tripped());
   d.seq += 11;
+  d.input.loop_delay_ticks = 11;
   const ReflexResult& r = d.tick();
   ASSERT_EQ(r.reflex, Reflex::LoopDelay);
   EXPECT_EQ(r.value, 11.0);
   EXPECT_EQ(d.supervisor.config().loop_delay.late_or_lost_limit, 10);
+}
+
+TEST(Reflexes, LoopDelayCountsEachLostStateOnceWhenTheDelayIsUnknown) {
+  Config c;
+  c.loop_delay = {0, 100, 10};
+  ReflexDriver d(c);
+  d.input.loop_delay_ticks = -1;  // no command known to have been applied: the gap alone says how late
+  d.ticks(200);
+  d.seq += 10;
+  EXPECT_FALSE(d.tick().tripped()) << "10 lost: the limit";
+  d.ticks(100);
+  d.seq += 11;
+  EXPECT_TRUE(trippedWith(d.tick(), Reflex::LoopDelay, 0, 11.0, 10.0));
+}
+
+TEST(Reflexes, LoopDelayWeighsAStateByHowLateItIs) {
+  Config c;
+  c.loop_delay = {2, 100, 40};
+  ReflexDriver d(c);
+  d.input.loop_delay_ticks = 2;
+  d.ticks(200);
+  d.input.loop_delay_ticks = 12;  // 10 ticks beyond the worst case, each
+  EXPECT_FALSE(d.ticks(4).tripped()) << "40 ticks of lateness: the limit";
+  EXPECT_TRUE(trippedWith(d.tick(), Reflex::LoopDelay, 0, 50.0, 40.0));
 }
 
 TEST(Reflexes, LoopDelayCountsAStateSentAgainAsLateNotAsARestart) {

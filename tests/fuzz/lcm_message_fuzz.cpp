@@ -74,7 +74,7 @@ void requireFit(const arm::pose_target_t& m) {
 }
 void requireFit(const arm::motion_command_t& m) {
   ARM_FUZZ_REQUIRE(m.utime > 0);
-  ARM_FUZZ_REQUIRE(m.action >= arm::motion_command_t::STOP && m.action <= arm::motion_command_t::SET_SPEED);
+  ARM_FUZZ_REQUIRE(m.action >= arm::motion_command_t::STOP && m.action <= arm::motion_command_t::RECOVER);
   ARM_FUZZ_REQUIRE(m.action != arm::motion_command_t::SET_SPEED || std::isfinite(m.speed));
 }
 

@@ -133,7 +133,7 @@ def status_messages():
     cs.target_type, cs.target_utime, cs.target_pose, cs.target_elbow = 1, 9, [0.3, 0.1, 0.52], 1
     cs.last_rejected_utime, cs.last_rejection = 0, ""
     cs.num_joints = 3
-    cs.target_q = cs.q_ref = cs.q = cs.q_error = cs.torque = [0.1, 0.2, 0.3]
+    cs.target_q = cs.q_ref = cs.q = cs.q_error = cs.torque = cs.external_torque = [0.1, 0.2, 0.3]
     cs.tool_pose, cs.pose_error = [0.3, 0.1, 0.5], [0.0, 0.0, 0.02]
     cs.position_error_m, cs.trajectory_progress = 0.001, 0.5
     cs.motion_state, cs.speed_override, cs.speed_rate, cs.motion_reply = "pausing", 0.5, 0.3, "pausing: braking"

@@ -18,9 +18,11 @@ class StatusWriter : public ::testing::Test {
  protected:
   StatusWriter()
       : controller_(motionControllerConfig(config_)),
+        reflexes_(ReflexSettings{}, motionControllerConfig(config_), 0),
         intake_(channels_, controller_, drops_),
-        motion_(channels_, controller_, intake_, drops_),
-        status_(config_, channels_, bus_, loop_clock_, {controller_, intake_, motion_, drops_, latency_, counters_}) {
+        motion_(channels_, controller_, intake_, reflexes_, drops_),
+        status_(config_, channels_, bus_, loop_clock_,
+                {controller_, intake_, motion_, reflexes_, drops_, latency_, counters_}) {
     bus_.subscribe(channels_.controller_status, [this](const uint8_t* d, size_t n, int64_t) {
       ASSERT_TRUE(last_.decode(d, 0, static_cast<int>(n)) == static_cast<int>(n));
       ++received_;
@@ -46,6 +48,7 @@ class StatusWriter : public ::testing::Test {
   LoopClock loop_clock_{clock_};
   LcmBus bus_{"memq://"};
   MotionController controller_;
+  ReflexGuard reflexes_;
   DropReporter drops_;
   TargetIntake intake_;
   MotionCommands motion_;

@@ -50,7 +50,7 @@ arm::controller_status_t controllerStatus() {
   s.message = "accepted";
   s.last_rejection = "";
   s.num_joints = 3;
-  s.target_q = s.q_ref = s.q = s.q_error = s.torque = {0.1, 0.2, 0.3};
+  s.target_q = s.q_ref = s.q = s.q_error = s.torque = s.external_torque = {0.1, 0.2, 0.3};
   return s;
 }
 

@@ -50,6 +50,7 @@ arm::controller_status_t controllerStatus() {
   s.q = {0.2, -0.3, 0.1};
   s.q_error = {0.1, -0.1, 0.0};
   s.torque = {2.0, 1.0, 0.1};
+  s.external_torque = {0.0, 0.0, 0.0};
   s.trajectory_progress = 0.4;
   s.motion_state = "pausing";
   s.speed_override = 0.25;

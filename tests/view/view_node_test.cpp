@@ -51,7 +51,7 @@ struct ViewNodeTest : ::testing::Test {
     s.utime = 1;
     s.mode = "moving";
     s.num_joints = 3;
-    for (auto* v : {&s.target_q, &s.q_ref, &s.q, &s.q_error, &s.torque}) v->assign(3, 0.0);
+    for (auto* v : {&s.target_q, &s.q_ref, &s.q, &s.q_error, &s.torque, &s.external_torque}) v->assign(3, 0.0);
     s.target_utime = target_utime;
     s.last_rejected_utime = rejected_utime;
     std::vector<uint8_t> bytes(static_cast<size_t>(s.getEncodedSize()));

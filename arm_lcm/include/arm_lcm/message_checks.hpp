@@ -105,13 +105,14 @@ std::optional<DropReason> check(const arm::joint_state_t& state);
 std::optional<DropReason> check(const arm::joint_command_t& command);
 std::optional<DropReason> check(const arm::joint_target_t& target);
 std::optional<DropReason> check(const arm::pose_target_t& target);
-// A motion command's action in words: "stop", "pause", "resume", "speed", or "motion" for an unknown one.
+// A motion command's action in words: "stop", "pause", "resume", "speed", "recover", or "motion" for an unknown one.
 inline const char* motionActionName(int8_t action) {
   switch (action) {
     case arm::motion_command_t::STOP: return "stop";
     case arm::motion_command_t::PAUSE: return "pause";
     case arm::motion_command_t::RESUME: return "resume";
     case arm::motion_command_t::SET_SPEED: return "speed";
+    case arm::motion_command_t::RECOVER: return "recover";
     default: return "motion";
   }
 }

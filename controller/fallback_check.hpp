@@ -1,0 +1,32 @@
+#pragma once
+// The start-up check of the reflexes' fallback (the hold and the float of reflex_reaction.hpp): on every joint, at
+// the lightest and heaviest the joint gets, with the gravity slope of either sign that the arm reaches and with
+// friction compensated or not, the drive-side damping and hold must stay stable with
+// controller.reflexes.fallback_delay_ticks of host delay (arm_math/drive_hold_stability.hpp). The fallback takes
+// over when the main law's delay is exceeded, so it must bear much more.
+#include <array>
+#include <string>
+
+#include "arm_config/config.hpp"
+#include "reflex_settings.hpp"
+
+namespace arm {
+
+struct FallbackCheck {
+  int joint = 0;                  // 0-based
+  double worst_radius = 0.0;      // the largest pole modulus over the cases
+  int delay_ticks = 0;
+  bool stable() const { return worst_radius < 1.0; }
+};
+
+std::array<FallbackCheck, kNumJoints> checkFallback(const SystemConfig& config, const ReflexSettings& reflexes);
+
+// Throws ConfigError naming the joint and what to change, unless controller.allow_unstable; returns a line for the
+// log either way.
+std::string enforceStableFallback(const SystemConfig& config, const ReflexSettings& reflexes);
+
+// The largest loop delay, in ticks (at least controller.worst_case_delay_ticks, at most 50), with which every
+// joint's velocity loop is still stable: a state later than that is late for the loop_delay reflex.
+int toleratedDelayTicks(const SystemConfig& config);
+
+}  // namespace arm
