@@ -1,5 +1,13 @@
 # arm-controller. The motion controller (targets, trajectory, IK, the control law) is pure: it links the arm's
 # maths only, not the runtime. The node around it does the LCM, the clock and the statuses.
+
+# [controller], its section of the config, and the section's reader: below the node, as arm_config's SystemConfig holds
+# it (config.hpp includes controller_config.hpp). It includes arm_math/ and arm_config/table_reader.hpp only.
+add_library(arm_controller_config controller_config.cpp)
+add_library(arm::controller_config ALIAS arm_controller_config)
+target_include_directories(arm_controller_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(arm_controller_config PUBLIC arm::math PRIVATE arm::config_reader arm_warnings)
+
 add_library(arm_motion_controller motion_controller.cpp program_planner.cpp joint_law.cpp)
 target_include_directories(arm_motion_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_motion_controller PUBLIC arm::math PRIVATE arm_warnings)

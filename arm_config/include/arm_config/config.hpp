@@ -1,9 +1,13 @@
 #pragma once
-// The one TOML configuration file that every process reads (config/arm.toml holds the defaults).
-#include <stdexcept>
+// The one TOML configuration file that every process reads (config/arm.toml holds the defaults). The sections
+// that concern one process alone are declared beside it, with their readers: plant_config.hpp,
+// controller_config.hpp and bridge_config.hpp; the shared sections are here.
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "arm_config/config_error.hpp"
 #include "arm_loop/realtime.hpp"
 #include "arm_math/computed_torque_control.hpp"
 #include "arm_math/dynamics_config.hpp"
@@ -13,14 +17,11 @@
 #include "arm_math/motion_settings.hpp"
 #include "arm_math/torque_guard.hpp"
 #include "arm_math/trapezoidal_profile.hpp"
+#include "bridge_config.hpp"
+#include "controller_config.hpp"
+#include "plant_config.hpp"
 
 namespace arm {
-
-// A broken config: the message names the key and the value. Processes exit with status 2.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct LcmConfig {
   std::string url;             // "" = LCM's own default (host-local multicast, ttl=0)
@@ -60,61 +61,6 @@ struct CanConfig {
   JointVector zero_offsets_turns = JointVector::Zero();  // motor position at joint angle 0
   JointVector torque_limits_Nm = JointVector::Constant(20.0);  // joint side, enforced before sending
   MitConfig mit;
-};
-
-struct BridgeConfig {
-  double command_timeout_ms = 50.0;    // no command for this long: zero torque
-  double idle_timeout_ms = 250.0;      // no command for this long: every axis to IDLE
-  double encoder_timeout_ms = 100.0;    // no encoder estimate from a node for this long: fault
-  double heartbeat_timeout_ms = 500.0;  // no heartbeat from a node for this long: fault (5 at 10 Hz)
-  double startup_timeout_ms = 2000.0;  // every axis must reach closed loop within this
-  double status_rate_hz = 10.0;
-  // Drives that only answer (MIT): a round of commands goes out once the controller has answered the last state,
-  // a period after the round before at the earliest; if its answer is this late past the period, the drives are
-  // polled with the command they had, so that their feedback never stops.
-  double answer_wait_ms = 1.0;
-};
-
-// The plant's emulation of the motor drivers (arm-plant --can).
-struct DriveEmulatorConfig {
-  double heartbeat_rate_hz = 10.0;
-  double encoder_rate_hz = 1000.0;
-  double watchdog_timeout_ms = 100.0;  // ODrive's axis watchdog: disarm when the host goes silent
-  double mit_timeout_ms = 0.0;  // MIT drives: no command for this long zeroes kp, kd and torque; 0: off (as shipped)
-  int mit_reply_dlc = 8;        // 8: newer CubeMars firmware (temperature and error bytes); 6: the Katz firmware
-};
-
-inline constexpr int kMaxActuationDelayTicks = 50;  // plant.actuation_delay_us, in ticks of the loop
-
-// How the simulated arm differs from its model ([dynamics]), as a real arm differs from the controller's
-// model of it. All off by default: the plant is then the model exactly.
-struct PlantDeviations {
-  double payload_kg = 0.0;          // an extra mass at the end of link 3 that [dynamics] does not know about
-  double actuation_delay_us = 0.0;  // a command acts this long after the state it answers (a fraction of a tick too)
-  int encoder_counts_per_turn = 0;  // positions are measured in these steps; 0: exact
-  double position_noise_rad = 0.0;  // standard deviation of the noise on each measured position
-  double velocity_noise_rad_s = 0.0;
-  int noise_seed = 1;               // the noise is pseudo-random, the same for the same seed
-};
-
-struct PlantConfig {
-  PlantDeviations deviations;
-  JointVector initial_position_rad = JointVector::Zero();
-  JointVector torque_limit_Nm = JointVector::Constant(20.0);  // the actuators' limit: larger commands are clamped
-  double command_timeout_ms = 50.0;   // no command for this long: zero torque
-  double lockstep_resend_ms = 20.0;   // lockstep: republish an unanswered state after this long
-  double status_rate_hz = 10.0;
-  DriveEmulatorConfig can;
-};
-
-// The motion controller's settings (arm_math/motion_settings.hpp), and the node's around them.
-struct ControllerConfig : MotionSettings {
-  // The velocity loop must be stable with this many ticks of delay, or the controller refuses to start.
-  int worst_case_delay_ticks = 0;
-  bool allow_unstable = false;  // start anyway (experiments)
-  double status_rate_hz = 20.0;
-  double rejected_display_s = 1.0;  // how long mode reads "rejected" before showing the running mode again
-  double state_timeout_ms = 50.0;   // no ARM_STATE for this long: fault, no commands until states come again
 };
 
 // What the plant and the bridge do about commands that break a limit, and how they tell two controllers.

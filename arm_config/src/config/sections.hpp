@@ -1,9 +1,11 @@
 #pragma once
-// One reader per section of the config file, each in its own read_<section>.cpp. A reader takes its table
-// (absent tables read as empty), fills its part of the config over the defaults, checks each key on its own
-// and refuses keys it does not know. Checks that span several keys are in validate.cpp.
+// One reader per section of the config file, each in its own read_<section>.cpp; a process's own section is read
+// beside that process (readPlant, readController and readBridge: plant_config.hpp and the others, through
+// config.hpp). A reader takes its table (absent tables read as empty), fills its part of the config over the
+// defaults, checks each key on its own and refuses keys it does not know. Checks that span several keys are in
+// validate.cpp.
 #include "arm_config/config.hpp"
-#include "config/table_reader.hpp"
+#include "arm_config/table_reader.hpp"
 
 namespace arm {
 
@@ -12,10 +14,7 @@ void readLoop(TableReader loop, LoopConfig& out);
 void readArm(TableReader arm, ArmGeometry& geometry, JointLimits& limits);
 // The models take the link lengths from [arm] and their period from [loop]: read those first.
 void readDynamics(TableReader dynamics, const ArmGeometry& geometry, const LoopConfig& loop, DynamicsConfig& out);
-void readPlant(TableReader plant, PlantConfig& out);
-void readController(TableReader controller, ControllerConfig& out);
 void readCan(TableReader can, CanConfig& out);
-void readBridge(TableReader bridge, BridgeConfig& out);
 void readSafety(TableReader safety, SafetyConfig& out);
 void readRealtime(TableReader realtime, RealtimeConfig& out);
 void readSecurity(TableReader security, SecurityConfig& out);

@@ -1,4 +1,4 @@
-#include "config/table_reader.hpp"
+#include "arm_config/table_reader.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -6,6 +6,8 @@
 #include <string_view>
 
 #include <spdlog/spdlog.h>
+
+#include "config/key_catalog.hpp"
 
 namespace arm {
 

@@ -1,4 +1,6 @@
-#include "config/sections.hpp"
+#include "bridge_config.hpp"
+
+#include "arm_config/table_reader.hpp"
 
 namespace arm {
 

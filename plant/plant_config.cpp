@@ -1,6 +1,9 @@
-#include <limits>
+#include "plant_config.hpp"
 
-#include "config/sections.hpp"
+#include <limits>
+#include <string>
+
+#include "arm_config/table_reader.hpp"
 
 namespace arm {
 namespace {

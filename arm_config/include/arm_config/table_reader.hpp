@@ -1,6 +1,8 @@
 #pragma once
 // The machinery every section reader uses: find a key, check its type and range, and name the dotted key
-// and the value in every error. Private to arm_config (toml++ is not part of its interface).
+// and the value in every error. Only the section readers include it (arm::config_reader): arm_config's own
+// (src/config/read_*.cpp) and each process's beside it (plant/plant_config.cpp, controller/controller_config.cpp,
+// bridge/bridge_config.cpp). config.hpp does not, so toml++ stays out of the processes' code.
 #include <array>
 #include <cstdint>
 #include <set>
@@ -10,10 +12,12 @@
 
 #include <toml++/toml.h>
 
-#include "arm_config/config.hpp"
-#include "config/key_catalog.hpp"
+#include "arm_config/config_error.hpp"
+#include "arm_math/types.hpp"
 
 namespace arm {
+
+struct ConfigKeys;  // config/key_catalog.hpp: listConfigKeys() collects into it
 
 // What a number must be, and how the error says so.
 struct NumberRule {
