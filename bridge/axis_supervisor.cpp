@@ -8,12 +8,12 @@ namespace arm {
 
 AxisSupervisor::AxisSupervisor(const BridgeConfig& bridge, const CanConfig& can_config, const can::MotorProtocol& protocol)
     : protocol_(protocol),
-      mode_(protocol.feedbackMode()),
-      heartbeat_timeout_ns_(msToNs(bridge.heartbeat_timeout_ms)),
-      encoder_timeout_ns_(msToNs(bridge.encoder_timeout_ms)) {
+      mode_(protocol.feedbackMode()) {
   for (int i = 0; i < kNumJoints; ++i) {
     AxisStatus& a = axis(i);
     a.mapping = can::axisMapping(can_config, i);
+    a.heartbeat = Deadline(msToNs(bridge.heartbeat_timeout_ms));
+    a.encoder = Deadline(msToNs(bridge.encoder_timeout_ms));
     a.error_text.reserve(256);
     a.previous_error_text.reserve(256);
   }
@@ -45,13 +45,13 @@ bool AxisSupervisor::onFeedback(const can::DriveFeedback& feedback, int64_t now_
   axis->last_feedback_ns = now_ns;
   switch (feedback.kind) {
     case can::DriveFeedback::Kind::Status:
-      axis->last_heartbeat_ns = now_ns;
+      axis->heartbeat.arm(now_ns);
       axis->closed_loop = feedback.closed_loop;
       setErrors(*axis, feedback.errors);
       axis->state_name = feedback.state_name;
       break;
     case can::DriveFeedback::Kind::Motion:
-      axis->last_motion_ns = now_ns;
+      axis->encoder.arm(now_ns);
       axis->new_motion = true;
       axis->position_turns = feedback.position_turns;
       axis->velocity_turns_s = feedback.velocity_turns_s;
@@ -59,7 +59,7 @@ bool AxisSupervisor::onFeedback(const can::DriveFeedback& feedback, int64_t now_
       axis->measured_torque_Nm = feedback.torque_Nm;
       if (feedback.has_errors) setErrors(*axis, feedback.errors);
       if (answersOnly()) {  // an answer is its only sign of life, and its mode is what it was told
-        axis->last_heartbeat_ns = now_ns;
+        axis->heartbeat.arm(now_ns);
         axis->closed_loop = axis->motor_mode_requested;
         axis->state_name = axis->closed_loop ? "MOTOR_MODE" : "REST";
       }
@@ -81,7 +81,7 @@ void AxisSupervisor::disarmFramesSent(int i) {
   a.motor_mode_requested = false;
   if (!answersOnly()) return;  // a streaming drive reports its own state
   a.closed_loop = false;
-  if (a.last_motion_ns >= 0) a.state_name = "REST";
+  if (a.encoder.armed()) a.state_name = "REST";
 }
 
 void AxisSupervisor::clearErrors() {
@@ -89,9 +89,8 @@ void AxisSupervisor::clearErrors() {
 }
 
 bool AxisSupervisor::feedbackFresh(const AxisStatus& axis, int64_t now_ns) const {
-  if (answersOnly()) return axis.last_motion_ns >= 0 && now_ns - axis.last_motion_ns <= encoder_timeout_ns_;
-  return axis.last_heartbeat_ns >= 0 && axis.last_motion_ns >= 0 &&
-         now_ns - axis.last_heartbeat_ns <= heartbeat_timeout_ns_ && now_ns - axis.last_motion_ns <= encoder_timeout_ns_;
+  if (answersOnly()) return fresh(axis.encoder, now_ns);
+  return fresh(axis.heartbeat, now_ns) && fresh(axis.encoder, now_ns);
 }
 
 Fault AxisSupervisor::fault(bool armed, int64_t now_ns) const {
@@ -107,13 +106,13 @@ Fault AxisSupervisor::fault(bool armed, int64_t now_ns) const {
     if (!armed) continue;
     if (!feedbackFresh(a, now_ns) && answersOnly()) {
       f.code = FaultCode::AxisNoAnswer;
-      f.value = encoder_timeout_ns_ / 1'000'000;
+      f.value = a.encoder.timeoutNs() / 1'000'000;
       return f;
     }
     if (!feedbackFresh(a, now_ns)) {
-      const bool no_heartbeat = now_ns - a.last_heartbeat_ns > heartbeat_timeout_ns_;
+      const bool no_heartbeat = !fresh(a.heartbeat, now_ns);
       f.code = no_heartbeat ? FaultCode::AxisNoHeartbeat : FaultCode::AxisNoEncoderEstimate;
-      f.value = (no_heartbeat ? heartbeat_timeout_ns_ : encoder_timeout_ns_) / 1'000'000;
+      f.value = (no_heartbeat ? a.heartbeat : a.encoder).timeoutNs() / 1'000'000;
       return f;
     }
     if (!a.closed_loop) {
@@ -139,7 +138,7 @@ Fault AxisSupervisor::armingTimeout(int64_t timeout_ms, int64_t now_ns) const {
   for (int i = 0; i < kNumJoints; ++i) {
     const AxisStatus& a = axis(i);
     if (a.closed_loop && feedbackFresh(a, now_ns)) continue;
-    f.not_armed[static_cast<size_t>(i)] = a.last_heartbeat_ns < 0 ? "" : a.state_name;
+    f.not_armed[static_cast<size_t>(i)] = a.heartbeat.armed() ? a.state_name : "";
   }
   return f;
 }

@@ -11,6 +11,7 @@
 #include "arm_can/joint_mapping.hpp"
 #include "arm_can/motor_protocol.hpp"
 #include "arm_config/config.hpp"
+#include "arm_loop/deadline.hpp"
 #include "arm_math/types.hpp"
 #include "bridge_fault.hpp"
 
@@ -18,8 +19,10 @@ namespace arm {
 
 struct AxisStatus {
   can::AxisMapping mapping;
-  int64_t last_heartbeat_ns = -1;
-  int64_t last_motion_ns = -1;
+  // Armed by each heartbeat (from a drive that only answers: each answer) and each encoder estimate; their
+  // timeouts, bridge.heartbeat_timeout_ms and bridge.encoder_timeout_ms, are set by AxisSupervisor.
+  Deadline heartbeat{0};
+  Deadline encoder{0};
   int64_t last_feedback_ns = -1;  // any frame from the drive
   bool closed_loop = false;
   uint32_t errors = 0;
@@ -71,13 +74,14 @@ class AxisSupervisor {
   std::string name(int i) const;
 
  private:
+  static bool fresh(const Deadline& sign_of_life, int64_t now_ns) {
+    return sign_of_life.armed() && !sign_of_life.expired(now_ns);  // never heard counts as stale
+  }
   bool feedbackFresh(const AxisStatus& axis, int64_t now_ns) const;
   void setErrors(AxisStatus& axis, uint32_t errors);
 
   const can::MotorProtocol& protocol_;
   can::FeedbackMode mode_;
-  int64_t heartbeat_timeout_ns_;
-  int64_t encoder_timeout_ns_;
   std::array<AxisStatus, kNumJoints> axes_;
 };
 

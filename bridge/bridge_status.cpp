@@ -81,7 +81,7 @@ void BridgeNode::publishStatus(int64_t now_ns) {
     s.axis_state[j] = axis.state_name;
     s.axis_error[j] = static_cast<int64_t>(axis.errors);
     s.axis_error_text[j] = axis.error_text;
-    const int64_t newest = std::max(axis.last_heartbeat_ns, axis.last_motion_ns);
+    const int64_t newest = std::max(axis.heartbeat.armedAtNs(), axis.encoder.armedAtNs());
     s.feedback_age_us[j] = newest < 0 ? -1 : (now_ns - newest) / 1000;
   }
   const CanCounters& can = link_.counters();

@@ -165,8 +165,8 @@ TEST_F(BridgeTest, MalformedFramesFromOurNodesAreCountedAndChangeNothing) {
   command_ = JointVector{0.0, 0.0, 0.0};
   run(10);
   const double position_before = bridge_.axis(1).position_turns;
-  const int64_t motion_before = bridge_.axis(1).last_motion_ns;
-  const int64_t heartbeat_before = bridge_.axis(1).last_heartbeat_ns;
+  const int64_t motion_before = bridge_.axis(1).encoder.armedAtNs();
+  const int64_t heartbeat_before = bridge_.axis(1).heartbeat.armedAtNs();
 
   // A 3-byte encoder estimate from node 2 (0x049), a 2-byte heartbeat from node 2 (0x041), a NaN position.
   CanFrame short_estimate;
@@ -188,8 +188,8 @@ TEST_F(BridgeTest, MalformedFramesFromOurNodesAreCountedAndChangeNothing) {
   }
   bridge_.receiveFrames(now_);
   EXPECT_EQ(bridge_.axis(1).position_turns, position_before);
-  EXPECT_EQ(bridge_.axis(1).last_motion_ns, motion_before);
-  EXPECT_EQ(bridge_.axis(1).last_heartbeat_ns, heartbeat_before);
+  EXPECT_EQ(bridge_.axis(1).encoder.armedAtNs(), motion_before);
+  EXPECT_EQ(bridge_.axis(1).heartbeat.armedAtNs(), heartbeat_before);
   EXPECT_EQ(bridge_.axis(1).errors, 0u);
   bridge_.onTick(now_);
   EXPECT_EQ(bridge_.state(), BridgeState::Armed) << bridge_.message();
