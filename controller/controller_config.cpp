@@ -1,6 +1,9 @@
 #include "controller_config.hpp"
 
+#include "arm_config/config_error.hpp"
 #include "arm_config/table_reader.hpp"
+
+#include <string>
 
 namespace arm {
 namespace {
@@ -38,6 +41,46 @@ void readReached(TableReader reached, ReachedTolerance& out) {
   reached.rejectUnknownKeys();
 }
 
+// What trips each reflex (reflexes.hpp) and how the arm reacts (reflex_reaction.hpp). The supervisor's period,
+// joint limits and worst-case delay are the controller's own, not read here.
+void readReflexes(TableReader reflexes, ReflexSettings& out) {
+  ReflexSupervisor::Config& s = out.supervision;
+  reflexes.joints("following_error_rad", s.following_error_limit_rad, kPositive);
+  reflexes.number("following_error_time_s", s.following_error_time_s, kNonNegative);
+  reflexes.joints("joint_limit_margin_rad", s.joint_limit_margin_rad, kNonNegative);
+  reflexes.number("torque_saturation_fraction", s.torque_saturation_fraction, kPositive);
+  reflexes.number("torque_saturation_time_s", s.torque_saturation_time_s, kNonNegative);
+  reflexes.number("oscillation_floor_rad_s", s.oscillation.floor_rad_s, kPositive);
+  reflexes.integer("oscillation_half_cycles", s.oscillation.half_cycles, 2, OscillationDetector::kMaxHalfCycles);
+  reflexes.number("oscillation_window_s", s.oscillation.window_s, kPositive);
+  reflexes.number("oscillation_sustain_ratio", s.oscillation.sustain_ratio, kPositive);
+  reflexes.integer("loop_delay_window_ticks", s.loop_delay.window_ticks, 1, LoopDelayMonitor::kMaxWindowTicks);
+  reflexes.integer("loop_delay_limit_ticks", s.loop_delay.late_or_lost_limit, 0, 1000 * s.loop_delay.window_ticks - 1);
+  reflexes.number("observer_gain_per_s", s.observer.gain_per_s, kPositive);
+  reflexes.joints("contact_threshold_Nm", s.contact_threshold_Nm, kPositive);
+  reflexes.joints("collision_threshold_Nm", s.collision_threshold_Nm, kPositive);
+  reflexes.number("collision_precedence_s", s.collision_precedence_s, kNonNegative);
+  ReactionConfig& r = out.reaction;
+  reflexes.choice<CollisionReaction>("collision_reaction", r.collision,
+                                     {{"float", CollisionReaction::Float}, {"retract", CollisionReaction::Retract}});
+  reflexes.number("damping_per_s", r.damping_per_s, kPositive);
+  reflexes.number("hold_frequency_rad_s", r.hold_frequency_rad_s, kPositive);
+  reflexes.number("rest_velocity_rad_s", r.rest_velocity_rad_s, kPositive);
+  reflexes.number("rest_time_s", r.rest_time_s, kPositive);
+  reflexes.number("retract_m", r.retract_m, kPositive);
+  reflexes.number("retract_time_s", r.retract_time_s, kPositive);
+  reflexes.number("stop_timeout_s", r.stop_timeout_s, kPositive);
+  reflexes.integer("fallback_delay_ticks", out.fallback_delay_ticks, 0, 50);
+  reflexes.rejectUnknownKeys();
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (s.contact_threshold_Nm[i] <= s.collision_threshold_Nm[i]) continue;
+    throw ConfigError("config key '" + reflexes.name("contact_threshold_Nm") + "': joint " + std::to_string(i + 1) +
+                      "'s " + std::to_string(s.contact_threshold_Nm[i]) + " N m is above its collision threshold " +
+                      std::to_string(s.collision_threshold_Nm[i]) + " N m (" + reflexes.name("collision_threshold_Nm") +
+                      "): contact is flagged below a collision");
+  }
+}
+
 }  // namespace
 
 void readController(TableReader controller, ControllerConfig& out) {
@@ -57,6 +100,7 @@ void readController(TableReader controller, ControllerConfig& out) {
   readTrajectory(controller.section("pose_trajectory"), out.pose_trajectory);
   readTrajectory(controller.section("joint_trajectory"), out.joint_trajectory);
   readReached(controller.section("reached"), out.reached);
+  readReflexes(controller.section("reflexes"), out.reflexes);
   controller.rejectUnknownKeys();
 }
 

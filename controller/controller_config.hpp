@@ -2,6 +2,7 @@
 // [controller]: arm-controller's settings, and their reader. SystemConfig (arm_config/config.hpp) holds one;
 // config/arm.toml gives the defaults and docs/configuration.md each key.
 #include "arm_math/motion_settings.hpp"
+#include "reflex_settings.hpp"
 
 namespace arm {
 
@@ -15,6 +16,7 @@ struct ControllerConfig : MotionSettings {
   double status_rate_hz = 20.0;
   double rejected_display_s = 1.0;  // how long mode reads "rejected" before showing the running mode again
   double state_timeout_ms = 50.0;   // no ARM_STATE for this long: fault, no commands until states come again
+  ReflexSettings reflexes;          // [controller.reflexes]
 };
 
 // Reads [controller] over the defaults in `out` (parseConfig calls it). Throws ConfigError naming the key.

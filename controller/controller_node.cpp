@@ -13,11 +13,6 @@
 #include "fallback_check.hpp"
 
 namespace arm {
-namespace {
-
-ReflexSettings reflexSettingsOf(const SystemConfig&) { return {}; }
-
-}  // namespace
 
 ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const ClockSource& clock)
     : config_(config),
@@ -25,7 +20,7 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const Cl
       bus_(bus),
       clock_(clock),
       controller_(motionControllerConfig(config)),
-      reflexes_(reflexSettingsOf(config), motionControllerConfig(config), toleratedDelayTicks(config)),
+      reflexes_(config.controller.reflexes, motionControllerConfig(config), toleratedDelayTicks(config)),
       intake_(channels_, controller_, drops_),
       motion_(channels_, controller_, intake_, reflexes_, drops_),
       status_(config, channels_, bus, clock_,

@@ -93,7 +93,8 @@ FallbackCheck checkJoint(const SystemConfig& config, const ReflexSettings& refle
 
 }  // namespace
 
-std::array<FallbackCheck, kNumJoints> checkFallback(const SystemConfig& config, const ReflexSettings& reflexes) {
+std::array<FallbackCheck, kNumJoints> checkFallback(const SystemConfig& config) {
+  const ReflexSettings& reflexes = config.controller.reflexes;
   const auto model = makeDynamicsModel(config.dynamics);
   const auto surveys = survey(*model);
   std::array<FallbackCheck, kNumJoints> checks;
@@ -102,10 +103,11 @@ std::array<FallbackCheck, kNumJoints> checkFallback(const SystemConfig& config, 
 }
 
 
-std::string enforceStableFallback(const SystemConfig& config, const ReflexSettings& reflexes) {
+std::string enforceStableFallback(const SystemConfig& config) {
+  const ReflexSettings& reflexes = config.controller.reflexes;
   std::string failures;
   double worst = 0.0;
-  const auto checks = checkFallback(config, reflexes);
+  const auto checks = checkFallback(config);
   for (int i = 0; i < kNumJoints; ++i) {
     const FallbackCheck& check = checks[static_cast<size_t>(i)];
     worst = std::max(worst, check.worst_radius);

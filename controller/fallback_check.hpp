@@ -8,7 +8,6 @@
 #include <string>
 
 #include "arm_config/config.hpp"
-#include "reflex_settings.hpp"
 
 namespace arm {
 
@@ -19,11 +18,11 @@ struct FallbackCheck {
   bool stable() const { return worst_radius < 1.0; }
 };
 
-std::array<FallbackCheck, kNumJoints> checkFallback(const SystemConfig& config, const ReflexSettings& reflexes);
+std::array<FallbackCheck, kNumJoints> checkFallback(const SystemConfig& config);
 
 // Throws ConfigError naming the joint and what to change, unless controller.allow_unstable; returns a line for the
 // log either way.
-std::string enforceStableFallback(const SystemConfig& config, const ReflexSettings& reflexes);
+std::string enforceStableFallback(const SystemConfig& config);
 
 // The largest loop delay, in ticks (at least controller.worst_case_delay_ticks, at most 50), with which every
 // joint's velocity loop is still stable: a state later than that is late for the loop_delay reflex.

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
     spdlog::info("arm-controller: law {} on model {}; {}", arm::toString(config.controller.law),
                  arm::toString(config.dynamics.model), arm::enforceStableVelocityLoops(config));
     spdlog::info("arm-controller: {}; states later than {} ticks are late for the loop_delay reflex",
-                 arm::enforceStableFallback(config, arm::ReflexSettings{}), arm::toleratedDelayTicks(config));
+                 arm::enforceStableFallback(config), arm::toleratedDelayTicks(config));
     arm::StopSignals signals;  // before LCM starts its thread
     spdlog::info("arm-controller: {}", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
     arm::LcmBus bus(config.lcm.url);

@@ -39,13 +39,12 @@ ReflexGuard::Event ReflexGuard::observe(const ObservedState& state, const Motion
                      (mode == ControllerMode::Moving || mode == ControllerMode::Holding);
   in.reference_position_rad = controller.qRef();
   in.reference_velocity_rad_s = controller.reference().velocity_rad_s;
-  in.applied_torque_Nm = last_torque_Nm_;
+  in.applied_torque_Nm = state.torque_Nm;  // what acted up to this sample: the tick's torque
   in.torque_limit_Nm = torque_limit_Nm_;
   in.state_seq = state.seq;
   in.actuated = state.command_seq >= 0;
   in.loop_delay_ticks = meter_.delayTicks(state.seq, state.command_seq);
   supervisor_.update(in);
-  last_torque_Nm_ = state.torque_Nm;
   last_velocity_rad_s_ = state.velocity_rad_s;
 
   const Reflex now = supervisor_.result().reflex;

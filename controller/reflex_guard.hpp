@@ -20,7 +20,8 @@ namespace arm {
 struct ObservedState {
   JointVector position_rad = JointVector::Zero();
   JointVector velocity_rad_s = JointVector::Zero();
-  JointVector torque_Nm = JointVector::Zero();  // the torque field: what the actuators give now
+  // The torque field: what the actuators gave up to this sample (a sensor's reading, the plant's measuredTorque()).
+  JointVector torque_Nm = JointVector::Zero();
   int64_t seq = 0;
   int64_t command_seq = -1;  // the newest command the plant or bridge took; -1: none (not actuated)
   int64_t utime = 0;
@@ -78,7 +79,6 @@ class ReflexGuard {
   ReflexReaction reaction_;
   LoopDelayMeter meter_;
   JointVector torque_limit_Nm_;
-  JointVector last_torque_Nm_ = JointVector::Zero();  // the state before's torque field: what acted over the tick
   JointVector last_velocity_rad_s_ = JointVector::Zero();
   int64_t trip_utime_ = 0;
   double recovery_value_ = 0.0;

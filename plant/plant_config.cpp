@@ -31,6 +31,19 @@ void readDriveEmulator(TableReader emulator, DriveEmulatorConfig& out) {
   emulator.rejectUnknownKeys();
 }
 
+// [plant.obstacle]: a simulated wall, so that a user can see the collision reflex (docs/safety.md).
+void readObstacle(TableReader obstacle, WallObstacleConfig& out) {
+  obstacle.flag("enabled", out.enabled);
+  obstacle.numbers("point_m", out.point_m.data(), 2, kFinite);
+  obstacle.numbers("normal", out.normal.data(), 2, kFinite);
+  obstacle.number("stiffness_N_m", out.stiffness_N_m, kNonNegative);
+  obstacle.number("damping_N_s_m", out.damping_N_s_m, kNonNegative);
+  obstacle.rejectUnknownKeys();
+  if (out.normal.norm() == 0.0) {
+    throw ConfigError("config key '" + obstacle.name("normal") + "': [0.0, 0.0]; expected a direction out of the wall");
+  }
+}
+
 }  // namespace
 
 void readPlant(TableReader plant, PlantConfig& out) {
@@ -46,6 +59,7 @@ void readPlant(TableReader plant, PlantConfig& out) {
   plant.number("status_rate_hz", out.status_rate_hz, kPositive);
   readDeviations(plant, out.deviations);
   readDriveEmulator(plant.section("can"), out.can);
+  readObstacle(plant.section("obstacle"), out.obstacle);
   plant.rejectUnknownKeys();
 }
 

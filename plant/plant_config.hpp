@@ -1,7 +1,8 @@
 #pragma once
-// [plant] and [plant.can]: arm-plant's settings, and their reader. SystemConfig (arm_config/config.hpp) holds one;
+// [plant], [plant.can] and [plant.obstacle]: arm-plant's settings, and their reader. SystemConfig (arm_config/config.hpp) holds one;
 // config/arm.toml gives the defaults and docs/configuration.md each key.
 #include "arm_math/types.hpp"
+#include "wall_obstacle.hpp"
 
 namespace arm {
 
@@ -37,6 +38,7 @@ struct PlantConfig {
   double lockstep_resend_ms = 20.0;   // lockstep: republish an unanswered state after this long
   double status_rate_hz = 10.0;
   DriveEmulatorConfig can;
+  WallObstacleConfig obstacle;  // [plant.obstacle]: a wall in the tool's way, off by default
 };
 
 // Reads [plant] over the defaults in `out` (parseConfig calls it). Throws ConfigError naming the key. The delay's

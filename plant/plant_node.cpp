@@ -144,7 +144,7 @@ void PlantNode::publishState(int64_t now_ns) {
   m.utime = start_utime_ + static_cast<int64_t>(std::llround(static_cast<double>(seq_) * config_.loop.period_s() * 1e6));
   m.command_seq = applied_command_seq_;
   const JointState& measured = arm_.measured();
-  const JointVector torque = arm_.appliedTorque();
+  const JointVector torque = arm_.measuredTorque();
   for (int i = 0; i < kNumJoints; ++i) {
     const auto j = static_cast<size_t>(i);
     m.position[j] = measured.position_rad[i];

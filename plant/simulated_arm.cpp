@@ -64,6 +64,7 @@ void SimulatedArm::command(const ActuatorCommand& command, int64_t answered_tick
 void SimulatedArm::release() {
   queue_size_ = 0;
   active_ = ActuatorCommand{};
+  measured_torque_.setZero();
 }
 
 void SimulatedArm::promoteUpTo(int64_t now_ns) {
@@ -116,6 +117,7 @@ void SimulatedArm::step() {
     }
   }
   if (obstacle_.enabled()) contact_ = obstacle_.contact(truth_.position_rad, truth_.velocity_rad_s);
+  measured_torque_ = effort(active_, truth_);  // before the commands that take effect at the tick's end
   ++tick_;
   promoteUpTo(tick_ * period_ns_);
   measure();
@@ -123,6 +125,7 @@ void SimulatedArm::step() {
 
 void SimulatedArm::brake() {
   release();
+  measured_torque_.setZero();
   truth_.velocity_rad_s.setZero();
   ++tick_;
   measure();

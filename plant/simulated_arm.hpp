@@ -29,7 +29,7 @@ struct SimulatedArmConfig {
 
 inline SimulatedArmConfig simulatedArmConfig(const SystemConfig& config) {
   return {config.loop.period_s(), config.dynamics, config.plant.deviations, config.plant.initial_position_rad,
-          config.plant.torque_limit_Nm, config.geometry, {}};
+          config.plant.torque_limit_Nm, config.geometry, config.plant.obstacle};
 }
 
 class SimulatedArm {
@@ -60,6 +60,9 @@ class SimulatedArm {
   const JointState& measured() const { return measured_; }   // what the encoders and the drives report
   // The actuators' torque now, at the end of the last tick: the command in force, its impedance at the true state.
   JointVector appliedTorque() const { return effort(active_, truth_); }
+  // What a torque sensor reads at the end of the last tick: the torque that acted up to that instant, before a
+  // command that takes effect at it (the state's torque field; the momentum observer's input for the tick).
+  const JointVector& measuredTorque() const { return measured_torque_; }
   // The obstacle's push at the end of the last tick (nothing without one): not part of appliedTorque().
   const WallContact& contact() const { return contact_; }
 
@@ -91,6 +94,7 @@ class SimulatedArm {
   JointState truth_;
   JointState measured_;
   ActuatorCommand active_;
+  JointVector measured_torque_ = JointVector::Zero();
   std::array<Pending, kQueueCapacity> queue_{};
   size_t queue_head_ = 0;
   size_t queue_size_ = 0;

@@ -38,7 +38,7 @@ class GuardedSim {
     ObservedState& now = states_[static_cast<size_t>(k % kStates)];
     now.position_rad = arm_.measured().position_rad;
     now.velocity_rad_s = arm_.measured().velocity_rad_s;
-    now.torque_Nm = arm_.appliedTorque();
+    now.torque_Nm = arm_.measuredTorque();
     now.seq = k;
     now.command_seq = taken_command_seq_;
     now.utime = k * static_cast<int64_t>(period_s_ * 1e6);

@@ -23,16 +23,6 @@ SystemConfig physicalConfig(double delay_us) {
   return c;
 }
 
-// The physical arm's collision thresholds: above what its model's errors leave (an unknown 0.1 kg at the tip: up to
-// 1.05, 0.53 and 0.06 N m), well below its actuators' limits (10, 5 and 0.5 N m).
-ReflexSettings physicalReflexes(CollisionReaction reaction) {
-  ReflexSettings s;
-  s.supervision.contact_threshold_Nm = {1.2, 0.6, 0.08};
-  s.supervision.collision_threshold_Nm = {2.0, 1.0, 0.15};
-  s.reaction.collision = reaction;
-  return s;
-}
-
 // A wall across the tool's way from (0.30, 0.10) down to (0.30, -0.10): the line y = 0, free space above it.
 WallObstacleConfig wallAcrossThePath() {
   WallObstacleConfig wall;
@@ -66,7 +56,8 @@ CollisionRun runIntoTheWall(CollisionReaction reaction) {
   GuardedSimOptions options;
   options.q0 = {0.5, 0.0, 0.0};  // the tool at (0.35, 0.19), above the wall
   options.wall = wallAcrossThePath();
-  options.reflexes = physicalReflexes(reaction);
+  options.reflexes = config.controller.reflexes;  // config/physical-arm.toml's thresholds
+  options.reflexes.reaction.collision = reaction;
   GuardedSim sim(config, config, options);
   CollisionRun run;
   const JointVector threshold = options.reflexes.supervision.collision_threshold_Nm;
@@ -133,6 +124,7 @@ TEST(ReflexReactions, TenTicksOfDelayTripAReflexBeforeTheArmRunsAwayAndItComesTo
   const SystemConfig config = physicalConfig(10000.0);
   GuardedSimOptions options;
   options.q0 = {0.3, 0.5, -0.4};
+  options.reflexes = config.controller.reflexes;
   GuardedSim sim(config, config, options);
   sim.run(0.05);
   ASSERT_TRUE(sim.controller().setPoseTarget({0.25, 0.15, 0.3}, ElbowChoice::Default, 1).accepted);
@@ -158,6 +150,7 @@ TEST(ReflexReactions, AControllerAnsweringLateTripsLoopDelayAndTheFallbackHolds)
   const int tolerated = toleratedDelayTicks(config);
   GuardedSimOptions options;
   options.q0 = {0.3, 0.5, -0.4};
+  options.reflexes = config.controller.reflexes;
   options.host_delay_ticks = tolerated + 3;
   GuardedSim sim(config, config, options);
   sim.run(0.05);

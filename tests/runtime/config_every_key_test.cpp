@@ -59,6 +59,12 @@ noise_seed = 42
 heartbeat_rate_hz = 5.0
 encoder_rate_hz = 500.0
 watchdog_timeout_ms = 200.0
+[plant.obstacle]
+enabled = true
+point_m = [0.25, -0.1]
+normal = [0.0, 2.0]
+stiffness_N_m = 8000.0
+damping_N_s_m = 35.0
 [controller]
 law = "computed_torque"
 worst_case_delay_ticks = 3
@@ -89,6 +95,31 @@ deceleration = 1.25
 position_tolerance_m = 0.005
 angle_tolerance_rad = 0.01
 velocity_tolerance_rad_s = 0.05
+[controller.reflexes]
+following_error_rad = [0.3, 0.25, 0.4]
+following_error_time_s = 0.2
+joint_limit_margin_rad = [0.1, 0.2, 0.3]
+torque_saturation_fraction = 0.95
+torque_saturation_time_s = 0.25
+oscillation_floor_rad_s = 0.7
+oscillation_half_cycles = 8
+oscillation_window_s = 1.5
+oscillation_sustain_ratio = 0.7
+loop_delay_window_ticks = 300
+loop_delay_limit_ticks = 120
+observer_gain_per_s = 80.0
+contact_threshold_Nm = [1.0, 0.5, 0.05]
+collision_threshold_Nm = [3.0, 1.5, 0.2]
+collision_precedence_s = 0.03
+collision_reaction = "retract"
+damping_per_s = 30.0
+hold_frequency_rad_s = 15.0
+rest_velocity_rad_s = 0.02
+rest_time_s = 0.1
+retract_m = 0.01
+retract_time_s = 0.3
+stop_timeout_s = 3.0
+fallback_delay_ticks = 12
 [can]
 interface = "can1"
 bitrate_bps = 500000.0
@@ -192,6 +223,37 @@ cpu = 1
   EXPECT_EQ(c.controller.reached.position_m, 0.005);
   EXPECT_EQ(c.controller.reached.angle_rad, 0.01);
   EXPECT_EQ(c.controller.reached.velocity_rad_s, 0.05);
+  const ReflexSettings& r = c.controller.reflexes;
+  EXPECT_EQ(r.supervision.following_error_limit_rad, JointVector(0.3, 0.25, 0.4));
+  EXPECT_EQ(r.supervision.following_error_time_s, 0.2);
+  EXPECT_EQ(r.supervision.joint_limit_margin_rad, JointVector(0.1, 0.2, 0.3));
+  EXPECT_EQ(r.supervision.torque_saturation_fraction, 0.95);
+  EXPECT_EQ(r.supervision.torque_saturation_time_s, 0.25);
+  EXPECT_EQ(r.supervision.oscillation.floor_rad_s, 0.7);
+  EXPECT_EQ(r.supervision.oscillation.half_cycles, 8);
+  EXPECT_EQ(r.supervision.oscillation.window_s, 1.5);
+  EXPECT_EQ(r.supervision.oscillation.sustain_ratio, 0.7);
+  EXPECT_EQ(r.supervision.loop_delay.window_ticks, 300);
+  EXPECT_EQ(r.supervision.loop_delay.late_or_lost_limit, 120);
+  EXPECT_EQ(r.supervision.observer.gain_per_s, 80.0);
+  EXPECT_EQ(r.supervision.contact_threshold_Nm, JointVector(1.0, 0.5, 0.05));
+  EXPECT_EQ(r.supervision.collision_threshold_Nm, JointVector(3.0, 1.5, 0.2));
+  EXPECT_EQ(r.supervision.collision_precedence_s, 0.03);
+  EXPECT_EQ(r.reaction.collision, CollisionReaction::Retract);
+  EXPECT_EQ(r.reaction.damping_per_s, 30.0);
+  EXPECT_EQ(r.reaction.hold_frequency_rad_s, 15.0);
+  EXPECT_EQ(r.reaction.rest_velocity_rad_s, 0.02);
+  EXPECT_EQ(r.reaction.rest_time_s, 0.1);
+  EXPECT_EQ(r.reaction.retract_m, 0.01);
+  EXPECT_EQ(r.reaction.retract_time_s, 0.3);
+  EXPECT_EQ(r.reaction.stop_timeout_s, 3.0);
+  EXPECT_EQ(r.fallback_delay_ticks, 12);
+  const WallObstacleConfig& wall = c.plant.obstacle;
+  EXPECT_TRUE(wall.enabled);
+  EXPECT_EQ(wall.point_m, Eigen::Vector2d(0.25, -0.1));
+  EXPECT_EQ(wall.normal, Eigen::Vector2d(0.0, 2.0)) << "normalised where the wall is made, not here";
+  EXPECT_EQ(wall.stiffness_N_m, 8000.0);
+  EXPECT_EQ(wall.damping_N_s_m, 35.0);
 
   EXPECT_EQ(c.can.interface, "can1");
   EXPECT_EQ(c.can.bitrate_bps, 500000.0);

@@ -84,7 +84,8 @@ std::string unitOfName(const std::string& key) {
       {"_Nm_s_rad", "N·m·s/rad"}, {"_kg_m2", "kg·m²"}, {"_m_s2", "m/s²"}, {"_rad_s", "rad/s"},
       {"_Nm", "N·m"},             {"_rad", "rad"},     {"_ms", "ms"},     {"_us", "µs"},
       {"_hz", "Hz"},              {"_bps", "bit/s"},   {"_kg", "kg"},     {"_turns", "turns"},
-      {"_ticks", "ticks"},        {"_m", "m"},         {"_s", "s"}};
+      {"_ticks", "ticks"},        {"_N_s_m", "N·s/m"}, {"_N_m", "N/m"},   {"_per_s", "1/s"},
+      {"_m", "m"},                {"_s", "s"}};
   for (const auto& [suffix, unit] : suffixes) {
     if (key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0) return unit;
   }

@@ -43,6 +43,8 @@ class TableReader {
 
   void number(const std::string& key, double& out, const NumberRule& rule);
   void integer(const std::string& key, int& out, int min, int max);
+  // An array of exactly `count` numbers, each as `rule` says, into out[0] .. out[count - 1].
+  void numbers(const std::string& key, double* out, int count, const NumberRule& rule);
   void joints(const std::string& key, JointVector& out, const NumberRule& rule);
   void joints(const std::string& key, std::array<double, kNumJoints>& out, const NumberRule& rule);
   void integers(const std::string& key, std::array<int, kNumJoints>& out, bool (*accepts)(int64_t),

@@ -61,15 +61,19 @@ void TableReader::integer(const std::string& key, int& out, int min, int max) {
   out = static_cast<int>(value->get());
 }
 
-void TableReader::joints(const std::string& key, JointVector& out, const NumberRule& rule) {
+void TableReader::numbers(const std::string& key, double* out, int count, const NumberRule& rule) {
   const toml::node* node = find(key);
   if (node == nullptr) return;
   const auto* array = node->as_array();
-  const std::string what = "an array of " + std::to_string(kNumJoints) + " numbers, each " + rule.expected;
-  if (array == nullptr || array->size() != static_cast<size_t>(kNumJoints)) fail(name(key), *node, what);
-  for (int i = 0; i < kNumJoints; ++i) {
+  const std::string what = "an array of " + std::to_string(count) + " numbers, each " + rule.expected;
+  if (array == nullptr || array->size() != static_cast<size_t>(count)) fail(name(key), *node, what);
+  for (int i = 0; i < count; ++i) {
     out[i] = toNumber(name(key) + "[" + std::to_string(i) + "]", *array->get(static_cast<size_t>(i)), rule);
   }
+}
+
+void TableReader::joints(const std::string& key, JointVector& out, const NumberRule& rule) {
+  numbers(key, out.data(), kNumJoints, rule);
 }
 
 void TableReader::joints(const std::string& key, std::array<double, kNumJoints>& out, const NumberRule& rule) {
