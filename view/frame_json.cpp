@@ -119,7 +119,16 @@ json controllerJson(const Latest<arm::controller_status_t>& latest, const ArmGeo
           {"speed_rate", s.speed_rate},
           {"position_error_m", s.position_error_m},
           {"last_rejected_utime", s.last_rejected_utime},
-          {"last_rejection", s.last_rejection}};
+          {"last_rejection", s.last_rejection},
+          {"reflex", s.reflex.empty() ? json(nullptr)
+                                      : json{{"name", s.reflex},
+                                             {"joint", s.reflex_joint},
+                                             {"value", s.reflex_value},
+                                             {"threshold", s.reflex_threshold},
+                                             {"reaction", s.reflex_reaction},
+                                             {"utime", s.reflex_utime}}},
+          {"contact", s.contact != 0},
+          {"external_torque", array(s.external_torque)}};
 }
 
 json plantJson(const Latest<arm::plant_status_t>& latest, int64_t now_ns) {

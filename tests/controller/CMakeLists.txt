@@ -10,6 +10,7 @@ target_compile_definitions(arm_controller_tests PRIVATE ARM_PHYSICAL_CONFIG="${P
 # The reflexes: each trips at its threshold and not below, latches, and allocates nothing on the tick.
 arm_add_gtest(arm_reflex_tests
   SOURCES reflexes_test.cpp reflexes_collision_test.cpp reflexes_allocation_test.cpp loop_delay_meter_test.cpp
+          reflex_guard_test.cpp
   LIBRARIES arm_reflexes arm_allocation_counter)
 # The reflexes on closed-loop runs of both models: nothing trips on the demo, unstable gains trip the oscillation.
 arm_add_gtest(arm_reflex_closed_loop_tests

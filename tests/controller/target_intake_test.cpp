@@ -67,9 +67,9 @@ class TargetIntakeSequence : public ::testing::TestWithParam<TargetKind> {
     const JointVector zero = JointVector::Zero();
     controller_.update(zero, zero, zero, true, 0.0);
   }
-  TargetIntake::Outcome take(int64_t utime, int64_t recv_utime, bool stale = false) {
+  TargetIntake::Outcome take(int64_t utime, int64_t recv_utime, bool stale = false, Reflex reflex = Reflex::None) {
     const std::vector<uint8_t> bytes = targetBytes(GetParam(), utime);
-    return intake_.take(GetParam(), bytes.data(), bytes.size(), recv_utime, 0, stale);
+    return intake_.take(GetParam(), bytes.data(), bytes.size(), recv_utime, 0, stale, reflex);
   }
 
   MotionController controller_;
@@ -123,6 +123,18 @@ TEST_P(TargetIntakeSequence, WhileTheStateIsStaleItIsRefused) {
   EXPECT_EQ(describe(intake_.decision(), "ARM_STATE"),
             "the controller is in fault (stale ARM_STATE): no target until states come again");
   EXPECT_FALSE(intake_.hasDeferred());
+}
+
+TEST_P(TargetIntakeSequence, WhileAReflexIsLatchedItIsRefusedNamingTheReflex) {
+  firstState();
+  ASSERT_EQ(take(100, 1, false, Reflex::Collision), TargetIntake::Outcome::Decided);
+  EXPECT_FALSE(intake_.decision().accepted);
+  EXPECT_EQ(intake_.decision().refusal, Refusal::ReflexLatched);
+  EXPECT_EQ(describe(intake_.decision(), "ARM_STATE"),
+            "the collision reflex stopped the arm: no target until it is recovered (armctl recover)");
+  EXPECT_EQ(controller_.targetKind(), TargetKind::None);
+  ASSERT_EQ(take(101, 2), TargetIntake::Outcome::Decided) << "recovered: the next one is taken";
+  EXPECT_TRUE(intake_.decision().accepted);
 }
 
 TEST_P(TargetIntakeSequence, OneThatCameBeforeAStopOfTheSameWakeUpIsRefused) {

@@ -38,9 +38,11 @@ class ArmSystem {
   const std::string& config() const { return config_; }
   // For a free-running test about motion, not about the timeouts: on a shared machine a process can be
   // descheduled for tens of ms, which the default peer timeouts (50 ms, meant for the control loop) would take
-  // for a dead peer.
+  // for a dead peer, and the loop_delay reflex for a loop that cannot be trusted (as it must: it is tested
+  // in-process, tests/controller and tests/nodes, and with CPU hogs in the VM, vm.physical_arm_chain).
   static std::vector<std::string> patientPeers() {
-    return {"--set", "controller.state_timeout_ms = 1000", "--set", "plant.command_timeout_ms = 1000"};
+    return {"--set", "controller.state_timeout_ms = 1000", "--set", "plant.command_timeout_ms = 1000",
+            "--set", "controller.reflexes.loop_delay_limit_ticks = 199999"};
   }
   // In lockstep simulated time waits for every process, so a stall moves nothing; but the controller's state
   // timeout (50 ms, meant for a free-running 1 kHz loop) is wall time, and would take a descheduled plant for a

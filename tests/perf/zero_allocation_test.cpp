@@ -301,6 +301,54 @@ TEST(ZeroAllocation, PhysicalArmLoopsAllocateNothingOnceWarm) {
   expectNoAllocationInTheLoops(loop);
 }
 
+// The reflex path: the physical arm runs into the plant's wall; the collision trips, its status goes out at once with
+// the reflex's words and its log line is written, and the float answers every state while it is latched (the
+// statuses too). Once a first collision, its recovery and a move away have warmed them, a second one allocates
+// nothing. The operator's recover is outside the counted ticks, as every operator command is.
+TEST(ZeroAllocation, ACollisionItsReactionAndTheLatchedStatusesAllocateNothingOnceWarm) {
+  SystemConfig config = configOn(7924, ARM_PHYSICAL_CONFIG);
+  config.plant.initial_position_rad = {0.5, 0.0, 0.0};  // the tool at (0.35, 0.19)
+  config.plant.obstacle.enabled = true;                  // the line y = 0, free space above it
+  config.plant.obstacle.point_m = {0.3, 0.0};
+  config.plant.obstacle.normal = {0.0, 1.0};
+  PlantAndController loop(config);
+  auto pose = [&](int64_t utime, double x, double y) {
+    arm::pose_target_t target{};
+    target.utime = utime;
+    target.x = x;
+    target.y = y;
+    target.elbow = arm::pose_target_t::ELBOW_DEFAULT;
+    Publisher<arm::pose_target_t>(loop.bus(), loop.channels().pose_target).publish(target);
+  };
+  constexpr int kWarm = 6000;
+  for (int i = 0; i < kWarm; ++i) {
+    ASSERT_TRUE(loop.tick()) << "no command answered tick " << i << " of the warm-up";
+    if (i == 100) pose(10, 0.30, -0.10);  // into the wall: the first collision
+    if (i == 3000) {
+      arm::motion_command_t recover{};
+      recover.utime = 20;
+      recover.action = arm::motion_command_t::RECOVER;
+      Publisher<arm::motion_command_t>(loop.bus(), loop.channels().motion).publish(recover);
+    }
+    if (i == 3100) pose(30, 0.30, 0.15);           // away from it
+    if (i == kWarm - 100) pose(40, 0.30, -0.10);   // and into it again, just before the counted ticks
+  }
+  const int64_t allocations = allocationsOver([&] { return loop.tick(); });
+  EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of a collision and its reaction";
+
+  ArmListener listener(loop.bus(), loop.channels());
+  loop.publishStatuses();
+  ASSERT_TRUE(pumpUntil({&loop.bus()}, [&] { listener.spinOnce(0); }, [&] { return listener.hasStatus(); }));
+  const auto& s = listener.status();
+  EXPECT_EQ(s.reflex, "collision") << s.message;
+  EXPECT_EQ(s.reflex_reaction, "float");
+  EXPECT_EQ(s.mode, "fault");
+  EXPECT_GT(s.reflex_utime, 0);
+  EXPECT_EQ(s.motion_utime, 20) << "the first collision was recovered from";
+  EXPECT_FALSE(s.motion_refused) << s.motion_reply;
+  EXPECT_EQ(s.targets_accepted, 3) << "into the wall, away, into it again";
+}
+
 
 // The bridge's side of one tick with the controller answering its state over LCM, and every kStatusEveryTicks
 // both statuses: false if the answer never came.

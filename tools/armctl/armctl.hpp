@@ -11,6 +11,7 @@ namespace arm::armctl {
 
 inline constexpr int kExitRejected = 1;
 inline constexpr int kExitTimeout = 3;
+inline constexpr int kExitReflex = 4;  // move, move-joints, run: a reflex stopped the arm (docs/safety.md)
 inline constexpr int kExitNoData = 1;  // log2csv, plot: no joint state in the log
 
 struct Options {

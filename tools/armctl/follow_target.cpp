@@ -26,6 +26,16 @@ std::string describeStatus(const arm::controller_status_t& s) {
 
 }  // namespace
 
+std::string describeReflex(const arm::controller_status_t& s) {
+  const char* unit = s.reflex == "following_error" || s.reflex == "joint_limit"   ? "rad"
+                     : s.reflex == "joint_velocity" || s.reflex == "oscillation" ? "rad/s"
+                     : s.reflex == "loop_delay"                                   ? "ticks"
+                                                                                  : "N m";
+  const std::string where = s.reflex_joint > 0 ? fmt::format(" on joint {}", s.reflex_joint) : std::string();
+  return fmt::format("reflex {}{}: {:.4g} {} beyond {:.4g} {}, reaction {}", s.reflex, where, s.reflex_value, unit,
+                     s.reflex_threshold, unit, s.reflex_reaction);
+}
+
 // Follows one target, identified by its utime, until the controller settles its fate.
 int follow(const Options& options, int64_t id, const std::function<void(LcmBus&, const Channels&)>& send,
            const std::function<void(const arm::controller_status_t&)>& on_status) {
@@ -59,6 +69,10 @@ int follow(const Options& options, int64_t id, const std::function<void(LcmBus&,
     if (s.last_rejected_utime == id) {
       std::cout << "rejected: " << s.last_rejection << "\n";
       return kExitRejected;
+    }
+    if (acknowledged && !s.reflex.empty()) {
+      std::cout << describeReflex(s) << "\n" << s.message << "\n";
+      return kExitReflex;
     }
     if (acknowledged && s.target_type == arm::controller_status_t::TARGET_NONE && s.mode != "fault") {
       // A stop (armctl stop, the view) or a target the controller could not go on with after a fault.

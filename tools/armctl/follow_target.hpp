@@ -1,7 +1,7 @@
 #pragma once
 // armctl move, move-joints and run: send a target or a program, repeated until the controller's status names it,
 // then follow it. Exit 0 when reached (a program: completed), 1 when rejected, superseded, stopped or interrupted,
-// 3 on timeout. Ctrl-C sends a stop and waits for the arm to come to rest, unless --detach leaves it going.
+// 3 on timeout, 4 when a reflex stopped the arm (it is printed, with its joint, value and threshold). Ctrl-C sends a stop and waits for the arm to come to rest, unless --detach leaves it going.
 #include <arm/controller_status_t.hpp>
 
 #include <cstdint>
@@ -15,6 +15,9 @@ namespace arm::armctl {
 
 // `send` publishes the target on the arm's channels; `on_status` sees every status about the followed target, for
 // progress of its own.
+// The reflex a status names, in a line: "reflex collision on joint 2: -1.07 N m beyond -1 N m, reaction float".
+std::string describeReflex(const arm::controller_status_t& s);
+
 int follow(const Options& options, int64_t id, const std::function<void(LcmBus&, const Channels&)>& send,
            const std::function<void(const arm::controller_status_t&)>& on_status = nullptr);
 

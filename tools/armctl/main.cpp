@@ -35,19 +35,19 @@ int main(int argc, char** argv) {
   app.fallthrough();  // common flags may follow the subcommand
 
   auto* move = addTriple(app, "move", "Move the tool to a pose (x y alpha) through IK; exit 0 when reached, "
-                         "1 when rejected, 3 on timeout", o, "X", "Y", "ALPHA");
+                         "1 when rejected, 3 on timeout, 4 when a reflex stops the arm", o, "X", "Y", "ALPHA");
   move->add_option("--elbow", o.elbow, "Elbow solution")->check(CLI::IsMember({"default", "up", "down", "nearest"}));
   move->add_option("--timeout", o.timeout_s, "Seconds to wait for the target to be reached")->check(CLI::PositiveNumber);
   move->add_flag("--detach", o.detach, "Ctrl-C leaves the arm moving (default: Ctrl-C stops it)");
 
   auto* move_joints = addTriple(app, "move-joints", "Move to joint angles (q1 q2 q3); exit 0 when reached, "
-                                "1 when rejected, 3 on timeout", o, "Q1", "Q2", "Q3");
+                                "1 when rejected, 3 on timeout, 4 when a reflex stops the arm", o, "Q1", "Q2", "Q3");
   move_joints->add_option("--timeout", o.timeout_s, "Seconds to wait")->check(CLI::PositiveNumber);
   move_joints->add_flag("--detach", o.detach, "Ctrl-C leaves the arm moving (default: Ctrl-C stops it)");
 
   auto* run = app.add_subcommand("run", "Run a program of moves (a TOML file: docs/programs.md) in the controller; "
                                  "print each move as it starts; exit 0 when it completes, 1 when rejected or stopped, 3 "
-                                 "on timeout. Angles in the file are degrees unless it says angles = \"rad\"");
+                                 "on timeout, 4 when a reflex stops the arm. Angles in the file are degrees unless it says angles = \"rad\"");
   run->add_option("PROGRAM", o.program_path, "Program file")->required()->check(CLI::ExistingFile);
   run->add_option("--timeout", o.run_timeout_s, "Seconds to wait for the program to complete (default 3600)")
       ->check(CLI::PositiveNumber);
@@ -62,7 +62,9 @@ int main(int argc, char** argv) {
   auto* speed = app.add_subcommand("speed", "Speed override in percent (1 to 100) of the active move and every later "
                                    "one; it ramps in, without a jump; exit 1 if refused");
   speed->add_option("PERCENT", o.speed_percent, "1 to 100")->required()->check(CLI::Range(1.0, 100.0));
-  for (CLI::App* sub : {stop, pause, resume, speed}) {
+  auto* recover = app.add_subcommand("recover", "After a reflex (docs/safety.md): take targets again, holding where "
+                                     "the arm is; exit 1 if refused (the arm still moving, or still in contact)");
+  for (CLI::App* sub : {stop, pause, resume, speed, recover}) {
     sub->add_option("--timeout", o.motion_timeout_s, "Seconds to wait for the controller's answer (default 5)")
         ->check(CLI::PositiveNumber);
   }
@@ -140,6 +142,7 @@ int main(int argc, char** argv) {
     if (*pause) return arm::armctl::motionCommand(o, arm::motion_command_t::PAUSE);
     if (*resume) return arm::armctl::motionCommand(o, arm::motion_command_t::RESUME);
     if (*speed) return arm::armctl::motionCommand(o, arm::motion_command_t::SET_SPEED);
+    if (*recover) return arm::armctl::motionCommand(o, arm::motion_command_t::RECOVER);
     if (*ik) return arm::armctl::ik(o);
     if (*fk) return arm::armctl::fk(o);
     if (*dynamics) return arm::armctl::dynamics(o);

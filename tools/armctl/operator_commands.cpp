@@ -1,5 +1,5 @@
-// armctl stop / pause / resume / speed: one ARM_MOTION command, repeated until the controller's status names it.
-// Exit 0 when the controller took it, 1 when it refused it, 3 when no controller answered.
+// armctl stop / pause / resume / speed / recover: one ARM_MOTION command, repeated until the controller's status
+// names it. Exit 0 when the controller took it, 1 when it refused it, 3 when no controller answered.
 #include <arm/motion_command_t.hpp>
 #include <fmt/format.h>
 

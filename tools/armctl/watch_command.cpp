@@ -7,6 +7,7 @@
 #include "arm_math/angles.hpp"
 #include "arm_session.hpp"
 #include "armctl.hpp"
+#include "follow_target.hpp"
 
 namespace arm::armctl {
 namespace {
@@ -56,6 +57,11 @@ int watch(const Options& options) {
       if (s.program_moves > 0) line += fmt::format(" | move {}/{}", s.program_move, s.program_moves);
       if (s.motion_state != "running") line += " | " + s.motion_state;
       if (s.speed_override < 1.0) line += fmt::format(" | speed {:.0f}%", s.speed_override * 100.0);
+      if (!s.reflex.empty()) line += " | " + describeReflex(s) + " (armctl recover)";
+      if (s.contact != 0 && s.external_torque.size() == 3) {
+        line += fmt::format(" | contact: external torque ({:.2f}, {:.2f}, {:.2f}) N m", s.external_torque[0],
+                            s.external_torque[1], s.external_torque[2]);
+      }
       if (!s.message.empty()) line += " | " + s.message;
       line += authText(s);
     } else {

@@ -1,5 +1,6 @@
-// The workspace canvas: the arm to scale, in metres with y up, on its grid and reach circles, with its trail,
-// its target and the controller's reference. It also maps between metres and the page's pixels, both ways.
+// The workspace canvas: the arm to scale, in metres with y up, on its grid and reach circles, with its trail, its
+// target and the controller's reference, the external torque at the joints, and the arm in red after a reflex. It
+// also maps between metres and the page's pixels, both ways.
 import { liveController, shade } from "./stale.js";
 
 export function createWorkspace(canvas, view) {
@@ -118,6 +119,25 @@ export function createWorkspace(canvas, view) {
     circle(tool[0], tool[1], 3, colour);
   }
 
+  // The external torque the controller estimates, as an arc at each joint: its length the torque against the
+  // largest one (a full half-turn), its sense the torque's; red once contact is flagged.
+  function drawExternalTorque(points, c) {
+    if (!c || !c.external_torque || c.external_torque.length !== 3) return;
+    const largest = Math.max(...c.external_torque.map(Math.abs));
+    if (largest < 1e-3) return;
+    ctx.strokeStyle = shade(view, c.contact ? "#dc2626" : "#f97316");
+    ctx.lineWidth = 4;
+    for (let i = 0; i < 3; i++) {
+      const tau = c.external_torque[i];
+      if (Math.abs(tau) < 1e-3) continue;
+      const [px, py] = toPixel(points[i][0], points[i][1]);
+      const sweep = (Math.PI * tau) / largest;  // counter-clockwise positive, as the joint angles
+      ctx.beginPath();
+      ctx.arc(px, py, 16, 0, -sweep, sweep > 0);  // the canvas's y points down: its angles turn clockwise
+      ctx.stroke();
+    }
+  }
+
   function drawTarget(c) {
     if (!c || c.target_type === "none") return;
     const colour = shade(view, "#7c3aed");
@@ -151,7 +171,8 @@ export function createWorkspace(canvas, view) {
       if (view.trail.length > 1) line(view.trail.map((p) => [p.x, p.y]), shade(view, "#f59e0b"), 3);
       drawTarget(c);
       drawBase();
-      if (f && f.state) drawArm(f.state.points, f.state.tool[2], shade(view, "#1f2937"), 9);
+      if (f && f.state) drawArm(f.state.points, f.state.tool[2], shade(view, c && c.reflex ? "#b91c1c" : "#1f2937"), 9);
+      if (f && f.state) drawExternalTorque(f.state.points, c);
       // The reference over the arm, thin: where the controller wants it now, visible even when they nearly agree.
       if (c && c.target_type !== "none") line(c.reference_points, shade(view, "#a78bfa"), 3);
     },

@@ -33,6 +33,10 @@ function showJoints(s, c) {
       cell("tau" + n, s.tau[i], fixed(s.tau[i], 3) + " N·m");
     }
     if (c) cell("qref" + n, c.q_ref[i], fixed(deg(c.q_ref[i]), 2) + "°");
+    if (c && c.external_torque.length === 3) {
+      cell("ext" + n, c.external_torque[i], fixed(c.external_torque[i], 3) + " N·m");
+      byId("ext" + n).classList.toggle("contact", c.contact);
+    }
   }
   byId("tool-pose").textContent = s
     ? "tool x " + fixed(s.tool[0], 4) + " m, y " + fixed(s.tool[1], 4) + " m, α " + fixed(deg(s.tool[2]), 2) + "°"
@@ -71,7 +75,28 @@ function showController(view, frame) {
     byId("motion-line").dataset.state = c.motion_state || "running";
     byId("motion-line").dataset.override = String(c.speed_override);
     byId("rejection").textContent = c.last_rejected_utime ? "last rejected target: " + c.last_rejection : "";
+    showReflex(c.reflex);
   }
+}
+
+// A latched reflex, in red: what tripped, on which joint, its value against its threshold, and the reaction.
+const reflexUnits = { following_error: "rad", joint_limit: "rad", joint_velocity: "rad/s", oscillation: "rad/s",
+  loop_delay: "ticks" };
+function showReflex(r) {
+  const el = byId("reflex");
+  el.hidden = !r;
+  if (!r) {
+    el.textContent = "";
+    delete el.dataset.reflex;
+    return;
+  }
+  const unit = reflexUnits[r.name] ?? "N·m";
+  el.textContent = "REFLEX " + r.name + (r.joint > 0 ? " on joint " + r.joint : "") + ": " + fixed(r.value, 3) + " " +
+    unit + " beyond " + fixed(r.threshold, 3) + " " + unit + "; reaction " + r.reaction + ". armctl recover, once the " +
+    "cause is gone.";
+  el.dataset.reflex = r.name;
+  el.dataset.joint = String(r.joint);
+  el.dataset.value = String(r.value);
 }
 
 function showPlant(p) {
