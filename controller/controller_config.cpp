@@ -55,7 +55,7 @@ void readReflexes(TableReader reflexes, ReflexSettings& out) {
   reflexes.number("oscillation_window_s", s.oscillation.window_s, kPositive);
   reflexes.number("oscillation_sustain_ratio", s.oscillation.sustain_ratio, kPositive);
   reflexes.integer("loop_delay_window_ticks", s.loop_delay.window_ticks, 1, LoopDelayMonitor::kMaxWindowTicks);
-  reflexes.integer("loop_delay_limit_ticks", s.loop_delay.late_or_lost_limit, 0, 1000 * s.loop_delay.window_ticks - 1);
+  reflexes.integer("loop_delay_late_states", s.loop_delay.late_or_lost_limit, 0, s.loop_delay.window_ticks - 1);
   reflexes.number("observer_gain_per_s", s.observer.gain_per_s, kPositive);
   reflexes.joints("contact_threshold_Nm", s.contact_threshold_Nm, kPositive);
   reflexes.joints("collision_threshold_Nm", s.collision_threshold_Nm, kPositive);

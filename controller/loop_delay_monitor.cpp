@@ -11,9 +11,9 @@ LoopDelayMonitor::LoopDelayMonitor(const LoopDelayConfig& config) : config_(conf
     throw std::invalid_argument("loop_delay: expected a window of 1.." + std::to_string(kMaxWindowTicks) +
                                 " ticks, received " + std::to_string(config.window_ticks));
   }
-  if (config.late_or_lost_limit < 0 || config.late_or_lost_limit >= 1000 * config.window_ticks) {
-    throw std::invalid_argument("loop_delay: expected a limit of 0.." + std::to_string(1000 * config.window_ticks - 1) +
-                                " ticks, received " + std::to_string(config.late_or_lost_limit));
+  if (config.late_or_lost_limit < 0 || config.late_or_lost_limit >= config.window_ticks) {
+    throw std::invalid_argument("loop_delay: expected a limit of 0.." + std::to_string(config.window_ticks - 1) +
+                                " states, received " + std::to_string(config.late_or_lost_limit));
   }
   if (config.worst_case_delay_ticks < 0) {
     throw std::invalid_argument("loop_delay: expected a worst-case delay >= 0 ticks, received " +
@@ -29,11 +29,11 @@ void LoopDelayMonitor::reset() noexcept {
   lost_total_ = 0;
 }
 
-void LoopDelayMonitor::push(int late_ticks) noexcept {
-  uint16_t& slot = window_[static_cast<size_t>(head_)];
+void LoopDelayMonitor::push(bool late) noexcept {
+  uint8_t& slot = window_[static_cast<size_t>(head_)];
   if (filled_ == config_.window_ticks) bad_ -= slot;
   else ++filled_;
-  slot = static_cast<uint16_t>(std::clamp(late_ticks, 0, 1000));
+  slot = late ? 1 : 0;
   bad_ += slot;
   head_ = (head_ + 1) % config_.window_ticks;
 }
@@ -42,15 +42,15 @@ bool LoopDelayMonitor::update(int64_t state_seq, int delay_ticks) noexcept {
   if (has_seq_ && state_seq > last_seq_) {
     const int64_t lost = state_seq - last_seq_ - 1;
     lost_total_ += lost;
-    // Each lost state takes its place in the window; more than a window of them fills it. The state after them
-    // answers a command from before the gap, so its measured delay counts the gap; unknown, each lost one counts 1.
-    const int each = delay_ticks >= 0 ? 0 : 1;
-    for (int64_t i = 0; i < std::min<int64_t>(lost, config_.window_ticks); ++i) push(each);
+    // Each lost state takes its place in the window; more than a window of them fills it. They are late with the
+    // state after them (one stall), not after one on time; unknown, each is late.
+    const bool each_late = delay_ticks < 0 || delay_ticks > config_.worst_case_delay_ticks;
+    for (int64_t i = 0; i < std::min<int64_t>(lost, config_.window_ticks); ++i) push(each_late);
   } else if (has_seq_ && state_seq == last_seq_) {
     // The same state again: a lockstep plant resending it because no answer came in time. That is a late loop,
     // not a restart.
     continuous_ = false;
-    push(1);
+    push(true);
     return bad_ > config_.late_or_lost_limit;
   } else if (has_seq_) {
     window_.fill(0);  // a seq that goes back: the plant or bridge started again
@@ -59,7 +59,7 @@ bool LoopDelayMonitor::update(int64_t state_seq, int delay_ticks) noexcept {
   continuous_ = has_seq_ && state_seq == last_seq_ + 1;
   has_seq_ = true;
   last_seq_ = state_seq;
-  push(delay_ticks - config_.worst_case_delay_ticks);  // unknown (negative) is on time
+  push(delay_ticks > config_.worst_case_delay_ticks);  // unknown (negative) is on time
   return bad_ > config_.late_or_lost_limit;
 }
 

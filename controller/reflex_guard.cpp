@@ -102,7 +102,7 @@ const char* reflexUnit(Reflex reflex) noexcept {
     case Reflex::Oscillation: return "rad/s";
     case Reflex::TorqueSaturation:
     case Reflex::Collision: return "N m";
-    case Reflex::LoopDelay: return "ticks";
+    case Reflex::LoopDelay: return "states";
     case Reflex::None: break;
   }
   return "";
@@ -122,8 +122,8 @@ size_t describeReflex(const ReflexGuard& guard, char* out, size_t capacity) noex
   fmt::format_to_n_result<char*> written{out, 0};
   if (r.reflex == Reflex::LoopDelay) {
     written = fmt::format_to_n(out, capacity,
-                               "reflex loop_delay: {:.0f} ticks of lateness in the last {} states (limit {:.0f}, "
-                               "beyond {} ticks of delay); reaction {}{}: no target until armctl recover",
+                               "reflex loop_delay: {:.0f} of the last {} states late or lost (limit {:.0f}, beyond "
+                               "{} ticks of delay); reaction {}{}: no target until armctl recover",
                                r.value, guard.settings().supervision.loop_delay.window_ticks, r.threshold,
                                guard.toleratedDelayTicks(), reaction, escalated);
   } else {

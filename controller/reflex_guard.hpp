@@ -87,7 +87,7 @@ class ReflexGuard {
 // The latched reflex in words, for the status and the log, into `out` (no allocation): what tripped, on which joint,
 // its value against its threshold, and the reaction. Returns the length written (cut at capacity).
 size_t describeReflex(const ReflexGuard& guard, char* out, size_t capacity) noexcept;
-// The reflex's unit: "rad", "rad/s", "N m", or "ticks" (loop_delay: ticks of lateness in its window).
+// The reflex's unit: "rad", "rad/s", "N m", or "states" (loop_delay: late or lost states in its window).
 const char* reflexUnit(Reflex reflex) noexcept;
 
 }  // namespace arm

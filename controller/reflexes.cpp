@@ -84,7 +84,14 @@ void ReflexSupervisor::trip(Reflex reflex, int joint_index, double value, double
 }
 
 const ReflexResult& ReflexSupervisor::update(const ReflexInput& input) noexcept {
-  const bool loop_delay_trips = loop_delay_.update(input.state_seq, input.loop_delay_ticks);
+  // No loop is closed while the commands are not applied (brakes, drives disarmed): its delay means nothing then,
+  // and the window starts afresh when they are again.
+  bool loop_delay_trips = false;
+  if (input.actuated) {
+    loop_delay_trips = loop_delay_.update(input.state_seq, input.loop_delay_ticks);
+  } else {
+    loop_delay_.reset();
+  }
   observe(input);
   check(input);
   if (loop_delay_trips) trip(Reflex::LoopDelay, -1, loop_delay_.lateOrLost(), config_.loop_delay.late_or_lost_limit);

@@ -37,6 +37,7 @@ const char* toString(GateReason reason) {
 }
 
 void CommandGate::statePublished(int64_t state_seq) {
+  if (state_seq != newest_published_) answered_since_publish_ = false;
   newest_published_ = state_seq;
   if (state_seq == current_.state_seq) {
     ++current_.publishes;
@@ -92,8 +93,11 @@ bool CommandGate::conflictSigns(int64_t seq, int64_t state_seq, bool over_answer
   return true;
 }
 
-bool CommandGate::isLate(int64_t state_seq) const {
-  return config_.newest_state_only ? state_seq != newest_published_ : state_seq < newest_answered_;
+bool CommandGate::isLate(int64_t state_seq, bool in_session) const {
+  if (!config_.newest_state_only) return state_seq < newest_answered_;
+  if (state_seq == newest_published_) return false;
+  const bool once = config_.late_answer_once_per_state && in_session;
+  return !once || state_seq <= newest_answered_ || answered_since_publish_;
 }
 
 GateDecision CommandGate::late() {
@@ -103,8 +107,9 @@ GateDecision CommandGate::late() {
 
 GateDecision CommandGate::apply(GateReason reason, int64_t state_seq, const ActuatorCommand& command, const JointVector& q,
                                 const JointVector& w) {
-  if (isLate(state_seq)) return late();
+  if (isLate(state_seq, /*in_session=*/true)) return late();
   newest_answered_ = state_seq;
+  answered_since_publish_ = true;
   const GuardedCommand g = guardCommand(command, config_.torque_limit_Nm, config_.joint_limits, q, w, config_.on_limit);
   if (g.clamped) ++counters_.clamped;
   if (g.limited) ++counters_.limited;
@@ -143,7 +148,7 @@ GateDecision CommandGate::onCommand(int64_t seq, int64_t state_seq, const Actuat
   const bool over_answered = answered != nullptr && ++answered->answers > answered->publishes;
   if (no_session) {
     // A late answer (a replay, a command delayed in the network) opens no session: the brakes stay on.
-    if (isLate(state_seq)) return late();
+    if (isLate(state_seq, /*in_session=*/false)) return late();
     startSession(seq, state_seq, now_ns);
     return apply(GateReason::Fresh, state_seq, command, q, w);
   }

@@ -166,22 +166,22 @@ TEST(Reflexes, LoopDelayCountsLostStatesAndNotARestart) {
   ReflexDriver d(c);
   d.input.loop_delay_ticks = 0;
   d.ticks(200);
-  d.seq += 10;  // ten states lost: the next one answers a command from before them, 10 ticks late: the limit
-  d.input.loop_delay_ticks = 10;
-  EXPECT_FALSE(d.tick().tripped());
+  d.seq += 9;  // nine states lost in a stall: the next one answers a command from before them, 9 ticks late
+  d.input.loop_delay_ticks = 9;
+  EXPECT_FALSE(d.tick().tripped()) << "ten late: the limit";
   d.input.loop_delay_ticks = 0;
   d.ticks(100);
   d.seq = 0;  // the plant restarted: its seq starts again, nothing is lost
   EXPECT_FALSE(d.ticks(100).tripped());
-  d.seq += 11;
-  d.input.loop_delay_ticks = 11;
+  d.seq += 10;
+  d.input.loop_delay_ticks = 10;
   const ReflexResult& r = d.tick();
   ASSERT_EQ(r.reflex, Reflex::LoopDelay);
   EXPECT_EQ(r.value, 11.0);
   EXPECT_EQ(d.supervisor.config().loop_delay.late_or_lost_limit, 10);
 }
 
-TEST(Reflexes, LoopDelayCountsEachLostStateOnceWhenTheDelayIsUnknown) {
+TEST(Reflexes, LoopDelayCountsEachLostStateWhenTheDelayIsUnknown) {
   Config c;
   c.loop_delay = {0, 100, 10};
   ReflexDriver d(c);
@@ -194,15 +194,23 @@ TEST(Reflexes, LoopDelayCountsEachLostStateOnceWhenTheDelayIsUnknown) {
   EXPECT_TRUE(trippedWith(d.tick(), Reflex::LoopDelay, 0, 11.0, 10.0));
 }
 
-TEST(Reflexes, LoopDelayWeighsAStateByHowLateItIs) {
+TEST(Reflexes, LoopDelayTakesALossyLinksScatteredGapsForOnTimeAndAStallForLate) {
   Config c;
-  c.loop_delay = {2, 100, 40};
+  c.loop_delay = {1, 100, 10};  // a loop proven with one tick of delay
   ReflexDriver d(c);
-  d.input.loop_delay_ticks = 2;
-  d.ticks(200);
-  d.input.loop_delay_ticks = 12;  // 10 ticks beyond the worst case, each
-  EXPECT_FALSE(d.ticks(4).tripped()) << "40 ticks of lateness: the limit";
-  EXPECT_TRUE(trippedWith(d.tick(), Reflex::LoopDelay, 0, 50.0, 40.0));
+  d.input.loop_delay_ticks = 0;
+  d.ticks(100);
+  // Every fifth state lost: the one after it answers a command from before the gap, one tick old: on time.
+  for (int i = 0; i < 200; ++i) {
+    d.seq += 1;
+    d.input.loop_delay_ticks = 1;
+    ASSERT_FALSE(d.tick().tripped()) << "scattered loss " << i;
+    d.input.loop_delay_ticks = 0;
+    ASSERT_FALSE(d.ticks(4).tripped());
+  }
+  d.seq += 20;  // a stall of 20 ticks: those states were late with the one after them
+  d.input.loop_delay_ticks = 20;
+  EXPECT_TRUE(trippedWith(d.tick(), Reflex::LoopDelay, 0, 21.0, 10.0));
 }
 
 TEST(Reflexes, LoopDelayCountsAStateSentAgainAsLateNotAsARestart) {

@@ -42,7 +42,8 @@ class ArmSystem {
   // in-process, tests/controller and tests/nodes, and with CPU hogs in the VM, vm.physical_arm_chain).
   static std::vector<std::string> patientPeers() {
     return {"--set", "controller.state_timeout_ms = 1000", "--set", "plant.command_timeout_ms = 1000",
-            "--set", "controller.reflexes.loop_delay_limit_ticks = 199999"};
+            "--set", "controller.reflexes.loop_delay_window_ticks = 1000",
+            "--set", "controller.reflexes.loop_delay_late_states = 999"};
   }
   // In lockstep simulated time waits for every process, so a stall moves nothing; but the controller's state
   // timeout (50 ms, meant for a free-running 1 kHz loop) is wall time, and would take a descheduled plant for a

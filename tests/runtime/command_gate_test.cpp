@@ -22,6 +22,7 @@ CommandGateConfig plantGate() {
 CommandGateConfig bridgeGate() {
   CommandGateConfig c = plantGate();
   c.newest_state_only = true;
+  c.late_answer_once_per_state = true;
   c.guard_foreign_sessions = true;
   return c;
 }
@@ -201,6 +202,36 @@ TEST(CommandGate, TheBridgeTakesOnlyTheAnswerToTheNewestState) {
   EXPECT_EQ(late.reason, GateReason::Late) << "a second round of torques for an old state";
   EXPECT_EQ(g.state(), LinkState::Active) << "a late answer still shows the controller alive";
   EXPECT_EQ(g.lastHeardNs(), kMs);
+}
+
+// A controller that answers a tick late (a slow host): each late answer is the freshest torque there is, and goes to
+// the drives once, one round a state; a second late one in the same state's period waits, and an answer older than
+// one taken never goes.
+TEST(CommandGate, TheBridgeTakesALateAnswerOnceAStateWhenItIsTheNewestThereIs) {
+  CommandGate g(bridgeGate());
+  g.statePublished(0);
+  ASSERT_EQ(command(g, 0, 0, 0).action, GateAction::Apply);
+  g.statePublished(1);
+  g.statePublished(2);
+  EXPECT_EQ(command(g, 1, 1, kMs).action, GateAction::Apply) << "a tick late, and nothing since state 2";
+  const GateDecision second = command(g, 2, 1, kMs);
+  EXPECT_EQ(second.reason, GateReason::Late) << "a second round for state 1";
+  g.statePublished(3);
+  EXPECT_EQ(command(g, 3, 2, 2 * kMs).action, GateAction::Apply);
+  EXPECT_EQ(command(g, 4, 3, 2 * kMs).action, GateAction::Apply) << "the answer to the newest state always goes";
+  g.statePublished(4);
+  EXPECT_EQ(command(g, 5, 2, 3 * kMs).reason, GateReason::Late) << "older than the newest taken";
+  EXPECT_EQ(g.counters().stale, 2);
+}
+
+TEST(CommandGate, TheBridgeStartsASessionOnlyOnTheAnswerToTheNewestState) {
+  CommandGate g(bridgeGate());
+  g.statePublished(0);
+  g.statePublished(1);
+  EXPECT_EQ(command(g, 0, 0, 0).reason, GateReason::Late) << "a late answer opens no session";
+  EXPECT_EQ(g.state(), LinkState::Waiting);
+  EXPECT_EQ(command(g, 1, 1, 0).action, GateAction::Apply);
+  EXPECT_EQ(g.state(), LinkState::Active);
 }
 
 TEST(CommandGate, AnAnswerToAStateNeverPublishedIsRefusedAndKeepsNoSessionAlive) {

@@ -59,8 +59,13 @@ arm_add_vm_host_test(vm.can_faults can_faults_test.sh 900 ${CMAKE_BINARY_DIR})
 
 # The physical arm (config/physical-arm.toml: rigid-body model, computed torque, one tick of actuation delay)
 # over a real vcan0 with the emulated drives free-running, not in lockstep: two moves reach and hold, and the
-# loop rate the emulator held is printed (physical_arm_chain_test.sh). About 2 to 4 minutes under emulation.
+# loop rate the emulator held is printed (physical_arm_chain_test.sh); or a reflex stops it, named, and it comes to
+# rest. No joint ever passes 1.5 times its velocity limit (check_joint_speeds.py).
 arm_add_vm_host_test(vm.physical_arm_chain physical_arm_chain_test.sh 900 ${CMAKE_BINARY_DIR})
+# The same chain with two busy loops inside the VM, starving the loops of CPU: either the targets are reached, or a
+# reflex is named and the arm comes to rest; in no case does a joint pass 1.5 times its velocity limit.
+arm_add_vm_host_test(vm.physical_arm_chain_loaded physical_arm_chain_test.sh 900 ${CMAKE_BINARY_DIR})
+set_property(TEST vm.physical_arm_chain_loaded APPEND PROPERTY ENVIRONMENT "ARM_CPU_HOGS=2")
 
 # Issue 15's MIT-mode chain over a real vcan0 (mit_chain_test.sh): the physical arm with can.protocol = "mit" and
 # the plant emulating MIT drives; the capture is decoded by an independent decoder (check_mit_candump.py), and a

@@ -10,6 +10,8 @@ set -u
 # --direct does that).
 cfg=${ARM_CONFIG:-/etc/arm/physical-arm.toml}
 out=${ARM_OUT:-/out}
+# Busy loops beside the chain, started once the drives are armed: ARM_CPU_HOGS, or in the VM /etc/arm/cpu-hogs.
+hogs=${ARM_CPU_HOGS:-$(cat /etc/arm/cpu-hogs 2>/dev/null || echo 0)}
 mkdir -p "$out"
 # Free-running: the plant steps on its own timer, whether or not the torques answering its last
 # estimates have come back, as real drives do. Software emulation (no KVM) cannot hold 1 kHz: a late
@@ -35,6 +37,7 @@ measure() {  # stops every process and writes the rate the emulator held to $out
   # Stop the plant first (its exit log has its ticks and overruns), then the rest.
   kill "$pid_plant"; wait "$pid_plant" 2>/dev/null
   plant_t1=$(uptime_s)
+  for p in ${hog_pids:-}; do kill "$p" 2>/dev/null; done
   stop_all
 
   # The rate the emulator held: plant ticks (simulation steps) per second of guest wall time over its whole
@@ -72,6 +75,8 @@ start plant arm-plant --config "$cfg" $slow --can vcan0 --set 'plant.initial_pos
 # that with the delays of emulation sometimes went unstable (joint 3 spinning) before the first move.
 start bridge arm-bridge --config "$cfg" $slow --can vcan0
 start controller arm-controller --config "$cfg" $slow_controller
+# Every state, for the host to measure the joints' speeds (check_joint_speeds.py).
+start logger lcm-logger --flush-interval=1 -c ARM_STATE -f "$out/states.lcm"
 wait_bridge idle 60
 # Arm once the controller has taken states (its status no longer waits for ARM_STATE), not after a fixed time.
 took_state() {  # each look waits for the controller's next status (armctl watch --count 1)
@@ -86,13 +91,51 @@ log "armed: $(cat "$out/watch-armed.log")"
 grep -q "rigid_body" "$out/plant.log" || fail "the plant does not run the rigid-body model: $(cat "$out/plant.log")"
 grep -q "computed_torque" "$out/controller.log" || fail "the controller does not run computed torque"
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-before.json"
+hog_pids=""
+i=0
+while [ "$i" -lt "$hogs" ]; do
+  sh -c 'while :; do :; done' &
+  hog_pids="$hog_pids $!"
+  i=$((i + 1))
+done
+[ "$hogs" -eq 0 ] || log "$hogs busy loops beside the chain"
 t0=$(uptime_s)
+# Either each move is reached, or a reflex stops the arm: armctl exits 4 naming it (or refuses the next target,
+# naming it), and the arm must then come to rest. Anything else fails.
+outcome=reached
+run_move() {  # run_move WHAT ARMCTL-ARGS...: 0 when reached; 1 when a reflex ended the moves
+  what=$1
+  shift
+  status=0
+  armctl --config "$cfg" "$@" --timeout 150 >> "$out/move.log" 2>&1 || status=$?
+  [ "$status" -eq 0 ] && return 0
+  if [ "$status" -eq 4 ] || { [ "$status" -eq 1 ] && tail -n 1 "$out/move.log" | grep -q 'reflex stopped the arm'; }; then
+    outcome=reflex
+    log "$what: a reflex: $(grep '^reflex' "$out/move.log" | tail -1)$(tail -n 1 "$out/move.log")"
+    return 1
+  fi
+  fail "$what: $(cat "$out/move.log")"
+}
+: > "$out/move.log"
 # From hanging down, a joint move first (a straight tool line from the stretched arm starts on a singularity),
 # then the pose target from there.
-armctl --config "$cfg" move-joints 45 -60 30 --timeout 150 > "$out/move.log" 2>&1 || fail "move 1: $(cat "$out/move.log")"
-armctl --config "$cfg" watch --count 1 > "$out/watch-1.log" 2>&1
-log "move 1: $(grep '^reached' "$out/move.log" | tail -1)"
-armctl --config "$cfg" move 0.30 0.10 30 --timeout 150 >> "$out/move.log" 2>&1 || fail "move 2: $(cat "$out/move.log")"
+if run_move "move 1" move-joints 45 -60 30; then
+  armctl --config "$cfg" watch --count 1 > "$out/watch-1.log" 2>&1
+  log "move 1: $(grep '^reached' "$out/move.log" | tail -1)"
+  run_move "move 2" move 0.30 0.10 30 || true
+fi
+echo "$outcome" > "$out/outcome.txt"
+if [ "$outcome" = reflex ]; then
+  # The reaction brings the arm to rest: two seconds of its states later, the host checks the last of them.
+  sleep 2
+  armctl --config "$cfg" watch --count 1 > "$out/watch-reflex.log" 2>&1
+  log "after the reflex: $(cat "$out/watch-reflex.log")"
+  t1=$(uptime_s)
+  armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
+  measure
+  log "done"
+  exit 0
+fi
 t1=$(uptime_s)
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
 armctl --config "$cfg" watch --count 1 > "$out/watch-2.log" 2>&1

@@ -35,9 +35,11 @@ run_chain_scenario() {
       ARM_OUT="$out" ARM_GUEST_HELPERS="$here/guest_helpers.sh" sh "$here/$guest" > "$out/console.log" 2>&1 || status=$?
   else
     bash "$root/tools/vm/install-deps.sh" --check  # tools/test.sh installs them
-    bash "$root/tools/vm/run-in-vm.sh" --timeout 600 --quiet --out "$out" \
+    # ARM_CPU_HOGS=N: the guest runs N busy loops beside the chain (physical_arm_chain_guest.sh reads the file).
+    echo "${ARM_CPU_HOGS:-0}" > "$out/cpu-hogs"
+    bash "$root/tools/vm/run-in-vm.sh" --timeout 600 --quiet --out "$out" --file "$out/cpu-hogs:/etc/arm/cpu-hogs" \
       --bin "$build/plant/arm-plant" --bin "$build/bridge/arm-bridge" \
-      --bin "$build/controller/arm-controller" --bin "$build/tools/armctl" \
+      --bin "$build/controller/arm-controller" --bin "$build/tools/armctl" --bin "$(command -v lcm-logger)" \
       --file "$root/config/arm.toml:/etc/arm/arm.toml" \
       --file "$root/config/$config:/etc/arm/$config" \
       --file "$here/guest_helpers.sh:/usr/local/lib/lcm-arm/guest_helpers.sh" "$here/$guest" || status=$?

@@ -81,7 +81,7 @@ function showController(view, frame) {
 
 // A latched reflex, in red: what tripped, on which joint, its value against its threshold, and the reaction.
 const reflexUnits = { following_error: "rad", joint_limit: "rad", joint_velocity: "rad/s", oscillation: "rad/s",
-  loop_delay: "ticks" };
+  loop_delay: "states" };
 function showReflex(r) {
   const el = byId("reflex");
   el.hidden = !r;

@@ -73,6 +73,11 @@ struct CommandGateConfig {
   // answers may arrive a tick late), or only the answer to the newest state published (the bridge: an older
   // one would put a second round of torques on the bus for one state).
   bool newest_state_only = false;
+  // With newest_state_only, in a session: an answer to an older state is still taken when it is newer than every
+  // answer taken and none has been taken since the newest state was published (the controller answers a tick late,
+  // as on a slow host): the drives get the freshest torques there are, still one round a state. Without it they
+  // would keep an ever older one. A session still starts only on the answer to the newest state.
+  bool late_answer_once_per_state = false;
   bool guard_foreign_sessions = false;
   JointVector torque_limit_Nm = JointVector::Constant(20.0);
   JointLimits joint_limits;
@@ -128,7 +133,8 @@ class CommandGate {
   bool startSession(int64_t seq, int64_t state_seq, int64_t now_ns);  // false when guarded
   // A sign of a second controller, if any; true when the signs make a conflict.
   bool conflictSigns(int64_t seq, int64_t state_seq, bool over_answered, int64_t now_ns);
-  bool isLate(int64_t state_seq) const;
+  // A late answer is refused; `in_session` allows late_answer_once_per_state's.
+  bool isLate(int64_t state_seq, bool in_session) const;
   GateDecision late();
   GateDecision apply(GateReason reason, int64_t state_seq, const ActuatorCommand& command, const JointVector& q,
                      const JointVector& w);
@@ -142,6 +148,7 @@ class CommandGate {
   int64_t last_state_seq_ = -1;
   int64_t newest_published_ = -1;
   int64_t newest_answered_ = -1;
+  bool answered_since_publish_ = false;  // an answer was taken since the newest state was published
   Answers current_;   // the newest state published
   Answers previous_answers_;  // the one before: answers to it may still come in
   int64_t first_sign_ns_ = 0;
