@@ -145,9 +145,12 @@ void BridgeNode::sendCommands(int64_t now_ns, bool zero) {
 
 void BridgeNode::sendCommand(int64_t now_ns, const ActuatorCommand& command, int64_t seq) {
   can::CanFrame frames[can::kMaxFramesPerStep];
+  // What the drives give at the measured state, impedance included: the state's torque when a drive does not say.
+  const JointVector effort = command.hasImpedance() ? command.effortAt(axes_.positions_rad(), axes_.velocities_rad_s())
+                                                    : command.torque_Nm;
   for (int i = 0; i < kNumJoints; ++i) {
     AxisStatus& axis = axes_.axis(i);
-    axis.commanded_torque_Nm = command.torque_Nm[i];
+    axis.commanded_torque_Nm = effort[i];
     const int n = protocol_->commandFrames(axis.mapping.node_id, motorCommand(i, command), frames);
     bool all_sent = true;
     for (int k = 0; k < n; ++k) all_sent = send(frames[k], now_ns) && all_sent;

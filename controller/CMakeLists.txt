@@ -6,7 +6,7 @@
 add_library(arm_controller_config controller_config.cpp)
 add_library(arm::controller_config ALIAS arm_controller_config)
 target_include_directories(arm_controller_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_controller_config PUBLIC arm::math PRIVATE arm::config_reader arm_warnings)
+target_link_libraries(arm_controller_config PUBLIC arm::math arm::safety PRIVATE arm::config_reader arm_warnings)
 
 add_library(arm_motion_controller motion_controller.cpp program_planner.cpp joint_law.cpp)
 target_include_directories(arm_motion_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -14,10 +14,10 @@ target_link_libraries(arm_motion_controller PUBLIC arm::math PRIVATE arm_warning
 
 # The reflexes: supervision every tick (named faults with their joint, value and threshold), pure like the above.
 # The reactions and the guard that ties them to the state stream and the operator's recovery.
-add_library(arm_reflexes reflexes.cpp oscillation_detector.cpp loop_delay_monitor.cpp loop_delay_meter.cpp
+add_library(arm_reflexes reflexes.cpp oscillation_detector.cpp loop_delay_meter.cpp
   reflex_reaction.cpp reflex_guard.cpp)
 target_include_directories(arm_reflexes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_reflexes PUBLIC arm::math arm_motion_controller PRIVATE fmt::fmt arm_warnings)
+target_link_libraries(arm_reflexes PUBLIC arm::math arm::safety arm_motion_controller PRIVATE fmt::fmt arm_warnings)
 
 add_library(arm_controller_core velocity_loop_check.cpp fallback_check.cpp controller_node.cpp controller_status.cpp target_intake.cpp
   motion_commands.cpp program_message.cpp)

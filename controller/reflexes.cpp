@@ -140,6 +140,9 @@ void ReflexSupervisor::check(const ReflexInput& in) noexcept {
     const bool beyond = in.has_reference && in.actuated && std::abs(error[i]) > limit;
     if (following_error_.hold(i, beyond, following_error_ticks_)) trip(Reflex::FollowingError, i, error[i], sideOf(error[i], limit));
   }
+  // The rest watch the loop this controller closes: not an arm whose commands are not applied (it falls, or is moved
+  // by hand, while the drives are disarmed); its first actuated state is checked.
+  if (!in.actuated) return;
   for (int i = 0; i < kNumJoints; ++i) {
     const double w = in.velocity_rad_s[i];
     const double limit = config_.limits.velocity_max_rad_s[i];

@@ -10,7 +10,7 @@
 
 #include "arm_math/joint_limits.hpp"
 #include "arm_math/momentum_observer.hpp"
-#include "loop_delay_monitor.hpp"
+#include "arm_safety/loop_delay_monitor.hpp"
 #include "oscillation_detector.hpp"
 
 namespace arm {
@@ -35,8 +35,8 @@ struct ReflexInput {
   JointVector torque_limit_Nm = JointVector::Constant(20.0);
   int64_t state_seq = 0;
   // The plant or bridge applies the controller's commands (the state's command_seq >= 0). When it does not (its
-  // brakes hold the arm, or the drives are disarmed) the torque on the arm is not the applied one: the observer
-  // starts again at the next actuated state, and following_error and torque_saturation are not counted.
+  // brakes hold the arm, or the drives are disarmed) the torque on the arm is not the applied one and the loop is not
+  // this controller's: the observer starts again at the next actuated state, and nothing but the collision is checked.
   bool actuated = true;
   // The loop's delay in ticks as the controller measures it for this state; negative when unknown.
   int loop_delay_ticks = -1;

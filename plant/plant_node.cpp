@@ -15,6 +15,13 @@
 namespace arm {
 namespace {
 
+// The plant judges the loop by the delay the controller's config says it was made for, with the reflex's window.
+LoopDelayConfig loopWatchConfig(const SystemConfig& config) {
+  LoopDelayConfig c = config.controller.reflexes.supervision.loop_delay;
+  c.worst_case_delay_ticks = config.controller.worst_case_delay_ticks;
+  return c;
+}
+
 CommandGateConfig gateConfig(const SystemConfig& config) {
   CommandGateConfig gate;
   gate.silence_ns = msToNs(config.plant.command_timeout_ms);
@@ -37,6 +44,7 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.plant_status),
       gate_(gateConfig(config)),
+      loop_watch_(loopWatchConfig(config)),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
   sizeForTheArm(state_msg_);
   sizeForTheArm(command_msg_);  // decoding into it then allocates nothing
@@ -49,7 +57,14 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
           " (seq going back, or two answers to one state); brakes hold the arm. Stop every controller but one: "
           "after " + timeout + " of silence the next command starts a fresh session",
       "conflict over: " + channels_.command + " silent; waiting for the first command of a fresh session, brakes "
-          "hold the arm"};
+          "hold the arm",
+      "loop_delay: more than " + std::to_string(loop_watch_.config().late_or_lost_limit) + " of the last " +
+          std::to_string(loop_watch_.config().window_ticks) + " ticks ran on a command answering a state more than " +
+          std::to_string(loop_watch_.config().worst_case_delay_ticks) +
+          " ticks old (controller.worst_case_delay_ticks): the brakes hold the arm until commands come on time for " +
+          std::to_string(loop_watch_.config().window_ticks) + " ticks",
+      "loop on time again: " + std::to_string(loop_watch_.config().window_ticks) +
+          " ticks on commands within the worst-case delay; the brakes are off"};
   size_t longest = 0;
   for (const std::string& text : link_notes_) longest = std::max(longest, text.size());
   status_msg_.message.reserve(longest);  // publishing any of them then allocates nothing
@@ -78,6 +93,7 @@ void PlantNode::onCommand(const uint8_t* data, size_t size) {
   if (d.link_changed) onLinkChanged(now);
   if (d.action != GateAction::Apply) return;
   command_seq_ = command_msg_.seq;
+  command_state_seq_ = command_msg_.state_seq;
   arm_.command(d.command, command_msg_.state_seq);
   if (options_.lockstep && command_msg_.state_seq == seq_) {
     step(command_seq_);
@@ -130,11 +146,26 @@ void PlantNode::onTick(uint64_t expirations, int64_t now_ns) {
     case GateAction::Zero:
       arm_.release();
       step(-1);
+      command_state_seq_ = -1;
       break;
     case GateAction::Apply:
-    case GateAction::Refuse: step(command_seq_); break;
+    case GateAction::Refuse: stepOrBrake(now_ns); break;
   }
   publishState(now_ns);
+}
+
+void PlantNode::stepOrBrake(int64_t now_ns) {
+  const bool was_braking = loop_watch_.braking();
+  const bool brake = loop_watch_.tick(seq_, command_state_seq_);
+  if (brake) {
+    holdStill();
+  } else {
+    step(command_seq_);
+  }
+  if (brake == was_braking) return;
+  if (brake) spdlog::error("{}", text(LinkNote::LoopDelay));
+  else spdlog::info("{}", text(LinkNote::LoopOnTime));
+  note(brake ? LinkNote::LoopDelay : LinkNote::LoopOnTime, now_ns);
 }
 
 void PlantNode::publishState(int64_t now_ns) {
@@ -164,6 +195,10 @@ void PlantNode::publishStatus(int64_t now_ns) {
   s.lockstep = options_.lockstep;
   s.command_link = toString(gate_.state());
   s.message = text(note_);  // into its reserved capacity
+  s.reflex = loop_watch_.braking() ? "loop_delay" : "";  // within the short string's own buffer
+  s.reflex_value = loop_watch_.braking() ? loop_watch_.lateAtTrip() : 0.0;
+  s.reflex_threshold = loop_watch_.config().late_or_lost_limit;
+  s.loop_delay_trips = loop_watch_.trips();
   s.ticks = ticks_;
   s.overruns = overruns_;
   s.sim_time_s = static_cast<double>(seq_) * config_.loop.period_s();

@@ -1,7 +1,8 @@
 #pragma once
 // arm-plant: the simulated arm. Publishes ARM_STATE at a fixed rate on absolute deadlines and applies
 // the latest ARM_COMMAND that the command gate lets through. With lockstep it advances one tick only when
-// the command answering the last state has arrived, which makes closed-loop runs deterministic.
+// the command answering the last state has arrived, which makes closed-loop runs deterministic. Free-running, its
+// brakes hold the arm while the commands answer states older than the loop was proven for (PlantLoopWatch).
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <arm/plant_status_t.hpp>
@@ -13,6 +14,7 @@
 #include "arm_loop/loop_clock.hpp"
 #include "arm_loop/round_trip_meter.hpp"
 #include "arm_safety/command_gate.hpp"
+#include "loop_watch.hpp"
 #include "simulated_arm.hpp"
 
 namespace arm {
@@ -44,7 +46,9 @@ class PlantNode {
   void publishState(int64_t now_ns);
   // What the status says of the command link, one text a link state, made once: a change of link on the tick
   // picks one and allocates nothing.
-  enum class LinkNote { FirstCommand, Active, Timeout, Conflict, ConflictOver, Count };
+  enum class LinkNote { FirstCommand, Active, Timeout, Conflict, ConflictOver, LoopDelay, LoopOnTime, Count };
+  // A free-running tick on the command in force, or held by the brakes while the loop cannot be trusted.
+  void stepOrBrake(int64_t now_ns);
   static constexpr auto kLinkNotes = static_cast<size_t>(LinkNote::Count);
   void note(LinkNote note, int64_t now_ns);
   const std::string& text(LinkNote note) const { return link_notes_[static_cast<size_t>(note)]; }
@@ -65,6 +69,8 @@ class PlantNode {
   int64_t start_utime_ = 0;           // utime at simulated t = 0
   int64_t last_publish_ns_ = 0;
   int64_t command_seq_ = -1;          // the newest command let through
+  int64_t command_state_seq_ = -1;    // ...and the state it answers
+  PlantLoopWatch loop_watch_;
 
   arm::joint_state_t state_msg_;
   arm::joint_command_t command_msg_;

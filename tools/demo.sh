@@ -9,8 +9,10 @@
 # the page to move it, Ctrl-C to end.
 #
 #   tools/demo.sh [--lcm-url URL] [--config FILE] [--set KEY=VALUE]... [--bin BUILD_DIR] [--run-dir DIR]
-#                 [--view-listen ADDR:PORT]
+#                 [--view-listen ADDR:PORT] [--obstacle]
 # --set overrides a config key in every process (as their own --set does);
+# --obstacle puts a wall in the plant (the line y = 0, [plant.obstacle]) and runs the arm into it: the collision
+#   reflex stops it, armctl recover clears it, and a move away from the wall follows (docs/safety.md, "Reflexes");
 # --view-listen serves the live view there instead of 127.0.0.1:8080 (port 0: any free port);
 # --bin runs the binaries of an existing build (tests do) instead of installing and building first;
 # --run-dir puts the run's logs, recording, CSV and plot there instead of BUILD_DIR/demo-DATE.
@@ -25,6 +27,7 @@ set_args=()
 bin=""
 run_dir=""
 view_listen=127.0.0.1:8080
+obstacle=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --lcm-url) lcm_args=(--lcm-url "$2"); shift 2 ;;
@@ -33,7 +36,8 @@ while [ $# -gt 0 ]; do
     --bin) bin=$(cd "$2" && pwd); shift 2 ;;
     --run-dir) run_dir=$2; shift 2 ;;
     --view-listen) view_listen=$2; shift 2 ;;
-    -h|--help) sed -n '2,15s/^# \{0,1\}//p' "$0"; exit 0 ;;
+    --obstacle) obstacle=1; shift ;;
+    -h|--help) sed -n '2,17s/^# \{0,1\}//p' "$0"; exit 0 ;;
     *) echo "demo.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -47,6 +51,10 @@ if [ -z "$bin" ]; then
 fi
 [ -n "$run_dir" ] || run_dir="$bin/demo-$(date +%Y%m%d-%H%M%S)"
 mkdir -p "$run_dir"
+if [ "$obstacle" = 1 ]; then
+  set_args+=(--set plant.obstacle.enabled=true --set 'plant.obstacle.point_m=[0.3, 0.0]'
+             --set 'plant.obstacle.normal=[0.0, 1.0]')
+fi
 common=(--config "$config" "${lcm_args[@]}" "${set_args[@]}")
 pids=()
 cleanup() {
@@ -94,7 +102,7 @@ fi
 
 armctl=("$bin/tools/armctl" "${common[@]}")
 summary=()
-step() {  # step "description" expected(reached|rejected) armctl-args...
+step() {  # step "description" expected(reached|rejected|reflex) armctl-args...
   local what=$1 expected=$2
   shift 2
   echo
@@ -106,20 +114,34 @@ step() {  # step "description" expected(reached|rejected) armctl-args...
   out=$(cat "$log")
   end=$(date +%s.%N)
   local result
-  case $status in 0) result=reached ;; 1) result=rejected ;; *) result="timeout/error ($status)" ;; esac
+  case $status in 0) result=reached ;; 1) result=rejected ;; 4) result=reflex ;; *) result="timeout/error ($status)" ;; esac
   local detail
-  detail=$(grep -E '^(reached|rejected):' <<<"$out" | head -1 | sed -E 's/^reached: .*(error [^;]*);.*/\1/; s/^rejected: //')
+  detail=$(grep -E '^(reached|rejected|reflex)' <<<"$out" | head -1 | sed -E 's/^reached: .*(error [^;]*);.*/\1/; s/^rejected: //')
   local mark="ok"
   [ "$result" = "$expected" ] || mark="UNEXPECTED"
   summary+=("$(printf '%-44s %-9s %6.2f s  %-10s %s' "$what" "$result" "$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" "$mark" "$detail")")
 }
 
-step "pose (0.30, 0.10) m, 30 deg, through IK" reached move 0.30 0.10 30
-step "pose (0.15, 0.25) m, 90 deg, through IK" reached move 0.15 0.25 90
-step "pose (0.45, 0.00) m: beyond the reach" rejected move 0.45 0.00 0
-step "joints (45, -60, 30) deg" reached move-joints 45 -60 30
-step "pose (0.25, -0.15) m, -45 deg, elbow down" reached move 0.25 -0.15 -45 --elbow down
-step "pose (0.35, 0.05) m, 0 deg, nearest elbow" reached move 0.35 0.05 0 --elbow nearest
+if [ "$obstacle" = 1 ]; then
+  step "pose (0.30, 0.10) m, 0 deg: above the wall" reached move 0.30 0.10 0
+  step "pose (0.30, -0.10) m: through the wall at y = 0" reflex move 0.30 -0.10 0
+  echo
+  echo "== armctl recover: refused while the arm still moves or touches the wall"
+  recovered=0
+  for _ in 1 2 3 4 5 6 7 8 9 10; do
+    if "${armctl[@]}" recover; then recovered=1; break; fi
+    sleep 0.5
+  done
+  [ "$recovered" = 1 ] || summary+=("armctl recover                               refused UNEXPECTED")
+  step "pose (0.25, 0.15) m, 20 deg: away from the wall" reached move 0.25 0.15 20
+else
+  step "pose (0.30, 0.10) m, 30 deg, through IK" reached move 0.30 0.10 30
+  step "pose (0.15, 0.25) m, 90 deg, through IK" reached move 0.15 0.25 90
+  step "pose (0.45, 0.00) m: beyond the reach" rejected move 0.45 0.00 0
+  step "joints (45, -60, 30) deg" reached move-joints 45 -60 30
+  step "pose (0.25, -0.15) m, -45 deg, elbow down" reached move 0.25 -0.15 -45 --elbow down
+  step "pose (0.35, 0.05) m, 0 deg, nearest elbow" reached move 0.35 0.05 0 --elbow nearest
+fi
 
 echo
 echo "== summary"
@@ -138,10 +160,12 @@ echo "== the recorded run"
 echo "   log:  ${run_dir#"$root"/}/run.lcm   (replay: lcm-logplayer ${run_dir#"$root"/}/run.lcm)"
 echo "   plot: ${run_dir#"$root"/}/run.png"
 echo "   csv:  ${run_dir#"$root"/}/run.csv"
-echo
-echo "== the same targets in batch: arm-sim, the plant and the controller in one process on memq://, simulated time"
-"$bin/sim/arm-sim" --config "$config" "${set_args[@]}" --log-level warn --log "$run_dir/sim.lcm" \
-  "$root/config/demo-scenario.toml"
+if [ "$obstacle" = 0 ]; then  # the batch's targets do not avoid the wall
+  echo
+  echo "== the same targets in batch: arm-sim, the plant and the controller in one process on memq://, simulated time"
+  "$bin/sim/arm-sim" --config "$config" "${set_args[@]}" --log-level warn --log "$run_dir/sim.lcm" \
+    "$root/config/demo-scenario.toml"
+fi
 unexpected=$(printf '%s\n' "${summary[@]}" | grep -c UNEXPECTED || true)
 [ "$unexpected" -eq 0 ] || { echo "== $unexpected step(s) did not end as expected"; exit 1; }
 # In a terminal the arm stays under control for the operator's clicks; under CI or nohup the demo ends here.

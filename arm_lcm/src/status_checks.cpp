@@ -105,6 +105,7 @@ bool decodeChecked(arm::plant_status_t& message, const uint8_t* data, size_t siz
   walk.skip(6 * kI64);                                   // commands_lost ... dropped_not_increasing
   walk.skip(kRealTimeFigures);                           // round_trip_* ... wakeup_jitter_*
   walkAuthFigures(walk);
+  walk.string().skip(2 * kF64 + kI64);                   // reflex ... loop_delay_trips
   return decodeWalked(message, walk, data, size);
 }
 

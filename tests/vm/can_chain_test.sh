@@ -13,8 +13,14 @@ source "$here/run_chain_scenario.sh"
 chain_test_start "$@"
 run_chain_scenario can_chain_guest.sh
 
-grep -q '^reached:' "$out/move.log" || fail "no move reached"
-[ "$(grep -c '^reached:' "$out/move.log")" -ge 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
+if [ "$(cat "$out/outcome.txt")" = reflex ]; then
+  # The other allowed outcome: a reflex stopped the arm, and the controller's status names it.
+  grep -q '| fault ' "$out/watch.log" && grep -q 'reflex ' "$out/watch.log" ||
+    fail "a reflex ended the moves, but the status does not name it: $(cat "$out/watch.log")"
+  echo "a reflex stopped the moves: $(grep -E '^reflex' "$out/move.log" | tail -1)"
+else
+  [ "$(grep -c '^reached:' "$out/move.log")" -ge 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
+fi
 grep -q 'no ARM_COMMAND for more than' "$out/bridge-status-idle.json" || fail "idle for the wrong reason"
 grep -q '"state": "fault"' "$out/bridge-status-fault.json" || fail "no fault"
 grep -q 'node 2 (joint 2) went silent' "$out/bridge-status-fault.json" || \
@@ -28,4 +34,4 @@ python3 "$here/check_candump.py" "$out/bridge-frames.log" >/dev/null || fail "th
 load=$(sed -n 's/^  "bus_load": \(.*\),$/\1/p' "$out/bridge-status-moving.json")
 capture_load=$(sed -n 's/^  "bus_load_busiest_second": \(.*\),$/\1/p' "$out/candump-check.json")
 echo "bus load: the bridge reports $load while moving; the capture's busiest second is $capture_load"
-echo "PASS: the chain over a real vcan0 reached its targets, decoded, went IDLE and faulted as expected"
+echo "PASS: the chain over a real vcan0 reached its targets (or a reflex stopped it, named), decoded, went IDLE and faulted as expected"

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Checks a candump -L log of the arm's CAN bus, decoding ODrive CAN Simple frames on its own
-(independently of the C++ codec), and estimates the bus load from the frames it saw.
+(independently of the C++ codec), and estimates the bus load from the frames it saw. Torque control, and position
+control for commands with drive-side impedance (Set_Input_Pos, Set_Pos_Gain, Set_Vel_Gains).
 
 usage: check_candump.py LOG [--nodes 1,2,3] [--bitrate 1000000] [--torque-limit 20] [--json OUT]
 Exit status 0 when every frame decodes as expected, 1 otherwise (the reasons are printed)."""
@@ -13,7 +14,11 @@ import sys
 
 LINE = re.compile(r"^\((\d+)\.(\d{6})\) (\S+) ([0-9A-F]{3}|[0-9A-F]{8})#(R|[0-9A-F]*)$")
 HOST_COMMANDS = {0x002: "Estop", 0x003: "Get_Error", 0x007: "Set_Axis_State", 0x00B: "Set_Controller_Mode",
-                 0x00E: "Set_Input_Torque", 0x018: "Clear_Errors"}
+                 0x00C: "Set_Input_Pos", 0x00E: "Set_Input_Torque", 0x018: "Clear_Errors", 0x01A: "Set_Pos_Gain",
+                 0x01B: "Set_Vel_Gains"}
+# Torque control with passthrough input; position control (a command with drive-side impedance: the reflexes' hold,
+# or controller.computed_torque.drive_impedance) with passthrough input.
+CONTROL_MODES = {(1, 1), (3, 1)}
 DRIVE_MESSAGES = {0x001: "Heartbeat", 0x003: "Get_Error", 0x009: "Get_Encoder_Estimates"}
 CLOSED_LOOP = 8
 IDLE = 1
@@ -87,8 +92,21 @@ def main():
                 problems.append(f"line {number}: Set_Axis_State with {len(data)} bytes")
             elif name == "Set_Controller_Mode":
                 control, input_mode = struct.unpack("<II", data)
-                if (control, input_mode) != (1, 1):
-                    problems.append(f"line {number}: controller mode {control}/{input_mode}, expected torque/passthrough")
+                if (control, input_mode) not in CONTROL_MODES:
+                    problems.append(f"line {number}: controller mode {control}/{input_mode}, expected torque or "
+                                    "position control, passthrough")
+            elif name == "Set_Input_Pos":
+                if len(data) != 8:
+                    problems.append(f"line {number}: Set_Input_Pos with {len(data)} bytes")
+                    continue
+                pos, vel_ff, torque_ff = struct.unpack("<fhh", data)
+                if not math.isfinite(pos) or abs(torque_ff * 1e-3) > a.torque_limit * (1 + 1e-6):
+                    problems.append(f"line {number}: Set_Input_Pos {pos} with feed-forward {torque_ff * 1e-3} N m")
+                max_torque = max(max_torque, abs(torque_ff * 1e-3))
+            elif name in ("Set_Pos_Gain", "Set_Vel_Gains"):
+                gains = struct.unpack("<f" if name == "Set_Pos_Gain" else "<ff", data[: 4 if name == "Set_Pos_Gain" else 8])
+                if not all(math.isfinite(g) and g >= 0.0 for g in gains):
+                    problems.append(f"line {number}: {name} {gains}: expected finite gains >= 0")
     for n in sorted(nodes):
         if CLOSED_LOOP not in states[n]:
             problems.append(f"node {n}: no heartbeat reports CLOSED_LOOP_CONTROL")

@@ -58,3 +58,27 @@ bridge_holds() {  # bridge_holds STATE N: each of the bridge's next N statuses s
     holds=$((holds + 1))
   done
 }
+
+# Reflexes (docs/safety.md). A chain under software emulation runs its loops slower than it was proven for; then a
+# reflex may stop the arm, which a scenario takes as its other allowed outcome: named, and the arm at rest.
+# move_or_reflex LOG ARMCTL-ARGS...: 0 when the move is reached; 1 when a reflex ended it (armctl exits 4, or
+# refuses the target because one is latched), with $out/outcome.txt saying "reflex"; fails on anything else.
+move_or_reflex() {
+  move_log=$1; shift
+  move_status=0
+  armctl --config "$cfg" "$@" >> "$move_log" 2>&1 || move_status=$?
+  [ "$move_status" -eq 0 ] && return 0
+  if [ "$move_status" -eq 4 ] || { [ "$move_status" -eq 1 ] && tail -n 1 "$move_log" | grep -q 'reflex stopped the arm'; }; then
+    echo reflex > "$out/outcome.txt"
+    log "a reflex: $(grep '^reflex' "$move_log" | tail -1)$(tail -n 1 "$move_log")"
+    return 1
+  fi
+  fail "armctl $*: $(cat "$move_log")"
+}
+# recover_at_rest SECONDS: armctl recover until the controller takes it (it refuses while the arm still moves).
+recover_at_rest() {
+  recover_deadline=$(deadline_in "$1")
+  until armctl --config "$cfg" recover > "$out/recover.log" 2>&1; do
+    later_than "$recover_deadline" && fail "armctl recover: $(cat "$out/recover.log")"
+  done
+}

@@ -41,11 +41,13 @@ wait_until 60 "the controller takes a state (the resting drives are polled)" too
 armctl --config "$cfg" bridge arm > "$out/arm.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm.log")"
 wait_bridge armed 60
 grep -q '"protocol": "mit"' "$out/bridge-status-armed.json" || fail "the bridge does not speak mit"
-armctl --config "$cfg" move-joints 45 -60 30 --timeout 150 > "$out/move.log" 2>&1 || fail "move 1: $(cat "$out/move.log")"
-armctl --config "$cfg" move 0.30 0.10 30 --timeout 150 >> "$out/move.log" 2>&1 || fail "move 2: $(cat "$out/move.log")"
+# Reached, or a reflex stops the arm (named; the host checks the status says so): never a whirl.
+: > "$out/move.log"
+move_or_reflex "$out/move.log" move-joints 45 -60 30 --timeout 150 &&
+  move_or_reflex "$out/move.log" move 0.30 0.10 30 --timeout 150
 armctl --config "$cfg" watch --count 1 > "$out/watch-reached.log" 2>&1
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-moved.json"
-log "reached: $(grep '^reached' "$out/move.log" | tail -1)"
+log "moves: $(grep -E '^(reached|reflex)' "$out/move.log" | tail -1)"
 
 log "1b. the controller hands its PD to the drives (drive_impedance): a pose target on MIT's own law"
 kill "$pid_controller"; wait "$pid_controller" 2>/dev/null
@@ -54,14 +56,16 @@ start controller2 arm-controller --config "$cfg" $slow_controller $mit --set con
 wait_until 60 "the new controller takes a state" took_state
 armctl --config "$cfg" bridge arm > "$out/arm2.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm2.log")"
 wait_bridge armed 60
-# The arm fell while no controller ran, to wherever: a joint move first, then the pose target from there.
-armctl --config "$cfg" move-joints 45 -60 30 --timeout 150 > "$out/move-impedance.log" 2>&1 ||
-  fail "the joint move with drive impedance: $(cat "$out/move-impedance.log")"
-armctl --config "$cfg" move 0.15 0.25 90 --timeout 150 >> "$out/move-impedance.log" 2>&1 ||
-  fail "the move with drive impedance: $(cat "$out/move-impedance.log")"
+# The arm fell while no controller ran, to wherever, and may still swing past a joint's velocity limit when the
+# drives take it again: a reflex then holds it, and is recovered once it rests.
+recover_at_rest 60
+# A joint move first, then the pose target from there.
+: > "$out/move-impedance.log"
+move_or_reflex "$out/move-impedance.log" move-joints 45 -60 30 --timeout 150 &&
+  move_or_reflex "$out/move-impedance.log" move 0.15 0.25 90 --timeout 150
 armctl --config "$cfg" watch --count 1 > "$out/watch-impedance.log" 2>&1
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-impedance.json"
-log "reached: $(grep '^reached' "$out/move-impedance.log" | tail -1)"
+log "moves: $(grep -E '^(reached|reflex)' "$out/move-impedance.log" | tail -1)"
 
 # The capture the host decodes ends here: the scan probes ids that are no motor of the arm's.
 kill "$dump"; wait "$dump" 2>/dev/null

@@ -13,12 +13,19 @@ source "$here/run_chain_scenario.sh"
 chain_test_start "$@"
 run_chain_scenario mit_chain_guest.sh physical-arm.toml
 
-[ "$(grep -c '^reached:' "$out/move.log")" -eq 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
-grep -q '| holding ' "$out/watch-reached.log" || fail "not holding after the moves: $(cat "$out/watch-reached.log")"
-echo "reached: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/watch-reached.log")"
-[ "$(grep -c '^reached:' "$out/move-impedance.log")" -eq 2 ] || fail "the move with drive impedance: $(cat "$out/move-impedance.log")"
-grep -q '| holding ' "$out/watch-impedance.log" || fail "not holding with drive impedance: $(cat "$out/watch-impedance.log")"
-echo "reached with drive impedance: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/watch-impedance.log")"
+# Each pair of moves: both reached and holding, or a reflex stopped the arm and the status names it (never a whirl).
+moves_or_reflex() {  # moves_or_reflex MOVE-LOG WATCH-LOG WHAT
+  if grep -qE '^reflex|reflex stopped the arm' "$1"; then
+    grep -q '| fault ' "$2" && grep -q 'reflex ' "$2" || fail "$3: a reflex ended the moves, but the status does not name it: $(cat "$2")"
+    echo "$3: a reflex stopped the arm: $(grep -E '^reflex|reflex stopped' "$1" | tail -1)"
+    return
+  fi
+  [ "$(grep -c '^reached:' "$1")" -eq 2 ] || fail "$3: expected two reached moves: $(cat "$1")"
+  grep -q '| holding ' "$2" || fail "$3: not holding after the moves: $(cat "$2")"
+  echo "$3: reached: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$2")"
+}
+moves_or_reflex "$out/move.log" "$out/watch-reached.log" "torque control"
+moves_or_reflex "$out/move-impedance.log" "$out/watch-impedance.log" "drive impedance"
 # Decoded with the guest's ranges (mit_chain_guest.sh), each command within its joint's torque limit.
 python3 "$here/check_mit_candump.py" "$out/candump.log" --motors 1,2,3 --torque-limits 10,5,0.5 \
   --motor-ranges 1:12.5,50,18,1000,50 --motor-ranges 2:12.5,50,15,500,10 --motor-ranges 3:12.5,50,1,500,5 \

@@ -1,4 +1,4 @@
-#include "loop_delay_monitor.hpp"
+#include "arm_safety/loop_delay_monitor.hpp"
 
 #include <algorithm>
 #include <stdexcept>
