@@ -31,6 +31,10 @@ start plant arm-plant --config "$cfg" $slow --can vcan0 --lockstep
 start bridge arm-bridge --config "$cfg" $slow --can vcan0 --arm --can-log "$out/bridge-frames.log"
 start controller arm-controller --config "$cfg" --set controller.state_timeout_ms=5000  # lockstep under emulation: states come every 20-200 ms
 wait_bridge armed 30
+# Armed before the controller ran, the arm got zero torque and may be falling when the controller takes it: a
+# reflex then holds it (docs/safety.md, "Reflexes"), recovered once it rests, before the moves.
+wait_status 30 bridge_shows commands_received -gt 100
+recover_at_rest 60
 snapshot armed
 snapshot before-error-frames
 error_frames=$(bridge_field error_frames)
@@ -88,6 +92,11 @@ snapshot link-up-later
 armctl --config "$cfg" bridge arm > "$out/arm-after-link.log" 2>&1
 wait_bridge armed 30
 snapshot rearmed-after-link
+# The drives were IDLE while the link was down: the arm fell, and a reflex may hold it when the drives take it again.
+wait_status 30 bridge_shows commands_received -gt "$(( $(bridge_field commands_received) + 100 ))"
+recover_at_rest 60
+# From wherever it came to rest, a joint move first (a straight tool line from there may cross a joint's limit).
+move after-link-joints move-joints 20 -30 10
 move after-link move 0.3 0.1 30
 bridge_status
 snapshot end
