@@ -21,9 +21,9 @@ CommandGateConfig gateConfig(const SystemConfig& config) {
   CommandGateConfig gate;
   gate.silence_ns = msToNs(config.bridge.command_timeout_ms);
   gate.conflict_window_ns = msToNs(config.safety.conflict_window_ms);
-  // One round of torques a state: the answer to the newest state, or when the controller answers late, the newest
-  // answer there is, once (two rounds for one state would overload the bus). Without the late answer the drives would
-  // keep an ever older torque while the host is slow: the loop delay the controller's loop_delay reflex measures.
+  // The answer to the newest state, and when the controller answers late the newest answer there is, once a state:
+  // two rounds in a period at most, where every older answer would flood the bus. Without the late answer the drives
+  // would keep an ever older torque while the host is slow: the loop delay the controller's loop_delay reflex measures.
   gate.newest_state_only = true;
   gate.late_answer_once_per_state = true;
   gate.guard_foreign_sessions = true;

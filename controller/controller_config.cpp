@@ -72,6 +72,11 @@ void readReflexes(TableReader reflexes, ReflexSettings& out) {
   reflexes.number("stop_timeout_s", r.stop_timeout_s, kPositive);
   reflexes.integer("fallback_delay_ticks", out.fallback_delay_ticks, 0, 50);
   reflexes.rejectUnknownKeys();
+  if (s.torque_saturation_fraction > 1.0) {
+    throw ConfigError("config key '" + reflexes.name("torque_saturation_fraction") + "': " +
+                      std::to_string(s.torque_saturation_fraction) +
+                      "; expected a fraction of the torque limit, > 0 and at most 1 (the torque never passes its limit)");
+  }
   for (int i = 0; i < kNumJoints; ++i) {
     if (s.contact_threshold_Nm[i] <= s.collision_threshold_Nm[i]) continue;
     throw ConfigError("config key '" + reflexes.name("contact_threshold_Nm") + "': joint " + std::to_string(i + 1) +

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace arm {
 namespace {
@@ -25,7 +26,8 @@ ReflexGuard::ReflexGuard(const ReflexSettings& settings, const MotionControllerC
       model_(makeDynamicsModel(controller.dynamics)),
       supervisor_(supervisionOf(settings, controller, tolerated_delay_ticks), model_.get()),
       reaction_(settings.reaction, *model_, controller.geometry, controller.period_s),
-      torque_limit_Nm_(controller.motion.joint_control.velocity.torque_max_Nm) {}
+      torque_limit_Nm_(controller.motion.joint_control.velocity.torque_max_Nm),
+      rest_limit_ticks_(std::llround(settings.reaction.rest_time_s / controller.period_s)) {}
 
 ReflexGuard::Event ReflexGuard::observe(const ObservedState& state, const MotionController& controller) noexcept {
   const bool was_latched = supervisor_.tripped();
@@ -46,6 +48,7 @@ ReflexGuard::Event ReflexGuard::observe(const ObservedState& state, const Motion
   in.loop_delay_ticks = meter_.delayTicks(state.seq, state.command_seq);
   supervisor_.update(in);
   last_velocity_rad_s_ = state.velocity_rad_s;
+  rest_ticks_ = state.velocity_rad_s.cwiseAbs().maxCoeff() < settings_.reaction.rest_velocity_rad_s ? rest_ticks_ + 1 : 0;
 
   const Reflex now = supervisor_.result().reflex;
   if (now != was) {  // tripped, or a collision found to be the cause of the reflex before
@@ -79,7 +82,7 @@ ReflexGuard::Event ReflexGuard::tick(MotionController& controller, const Observe
 Recovery ReflexGuard::recover() noexcept {
   if (!supervisor_.tripped()) return Recovery::NothingToRecover;
   const double fastest = last_velocity_rad_s_.cwiseAbs().maxCoeff();
-  if (fastest > settings_.reaction.rest_velocity_rad_s) {
+  if (rest_ticks_ <= rest_limit_ticks_) {
     recovery_value_ = fastest;
     return Recovery::StillMoving;
   }

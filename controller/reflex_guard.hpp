@@ -64,8 +64,9 @@ class ReflexGuard {
   bool overridesLaw() const noexcept { return reaction_.overridesLaw(); }
   const ActuatorCommand& command() const noexcept { return reaction_.command(); }
 
-  // The operator's recovery: refused while a joint moves faster than the reaction's rest velocity or a contact is
-  // flagged (recoveryValue() is then the fastest |w| or the largest |external torque|).
+  // The operator's recovery: refused until every joint has been slower than the reaction's rest velocity for its rest
+  // time, and while a contact is flagged (recoveryValue() is then the fastest |w| of the last state, or the largest
+  // |external torque|).
   Recovery recover() noexcept;
   double recoveryValue() const noexcept { return recovery_value_; }
   const ReflexSettings& settings() const noexcept { return settings_; }
@@ -80,6 +81,8 @@ class ReflexGuard {
   LoopDelayMeter meter_;
   JointVector torque_limit_Nm_;
   JointVector last_velocity_rad_s_ = JointVector::Zero();
+  int64_t rest_ticks_ = 0;        // states in a row with every joint slower than the rest velocity
+  int64_t rest_limit_ticks_ = 0;  // rest_time_s in states
   int64_t trip_utime_ = 0;
   double recovery_value_ = 0.0;
 };

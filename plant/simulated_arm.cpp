@@ -107,17 +107,22 @@ JointVector SimulatedArm::withPush(const JointVector& actuators_Nm) const {
 void SimulatedArm::step() {
   const int substeps = model_->substeps();
   const int64_t start = tick_ * period_ns_;
+  // The actuators' torque over the tick, as the model integrated it: what a torque sensor averages over the tick.
+  JointVector over_tick = JointVector::Zero();
   if (substeps == 1) {
-    model_->step(truth_, withPush(torqueOver(start, start + period_ns_)));
+    over_tick = torqueOver(start, start + period_ns_);
+    model_->step(truth_, withPush(over_tick));
   } else {
     for (int j = 0; j < substeps; ++j) {
       const int64_t from = start + period_ns_ * j / substeps;
       const int64_t to = start + period_ns_ * (j + 1) / substeps;
-      model_->substep(truth_, withPush(torqueOver(from, to)));
+      const JointVector tau = torqueOver(from, to);
+      over_tick += tau * (static_cast<double>(to - from) / static_cast<double>(period_ns_));
+      model_->substep(truth_, withPush(tau));
     }
   }
   if (obstacle_.enabled()) contact_ = obstacle_.contact(truth_.position_rad, truth_.velocity_rad_s);
-  measured_torque_ = effort(active_, truth_);  // before the commands that take effect at the tick's end
+  measured_torque_ = over_tick;
   ++tick_;
   promoteUpTo(tick_ * period_ns_);
   measure();

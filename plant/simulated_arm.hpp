@@ -60,8 +60,9 @@ class SimulatedArm {
   const JointState& measured() const { return measured_; }   // what the encoders and the drives report
   // The actuators' torque now, at the end of the last tick: the command in force, its impedance at the true state.
   JointVector appliedTorque() const { return effort(active_, truth_); }
-  // What a torque sensor reads at the end of the last tick: the torque that acted up to that instant, before a
-  // command that takes effect at it (the state's torque field; the momentum observer's input for the tick).
+  // What a torque sensor reads over the last tick: the actuators' torque as the model integrated it, averaged over
+  // the tick (a command that takes effect at its end is not in it). The state's torque field; the momentum observer's
+  // input for the tick.
   const JointVector& measuredTorque() const { return measured_torque_; }
   // The obstacle's push at the end of the last tick (nothing without one): not part of appliedTorque().
   const WallContact& contact() const { return contact_; }

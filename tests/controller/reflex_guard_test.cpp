@@ -178,6 +178,8 @@ TEST_F(Guarded, AReflexLatchesWithItsTripUtimeAndRecoveryWaitsForRest) {
   EXPECT_EQ(guard_.recover(), Recovery::StillMoving);
   EXPECT_DOUBLE_EQ(guard_.recoveryValue(), 5.0);
   EXPECT_TRUE(guard_.latched()) << "a refused recovery changes nothing";
+  for (int i = 0; i < 50; ++i) state(q, JointVector(0.0, 0.01, 0.0));
+  EXPECT_EQ(guard_.recover(), Recovery::StillMoving) << "slow for 50 states: the rest time (0.05 s), not beyond it";
   state(q, JointVector(0.0, 0.01, 0.0));
   EXPECT_EQ(guard_.recover(), Recovery::Recovered);
   EXPECT_FALSE(guard_.latched());

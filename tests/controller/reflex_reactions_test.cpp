@@ -33,6 +33,8 @@ WallObstacleConfig wallAcrossThePath() {
 }
 
 const Pose2d kAbove{0.30, 0.10, 0.0};
+
+double physicalGain() { return physicalConfig(1000.0).controller.reflexes.supervision.observer.gain_per_s; }
 const Pose2d kBeyondTheWall{0.30, -0.10, 0.0};
 
 // Reaches `pose` with nothing tripping, or fails the test.
@@ -95,13 +97,12 @@ CollisionRun runIntoTheWall(CollisionReaction reaction) {
   return run;
 }
 
-void expectTheCollisionStopsThePush(const CollisionRun& run) {
+void expectTheCollisionStopsThePush(const CollisionRun& run, double observer_gain_per_s) {
   ASSERT_GT(run.first_contact_s, 0.0);
   ASSERT_GT(run.true_torque_over_twice_threshold_s, 0.0);
   // The observer follows r' = K (tau_ext - r): once the true torque is above twice the threshold (it only grows while
   // the arm pushes on), the estimate crosses the threshold within ln 2 / K, plus the tick that the torque field lags.
-  const double gain = ReflexSupervisor::Config{}.observer.gain_per_s;
-  EXPECT_LE(run.trip_s, run.true_torque_over_twice_threshold_s + std::log(2.0) / gain + 0.002);
+  EXPECT_LE(run.trip_s, run.true_torque_over_twice_threshold_s + std::log(2.0) / observer_gain_per_s + 0.002);
   EXPECT_GT(run.trip_s, run.first_contact_s);
   EXPECT_LT(run.peak_force_N, 40.0) << "without the reflex the controller pushes 134 N";
   EXPECT_LT(run.force_half_second_later_N, 10.0);
@@ -109,12 +110,12 @@ void expectTheCollisionStopsThePush(const CollisionRun& run) {
 }
 
 TEST(ReflexReactions, AWallAcrossThePathIsACollisionAndTheArmFloatsOffIt) {
-  expectTheCollisionStopsThePush(runIntoTheWall(CollisionReaction::Float));
+  expectTheCollisionStopsThePush(runIntoTheWall(CollisionReaction::Float), physicalGain());
 }
 
 TEST(ReflexReactions, AWallAcrossThePathIsACollisionAndTheArmRetractsFromIt) {
   const CollisionRun run = runIntoTheWall(CollisionReaction::Retract);
-  expectTheCollisionStopsThePush(run);
+  expectTheCollisionStopsThePush(run, physicalGain());
   EXPECT_EQ(run.force_half_second_later_N, 0.0) << "retracted off the wall";
 }
 

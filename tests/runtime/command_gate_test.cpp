@@ -204,24 +204,23 @@ TEST(CommandGate, TheBridgeTakesOnlyTheAnswerToTheNewestState) {
   EXPECT_EQ(g.lastHeardNs(), kMs);
 }
 
-// A controller that answers a tick late (a slow host): each late answer is the freshest torque there is, and goes to
-// the drives once, one round a state; a second late one in the same state's period waits, and an answer older than
-// one taken never goes.
+// A controller that answers late (a slow host): a late answer is the freshest torque there is, and goes to the drives,
+// one a state; a second late one in the same state's period waits, and an answer not newer than one taken never goes.
 TEST(CommandGate, TheBridgeTakesALateAnswerOnceAStateWhenItIsTheNewestThereIs) {
   CommandGate g(bridgeGate());
   g.statePublished(0);
   ASSERT_EQ(command(g, 0, 0, 0).action, GateAction::Apply);
   g.statePublished(1);
   g.statePublished(2);
-  EXPECT_EQ(command(g, 1, 1, kMs).action, GateAction::Apply) << "a tick late, and nothing since state 2";
-  const GateDecision second = command(g, 2, 1, kMs);
-  EXPECT_EQ(second.reason, GateReason::Late) << "a second round for state 1";
+  EXPECT_EQ(command(g, 1, 0, kMs).reason, GateReason::Late) << "not newer than the answer taken";
   g.statePublished(3);
-  EXPECT_EQ(command(g, 3, 2, 2 * kMs).action, GateAction::Apply);
+  EXPECT_EQ(command(g, 2, 1, kMs).action, GateAction::Apply) << "two ticks late, and nothing since state 3";
+  const GateDecision second = command(g, 3, 2, kMs);
+  EXPECT_EQ(second.reason, GateReason::Late) << "newer than the one taken, but one late answer a state";
   EXPECT_EQ(command(g, 4, 3, 2 * kMs).action, GateAction::Apply) << "the answer to the newest state always goes";
   g.statePublished(4);
   EXPECT_EQ(command(g, 5, 2, 3 * kMs).reason, GateReason::Late) << "older than the newest taken";
-  EXPECT_EQ(g.counters().stale, 2);
+  EXPECT_EQ(g.counters().stale, 3);
 }
 
 TEST(CommandGate, TheBridgeStartsASessionOnlyOnTheAnswerToTheNewestState) {

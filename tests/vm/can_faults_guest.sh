@@ -60,7 +60,9 @@ log "2. a rogue node sends malformed frames with the ids of nodes 1-3 while the 
 ) > "$out/rogue.log" 2>&1 &
 rogue=$!
 malformed=$(bridge_field malformed_frames)
-move rogue move-joints 20 -30 10
+# Reached, or a reflex stops it (named in the log; the host accepts either while the bridge stays armed).
+: > "$out/move-rogue.log"
+move_or_reflex "$out/move-rogue.log" move-joints 20 -30 10 --timeout 120 || true
 wait "$rogue"
 # 40 of the 50 frames carry our nodes' ids and are malformed: once all are counted the burst is over
 wait_status 10 bridge_shows malformed_frames -ge $((malformed + 40))

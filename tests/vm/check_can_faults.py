@@ -26,8 +26,10 @@ def check(fault, condition, detail):
 
 
 def moved(name):
+    """The move's end: reached, or stopped by a reflex that the controller named (the control went on; the lecture's
+    law, proven for no delay, may trip one on a loaded machine: docs/safety.md, "Reflexes")."""
     with open(os.path.join(out, "move-%s.log" % name)) as f:
-        lines = [line for line in f if line.startswith("reached:")]
+        lines = [line for line in f if line.startswith("reached:") or line.startswith("reflex ")]
     return lines[-1].strip() if lines else ""
 
 

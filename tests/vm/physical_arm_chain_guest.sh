@@ -102,30 +102,16 @@ done
 t0=$(uptime_s)
 # Either each move is reached, or a reflex stops the arm: armctl exits 4 naming it (or refuses the next target,
 # naming it), and the arm must then come to rest. Anything else fails.
-outcome=reached
-run_move() {  # run_move WHAT ARMCTL-ARGS...: 0 when reached; 1 when a reflex ended the moves
-  what=$1
-  shift
-  status=0
-  armctl --config "$cfg" "$@" --timeout 150 >> "$out/move.log" 2>&1 || status=$?
-  [ "$status" -eq 0 ] && return 0
-  if [ "$status" -eq 4 ] || { [ "$status" -eq 1 ] && tail -n 1 "$out/move.log" | grep -q 'reflex stopped the arm'; }; then
-    outcome=reflex
-    log "$what: a reflex: $(grep '^reflex' "$out/move.log" | tail -1)$(tail -n 1 "$out/move.log")"
-    return 1
-  fi
-  fail "$what: $(cat "$out/move.log")"
-}
+echo reached > "$out/outcome.txt"
 : > "$out/move.log"
 # From hanging down, a joint move first (a straight tool line from the stretched arm starts on a singularity),
 # then the pose target from there.
-if run_move "move 1" move-joints 45 -60 30; then
+if move_or_reflex "$out/move.log" move-joints 45 -60 30 --timeout 150; then
   armctl --config "$cfg" watch --count 1 > "$out/watch-1.log" 2>&1
   log "move 1: $(grep '^reached' "$out/move.log" | tail -1)"
-  run_move "move 2" move 0.30 0.10 30 || true
+  move_or_reflex "$out/move.log" move 0.30 0.10 30 --timeout 150 || true
 fi
-echo "$outcome" > "$out/outcome.txt"
-if [ "$outcome" = reflex ]; then
+if [ "$(cat "$out/outcome.txt")" = reflex ]; then
   # The reaction brings the arm to rest: two seconds of its states later, the host checks the last of them.
   sleep 2
   armctl --config "$cfg" watch --count 1 > "$out/watch-reflex.log" 2>&1

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 
 #include "arm_lcm/channels.hpp"
 #include "arm_lcm/lcm_bus.hpp"
@@ -13,11 +14,11 @@
 
 namespace arm::armctl {
 
-// `send` publishes the target on the arm's channels; `on_status` sees every status about the followed target, for
-// progress of its own.
 // The reflex a status names, in a line: "reflex collision on joint 2: -1.07 N m beyond -1 N m, reaction float".
 std::string describeReflex(const arm::controller_status_t& s);
 
+// `send` publishes the target on the arm's channels; `on_status` sees every status about the followed target, for
+// progress of its own.
 int follow(const Options& options, int64_t id, const std::function<void(LcmBus&, const Channels&)>& send,
            const std::function<void(const arm::controller_status_t&)>& on_status = nullptr);
 

@@ -75,8 +75,9 @@ struct CommandGateConfig {
   bool newest_state_only = false;
   // With newest_state_only, in a session: an answer to an older state is still taken when it is newer than every
   // answer taken and none has been taken since the newest state was published (the controller answers a tick late,
-  // as on a slow host): the drives get the freshest torques there are, still one round a state. Without it they
-  // would keep an ever older one. A session still starts only on the answer to the newest state.
+  // as on a slow host): the drives get the freshest torques there are. One late answer a state at most, so a period
+  // holds two rounds at most (a late answer, then the newest state's own). Without it they would keep an ever older
+  // torque. A session still starts only on the answer to the newest state.
   bool late_answer_once_per_state = false;
   bool guard_foreign_sessions = false;
   JointVector torque_limit_Nm = JointVector::Constant(20.0);
