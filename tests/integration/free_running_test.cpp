@@ -30,9 +30,11 @@ TEST(FreeRunning, ArmctlMoveReachesAPoseAndReportsARejection) {
   const RunResult joint_move = runCommand(joints, std::chrono::seconds(150), arm.dir() + "/joints.log");
   EXPECT_EQ(joint_move.exit_status, 0) << joint_move.output << arm.diagnostics();
 
-  ASSERT_TRUE(arm.waitFor([&] { return arm.listener().hasPlantStatus(); }));
+  // A status after the moves: the listener may still hold one from before the first command.
+  ASSERT_TRUE(arm.waitFor([&] {
+    return arm.listener().hasPlantStatus() && arm.listener().plantStatus().commands_received > 0;
+  })) << "the plant never counted a command";
   EXPECT_FALSE(arm.listener().plantStatus().lockstep);
-  EXPECT_GT(arm.listener().plantStatus().commands_received, 0);
 }
 
 TEST(FreeRunning, ArmctlMoveTimesOutWithoutAController) {

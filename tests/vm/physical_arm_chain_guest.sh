@@ -111,10 +111,17 @@ if move_or_reflex "$out/move.log" move-joints 45 -60 30 --timeout 150; then
   log "move 1: $(grep '^reached' "$out/move.log" | tail -1)"
   move_or_reflex "$out/move.log" move 0.30 0.10 30 --timeout 150 || true
 fi
+seq_of() { sed -n 's/^state seq *\([0-9]*\).*/\1/p' "$1"; }
 if [ "$(cat "$out/outcome.txt")" = reflex ]; then
-  # The reaction brings the arm to rest: two seconds of its states later, the host checks the last of them.
-  sleep 2
+  # The reaction brings the arm to rest: 2000 states later (2 s of the arm's own clock), the host checks the last
+  # half second of them.
   armctl --config "$cfg" watch --count 1 > "$out/watch-reflex.log" 2>&1
+  seq_reflex=$(seq_of "$out/watch-reflex.log")
+  reflex_deadline=$(deadline_in 60)
+  until armctl --config "$cfg" watch --count 1 > "$out/watch-reflex.log" 2>&1 &&
+        [ "$(seq_of "$out/watch-reflex.log")" -ge $((seq_reflex + 2000)) ]; do
+    later_than "$reflex_deadline" && fail "the arm's states stopped after the reflex: $(cat "$out/watch-reflex.log")"
+  done
   log "after the reflex: $(cat "$out/watch-reflex.log")"
   t1=$(uptime_s)
   armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
@@ -127,7 +134,6 @@ armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
 armctl --config "$cfg" watch --count 1 > "$out/watch-2.log" 2>&1
 log "move 2: $(grep '^reached' "$out/move.log" | tail -1)"
 # It holds the target: 2000 states later (2 s of the arm's own clock at 1 kHz), the controller still says holding.
-seq_of() { sed -n 's/^state seq *\([0-9]*\).*/\1/p' "$1"; }
 seq_done=$(seq_of "$out/watch-2.log")
 deadline=$(awk -v t="$(uptime_s)" 'BEGIN { print t + 60 }')
 until armctl --config "$cfg" watch --count 1 > "$out/watch-hold.log" 2>&1 &&
