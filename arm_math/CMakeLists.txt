@@ -6,6 +6,7 @@ add_library(arm_math
   src/seed_model.cpp
   src/rigid_body_model.cpp
   src/dynamics_config.cpp
+  src/drive_hold.cpp
   src/velocity_pi.cpp
   src/trapezoidal_profile.cpp
   src/time_scaling.cpp

@@ -51,6 +51,7 @@ BridgeNode::BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.bridge_status),
       axes_(config.bridge, config.can, *protocol_),
+      own_hold_(config),
       link_(can, can_log, clock_, config.can.interface, config.can.bitrate_bps),
       arming_(armingConfig(config)),
       bring_up_(*protocol_, axes_, link_),
@@ -96,6 +97,7 @@ void BridgeNode::sendArmFrames(int64_t now_ns, bool only_open_loop) {
 }
 
 void BridgeNode::start(int64_t now_ns) {
+  own_hold_.reset();
   axes_.restartArming();
   sendArmFrames(now_ns, /*only_open_loop=*/false);
   showChange(arming_.startArming(now_ns, "putting every axis into closed-loop torque control"), now_ns);
@@ -111,6 +113,7 @@ void BridgeNode::sendEveryAxisIdle(int64_t now_ns) {
     axis.commanded_torque_Nm = 0.0;
   }
   applied_command_seq_ = -1;
+  own_hold_.reset();  // the drives are idle: nothing holds them
 }
 
 void BridgeNode::fault(int64_t now_ns, const Fault& why) {
@@ -225,6 +228,9 @@ void BridgeNode::onTick(int64_t now_ns) {
     if (heard >= arming_.armingStartedNs() && followed_.expired(now_ns)) {
       disarm(now_ns, "no ARM_COMMAND for more than " + std::to_string(static_cast<int>(config_.bridge.idle_timeout_ms)) +
                          " ms: every axis sent to IDLE. Re-arm with: armctl bridge arm");
+    } else if (own_hold_.holding()) {
+      // The drives hold by themselves; the frames only feed their watchdogs (and poll drives that only answer).
+      if (!axes_.answersOnly() || now_ns - last_round_ns_ >= period_ns_) sendHold(now_ns);
     } else if (!follow || (stale && !axes_.answersOnly())) {
       sendCommands(now_ns, /*zero=*/true);  // also feeds the drives' watchdogs
     } else if (axes_.answersOnly() && (command_unsent_ || now_ns - last_round_ns_ >= period_ns_ + answer_wait_ns_)) {
@@ -265,6 +271,7 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
     link_.countUnexpressible();
     command_ = ActuatorCommand{};  // refused whole: zero torque, never part of it
     command_seq_ = -1;             // and the state says no command is followed
+    command_state_seq_ = -1;
     int64_t suppressed = 0;
     if (unexpressible_warnings_.allow(now, suppressed)) {
       spdlog::warn("{} command refused, zero torque sent instead: {} ({} more since the last warning)",
@@ -273,9 +280,11 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
   } else {
     command_ = d.command;
     command_seq_ = command_msg_.seq;
+    command_state_seq_ = command_msg_.state_seq;
     command_applied_.arm(now);
   }
-  if (arming_.state() != BridgeState::Armed) return;
+  // Held, the commands are only watched for coming on time again.
+  if (arming_.state() != BridgeState::Armed || own_hold_.holding()) return;
   if (!axes_.answersOnly()) return sendCommands(now, /*zero=*/false);
   // Its answers make the next state: at once if a period has passed since the last round, else at the next tick.
   command_unsent_ = true;

@@ -7,8 +7,10 @@
 // Drives that stream their feedback (ODrive) set the rate: a command goes out as soon as it arrives. Drives
 // that only answer (MIT) are polled: every tick sends each axis the newest command (or a zero command), and the
 // answers make the next state, so a command acts at the tick after the state it answers.
+// Commands that answer states older than the controller was made for, in more than half of a window, put every drive
+// into its own position hold (OwnHold), until they come on time for a window again.
 // The node holds the command path and wires the rest: ArmingSupervisor (the state and its latched fault code),
-// AxisSupervisor (each drive's feedback and checks), CanLink (the bus and its health) and BringUp.
+// AxisSupervisor (each drive's feedback and checks), CanLink (the bus and its health), OwnHold and BringUp.
 #include <arm/bridge_command_t.hpp>
 #include <arm/bridge_status_t.hpp>
 #include <arm/joint_command_t.hpp>
@@ -33,6 +35,7 @@
 #include "axis_supervisor.hpp"
 #include "bring_up.hpp"
 #include "can_link.hpp"
+#include "own_hold.hpp"
 #include "warning_limiter.hpp"
 
 namespace arm {
@@ -56,6 +59,7 @@ class BridgeNode {
   const Fault& fault() const { return arming_.fault(); }  // the latched cause, while in Fault
   const std::string& message() const { return message_; }
   const AxisStatus& axis(int i) const { return axes_.axis(i); }
+  const OwnHold& ownHold() const { return own_hold_; }
   double busLoad(int64_t now_ns) { return link_.load(now_ns); }
 
   // Operator requests, as ARM_BRIDGE_COMMAND carries them. While commands from a session that started
@@ -84,6 +88,11 @@ class BridgeNode {
   void sendCommands(int64_t now_ns, bool zero);  // command_, or zero torque
   void sendCommand(int64_t now_ns, const ActuatorCommand& command, int64_t seq);  // `seq`: what the state reports
   void sendRound(int64_t now_ns);  // drives that only answer: the newest command to every axis, once a period
+  void sendHold(int64_t now_ns);   // OwnHold's position hold to every axis (for drives that only answer: a round)
+  // The state the commands in force answer, for OwnHold: -1 when no command of the controller's applies.
+  int64_t answeredStateSeq(int64_t now_ns) const;
+  // OwnHold's look at the interval that ran from state `state_seq` to the one about to be published.
+  void watchLoop(int64_t state_seq, int64_t now_ns);
   // Why the protocol cannot carry this command to some axis, or nullptr.
   const char* unexpressible(const ActuatorCommand& command) const;
   can::MotorCommand motorCommand(int axis, const ActuatorCommand& command) const;
@@ -108,6 +117,7 @@ class BridgeNode {
   Publisher<arm::bridge_status_t> status_publisher_;
 
   AxisSupervisor axes_;
+  OwnHold own_hold_;
   CanLink link_;
   ArmingSupervisor arming_;
   BringUp bring_up_;
@@ -119,6 +129,7 @@ class BridgeNode {
   // Armed when it was: a poll resends it only while it is younger than command_timeout; never applied is stale.
   Deadline command_applied_{msToNs(config_.bridge.command_timeout_ms)};
   int64_t command_seq_ = -1;
+  int64_t command_state_seq_ = -1;  // the state command_ answers
   // Armed at the newest command of the session followed (a late one too): the controller lives.
   Deadline followed_{msToNs(config_.bridge.idle_timeout_ms)};
   int64_t period_ns_;

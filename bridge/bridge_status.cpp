@@ -25,7 +25,9 @@ void BridgeNode::publishStateIfComplete(int64_t now_ns, int64_t received_ns) {
   // underneath: a wall-clock step does not reach the controller's dt.
   m.utime = clock_.utimeAt(received_ns);
   m.seq = seq_++;
+  watchLoop(m.seq - 1, now_ns);  // the drives ran from the state before this one on the commands in force
   m.command_seq = applied_command_seq_;
+  m.reflex_hold = own_hold_.holding();
   const JointVector q = axes_.positions_rad();
   const JointVector w = axes_.velocities_rad_s();
   for (int i = 0; i < kNumJoints; ++i) {
@@ -101,6 +103,11 @@ void BridgeNode::publishStatus(int64_t now_ns) {
   reportRoundTrip(s, round_trip_);
   reportWakeupJitter(s, tick_jitter_);
   fillAuthStatus(s, messageAuthOf(bus_));
+  const LoopWatch& watch = own_hold_.watch();
+  s.reflex = watch.holding() ? "loop_delay" : "";  // within the short string's own buffer
+  s.reflex_value = watch.holding() ? watch.lateAtTrip() : 0.0;
+  s.reflex_threshold = watch.config().late_or_lost_limit;
+  s.loop_delay_trips = watch.trips();
   status_publisher_.publish(s);
 }
 

@@ -117,6 +117,7 @@ void ControllerNode::answerNewestState() {
     state.torque_Nm = toJointVector(state_msg_.torque);
     state.seq = state_msg_.seq;
     state.command_seq = state_msg_.command_seq;
+    state.reflex_hold = state_msg_.reflex_hold;
     state.utime = state_msg_.utime;
     if (reflexes_.tick(controller_, state, is_new, static_cast<double>(state_msg_.utime) * 1e-6) !=
         ReflexGuard::Event::None) {

@@ -99,6 +99,11 @@ std::string MotionCommands::recover(bool& refused) {
       return fmt::format("recover refused: an external torque of {:.3g} N m is above its contact threshold: the {} "
                          "reflex stays until the contact is gone",
                          reflexes_.recoveryValue(), reflexName(tripped.reflex));
+    case Recovery::StillHeld:
+      refused = true;
+      return fmt::format("recover refused: the plant or bridge still holds the arm on its own reflex (see its status): "
+                         "the {} reflex stays until it lets go",
+                         reflexName(tripped.reflex));
     case Recovery::Recovered: break;
   }
   controller_.abandon();

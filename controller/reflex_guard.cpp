@@ -46,6 +46,8 @@ ReflexGuard::Event ReflexGuard::observe(const ObservedState& state, const Motion
   in.state_seq = state.seq;
   in.actuated = state.command_seq >= 0;
   in.loop_delay_ticks = meter_.delayTicks(state.seq, state.command_seq);
+  in.peer_hold = state.reflex_hold;
+  peer_hold_ = state.reflex_hold;
   supervisor_.update(in);
   last_velocity_rad_s_ = state.velocity_rad_s;
   rest_ticks_ = state.velocity_rad_s.cwiseAbs().maxCoeff() < settings_.reaction.rest_velocity_rad_s ? rest_ticks_ + 1 : 0;
@@ -90,6 +92,7 @@ Recovery ReflexGuard::recover() noexcept {
     recovery_value_ = supervisor_.result().external_torque_Nm.cwiseAbs().maxCoeff();
     return Recovery::StillInContact;
   }
+  if (peer_hold_) return Recovery::StillHeld;
   supervisor_.reset();
   reaction_.clear();
   trip_utime_ = 0;
@@ -123,7 +126,13 @@ size_t describeReflex(const ReflexGuard& guard, char* out, size_t capacity) noex
                      r.preceded_by_joint);
   }
   fmt::format_to_n_result<char*> written{out, 0};
-  if (r.reflex == Reflex::LoopDelay) {
+  if (r.reflex == Reflex::LoopDelay && r.by_peer) {
+    written = fmt::format_to_n(out, capacity,
+                               "reflex loop_delay: the plant or bridge holds the arm on its own evidence, commands "
+                               "answering too old states (its status says more); reaction {}: no target until armctl "
+                               "recover",
+                               reaction);
+  } else if (r.reflex == Reflex::LoopDelay) {
     written = fmt::format_to_n(out, capacity,
                                "reflex loop_delay: {:.0f} of the last {} states late or lost (limit {:.0f}, beyond "
                                "{} ticks of delay); reaction {}{}: no target until armctl recover",

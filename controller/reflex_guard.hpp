@@ -24,10 +24,11 @@ struct ObservedState {
   JointVector torque_Nm = JointVector::Zero();
   int64_t seq = 0;
   int64_t command_seq = -1;  // the newest command the plant or bridge took; -1: none (not actuated)
+  bool reflex_hold = false;  // the plant or bridge holds the arm on its own reflex
   int64_t utime = 0;
 };
 
-enum class Recovery { Recovered, NothingToRecover, StillMoving, StillInContact };
+enum class Recovery { Recovered, NothingToRecover, StillMoving, StillInContact, StillHeld };
 
 class ReflexGuard {
  public:
@@ -65,8 +66,8 @@ class ReflexGuard {
   const ActuatorCommand& command() const noexcept { return reaction_.command(); }
 
   // The operator's recovery: refused until every joint has been slower than the reaction's rest velocity for its rest
-  // time, and while a contact is flagged (recoveryValue() is then the fastest |w| of the last state, or the largest
-  // |external torque|).
+  // time, while a contact is flagged (recoveryValue() is then the fastest |w| of the last state, or the largest
+  // |external torque|), and while the plant or bridge still holds the arm on its own reflex.
   Recovery recover() noexcept;
   double recoveryValue() const noexcept { return recovery_value_; }
   const ReflexSettings& settings() const noexcept { return settings_; }
@@ -85,6 +86,7 @@ class ReflexGuard {
   int64_t rest_limit_ticks_ = 0;  // rest_time_s in states
   int64_t trip_utime_ = 0;
   double recovery_value_ = 0.0;
+  bool peer_hold_ = false;  // the last state's reflex_hold
 };
 
 // The latched reflex in words, for the status and the log, into `out` (no allocation): what tripped, on which joint,

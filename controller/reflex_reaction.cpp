@@ -86,11 +86,7 @@ JointVector ReflexReaction::wayBack(const JointVector& q) const noexcept {
 }
 
 void ReflexReaction::setGains(const JointVector& q, bool stiff) noexcept {
-  const JointMatrix m = model_->massMatrix(q);
-  for (int i = 0; i < kNumJoints; ++i) inertia_[i] = m(i, i);
-  command_.damping_Nm_s_rad = inertia_ * config_.damping_per_s;
-  const double w2 = config_.hold_frequency_rad_s * config_.hold_frequency_rad_s;
-  command_.stiffness_Nm_rad = stiff ? JointVector(inertia_ * w2) : JointVector::Zero();
+  inertia_ = setHoldGains(command_, *model_, q, holdGains(config_), stiff);
 }
 
 void ReflexReaction::start(Reaction reaction, const JointVector& q, const JointVector& w) noexcept {

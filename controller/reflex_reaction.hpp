@@ -17,6 +17,7 @@
 #include <cstdint>
 
 #include "arm_math/actuator_command.hpp"
+#include "arm_math/drive_hold.hpp"
 #include "arm_math/dynamics_model.hpp"
 #include "arm_math/kinematics.hpp"
 #include "reflexes.hpp"
@@ -38,6 +39,10 @@ struct ReactionConfig {
   double retract_time_s = 0.2;         // ...in this time
   double stop_timeout_s = 2.0;         // a category-2 stop not at rest by then is taken over by the hold
 };
+
+inline DriveHoldGains holdGains(const ReactionConfig& config) {
+  return {config.damping_per_s, config.hold_frequency_rad_s};
+}
 
 // Which reaction a reflex calls for.
 Reaction reactionFor(Reflex reflex, CollisionReaction collision);

@@ -95,6 +95,10 @@ const ReflexResult& ReflexSupervisor::update(const ReflexInput& input) noexcept 
   observe(input);
   check(input);
   if (loop_delay_trips) trip(Reflex::LoopDelay, -1, loop_delay_.lateOrLost(), config_.loop_delay.late_or_lost_limit);
+  if (input.peer_hold && !result_.tripped()) {
+    trip(Reflex::LoopDelay, -1, loop_delay_.lateOrLost(), config_.loop_delay.late_or_lost_limit);
+    result_.by_peer = true;
+  }
   if (result_.tripped()) ++ticks_since_trip_;
   checkCollision();
   has_state_ = true;

@@ -40,6 +40,9 @@ struct ReflexInput {
   bool actuated = true;
   // The loop's delay in ticks as the controller measures it for this state; negative when unknown.
   int loop_delay_ticks = -1;
+  // The plant or bridge holds the arm on its own loop_delay evidence (the state's reflex_hold): loop_delay trips here
+  // too, so that no move goes on when it lets go.
+  bool peer_hold = false;
 };
 
 struct ReflexResult {
@@ -54,6 +57,9 @@ struct ReflexResult {
   // the reflex that tripped first, and its joint (1..3, 0), are kept here. None otherwise.
   Reflex preceded_by = Reflex::None;
   int preceded_by_joint = 0;
+  // loop_delay tripped on the plant's or bridge's own evidence (ReflexInput::peer_hold), not on this controller's
+  // count: value is then the count here, threshold its limit.
+  bool by_peer = false;
 
   bool tripped() const { return reflex != Reflex::None; }
 };

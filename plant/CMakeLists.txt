@@ -7,7 +7,7 @@ add_library(arm::plant_config ALIAS arm_plant_config)
 target_include_directories(arm_plant_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_plant_config PUBLIC arm::math PRIVATE arm::config_reader arm_warnings)
 
-add_library(arm_plant_core simulated_arm.cpp wall_obstacle.cpp loop_watch.cpp plant_node.cpp odrive_emulator.cpp mit_emulator.cpp can_plant_node.cpp)
+add_library(arm_plant_core simulated_arm.cpp wall_obstacle.cpp plant_node.cpp odrive_emulator.cpp mit_emulator.cpp can_plant_node.cpp)
 target_include_directories(arm_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_plant_core PUBLIC arm::lcm arm::signing arm::safety arm::config arm::can PRIVATE arm_warnings)
 

@@ -15,13 +15,6 @@
 namespace arm {
 namespace {
 
-// The plant judges the loop by the delay the controller's config says it was made for, with the reflex's window.
-LoopDelayConfig loopWatchConfig(const SystemConfig& config) {
-  LoopDelayConfig c = config.controller.reflexes.supervision.loop_delay;
-  c.worst_case_delay_ticks = config.controller.worst_case_delay_ticks;
-  return c;
-}
-
 CommandGateConfig gateConfig(const SystemConfig& config) {
   CommandGateConfig gate;
   gate.silence_ns = msToNs(config.plant.command_timeout_ms);
@@ -44,7 +37,7 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.plant_status),
       gate_(gateConfig(config)),
-      loop_watch_(loopWatchConfig(config)),
+      loop_watch_(peerLoopWatch(config.controller)),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
   sizeForTheArm(state_msg_);
   sizeForTheArm(command_msg_);  // decoding into it then allocates nothing
@@ -155,7 +148,7 @@ void PlantNode::onTick(uint64_t expirations, int64_t now_ns) {
 }
 
 void PlantNode::stepOrBrake(int64_t now_ns) {
-  const bool was_braking = loop_watch_.braking();
+  const bool was_braking = loop_watch_.holding();
   const bool brake = loop_watch_.tick(seq_, command_state_seq_);
   if (brake) {
     holdStill();
@@ -174,6 +167,7 @@ void PlantNode::publishState(int64_t now_ns) {
   // Simulated time: one period per tick from the start, whatever the loop's own timing.
   m.utime = start_utime_ + static_cast<int64_t>(std::llround(static_cast<double>(seq_) * config_.loop.period_s() * 1e6));
   m.command_seq = applied_command_seq_;
+  m.reflex_hold = loop_watch_.holding();
   const JointState& measured = arm_.measured();
   const JointVector torque = arm_.measuredTorque();
   for (int i = 0; i < kNumJoints; ++i) {
@@ -195,8 +189,8 @@ void PlantNode::publishStatus(int64_t now_ns) {
   s.lockstep = options_.lockstep;
   s.command_link = toString(gate_.state());
   s.message = text(note_);  // into its reserved capacity
-  s.reflex = loop_watch_.braking() ? "loop_delay" : "";  // within the short string's own buffer
-  s.reflex_value = loop_watch_.braking() ? loop_watch_.lateAtTrip() : 0.0;
+  s.reflex = loop_watch_.holding() ? "loop_delay" : "";  // within the short string's own buffer
+  s.reflex_value = loop_watch_.holding() ? loop_watch_.lateAtTrip() : 0.0;
   s.reflex_threshold = loop_watch_.config().late_or_lost_limit;
   s.loop_delay_trips = loop_watch_.trips();
   s.ticks = ticks_;

@@ -2,7 +2,7 @@
 // arm-plant: the simulated arm. Publishes ARM_STATE at a fixed rate on absolute deadlines and applies
 // the latest ARM_COMMAND that the command gate lets through. With lockstep it advances one tick only when
 // the command answering the last state has arrived, which makes closed-loop runs deterministic. Free-running, its
-// brakes hold the arm while the commands answer states older than the loop was proven for (PlantLoopWatch).
+// brakes hold the arm while the commands answer states older than the loop was proven for (LoopWatch).
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <arm/plant_status_t.hpp>
@@ -14,7 +14,7 @@
 #include "arm_loop/loop_clock.hpp"
 #include "arm_loop/round_trip_meter.hpp"
 #include "arm_safety/command_gate.hpp"
-#include "loop_watch.hpp"
+#include "arm_safety/loop_watch.hpp"
 #include "simulated_arm.hpp"
 
 namespace arm {
@@ -70,7 +70,7 @@ class PlantNode {
   int64_t last_publish_ns_ = 0;
   int64_t command_seq_ = -1;          // the newest command let through
   int64_t command_state_seq_ = -1;    // ...and the state it answers
-  PlantLoopWatch loop_watch_;
+  LoopWatch loop_watch_;
 
   arm::joint_state_t state_msg_;
   arm::joint_command_t command_msg_;

@@ -87,6 +87,7 @@ json stateJson(const Latest<arm::joint_state_t>& latest, const ArmGeometry& geom
           {"utime", m.utime},
           {"seq", m.seq},
           {"followed", m.command_seq >= 0},
+          {"reflex_hold", m.reflex_hold != 0},
           {"q", array(m.position)},
           {"w", array(m.velocity)},
           {"tau", array(m.torque)},

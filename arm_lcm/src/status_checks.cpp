@@ -118,6 +118,7 @@ bool decodeChecked(arm::bridge_status_t& message, const uint8_t* data, size_t si
   walk.string().skip(6 * kI64);                                    // command_session ... dropped_not_increasing
   walk.skip(kRealTimeFigures);                                     // round_trip_* ... wakeup_jitter_*
   walkAuthFigures(walk);
+  walk.string().skip(2 * kF64 + kI64);                             // reflex ... loop_delay_trips
   return decodeWalked(message, walk, data, size);
 }
 

@@ -7,6 +7,6 @@ arm_add_gtest(arm_can_tests
           odrive_cansimple_words_test.cpp joint_mapping_test.cpp bus_load_test.cpp candump_log_test.cpp
           odrive_emulator_test.cpp bridge_arming_test.cpp bridge_commands_test.cpp bridge_watchdogs_test.cpp
           bridge_faults_test.cpp bridge_interface_test.cpp bridge_safety_test.cpp bridge_clock_test.cpp
-          can_plant_node_test.cpp mit_mode_test.cpp mit_bridge_test.cpp mit_emulator_test.cpp bridge_impedance_test.cpp impedance_chain_test.cpp bridge_bring_up_test.cpp bus_load_protocols_test.cpp
+          can_plant_node_test.cpp mit_mode_test.cpp mit_bridge_test.cpp mit_emulator_test.cpp bridge_impedance_test.cpp impedance_chain_test.cpp own_hold_chain_test.cpp bridge_bring_up_test.cpp bus_load_protocols_test.cpp
           bridge_auth_test.cpp receive_time_test.cpp can_link_test.cpp arming_supervisor_test.cpp
   LIBRARIES arm::can arm_bridge_core arm_plant_core)

@@ -9,25 +9,14 @@
 #include <cmath>
 #include <optional>
 
-#include "bridge_chain.hpp"
 #include "arm_lcm/message_conversions.hpp"
-#include "can_plant_node.hpp"
+#include "drive_chain.hpp"
 
 namespace arm::test {
 namespace {
 
-constexpr int64_t kTick_ns = 1'000'000;
-
 class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
  protected:
-  ImpedanceChainTest()
-      : chain_(parseConfig(std::string("[can]\nprotocol = \"") + GetParam() + "\"\n", "impedance_chain_test.toml")),
-        plant_lcm_("memq://"),
-        plant_(config_, CanPlantOptions{}, plant_lcm_, plant_can_, clock_),
-        commands_(bridge_lcm_, chain_.channels.command) {
-    plant_.start(clock_.monotonicNs());
-  }
-
   // The controller: holds q_ref with the drives' impedance and the seed model's gravity, M L g cos q_ref.
   ActuatorCommand hold() const {
     const SeedModelConfig& p = config_.dynamics.seed;
@@ -45,11 +34,7 @@ class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
   }
 
   void tick() {
-    clock_.advance(kTick_ns);
-    const int64_t now = clock_.monotonicNs();
-    plant_.receiveFrames(now);
-    plant_.onTick(1, now);
-    chain_.bridgeStep(now, [this] {
+    chain_.tick([this] {
       if (!state_ || state_->seq == answered_) return;  // the newest state, answered at once
       answered_ = state_->seq;
       arm::joint_command_t m;
@@ -58,33 +43,26 @@ class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
       m.state_seq = state_->seq;
       sizeForTheArm(m);
       fill(m, hold());
-      ASSERT_TRUE(commands_.publish(m));
+      ASSERT_TRUE(chain_.commands.publish(m));
     });
   }
 
-  BridgeChain<> chain_;
-  const SystemConfig& config_ = chain_.config;
-  ManualClock& clock_ = chain_.clock;
-  can::testing::FakeCanEndpoint& plant_can_ = chain_.can.drives;
-  LcmBus& bridge_lcm_ = chain_.lcm;
-  BridgeNode& bridge_ = chain_.bridge;
-  BridgeListener listener_{bridge_lcm_, chain_.channels};
-  std::optional<arm::joint_state_t>& state_ = listener_.state;
-  LcmBus plant_lcm_;
-  CanPlantNode plant_;
-  Publisher<arm::joint_command_t> commands_;
+  DriveChain chain_{GetParam(), "impedance_chain_test.toml"};
+  const SystemConfig& config_ = chain_.config();
+  BridgeNode& bridge_ = chain_.bridge();
+  std::optional<arm::joint_state_t>& state_ = chain_.listener.state;
   int64_t answered_ = -1;
   int64_t seq_ = 0;
   JointVector q_ref_{0.5, -0.8, 0.3};
 };
 
 TEST_P(ImpedanceChainTest, TheDrivesHoldTheReferenceTheControllerSent) {
-  bridge_.arm(clock_.monotonicNs());
+  bridge_.arm(chain_.chain.clock.monotonicNs());
   for (int i = 0; i < 2000 && bridge_.state() != BridgeState::Armed; ++i) tick();
   ASSERT_EQ(bridge_.state(), BridgeState::Armed) << bridge_.message();
   for (int i = 0; i < 4000; ++i) tick();
   ASSERT_EQ(bridge_.state(), BridgeState::Armed) << bridge_.message();
-  const JointState& truth = plant_.arm().truth();
+  const JointState& truth = chain_.truth();
   for (int j = 0; j < kNumJoints; ++j) {
     // Within the codecs' resolution: MIT's 16-bit position and 12-bit torque steps over the stiffness.
     EXPECT_NEAR(truth.position_rad[j], q_ref_[j], 5e-3) << GetParam() << ", joint " << j + 1;

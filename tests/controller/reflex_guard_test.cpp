@@ -146,12 +146,14 @@ class Guarded : public ::testing::Test {
     return s;
   }
   // One state at q with velocity w and the torque that holds the arm there against gravity.
-  ReflexGuard::Event state(const JointVector& q, const JointVector& w) {
+  // `peer_hold`: the plant or bridge holds the arm on its own reflex, and applies no command.
+  ReflexGuard::Event state(const JointVector& q, const JointVector& w, bool peer_hold = false) {
     ObservedState s;
     s.position_rad = q;
     s.velocity_rad_s = w;
     s.seq = ++seq_;
-    s.command_seq = seq_ > 1 ? seq_ - 2 : -1;
+    s.command_seq = seq_ > 1 && !peer_hold ? seq_ - 2 : -1;
+    s.reflex_hold = peer_hold;
     s.utime = 1000 * seq_;
     const ReflexGuard::Event e = guard_.tick(controller_, s, true, static_cast<double>(seq_) * 0.001);
     guard_.sent(seq_ - 1, seq_);
@@ -185,6 +187,27 @@ TEST_F(Guarded, AReflexLatchesWithItsTripUtimeAndRecoveryWaitsForRest) {
   EXPECT_FALSE(guard_.latched());
   EXPECT_FALSE(guard_.overridesLaw());
   EXPECT_EQ(guard_.tripUtime(), 0);
+}
+
+TEST_F(Guarded, APlantOrBridgeHoldingOnItsOwnReflexLatchesLoopDelayAndRecoveryWaitsUntilItLetsGo) {
+  const JointVector q(0.0, 0.5, 0.5);
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(state(q, JointVector::Zero()), ReflexGuard::Event::None);
+  EXPECT_EQ(state(q, JointVector::Zero(), /*peer_hold=*/true), ReflexGuard::Event::Tripped) << "on its first state";
+  EXPECT_STREQ(reflexName(guard_.result().reflex), "loop_delay");
+  EXPECT_TRUE(guard_.result().by_peer);
+  EXPECT_EQ(guard_.result().joint, 0);
+  EXPECT_EQ(guard_.reaction().reaction(), Reaction::Hold) << "its hold is ready for when the peer lets go";
+  char text[320];
+  const size_t n = describeReflex(guard_, text, sizeof text);
+  EXPECT_EQ(std::string(text, n),
+            "reflex loop_delay: the plant or bridge holds the arm on its own evidence, commands answering too old "
+            "states (its status says more); reaction hold: no target until armctl recover");
+  for (int i = 0; i < 100; ++i) state(q, JointVector::Zero(), true);
+  EXPECT_EQ(guard_.recover(), Recovery::StillHeld) << "at rest, but still held";
+  EXPECT_TRUE(guard_.latched());
+  state(q, JointVector::Zero());  // it let go
+  EXPECT_EQ(guard_.recover(), Recovery::Recovered);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(state(q, JointVector::Zero()), ReflexGuard::Event::None);
 }
 
 TEST_F(Guarded, TheLatchedReflexInWordsNamesItsJointValueThresholdAndReaction) {

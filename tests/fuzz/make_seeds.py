@@ -75,7 +75,8 @@ def control_messages():
     good = s.encode()
     hostile_variants("lcm_joint_state_t", good, 8 + 24)
     signed_variants("lcm_joint_state_t", good)
-    write("lcm_joint_state_t", "nan", good[:-AUTH - 8] + struct.pack(">d", NAN) + good[-AUTH:])
+    # The last torque, before reflex_hold's one byte.
+    write("lcm_joint_state_t", "nan", good[:-AUTH - 9] + struct.pack(">d", NAN) + good[-AUTH - 1:])
     write("lcm_joint_state_t", "inf", good[:36] + struct.pack(">d", -INF) + good[44:])
 
     c = unsigned(arm.joint_command_t())

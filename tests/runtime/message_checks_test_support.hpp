@@ -62,6 +62,7 @@ inline arm::joint_state_t makeState(int n) {
   m.position = ramp(n, 0.5);
   m.velocity = ramp(n, -1.5);
   m.torque = ramp(n, 7.0);
+  m.reflex_hold = true;
   return m;
 }
 

@@ -26,7 +26,8 @@ bool oracleAccepts(const Bytes& bytes) {
   if (!std::equal(hash.begin(), hash.end(), bytes.begin())) return false;
   const int32_t count = readBe32(bytes, Layout::kCountOffset);
   return count >= 0 && count <= 64 &&
-         bytes.size() == fixed + static_cast<size_t>(count) * Layout::kBytesPerJoint + kAuthWireBytes;
+         bytes.size() == fixed + static_cast<size_t>(count) * Layout::kBytesPerJoint + Layout::kTrailingBytes +
+                             kAuthWireBytes;
 }
 
 template <>

@@ -61,10 +61,11 @@ TEST(DecodeChecked, RejectsMoreThan64JointsEvenWhenTheBytesArePresent) {
 }
 
 TEST(DecodeChecked, RejectsAWrongFingerprint) {
-  // A joint_command_t with no joints is exactly as long as a joint_state_t with none: only the
-  // fingerprint tells them apart.
-  const Bytes command = encode(makeCommand(0));
-  ASSERT_EQ(command.size(), WireLayout<arm::joint_state_t>::kCountOffset + 4 + kAuthWireBytes);
+  // A joint_command_t with no joints, and one byte more, is exactly as long as a joint_state_t with none (whose
+  // reflex_hold follows the arrays): only the fingerprint tells them apart.
+  Bytes command = encode(makeCommand(0));
+  command.push_back(0);
+  ASSERT_EQ(command.size(), encode(makeState(0)).size());
   expectRejectedQuietly<arm::joint_state_t>(command, "a joint_command_t");
   // The other way round, and a state whose fingerprint was replaced by the command's.
   const Bytes state0 = encode(makeState(0));

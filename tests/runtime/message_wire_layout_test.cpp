@@ -18,7 +18,7 @@ void expectLayoutMatches(const Message& original) {
   SCOPED_TRACE(std::string(Message::getTypeName()) + " with num_joints " + std::to_string(original.num_joints));
   const Bytes bytes = encode(original);
   ASSERT_EQ(bytes.size(), Layout::kCountOffset + 4 + static_cast<size_t>(original.num_joints) * Layout::kBytesPerJoint +
-                              kAuthWireBytes);
+                              Layout::kTrailingBytes + kAuthWireBytes);
   EXPECT_EQ(readBe32(bytes, Layout::kCountOffset), original.num_joints);
 
   Message decoded;
@@ -61,6 +61,7 @@ TEST(DecodeChecked, RoundTripsEveryField) {
   EXPECT_EQ(ds.position, s.position);
   EXPECT_EQ(ds.velocity, s.velocity);
   EXPECT_EQ(ds.torque, s.torque);
+  EXPECT_EQ(ds.reflex_hold, s.reflex_hold);
 
   const arm::joint_command_t c = makeCommand(3);
   arm::joint_command_t dc;

@@ -105,6 +105,7 @@ TEST_F(FrameJson, TheStateIsDrawnWithTheArmsOwnKinematics) {
   EXPECT_DOUBLE_EQ(s["age_s"].get<double>(), 0.25);
   EXPECT_EQ(s["seq"], 7);
   EXPECT_EQ(s["followed"], true);
+  EXPECT_EQ(s["reflex_hold"], false);
   EXPECT_DOUBLE_EQ(s["q"][1].get<double>(), -0.7);
   EXPECT_DOUBLE_EQ(s["tau"][0].get<double>(), 1.5);
   const ArmPoints p = armPoints(settings.geometry, JointVector(q[0], q[1], q[2]));

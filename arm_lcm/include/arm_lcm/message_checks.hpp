@@ -41,23 +41,27 @@ struct DropCounters {
 };
 
 // Byte layout of the encoded types that carry a num_joints array: the 8-byte fingerprint, then the
-// fixed fields, then num_joints, then the arrays. Tests check these against lcm-gen's encoder.
+// fixed fields, then num_joints, then the arrays, then kTrailingBytes of fixed fields before auth. Tests check these
+// against lcm-gen's encoder.
 template <class Message>
 struct WireLayout;
 template <>
 struct WireLayout<arm::joint_state_t> {
   static constexpr size_t kCountOffset = 8 + 3 * 8;      // after utime, seq, command_seq
   static constexpr size_t kBytesPerJoint = 3 * 8;        // position, velocity, torque
+  static constexpr size_t kTrailingBytes = 1;            // reflex_hold
 };
 template <>
 struct WireLayout<arm::joint_command_t> {
   static constexpr size_t kCountOffset = 8 + 3 * 8;      // after utime, seq, state_seq
   static constexpr size_t kBytesPerJoint = 5 * 8;        // torque, position_ref, velocity_ref, stiffness, damping
+  static constexpr size_t kTrailingBytes = 0;
 };
 template <>
 struct WireLayout<arm::joint_target_t> {
   static constexpr size_t kCountOffset = 8 + 8;          // after utime
   static constexpr size_t kBytesPerJoint = 8;            // position
+  static constexpr size_t kTrailingBytes = 0;
 };
 
 // auth_t (sender, counter, MAC), the last field of every message that moves the arm (message_auth.hpp).
@@ -68,7 +72,7 @@ inline constexpr size_t kAuthWireBytes = 8 + 8 + 32;
 template <class Message>
 bool decodeChecked(Message& message, const uint8_t* data, size_t size) {
   using Layout = WireLayout<Message>;
-  const size_t fixed = Layout::kCountOffset + 4 + kAuthWireBytes;
+  const size_t fixed = Layout::kCountOffset + 4 + Layout::kTrailingBytes + kAuthWireBytes;
   if (size < fixed || size > fixed + 64 * Layout::kBytesPerJoint) return false;
   uint8_t be[4];
   std::memcpy(be, data + Layout::kCountOffset, 4);

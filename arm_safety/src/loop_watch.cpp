@@ -1,32 +1,38 @@
-#include "loop_watch.hpp"
+#include "arm_safety/loop_watch.hpp"
 
 #include <algorithm>
 
 namespace arm {
 
-bool PlantLoopWatch::tick(int64_t state_seq, int64_t answered_seq) noexcept {
+bool LoopWatch::tick(int64_t state_seq, int64_t answered_seq) noexcept {
   if (answered_seq < 0) {
     monitor_.reset();
     on_time_run_ = 0;
-    return braking_;
+    return holding_;
   }
   // The command answering state n, in force on the tick from state n, is on time: delay 0.
   const auto delay = static_cast<int>(std::min<int64_t>(state_seq - answered_seq, 1'000'000));
-  if (braking_) {
+  if (holding_) {
     on_time_run_ = delay <= config_.worst_case_delay_ticks ? on_time_run_ + 1 : 0;
     if (on_time_run_ >= config_.window_ticks) {
-      braking_ = false;
+      holding_ = false;
       monitor_.reset();
     }
-    return braking_;
+    return holding_;
   }
   if (monitor_.update(state_seq, delay)) {
-    braking_ = true;
+    holding_ = true;
     on_time_run_ = 0;
     late_at_trip_ = monitor_.lateOrLost();
     ++trips_;
   }
-  return braking_;
+  return holding_;
+}
+
+void LoopWatch::reset() noexcept {
+  holding_ = false;
+  on_time_run_ = 0;
+  monitor_.reset();
 }
 
 }  // namespace arm

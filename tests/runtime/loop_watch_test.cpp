@@ -1,6 +1,6 @@
-// The plant's own evidence (plant/loop_watch.hpp): ticks that run on a command answering an old state, past the
-// worst case, for more than the limit of a window, put the brakes on; a whole window on time takes them off.
-#include "loop_watch.hpp"
+// The plant's and bridge's own evidence (arm_safety/loop_watch.hpp): ticks that run on a command answering an old
+// state, past the worst case, for more than the limit of a window, hold the arm; a whole window on time releases it.
+#include "arm_safety/loop_watch.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,14 +15,14 @@ LoopDelayConfig watchConfig() {
   return c;
 }
 
-TEST(PlantLoopWatch, CommandsWithinTheWorstCaseNeverBrake) {
-  PlantLoopWatch watch(watchConfig());
+TEST(LoopWatch, CommandsWithinTheWorstCaseNeverBrake) {
+  LoopWatch watch(watchConfig());
   for (int64_t n = 0; n < 1000; ++n) ASSERT_FALSE(watch.tick(n, n - 2)) << n;
   EXPECT_EQ(watch.trips(), 0);
 }
 
-TEST(PlantLoopWatch, CommandsTooOldForMoreThanHalfAWindowBrakeUntilAWindowIsOnTimeAgain) {
-  PlantLoopWatch watch(watchConfig());
+TEST(LoopWatch, CommandsTooOldForMoreThanHalfAWindowBrakeUntilAWindowIsOnTimeAgain) {
+  LoopWatch watch(watchConfig());
   int64_t n = 0;
   for (; n < 100; ++n) watch.tick(n, n);
   // A starved controller: its answers are for states five ticks old.
@@ -38,8 +38,8 @@ TEST(PlantLoopWatch, CommandsTooOldForMoreThanHalfAWindowBrakeUntilAWindowIsOnTi
   EXPECT_FALSE(watch.tick(n, n - 5)) << "and the window starts afresh";
 }
 
-TEST(PlantLoopWatch, NoCommandInForceStartsTheWindowAfresh) {
-  PlantLoopWatch watch(watchConfig());
+TEST(LoopWatch, NoCommandInForceStartsTheWindowAfresh) {
+  LoopWatch watch(watchConfig());
   int64_t n = 0;
   for (int i = 0; i < 50; ++i, ++n) watch.tick(n, n - 10);
   watch.tick(n, -1);  // the link timed out: zero torque, no command

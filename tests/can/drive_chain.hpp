@@ -1,0 +1,46 @@
+// A BridgeChain with the plant's emulated drives (ODrive's position cascade, or MIT mode's law) and its simulated arm
+// on the other side of the fake bus, and a publisher of ARM_COMMAND for the test's controller: the whole physical
+// path below the controller, in-process, on the test's clock.
+#pragma once
+#include <arm/joint_command_t.hpp>
+
+#include <string>
+
+#include "bridge_chain.hpp"
+#include "can_plant_node.hpp"
+
+namespace arm::test {
+
+struct DriveChain {
+  static constexpr int64_t kTickNs = 1'000'000;
+
+  DriveChain(const std::string& protocol, const std::string& config_name)
+      : chain(parseConfig("[can]\nprotocol = \"" + protocol + "\"\n", config_name)),
+        plant_lcm("memq://"),
+        plant(chain.config, CanPlantOptions{}, plant_lcm, chain.can.drives, chain.clock),
+        commands(chain.lcm, chain.channels.command) {
+    plant.start(chain.clock.monotonicNs());
+  }
+
+  // One millisecond: the drives and the arm, then the bridge's tick with `answer`, the test's controller.
+  template <class Answer>
+  void tick(Answer&& answer) {
+    chain.clock.advance(kTickNs);
+    const int64_t now = chain.clock.monotonicNs();
+    plant.receiveFrames(now);
+    plant.onTick(1, now);
+    chain.bridgeStep(now, answer);
+  }
+
+  const SystemConfig& config() const { return chain.config; }
+  BridgeNode& bridge() { return chain.bridge; }
+  const JointState& truth() const { return plant.arm().truth(); }
+
+  BridgeChain<> chain;
+  BridgeListener listener{chain.lcm, chain.channels};
+  LcmBus plant_lcm;
+  CanPlantNode plant;
+  Publisher<arm::joint_command_t> commands;
+};
+
+}  // namespace arm::test

@@ -1,0 +1,124 @@
+// The bridge's own reflex end to end, in-process, on both protocols: a real BridgeNode, frames on a fake CAN bus, the
+// plant's emulated drives and the simulated arm under gravity. A controller starved of CPU answers every state five
+// states late, and its late answers would let the arm fall (zero torque): the bridge names loop_delay, every drive
+// holds its own position with gravity fed forward, and the arm stays where it was. A whole window of answers on time
+// lets go.
+#include <arm/joint_command_t.hpp>
+#include <arm/joint_state_t.hpp>
+#include <gtest/gtest.h>
+
+#include <optional>
+
+#include "arm_lcm/message_conversions.hpp"
+#include "arm_math/dynamics_config.hpp"
+#include "drive_chain.hpp"
+
+namespace arm::test {
+namespace {
+
+constexpr int kLateBy = 5;
+
+class OwnHoldChainTest : public ::testing::TestWithParam<const char*> {
+ protected:
+  // On time: a drive-side hold of q_start with the model's gravity. Late: answers the state kLateBy before the newest
+  // with zero torque, which would let the arm fall.
+  void tick(bool late) {
+    chain_.tick([&] {
+      if (!state_ || state_->seq == newest_seen_) return;
+      newest_seen_ = state_->seq;
+      arm::joint_command_t m;
+      m.utime = 1;
+      m.seq = ++seq_;
+      m.state_seq = late ? state_->seq - kLateBy : state_->seq;
+      sizeForTheArm(m);
+      ActuatorCommand c;
+      if (!late) {
+        c.position_ref_rad = q_start_;
+        c.stiffness_Nm_rad = JointVector(40.0, 20.0, 2.0);
+        c.damping_Nm_s_rad = JointVector(4.0, 2.0, 0.2);
+        c.torque_Nm = model_->motionBias(q_start_, JointVector::Zero());
+      }
+      fill(m, c);
+      ASSERT_TRUE(chain_.commands.publish(m));
+    });
+    if (state_ && state_->reflex_hold && !hold_seen_) {
+      hold_seen_ = true;
+      q_at_hold_ = toJointVector(state_->position);
+    }
+  }
+
+  JointVector truth() const { return chain_.truth().position_rad; }
+  JointVector speed() const { return chain_.truth().velocity_rad_s; }
+
+  DriveChain chain_{GetParam(), "own_hold_chain_test.toml"};
+  BridgeNode& bridge_ = chain_.bridge();
+  BridgeListener& listener_ = chain_.listener;
+  std::optional<arm::joint_state_t>& state_ = listener_.state;
+  std::unique_ptr<DynamicsModel> model_ = makeDynamicsModel(chain_.config().dynamics);
+  int64_t newest_seen_ = -1;
+  int64_t seq_ = 0;
+  bool hold_seen_ = false;
+  JointVector q_at_hold_ = JointVector::Zero();
+  JointVector q_start_{0.5, -0.8, 0.3};
+};
+
+TEST_P(OwnHoldChainTest, LateAnswersPutEveryDriveIntoItsOwnHoldAndTheArmStaysUntilTheyComeOnTime) {
+  bridge_.arm(chain_.chain.clock.monotonicNs());
+  for (int i = 0; i < 2000 && bridge_.state() != BridgeState::Armed; ++i) tick(false);
+  ASSERT_EQ(bridge_.state(), BridgeState::Armed) << bridge_.message();
+  for (int i = 0; i < 3000; ++i) tick(false);
+  ASSERT_FALSE(bridge_.ownHold().holding()) << "answers on time never hold";
+  ASSERT_LT((truth() - q_start_).cwiseAbs().maxCoeff(), 5e-3);
+
+  // Starved: more than 50 of the window's 100 states run on late answers, so the 51st late state trips.
+  const LoopDelayConfig& watch = bridge_.ownHold().watch().config();
+  ASSERT_EQ(watch.worst_case_delay_ticks, 0);
+  int late_states = 0;
+  while (!bridge_.ownHold().holding() && late_states < 200) {
+    tick(true);
+    ++late_states;
+  }
+  ASSERT_TRUE(bridge_.ownHold().holding());
+  EXPECT_LE(late_states, watch.late_or_lost_limit + kLateBy + 2) << "it trips on the first state past the limit";
+  ASSERT_TRUE(listener_.status.has_value());
+  EXPECT_EQ(listener_.status->reflex, "loop_delay") << "published at once";
+  EXPECT_EQ(listener_.status->reflex_value, watch.late_or_lost_limit + 1);
+  EXPECT_EQ(listener_.status->reflex_threshold, watch.late_or_lost_limit);
+  EXPECT_EQ(listener_.status->loop_delay_trips, 1);
+  EXPECT_EQ(listener_.status->state, "armed");
+
+  // Held for two seconds while the answers stay late: the arm does not sag, and the state says who holds it.
+  for (int i = 0; i < 2000; ++i) tick(true);
+  ASSERT_TRUE(hold_seen_);
+  EXPECT_TRUE(state_->reflex_hold);
+  EXPECT_EQ(state_->command_seq, -1) << "no command of the controller's applies";
+  EXPECT_LT(speed().cwiseAbs().maxCoeff(), 1e-3) << "at rest";
+  for (int j = 0; j < kNumJoints; ++j) {
+    // The late zero torque acted for about 50 ms before the trip; the hold brings the arm back to where it was then,
+    // within the codecs' resolution (MIT's 16-bit position, 12-bit torque): gravity is fed forward, nothing sags.
+    EXPECT_NEAR(truth()[j], q_at_hold_[j], 5e-3) << GetParam() << ", joint " << j + 1;
+    EXPECT_NEAR(truth()[j], q_start_[j], 0.06) << GetParam() << ", joint " << j + 1 << ": zero torque would fall";
+  }
+  EXPECT_EQ(bridge_.state(), BridgeState::Armed);
+
+  // On time again: a whole window of states lets go, and the controller's commands apply again.
+  int on_time = 0;
+  while (bridge_.ownHold().holding() && on_time < 500) {
+    tick(false);
+    ++on_time;
+  }
+  EXPECT_FALSE(bridge_.ownHold().holding());
+  EXPECT_GE(on_time, watch.window_ticks);
+  EXPECT_LE(on_time, watch.window_ticks + 3);
+  EXPECT_EQ(listener_.status->reflex, "");
+  EXPECT_EQ(listener_.status->loop_delay_trips, 1);
+  for (int i = 0; i < 3000; ++i) tick(false);
+  EXPECT_FALSE(state_->reflex_hold);
+  EXPECT_GE(state_->command_seq, 0);
+  EXPECT_LT((truth() - q_start_).cwiseAbs().maxCoeff(), 5e-3) << "the controller's hold of q_start again";
+}
+
+INSTANTIATE_TEST_SUITE_P(BothProtocols, OwnHoldChainTest, ::testing::Values("odrive", "mit"));
+
+}  // namespace
+}  // namespace arm::test
