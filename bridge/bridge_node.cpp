@@ -122,16 +122,28 @@ void BridgeNode::fault(int64_t now_ns, const Fault& why) {
   showChange(arming_.latch(why), now_ns);
 }
 
-can::MotorCommand BridgeNode::motorCommand(int i, const ActuatorCommand& c) const {
+can::MotorCommand BridgeNode::motorCommand(int i, const ActuatorCommand& c, const char** cut) const {
   const can::AxisMapping& m = axes_.axis(i).mapping;
   can::MotorCommand out;
   out.torque_Nm = can::motorTorque(m, c.torque_Nm[i]);
-  if (!c.hasImpedance(i)) return out;  // the reference of a pure torque means nothing: it stays 0
-  out.position_turns = can::motorTurns(m, c.position_ref_rad[i]);
-  out.velocity_turns_s = can::motorVelocity(m, c.velocity_ref_rad_s[i]);
-  out.stiffness_Nm_turn = can::motorGain(m, c.stiffness_Nm_rad[i]);
-  out.damping_Nm_s_turn = can::motorGain(m, c.damping_Nm_s_rad[i]);
+  if (c.hasImpedance(i)) {  // the reference of a pure torque means nothing: it stays 0
+    out.position_turns = can::motorTurns(m, c.position_ref_rad[i]);
+    out.velocity_turns_s = can::motorVelocity(m, c.velocity_ref_rad_s[i]);
+    out.stiffness_Nm_turn = can::motorGain(m, c.stiffness_Nm_rad[i]);
+    out.damping_Nm_s_turn = can::motorGain(m, c.damping_Nm_s_rad[i]);
+  }
+  const char* fitted = protocol_->fitToRange(m.node_id, out);
+  if (cut != nullptr) *cut = fitted;
   return out;
+}
+
+const char* BridgeNode::beyondDriveRange(const ActuatorCommand& command) const {
+  for (int i = 0; i < kNumJoints; ++i) {
+    const char* cut = nullptr;
+    motorCommand(i, command, &cut);
+    if (cut != nullptr) return cut;
+  }
+  return nullptr;
 }
 
 const char* BridgeNode::unexpressible(const ActuatorCommand& command) const {
@@ -278,6 +290,14 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
                    protocol_->name(), why, suppressed);
     }
   } else {
+    if (const char* cut = beyondDriveRange(d.command)) {
+      link_.countFitted();
+      int64_t suppressed = 0;
+      if (fitted_warnings_.allow(now, suppressed)) {
+        spdlog::warn("{} command cut to the drive's range: {} ({} more since the last warning)", protocol_->name(),
+                     cut, suppressed);
+      }
+    }
     command_ = d.command;
     command_seq_ = command_msg_.seq;
     command_state_seq_ = command_msg_.state_seq;

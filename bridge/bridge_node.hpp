@@ -95,7 +95,10 @@ class BridgeNode {
   void watchLoop(int64_t state_seq, int64_t now_ns);
   // Why the protocol cannot carry this command to some axis, or nullptr.
   const char* unexpressible(const ActuatorCommand& command) const;
-  can::MotorCommand motorCommand(int axis, const ActuatorCommand& command) const;
+  // What of it some drive's range cuts (MotorProtocol::fitToRange), or nullptr.
+  const char* beyondDriveRange(const ActuatorCommand& command) const;
+  // Axis `axis`'s share, motor side, fitted to its drive's range (`cut`: what was cut, if asked).
+  can::MotorCommand motorCommand(int axis, const ActuatorCommand& command, const char** cut = nullptr) const;
   void fault(int64_t now_ns, const Fault& why);  // latched: the first cause is the one to fix
   void sendEveryAxisIdle(int64_t now_ns);  // zero torque, then IDLE, to every axis
   void setState(BridgeState state, const std::string& note, int64_t now_ns);
@@ -147,6 +150,7 @@ class BridgeNode {
   int64_t states_published_ = 0;
   DropReporter drops_;
   WarningLimiter unexpressible_warnings_;
+  WarningLimiter fitted_warnings_;
   int64_t operator_command_utime_ = 0;
   RoundTripMeter round_trip_;
   LatencyHistogram tick_jitter_;

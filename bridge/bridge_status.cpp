@@ -94,6 +94,7 @@ void BridgeNode::publishStatus(int64_t now_ns) {
   s.last_error_frame = link_.lastErrorFrame();
   s.malformed_frames = can.malformed_frames;
   s.commands_unexpressible = can.commands_unexpressible;
+  s.commands_fitted = can.commands_fitted;
   s.bus_load = link_.load(now_ns);
   s.bitrate_bps = config_.can.bitrate_bps;
   s.states_published = states_published_;

@@ -21,6 +21,7 @@ struct CanCounters {
   int64_t error_frames = 0;
   int64_t malformed_frames = 0;
   int64_t commands_unexpressible = 0;  // refused whole: a field the protocol cannot carry
+  int64_t commands_fitted = 0;         // a torque or gain beyond the drive's own range, cut to it
 };
 
 // What check() found since its last call. Both went_down and came_up can be set: an interface that went away
@@ -46,6 +47,7 @@ class CanLink {
   void errorFrame(const can::CanFrame& frame, int64_t now_ns);
   void malformedFrame(const can::CanFrame& frame, int node_id, int64_t now_ns);
   void countUnexpressible() { ++counters_.commands_unexpressible; }
+  void countFitted() { ++counters_.commands_fitted; }
 
   bool down() const { return down_; }
   int downError() const { return down_error_; }           // the errno that took it down

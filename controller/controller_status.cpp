@@ -245,9 +245,11 @@ void ControllerStatus::publish(int64_t now_ns) {
   if (reflex.tripped()) {
     s.reflex = reflexName(reflex.reflex);
     s.reflex_reaction = reactionName(reflexes.reaction().reaction());
+    s.reflex_unit = reflexUnit(reflex.reflex);  // within the short string's own buffer
   } else {
     s.reflex.clear();
     s.reflex_reaction.clear();
+    s.reflex_unit.clear();
   }
   s.reflex_joint = reflex.tripped() ? reflex.joint : 0;
   s.reflex_value = reflex.value;

@@ -127,6 +127,7 @@ json controllerJson(const Latest<arm::controller_status_t>& latest, const ArmGeo
                                              {"value", s.reflex_value},
                                              {"threshold", s.reflex_threshold},
                                              {"reaction", s.reflex_reaction},
+                                             {"unit", s.reflex_unit},
                                              {"utime", s.reflex_utime}}},
           {"contact", s.contact != 0},
           {"external_torque", array(s.external_torque)}};

@@ -67,16 +67,33 @@ class MitProtocol final : public MotorProtocol {
     return 1;
   }
 
-  // A field beyond the drive's range would be clamped by the encoder, changing the command: refused instead. The
-  // torque's own limit (can.torque_limit_Nm) is the gate's; here only the drive's range counts.
+  // A gain or torque beyond the drive's range saturates at it, said and counted (the encoder would clamp it silently);
+  // a reference beyond its range is refused. The torque's own limit (can.torque_limit_Nm) is the gate's; here only
+  // the drive's range counts.
+  const char* fitToRange(uint8_t node_id, MotorCommand& c) const override {
+    const mit::Ranges r = rangesOf(node_id);
+    const char* cut = nullptr;
+    if (c.stiffness_Nm_turn / kRadPerTurn > r.kp_max) {
+      c.stiffness_Nm_turn = r.kp_max * kRadPerTurn;
+      cut = "a stiffness beyond the MIT drive's kp range (can.mit: its model, or custom ranges)";
+    }
+    if (c.damping_Nm_s_turn / kRadPerTurn > r.kd_max) {
+      c.damping_Nm_s_turn = r.kd_max * kRadPerTurn;
+      cut = "a damping beyond the MIT drive's kd range (can.mit: its model, or custom ranges)";
+    }
+    if (std::abs(c.torque_Nm) > r.torque_Nm) {
+      c.torque_Nm = std::copysign(r.torque_Nm, c.torque_Nm);
+      cut = "a torque beyond the MIT drive's torque range (can.mit: its model; can.torque_limit_Nm above it)";
+    }
+    return cut;
+  }
+
   const char* cannotExpress(uint8_t node_id, const MotorCommand& c) const override {
+    // The gains and the torque saturate (fitToRange); a reference beyond its range would mean another place.
     const mit::Command d = toDrive(c);
     const mit::Ranges r = rangesOf(node_id);
-    if (d.kp > r.kp_max) return "the stiffness is beyond the MIT drive's kp range (can.mit: its model, or custom ranges)";
-    if (d.kd > r.kd_max) return "the damping is beyond the MIT drive's kd range (can.mit: its model, or custom ranges)";
     if (std::abs(d.position_rad) > r.position_rad) return "the reference is beyond the MIT drive's position range";
     if (std::abs(d.velocity_rad_s) > r.velocity_rad_s) return "the velocity reference is beyond the MIT drive's range";
-    if (std::abs(d.torque_Nm) > r.torque_Nm) return "the torque is beyond the MIT drive's torque range";
     return nullptr;
   }
 

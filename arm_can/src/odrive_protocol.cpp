@@ -60,13 +60,19 @@ class OdriveProtocol final : public MotorProtocol {
     return 1;
   }
 
+  const char* fitToRange(uint8_t, MotorCommand& c) const override {
+    if (!c.hasImpedance() || std::abs(c.torque_Nm) <= odrive::kMaxFeedForward) return nullptr;
+    c.torque_Nm = std::copysign(odrive::kMaxFeedForward, c.torque_Nm);
+    return "a torque feed-forward beyond Set_Input_Pos's int16 thousandths (+-32.767)";
+  }
+
   const char* cannotExpress(uint8_t, const MotorCommand& c) const override {
     if (!c.hasImpedance()) return nullptr;
     if (c.stiffness_Nm_turn > 0.0 && c.damping_Nm_s_turn <= 0.0) {
       return "ODrive's position loop runs through its velocity loop: a stiffness needs a damping (vel_gain) too";
     }
-    if (std::abs(c.velocity_turns_s) > odrive::kMaxFeedForward || std::abs(c.torque_Nm) > odrive::kMaxFeedForward) {
-      return "Set_Input_Pos carries its velocity and torque feed-forwards as int16 thousandths: +-32.767 at most";
+    if (std::abs(c.velocity_turns_s) > odrive::kMaxFeedForward) {  // the torque's saturates (fitToRange)
+      return "Set_Input_Pos carries its velocity feed-forward as int16 thousandths: +-32.767 turn/s at most";
     }
     return nullptr;
   }

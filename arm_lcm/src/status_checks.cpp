@@ -93,7 +93,7 @@ bool decodeChecked(arm::controller_status_t& message, const uint8_t* data, size_
   walk.skip(4 * kI64);                                                       // states_lost ... dropped_not_increasing
   walk.skip(3 * kF64 + kI64);                                                // handler_latency_*, handler_count
   walkAuthFigures(walk);
-  walk.string().skip(kI32 + 2 * kF64 + kI64).string();                       // reflex ... reflex_reaction
+  walk.string().skip(kI32 + 2 * kF64 + kI64).string().string();              // reflex ... reflex_unit
   walk.skip(kI8 + kN * kF64);                                                // contact, external_torque
   return decodeWalked(message, walk, data, size);
 }
@@ -118,7 +118,7 @@ bool decodeChecked(arm::bridge_status_t& message, const uint8_t* data, size_t si
   walk.string().skip(6 * kI64);                                    // command_session ... dropped_not_increasing
   walk.skip(kRealTimeFigures);                                     // round_trip_* ... wakeup_jitter_*
   walkAuthFigures(walk);
-  walk.string().skip(2 * kF64 + kI64);                             // reflex ... loop_delay_trips
+  walk.string().skip(2 * kF64 + 2 * kI64);                         // reflex ... loop_delay_trips, commands_fitted
   return decodeWalked(message, walk, data, size);
 }
 

@@ -54,7 +54,9 @@ int main(int argc, char** argv) {
     last_status = now;
     print({{"channel", "ARM_CONTROLLER_STATUS"}, {"mode", s.mode}, {"target_utime", s.target_utime},
            {"last_rejected_utime", s.last_rejected_utime}, {"last_rejection", s.last_rejection},
-           {"tool_pose", {s.tool_pose[0], s.tool_pose[1], s.tool_pose[2]}}, {"q", s.q}});
+           {"tool_pose", {s.tool_pose[0], s.tool_pose[1], s.tool_pose[2]}}, {"q", s.q}, {"reflex", s.reflex},
+           {"reflex_joint", s.reflex_joint}, {"reflex_value", s.reflex_value}, {"reflex_threshold", s.reflex_threshold},
+           {"reflex_unit", s.reflex_unit}, {"reflex_reaction", s.reflex_reaction}});
   }, each);
   while (bus.handleWithin(100) >= 0) {
   }

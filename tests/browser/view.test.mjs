@@ -138,7 +138,10 @@ test("arm-view in a real browser", { timeout: 420_000 }, async (t) => {
   // machine of two cores: niced, they leave the browser and the view the time to draw (without, a page's
   // script ran up to 20 s late here).
   const lowly = ["nice", "-n", "19"];
-  const plant = watch("plant", start("plant", [...lowly, `${build}/plant/arm-plant`, ...common, "--lockstep"]));
+  // A wall below the tool's way (y = -0.05 m, free space above it), for the reflex's step.
+  const wall = ["--set", "plant.obstacle.enabled=true", "--set", "plant.obstacle.point_m=[0.3, -0.05]",
+    "--set", "plant.obstacle.normal=[0.0, 1.0]"];
+  const plant = watch("plant", start("plant", [...lowly, `${build}/plant/arm-plant`, ...common, "--lockstep", ...wall]));
   // Simulated time waits for both in lockstep; the state timeout (50 ms, for a free-running loop) would take a
   // niced plant on a busy machine for a dead one, as tests/integration's ArmSystem says of its lockstep arms.
   const patient = ["--set", "controller.state_timeout_ms=1000"];
@@ -239,6 +242,37 @@ test("arm-view in a real browser", { timeout: 420_000 }, async (t) => {
       { seen: true }));
     await guard(until(page, () => /^rejected: out of reach/.test(document.getElementById("request-result").textContent)));
     assert.match(await page.textContent("#rejection"), /out of reach/);
+  });
+
+  await step("a reflex shows in red, named with its joint, value, unit and reaction, until armctl recover", async () => {
+    const exit = (child) => new Promise((resolve) => child.on("exit", resolve));
+    const move = start("armctl-wall", [`${build}/tools/armctl`, ...common, "move", "0.30", "-0.15", "0", "--timeout", "60"]);
+    assert.equal(await guard(exit(move)), 4, "armctl move through the wall exits 4, naming the reflex");
+    const tripped = await guard(tap.next((m) => m.channel === "ARM_CONTROLLER_STATUS" && m.reflex !== "",
+      "a reflex in the controller's status", { seen: true }));
+    await guard(until(page, () => !document.getElementById("reflex").hidden));
+    assert.equal(await page.getAttribute("#reflex", "data-reflex"), tripped.reflex);
+    assert.equal(Number(await page.getAttribute("#reflex", "data-joint")), tripped.reflex_joint);
+    assert.equal(Number(await page.getAttribute("#reflex", "data-value")), tripped.reflex_value);
+    const text = await page.textContent("#reflex");
+    const where = tripped.reflex_joint > 0 ? ` on joint ${tripped.reflex_joint}` : "";
+    assert.ok(text.startsWith(`REFLEX ${tripped.reflex}${where}: `), text);
+    assert.ok(text.includes(` ${tripped.reflex_unit} beyond `), `${text} (unit ${tripped.reflex_unit})`);
+    assert.ok(text.includes(`reaction ${tripped.reflex_reaction}`), text);
+    assert.match(await page.getAttribute("#reflex", "class"), /reflex/);
+    // The arm is drawn in red from the same frame: the page's frame carries the reflex, and the mode reads fault.
+    assert.equal(await page.evaluate(() => window.armView.frame.controller.reflex.name), tripped.reflex);
+    await guard(until(page, () => document.getElementById("mode").textContent.startsWith("fault")));
+    await page.screenshot({ path: `${artifacts}/arm-view-reflex.png` });
+
+    // Refused while the arm moves or touches the wall; taken once it rests: the red line goes.
+    const deadline = Date.now() + TIMEOUT_MS;
+    for (;;) {
+      if (await guard(exit(start("armctl-recover", [`${build}/tools/armctl`, ...common, "recover"]))) === 0) break;
+      assert.ok(Date.now() < deadline, "armctl recover was refused for too long");
+      await new Promise((resolve) => setTimeout(resolve, 200));
+    }
+    await guard(until(page, () => document.getElementById("reflex").hidden));
   });
 
   await step("when the controller dies its last status is not shown as news", async () => {

@@ -171,5 +171,33 @@ TEST_F(MitBridgeTest, WithoutCommandsItSendsZeroCommandsThenLeavesMotorMode) {
   EXPECT_EQ(states_received_ - states, 10) << "disarmed, the motors are still polled and the state goes on";
 }
 
+TEST_F(MitBridgeTest, AGainOrTorqueBeyondTheDrivesRangeSaturatesAtItAndIsCountedNotRefused) {
+  armAndWait();
+  // AK80-9 everywhere (the default): torque +-18 N m, kp up to 500, kd up to 5. A hold such as the reflexes' asks
+  // joint 1 for more damping than that: refused, the arm would fall under gravity; saturated, it is held.
+  ActuatorCommand c;
+  c.torque_Nm = JointVector(19.5, 1.0, 0.0);
+  c.position_ref_rad = JointVector::Zero();  // where the arm starts: the effort stays within can.torque_limit_Nm
+  c.stiffness_Nm_rad = JointVector(40.0, 600.0, 1.0);
+  c.damping_Nm_s_rad = JointVector(24.0, 1.0, 0.1);
+  command_ = c;
+  run(3);
+  const std::vector<CanFrame> sent = tick();
+  const auto j1 = mit::decodeCommand(framesTo(sent, 1).at(0), ranges(0));
+  const auto j2 = mit::decodeCommand(framesTo(sent, 2).at(0), ranges(1));
+  ASSERT_TRUE(j1 && j2);
+  EXPECT_NEAR(j1->torque_Nm, 18.0, 36.0 / 4095) << "the drive's torque range";
+  EXPECT_NEAR(j1->kd, 5.0, 5.0 / 4095) << "its kd range";
+  EXPECT_NEAR(j1->kp, 40.0, 500.0 / 4095) << "what fits stays";
+  EXPECT_NEAR(j2->kp, 500.0, 500.0 / 4095) << "its kp range";
+  EXPECT_NEAR(j2->kd, 1.0, 5.0 / 4095);
+  bridge_.publishStatus(now_);
+  chain_.lcm.handleReady();
+  ASSERT_TRUE(status_.has_value());
+  EXPECT_GE(status_->commands_fitted, 3);
+  EXPECT_EQ(status_->commands_unexpressible, 0);
+  EXPECT_EQ(drives_.actuation(now_).damping_Nm_s_rad[0], j1->kd) << "the drive applies the saturated damping";
+}
+
 }  // namespace
 }  // namespace arm::test

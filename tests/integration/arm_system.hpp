@@ -41,8 +41,16 @@ class ArmSystem {
   // for a dead peer, and the loop_delay reflex for a loop that cannot be trusted (as it must: it is tested
   // in-process, tests/controller and tests/nodes, and with CPU hogs in the VM, vm.physical_arm_chain).
   static std::vector<std::string> patientPeers() {
-    return {"--set", "controller.state_timeout_ms = 1000", "--set", "plant.command_timeout_ms = 1000",
-            "--set", "controller.reflexes.loop_delay_window_ticks = 1000",
+    std::vector<std::string> args = loopPatience();
+    for (const char* a : {"--set", "controller.state_timeout_ms = 1000", "--set", "plant.command_timeout_ms = 1000"}) {
+      args.emplace_back(a);
+    }
+    return args;
+  }
+  // Only the loop_delay reflex's patience (the plant's, the controller's): for a free-running test about something
+  // else that keeps the default timeouts.
+  static std::vector<std::string> loopPatience() {
+    return {"--set", "controller.reflexes.loop_delay_window_ticks = 1000",
             "--set", "controller.reflexes.loop_delay_late_states = 999"};
   }
   // In lockstep simulated time waits for every process, so a stall moves nothing; but the controller's state

@@ -59,8 +59,9 @@ TEST(FaultInjection, StoppedPlantMakesTheControllerFaultStaleAndResumeItsMove) {
 
 TEST(FaultInjection, TwoControllersMakeThePlantBrakeUntilBothStop) {
   ArmSystem arm("two-controllers", 7843);
-  arm.startPlant(/*lockstep=*/false);
-  arm.startController();
+  // Braked for the conflict, not for a loop late on a busy machine (which now latches loop_delay until recover).
+  arm.startPlant(/*lockstep=*/false, ArmSystem::loopPatience());
+  arm.startController(ArmSystem::loopPatience());
   arm.sendJointTarget(kFarTarget);
   ASSERT_TRUE(arm.waitFor([&] { return arm.listener().hasState() && arm.listener().state().position[1] > 0.1; }))
       << arm.diagnostics();
@@ -78,7 +79,7 @@ TEST(FaultInjection, TwoControllersMakeThePlantBrakeUntilBothStop) {
   arm.stopController(SIGTERM);
   ASSERT_TRUE(arm.waitFor([&] { return arm.listener().plantStatus().command_link == "waiting"; })) << arm.diagnostics();
   EXPECT_EQ(arm.listener().plantStatus().command_conflicts, 1);
-  arm.startController();
+  arm.startController(ArmSystem::loopPatience());
   EXPECT_TRUE(arm.reachedJointTarget(kNewTarget)) << arm.diagnostics();
   EXPECT_TRUE(arm.plant().running());
 }

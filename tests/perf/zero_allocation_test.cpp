@@ -342,6 +342,7 @@ TEST(ZeroAllocation, ACollisionItsReactionAndTheLatchedStatusesAllocateNothingOn
   const auto& s = listener.status();
   EXPECT_EQ(s.reflex, "collision") << s.message;
   EXPECT_EQ(s.reflex_reaction, "float");
+  EXPECT_EQ(s.reflex_unit, "N m");
   EXPECT_EQ(s.mode, "fault");
   EXPECT_GT(s.reflex_utime, 0);
   EXPECT_EQ(s.motion_utime, 20) << "the first collision was recovered from";

@@ -140,6 +140,36 @@ TEST_F(FrameJson, TheControllerGivesTargetReferenceAndTheLineFollowed) {
   EXPECT_DOUBLE_EQ(c["path"][1][1].get<double>(), 0.15);
 }
 
+TEST_F(FrameJson, ALatchedReflexGivesItsNameJointValueThresholdUnitAndTheExternalTorque) {
+  arm::controller_status_t s = controllerStatus();
+  EXPECT_TRUE(frame(kSecond)["controller"].is_null());
+  auto bytes = encode(s);
+  snapshot.onControllerStatus(bytes.data(), bytes.size(), kSecond);
+  EXPECT_TRUE(frame(kSecond)["controller"]["reflex"].is_null()) << "none latched";
+  s.mode = "fault";
+  s.reflex = "collision";
+  s.reflex_joint = 2;
+  s.reflex_value = -7.25;
+  s.reflex_threshold = -5.0;
+  s.reflex_reaction = "float";
+  s.reflex_unit = "N m";
+  s.reflex_utime = 99;
+  s.contact = 1;
+  s.external_torque = {0.5, -7.25, 0.01};
+  bytes = encode(s);
+  snapshot.onControllerStatus(bytes.data(), bytes.size(), 2 * kSecond);
+  const json c = frame(2 * kSecond)["controller"];
+  EXPECT_EQ(c["reflex"]["name"], "collision");
+  EXPECT_EQ(c["reflex"]["joint"], 2);
+  EXPECT_DOUBLE_EQ(c["reflex"]["value"].get<double>(), -7.25);
+  EXPECT_DOUBLE_EQ(c["reflex"]["threshold"].get<double>(), -5.0);
+  EXPECT_EQ(c["reflex"]["unit"], "N m");
+  EXPECT_EQ(c["reflex"]["reaction"], "float");
+  EXPECT_EQ(c["reflex"]["utime"], 99);
+  EXPECT_EQ(c["contact"], true);
+  EXPECT_DOUBLE_EQ(c["external_torque"][1].get<double>(), -7.25);
+}
+
 TEST_F(FrameJson, ALineInJointSpaceIsDrawnAsTheCurveTheToolFollows) {
   arm::controller_status_t s = controllerStatus();
   s.path_space = arm::controller_status_t::PATH_JOINT;

@@ -71,6 +71,10 @@ set_property(TEST vm.physical_arm_chain_loaded APPEND PROPERTY ENVIRONMENT "ARM_
 # the plant emulating MIT drives; the capture is decoded by an independent decoder (check_mit_candump.py), and a
 # silent motor must fault the bridge by name. About 3 minutes under emulation.
 arm_add_vm_host_test(vm.mit_chain mit_chain_test.sh 900 ${CMAKE_BINARY_DIR})
+# MIT mode with the default config (config/arm.toml, can.protocol = "mit" only; mit_default_test.sh), the drives
+# free-running: both moves reached and held, or a reflex stops the arm, named, and it comes to rest; no joint ever
+# passes 1.5 times its velocity limit.
+arm_add_vm_host_test(vm.mit_default_config mit_default_test.sh 900 ${CMAKE_BINARY_DIR})
 
 # The kernel's receive stamps on a real vcan0 (SO_TIMESTAMPNS, carried over to CLOCK_MONOTONIC), which arm-bridge
 # stamps each ARM_STATE with: frames read late keep their own, rising times of arrival. A few seconds.

@@ -75,6 +75,23 @@ move_or_reflex() {
   fi
   fail "armctl $*: $(cat "$move_log")"
 }
+# The controller has taken states: its status is idle and no longer waits for ARM_STATE (each look waits for its next
+# status, armctl watch --count 1).
+took_state() {
+  armctl --config "$cfg" watch --count 1 > "$out/watch-before-arming.log" 2>&1 &&
+    grep -q '| idle ' "$out/watch-before-arming.log" && ! grep -q 'waiting for' "$out/watch-before-arming.log"
+}
+seq_of() { sed -n 's/^state seq *\([0-9]*\).*/\1/p' "$1"; }  # seq_of WATCH-LOG: the state seq armctl watch showed
+# wait_states N FILE WHAT: armctl watch into FILE until the arm has published N states after the one FILE showed (N ms
+# of the arm's own clock at 1 kHz); fails naming WHAT when its states stop (60 s of the guest's clock).
+wait_states() {
+  states_from=$(seq_of "$2")
+  states_deadline=$(deadline_in 60)
+  until armctl --config "$cfg" watch --count 1 > "$2" 2>&1 && [ "$(seq_of "$2")" -ge $((states_from + $1)) ]; do
+    later_than "$states_deadline" && fail "the arm's states stopped $3: $(cat "$2")"
+  done
+  return 0
+}
 # recover_at_rest SECONDS: armctl recover until the controller takes it (it refuses while the arm still moves).
 recover_at_rest() {
   recover_deadline=$(deadline_in "$1")

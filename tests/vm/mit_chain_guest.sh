@@ -33,10 +33,6 @@ start plant arm-plant --config "$cfg" $slow $mit --can vcan0 --lockstep --set "$
 start bridge arm-bridge --config "$cfg" $slow $mit --can vcan0
 start controller arm-controller --config "$cfg" $slow_controller $mit
 wait_bridge idle 60
-took_state() {
-  armctl --config "$cfg" watch --count 1 > "$out/watch-before-arming.log" 2>&1 &&
-    grep -q '| idle ' "$out/watch-before-arming.log" && ! grep -q 'waiting for' "$out/watch-before-arming.log"
-}
 wait_until 60 "the controller takes a state (the resting drives are polled)" took_state
 armctl --config "$cfg" bridge arm > "$out/arm.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm.log")"
 wait_bridge armed 60

@@ -79,10 +79,6 @@ start controller arm-controller --config "$cfg" $slow_controller
 start logger lcm-logger --flush-interval=1 -c ARM_STATE -f "$out/states.lcm"
 wait_bridge idle 60
 # Arm once the controller has taken states (its status no longer waits for ARM_STATE), not after a fixed time.
-took_state() {  # each look waits for the controller's next status (armctl watch --count 1)
-  armctl --config "$cfg" watch --count 1 > "$out/watch-before-arming.log" 2>&1 &&
-    grep -q '| idle ' "$out/watch-before-arming.log" && ! grep -q 'waiting for' "$out/watch-before-arming.log"
-}
 wait_until 60 "the controller takes a state" took_state
 armctl --config "$cfg" bridge arm > "$out/arm.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm.log")"
 wait_bridge armed 60
@@ -111,17 +107,11 @@ if move_or_reflex "$out/move.log" move-joints 45 -60 30 --timeout 150; then
   log "move 1: $(grep '^reached' "$out/move.log" | tail -1)"
   move_or_reflex "$out/move.log" move 0.30 0.10 30 --timeout 150 || true
 fi
-seq_of() { sed -n 's/^state seq *\([0-9]*\).*/\1/p' "$1"; }
 if [ "$(cat "$out/outcome.txt")" = reflex ]; then
   # The reaction brings the arm to rest: 2000 states later (2 s of the arm's own clock), the host checks the last
   # half second of them.
   armctl --config "$cfg" watch --count 1 > "$out/watch-reflex.log" 2>&1
-  seq_reflex=$(seq_of "$out/watch-reflex.log")
-  reflex_deadline=$(deadline_in 60)
-  until armctl --config "$cfg" watch --count 1 > "$out/watch-reflex.log" 2>&1 &&
-        [ "$(seq_of "$out/watch-reflex.log")" -ge $((seq_reflex + 2000)) ]; do
-    later_than "$reflex_deadline" && fail "the arm's states stopped after the reflex: $(cat "$out/watch-reflex.log")"
-  done
+  wait_states 2000 "$out/watch-reflex.log" "after the reflex"
   log "after the reflex: $(cat "$out/watch-reflex.log")"
   t1=$(uptime_s)
   armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
@@ -134,12 +124,8 @@ armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
 armctl --config "$cfg" watch --count 1 > "$out/watch-2.log" 2>&1
 log "move 2: $(grep '^reached' "$out/move.log" | tail -1)"
 # It holds the target: 2000 states later (2 s of the arm's own clock at 1 kHz), the controller still says holding.
-seq_done=$(seq_of "$out/watch-2.log")
-deadline=$(awk -v t="$(uptime_s)" 'BEGIN { print t + 60 }')
-until armctl --config "$cfg" watch --count 1 > "$out/watch-hold.log" 2>&1 &&
-      [ "$(seq_of "$out/watch-hold.log")" -ge $((seq_done + 2000)) ]; do
-  later_than "$deadline" && fail "the arm's states stopped: $(cat "$out/watch-hold.log")"
-done
+cp "$out/watch-2.log" "$out/watch-hold.log"
+wait_states 2000 "$out/watch-hold.log" "while holding"
 log "2000 states later: $(cat "$out/watch-hold.log")"
 
 measure

@@ -19,20 +19,8 @@ sed 's/^/  /' "$out/rate.txt"
 sed 's/^/  /' "$out/latency.txt" 2>/dev/null || true
 # In no case does a joint pass 1.5 times its velocity limit (arm.joint_velocity_limit_rad_s, 4 rad/s), measured over
 # 10 ms windows of every recorded state; after a reflex the arm is at rest at the end.
-"$build/tools/armctl" log2csv "$out/states.lcm" -o "$out/states.csv" > "$out/log2csv.txt" 2>&1 ||
-  fail "armctl log2csv of the guest's states: $(cat "$out/log2csv.txt")"
-outcome=$(cat "$out/outcome.txt")
-rest=()
-[ "$outcome" = reflex ] && rest=(--rest-last-s 0.5 --rest-rad-s 0.1)
-python3 "$here/check_joint_speeds.py" "$out/states.csv" --limit 4 --factor 1.5 "${rest[@]}" ||
-  fail "the joints' speeds (states.csv)"
-if [ "$outcome" = reflex ]; then
-  grep -q '| fault ' "$out/watch-reflex.log" && grep -q 'reflex ' "$out/watch-reflex.log" ||
-    fail "a reflex ended the moves, but the controller's status does not name it: $(cat "$out/watch-reflex.log")"
-  echo "reflex: $(sed 's/.*| \(reflex [^|]*\)|.*/\1/' "$out/watch-reflex.log")"
-  echo "PASS: the physical arm over a real vcan0, drives free-running: a reflex stopped it, named, and it came to rest"
-  exit 0
-fi
+check_joint_speeds 4
+pass_if_reflex "$out/watch-reflex.log" "the physical arm over a real vcan0, drives free-running"
 [ "$(grep -c '^reached:' "$out/move.log")" -eq 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
 grep -q '^move joints to (45.000, -60.000, 30.000) deg' "$out/move.log" || fail "move 1 was not the joint target"
 grep -q '^move to x 0.3000 m, y 0.1000 m, alpha 30.000 deg' "$out/move.log" || fail "move 2 was not the pose target"

@@ -4,6 +4,9 @@
 #   chain_test_start "$@"                    the test's own arguments: BUILD_DIR [--direct]
 #   run_chain_scenario GUEST_SCRIPT [CONFIG]  runs it and leaves its evidence in $out
 #   fail MESSAGE                             the test's verdict: FAIL, exit 1
+#   check_joint_speeds LIMIT                 no joint passed 1.5 x LIMIT rad/s; after a reflex, the arm came to rest
+#   check_reflex_named WATCH-LOG             the controller's status names the reflex that ended the moves
+#   pass_if_reflex WATCH-LOG WHAT            after check_joint_speeds: a reflex ended the moves, named: PASS, exit 0
 
 # Sets root (the source tree), build (BUILD_DIR, absolute), mode (vm: in qemu, this kernel has no CAN; --direct: on
 # this machine's own vcan0, tools/vcan.sh up) and out, where the evidence goes: ARM_KEEP_OUT=DIR (or ARM_VM_OUT, an
@@ -23,6 +26,32 @@ chain_test_start() {
 }
 
 fail() { echo "FAIL: $*"; exit 1; }
+
+# From the guest's $out/states.lcm (every ARM_STATE), each joint's speed over 10 ms windows of the states' own stamps
+# (check_joint_speeds.py). Sets outcome: "reached", or "reflex" (move_or_reflex in the guest wrote it), after which the
+# last half second must be at rest.
+check_joint_speeds() {
+  "$build/tools/armctl" log2csv "$out/states.lcm" -o "$out/states.csv" > "$out/log2csv.txt" 2>&1 ||
+    fail "armctl log2csv of the guest's states: $(cat "$out/log2csv.txt")"
+  outcome=$(cat "$out/outcome.txt")
+  local rest=()
+  [ "$outcome" = reflex ] && rest=(--rest-last-s 0.5 --rest-rad-s 0.1)
+  python3 "$here/check_joint_speeds.py" "$out/states.csv" --limit "$1" --factor 1.5 "${rest[@]}" ||
+    fail "the joints' speeds (states.csv)"
+}
+
+check_reflex_named() {
+  grep -q '| fault ' "$1" && grep -q 'reflex ' "$1" ||
+    fail "a reflex ended the moves, but the controller's status does not name it: $(cat "$1")"
+  echo "reflex: $(sed 's/.*| \(reflex [^|]*\)|.*/\1/' "$1")"
+}
+
+pass_if_reflex() {
+  [ "$outcome" = reflex ] || return 0
+  check_reflex_named "$1"
+  echo "PASS: $2: a reflex stopped it, named, and it came to rest"
+  exit 0
+}
 
 # CONFIG (default arm.toml) is the file of config/ the guest reads: in the VM it is at /etc/arm/CONFIG (beside
 # /etc/arm/arm.toml); with --direct the guest's ARM_CONFIG is config/CONFIG. Exits 1 with the guest's console when

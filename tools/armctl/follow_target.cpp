@@ -27,10 +27,7 @@ std::string describeStatus(const arm::controller_status_t& s) {
 }  // namespace
 
 std::string describeReflex(const arm::controller_status_t& s) {
-  const char* unit = s.reflex == "following_error" || s.reflex == "joint_limit"   ? "rad"
-                     : s.reflex == "joint_velocity" || s.reflex == "oscillation" ? "rad/s"
-                     : s.reflex == "loop_delay"                                   ? "states"
-                                                                                  : "N m";
+  const std::string& unit = s.reflex_unit;
   const std::string where = s.reflex_joint > 0 ? fmt::format(" on joint {}", s.reflex_joint) : std::string();
   return fmt::format("reflex {}{}: {:.4g} {} beyond {:.4g} {}, reaction {}", s.reflex, where, s.reflex_value, unit,
                      s.reflex_threshold, unit, s.reflex_reaction);

@@ -80,8 +80,6 @@ function showController(view, frame) {
 }
 
 // A latched reflex, in red: what tripped, on which joint, its value against its threshold, and the reaction.
-const reflexUnits = { following_error: "rad", joint_limit: "rad", joint_velocity: "rad/s", oscillation: "rad/s",
-  loop_delay: "states" };
 function showReflex(r) {
   const el = byId("reflex");
   el.hidden = !r;
@@ -90,7 +88,7 @@ function showReflex(r) {
     delete el.dataset.reflex;
     return;
   }
-  const unit = reflexUnits[r.name] ?? "N·m";
+  const unit = r.unit;
   el.textContent = "REFLEX " + r.name + (r.joint > 0 ? " on joint " + r.joint : "") + ": " + fixed(r.value, 3) + " " +
     unit + " beyond " + fixed(r.threshold, 3) + " " + unit + "; reaction " + r.reaction + ". armctl recover, once the " +
     "cause is gone.";

@@ -63,7 +63,16 @@ class MotorProtocol {
   // Zero torque, then a safe, unpowered state.
   virtual int disarmFrames(uint8_t node_id, CanFrame* out) const = 0;
   virtual int clearErrorsFrames(uint8_t node_id, CanFrame* out) const = 0;
-  // Why the protocol cannot carry this command to this node, or nullptr: such a command is refused whole.
+  // Cuts a magnitude beyond the drive's own range to its bound (a torque, a stiffness, a damping: what saturates at
+  // the drive, as a torque does at its limit), and says which (nullptr if none). Under gravity a hold with less
+  // damping than asked for still holds, where a refused one would drop the arm.
+  virtual const char* fitToRange(uint8_t node_id, MotorCommand& command) const {
+    (void)node_id;
+    (void)command;
+    return nullptr;
+  }
+  // Why the protocol cannot carry this command (once fitted to the drive's range) to this node, or nullptr: such a
+  // command is refused whole.
   virtual const char* cannotExpress(uint8_t node_id, const MotorCommand& command) const = 0;
   // The frames for one command it can carry (at most kMaxFramesPerStep; one, unless a mode or a gain changes:
   // a protocol may remember what each drive was last told).

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# MIT mode with the default config (config/arm.toml, can.protocol = "mit" and nothing else) over a real vcan0: boots a
+# qemu VM and runs mit_default_guest.sh, then checks on the host that no joint passed 1.5 times its velocity limit
+# (arm.joint_velocity_limit_rad_s, 4 rad/s), and that either both moves were reached and held, or a reflex stopped
+# the arm, the controller's status names it, and the arm came to rest.
+#   mit_default_test.sh BUILD_DIR           in a VM (this machine's kernel has no CAN)
+#   mit_default_test.sh BUILD_DIR --direct  on this machine's own vcan0 (tools/vcan.sh up), no VM
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=tests/vm/run_chain_scenario.sh
+source "$here/run_chain_scenario.sh"
+chain_test_start "$@"
+run_chain_scenario mit_default_guest.sh arm.toml
+
+check_joint_speeds 4
+pass_if_reflex "$out/watch-end.log" "MIT mode with the default config"
+[ "$(grep -c '^reached:' "$out/move.log")" -eq 2 ] || fail "expected two reached moves: $(cat "$out/move.log")"
+grep -q '| holding ' "$out/watch-end.log" || fail "not holding 2000 states after the moves: $(cat "$out/watch-end.log")"
+grep -q '"state": "armed"' "$out/bridge-status-end.json" || fail "the bridge is not armed: $(cat "$out/bridge-status-end.json")"
+echo "holding: $(sed 's/.*| holding *\(tool ([^)]*) err [0-9.]* mm\).*/\1/' "$out/watch-end.log")"
+echo "PASS: MIT mode with the default config reached both targets over a real vcan0 and holds"
