@@ -49,7 +49,7 @@ BridgeNode::BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can
       protocol_(std::move(protocol)),
       clock_(clock),
       state_publisher_(bus, channels_.state),
-      status_publisher_(bus, channels_.bridge_status),
+      status_publisher_(bus, channels_.bridge_status, kMaxStatusBytes),
       axes_(config.bridge, config.can, *protocol_),
       own_hold_(config),
       link_(can, can_log, clock_, config.can.interface, config.can.bitrate_bps),

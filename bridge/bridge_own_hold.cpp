@@ -24,9 +24,9 @@ void BridgeNode::watchLoop(int64_t state_seq, int64_t now_ns) {
     case OwnHold::Change::None: return;
     case OwnHold::Change::Started:
       sendHold(now_ns);
-      spdlog::error("bridge reflex loop_delay: {} of the last {} states ran on commands answering states more than {} "
-                    "ticks old (controller.worst_case_delay_ticks; limit {}): every drive holds its own position, "
-                    "gravity fed forward, until the commands come on time for {} states",
+      // Within the log's own buffer (250 bytes): it allocates nothing.
+      spdlog::error("bridge reflex loop_delay: {} of {} states on commands more than {} ticks late (limit {}): every "
+                    "drive holds its own position, gravity fed forward, until {} states come on time",
                     watch.lateAtTrip(), c.window_ticks, c.worst_case_delay_ticks, c.late_or_lost_limit, c.window_ticks);
       break;
     case OwnHold::Change::Released:

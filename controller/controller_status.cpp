@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "arm_lcm/status_checks.hpp"
 #include "arm_loop/latency_report.hpp"
 #include "arm_math/angles.hpp"
 #include "arm_signing/message_auth.hpp"
@@ -56,11 +57,12 @@ ControllerStatus::ControllerStatus(const SystemConfig& config, const Channels& c
       bus_(bus),
       clock_(clock),
       sources_(sources),
-      publisher_(bus, channels.controller_status),
+      publisher_(bus, channels.controller_status, kMaxStatusBytes),
       waiting_text_("waiting for " + channels.state) {
-  // The longest names, so that the first reflex does not allocate.
+  // The longest names and any note's words, so that the first reflex (or any note) does not allocate.
   msg_.reflex.reserve(32);
   msg_.reflex_reaction.reserve(16);
+  msg_.message.reserve(note_text_.size());
 }
 
 void ControllerStatus::noteWords(const std::string& words) {

@@ -128,9 +128,8 @@ size_t describeReflex(const ReflexGuard& guard, char* out, size_t capacity) noex
   fmt::format_to_n_result<char*> written{out, 0};
   if (r.reflex == Reflex::LoopDelay && r.by_peer) {
     written = fmt::format_to_n(out, capacity,
-                               "reflex loop_delay: the plant or bridge holds the arm on its own evidence, commands "
-                               "answering too old states (its status says more); reaction {}: no target until armctl "
-                               "recover",
+                               "reflex loop_delay: the plant or bridge holds the arm, its commands too late (its "
+                               "status says more); reaction {}: no target until armctl recover",
                                reaction);
   } else if (r.reflex == Reflex::LoopDelay) {
     written = fmt::format_to_n(out, capacity,

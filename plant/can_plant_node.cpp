@@ -9,6 +9,7 @@
 #include "odrive_emulator.hpp"
 #include "arm_loop/clock.hpp"
 #include "arm_loop/event_loop.hpp"
+#include "arm_lcm/status_checks.hpp"
 #include "arm_loop/latency_report.hpp"
 #include "arm_loop/periodic_timer.hpp"
 #include "arm_signing/message_auth.hpp"
@@ -35,7 +36,7 @@ CanPlantNode::CanPlantNode(const SystemConfig& config, const CanPlantOptions& op
       clock_(clock),
       arm_(simulatedArmConfig(config)),
       drives_(makeDrives(config, can)),
-      status_publisher_(bus, channels_.plant_status) {}
+      status_publisher_(bus, channels_.plant_status, kMaxStatusBytes) {}
 
 void CanPlantNode::onTick(uint64_t expirations, int64_t now_ns) {
   if (expirations > 1) overruns_ += static_cast<int64_t>(expirations - 1);

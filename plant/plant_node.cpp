@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "arm_lcm/status_checks.hpp"
 #include "arm_lcm/message_conversions.hpp"
 #include "arm_loop/clock.hpp"
 #include "arm_loop/event_loop.hpp"
@@ -35,7 +36,7 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
       clock_(clock),
       arm_(simulatedArmConfig(config)),
       state_publisher_(bus, channels_.state),
-      status_publisher_(bus, channels_.plant_status),
+      status_publisher_(bus, channels_.plant_status, kMaxStatusBytes),
       gate_(gateConfig(config)),
       loop_watch_(peerLoopWatch(config.controller)),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {

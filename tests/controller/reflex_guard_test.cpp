@@ -200,8 +200,8 @@ TEST_F(Guarded, APlantOrBridgeHoldingOnItsOwnReflexLatchesLoopDelayAndRecoveryWa
   char text[320];
   const size_t n = describeReflex(guard_, text, sizeof text);
   EXPECT_EQ(std::string(text, n),
-            "reflex loop_delay: the plant or bridge holds the arm on its own evidence, commands answering too old "
-            "states (its status says more); reaction hold: no target until armctl recover");
+            "reflex loop_delay: the plant or bridge holds the arm, its commands too late (its status says more); "
+            "reaction hold: no target until armctl recover");
   for (int i = 0; i < 100; ++i) state(q, JointVector::Zero(), true);
   EXPECT_EQ(guard_.recover(), Recovery::StillHeld) << "at rest, but still held";
   EXPECT_TRUE(guard_.latched());

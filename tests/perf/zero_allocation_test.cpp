@@ -371,38 +371,61 @@ bool bridgeAndControllerTick(test::BridgeChain<can::testing::RingCanPair>& chain
 }
 
 // arm-bridge between the controller (LCM) and the plant's emulated ODrive axes (CAN, through fixed rings), on a
-// clock the test advances by 1 ms a tick: CAN receive and ARM_STATE, the controller's answer, the torque
-// frames, the watchdog tick and the status.
-TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
-  const SystemConfig config = configOn(7891);
-  const Channels channels = Channels::withPrefix("");
-  test::BridgeChain<can::testing::RingCanPair> chain(config, config.lcm.url);
-  LcmBus& bus = chain.lcm;
-  can::testing::RingCanPair& can = chain.can;
-  ManualClock& clock = chain.clock;
-  BridgeNode& bridge = chain.bridge;
-  OdriveEmulator drives(config.plant.can, config.can, can.b);
-  SeedModel model(config.dynamics.seed);
-  JointState plant;
-  ControllerNode controller(config, bus, clock);
-  CommandWatch commands(bus, channels);
+// clock the test advances by 1 ms a tick.
+struct OdriveBridgeLoop {
+  explicit OdriveBridgeLoop(int port)
+      : config(configOn(port)),
+        chain(config, config.lcm.url),
+        drives(config.plant.can, config.can, chain.can.b),
+        model(config.dynamics.seed),
+        controller(config, chain.lcm, chain.clock),
+        commands(chain.lcm, channels) {}
 
-  int64_t now = clock.monotonicNs();
-  int64_t next_heartbeat = now;
-  int64_t ticks = 0;
-  auto tick = [&]() -> bool {
-    clock.advance(1'000'000);
-    now = clock.monotonicNs();
+  // The drives' millisecond: the frames they were sent, the arm's step, their encoder estimates and heartbeats.
+  void drivesStep() {
+    chain.clock.advance(1'000'000);
+    now = chain.clock.monotonicNs();
     can::CanFrame frame;
-    while (can.b.receive(frame)) drives.onFrame(frame, now);
+    while (chain.can.b.receive(frame)) drives.onFrame(frame, now);
     model.step(plant, drives.update(now));
     drives.sendEncoderEstimates(plant);
     if (now >= next_heartbeat) {
       next_heartbeat += 100'000'000;
       drives.sendHeartbeats();
     }
+  }
+  // One tick of the whole loop; false if the controller's answer never came.
+  bool tick() {
+    drivesStep();
     return bridgeAndControllerTick(chain, controller, commands, now, ++ticks);
-  };
+  }
+
+  SystemConfig config;
+  Channels channels = Channels::withPrefix("");
+  test::BridgeChain<can::testing::RingCanPair> chain;
+  LcmBus& bus = chain.lcm;
+  BridgeNode& bridge = chain.bridge;
+  OdriveEmulator drives;
+  SeedModel model;
+  JointState plant;
+  ControllerNode controller;
+  CommandWatch commands;
+  int64_t now = chain.clock.monotonicNs();
+  int64_t next_heartbeat = now;
+  int64_t ticks = 0;
+};
+
+// The bridge and the controller over emulated ODrive axes: CAN receive and ARM_STATE, the controller's answer, the
+// torque frames, the watchdog tick and the status.
+TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
+  OdriveBridgeLoop loop(7891);
+  BridgeNode& bridge = loop.bridge;
+  LcmBus& bus = loop.bus;
+  const Channels& channels = loop.channels;
+  const SystemConfig& config = loop.config;
+  int64_t& now = loop.now;
+  auto tick = [&] { return loop.tick(); };
+  can::testing::RingCanPair& can = loop.chain.can;
 
   bridge.start(now);
   for (int i = 0; i < kWarmupTicks; ++i) {
@@ -430,6 +453,49 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
   EXPECT_EQ(listener.bridgeStatus().state, "fault");
   EXPECT_NE(listener.bridgeStatus().axis_error_text[1].find("ESTOP_REQUESTED"), std::string::npos)
       << listener.bridgeStatus().axis_error_text[1];
+}
+
+// A controller answering each state a tick late (its command reaches the bridge after the next state), past the
+// worst case the config's loops are made for (0 ticks): the bridge's own loop_delay reflex trips, every drive goes
+// into its own position hold, and the controller latches loop_delay on the state's reflex_hold. The trip, its log
+// line, the hold's frames and the statuses allocate nothing.
+TEST(ZeroAllocation, TheBridgesOwnHoldOnLateAnswersAllocatesNothingOnceWarm) {
+  OdriveBridgeLoop loop(7925);
+  BridgeNode& bridge = loop.bridge;
+  ControllerNode& controller = loop.controller;
+  LcmBus& bus = loop.bus;
+  const Channels& channels = loop.channels;
+  int64_t& now = loop.now;
+  auto tick = [&] { return loop.tick(); };
+  // A starved controller: the drives report three times before it answers, so two intervals in three run on an
+  // answer to a state older than the one they start from.
+  auto starvedTick = [&]() -> bool {
+    for (int i = 0; i < 2; ++i) {
+      loop.drivesStep();
+      bridge.receiveFrames(now);
+      bridge.onTick(now);
+    }
+    return loop.tick();
+  };
+
+  bridge.start(now);
+  for (int i = 0; i < kWarmupTicks; ++i) {
+    ASSERT_TRUE(tick()) << "no command answered tick " << i << " of the warm-up; bridge: " << bridge.message();
+  }
+  ASSERT_EQ(bridge.state(), BridgeState::Armed) << bridge.message();
+  ASSERT_FALSE(bridge.ownHold().holding());
+  const int64_t allocations = allocationsOver(starvedTick);
+  EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of late answers and the own hold";
+  EXPECT_TRUE(bridge.ownHold().holding());
+  EXPECT_EQ(bridge.ownHold().watch().trips(), 1);
+  ArmListener listener(bus, channels);
+  bridge.publishStatus(now);
+  controller.publishStatus(now);
+  ASSERT_TRUE(pumpUntil({&bus}, [&] { listener.spinOnce(0); },
+                        [&] { return listener.hasBridgeStatus() && listener.hasStatus(); }));
+  EXPECT_EQ(listener.bridgeStatus().reflex, "loop_delay");
+  EXPECT_EQ(listener.bridgeStatus().loop_delay_trips, 1);
+  EXPECT_EQ(listener.status().reflex, "loop_delay") << listener.status().message;
 }
 
 // The CAN interface down under drives that are polled every tick: each tick's poll fails (ENETDOWN) and the bridge

@@ -111,7 +111,10 @@ class LcmBus final : public PolledSource {
 template <class Message>
 class Publisher {
  public:
-  Publisher(LcmBus& bus, std::string channel) : bus_(bus), channel_(std::move(channel)) {}
+  // `capacity`: the encoding buffer's size from the start. A message that grows (a status whose text gets longer, as
+  // when a reflex trips) then encodes without allocating, up to it.
+  Publisher(LcmBus& bus, std::string channel, size_t capacity = 0)
+      : bus_(bus), channel_(std::move(channel)), buffer_(capacity) {}
 
   bool publish(const Message& message) {
     const int size = message.getEncodedSize();
