@@ -11,4 +11,4 @@ add_library(arm_can STATIC
 add_library(arm::can ALIAS arm_can)
 target_include_directories(arm_can PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 find_package(Threads REQUIRED)
-target_link_libraries(arm_can PUBLIC Threads::Threads PRIVATE arm_warnings)
+target_link_libraries(arm_can PUBLIC Threads::Threads PRIVATE arm::loop arm_warnings)

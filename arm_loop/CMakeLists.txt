@@ -6,6 +6,7 @@ add_library(arm_loop
   src/periodic_timer.cpp
   src/signals.cpp
   src/realtime.cpp
+  src/thread_roles.cpp
   src/logging.cpp
   src/latency_report.cpp)
 add_library(arm::loop ALIAS arm_loop)

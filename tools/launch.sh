@@ -61,11 +61,15 @@ try:
 except tomllib.TOMLDecodeError as e:
     fail(f"not valid TOML: {e}")
 for key in doc:
-    if key not in ("lcm_url", "config", "arms", "hosts"):
-        fail(f"unknown key '{key}' (expected lcm_url, config, arms, hosts)")
-for key in ("lcm_url", "config"):
+    if key not in ("lcm_url", "config", "realtime", "arms", "hosts"):
+        fail(f"unknown key '{key}' (expected lcm_url, config, realtime, arms, hosts)")
+for key in ("lcm_url", "config", "realtime"):
     if not isinstance(doc.get(key, ""), str):
         fail(f"'{key}' must be a string")
+# realtime: the loops' realtime.mode on this deployment's hosts, over the config's ("auto": where allowed).
+realtime = doc.get("realtime", "")
+if realtime not in ("", "auto", "on", "off"):
+    fail(f"realtime = '{realtime}': expected \"auto\", \"on\" or \"off\"")
 def beside(p):  # a path in the file is relative to the file's folder
     return p if not p or os.path.isabs(p) else os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), p))
 # [arms.NAME]: several arms on one network, each with its channel prefix, and its own key and config if it has one.
@@ -117,6 +121,8 @@ for p in processes:
             if spec.get(key):
                 extra += ["--set", f"security.{key} = '" + beside(spec[key]) + "'"]
         process_config = beside(spec.get("config", "")) or config
+    if realtime and kind != "view":  # arm-view is no control loop
+        extra += ["--realtime-mode", realtime]
     print("\t".join(["process", p, kind, process_config] + extra + args.get(p, [])))
 if len(set(processes)) != len(processes):
     fail(f"hosts.{name}.processes: a process is named twice")

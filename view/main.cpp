@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
     const arm::SystemConfig config = arm::resolveConfig(options);
     arm::setupLogging("arm-view", options.log_level);
     const arm::view::ListenAddress address = arm::view::parseListenAddress(listen);
-    if (config.realtime.enabled) spdlog::info("arm-view: not a control loop; it runs without real-time scheduling");
+    if (config.realtime.wanted()) spdlog::info("arm-view: not a control loop; it runs without real-time scheduling");
     arm::StopSignals signals;  // before LCM starts its thread
     arm::LcmBus bus(config.lcm.url);
     spdlog::info("arm-view: {}", arm::authenticateBus(bus, config));

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "arm_loop/thread_roles.hpp"
+
 namespace arm::can {
 namespace {
 
@@ -79,6 +81,7 @@ void CandumpLog::writeOut() {
 }
 
 void CandumpLog::runWriter() {
+  becomeHelperThread("can-log");  // a slow disk must never stall the loop it serves
   while (!stopping_.load()) {
     writeOut();
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // the drain period, not a wait for anything

@@ -16,10 +16,16 @@ void addCommonOptions(CLI::App& app, CommonOptions& options) {
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error, critical or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_flag("--realtime", options.realtime,
-               "Real time: lock memory, SCHED_FIFO (realtime.priority), pin to realtime.cpu; exit 2 if refused");
-  app.add_option("--rt-priority", options.rt_priority, "SCHED_FIFO priority with --realtime (1-99)")
+               "Real time required (realtime.mode = \"on\"): lock memory, SCHED_FIFO (realtime.priority), pin to "
+               "realtime.cpu; exit 2 if refused. \"auto\" in the config falls back with a warning instead");
+  app.add_option("--realtime-mode", options.realtime_mode,
+                 "realtime.mode: auto (real time where allowed, else a warning), on (as --realtime) or off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // ARM_ARGS after a unit's own: the last one counts
+  app.add_option("--rt-priority", options.rt_priority, "SCHED_FIFO priority (realtime.priority, 1-99)")
       ->check(CLI::Range(1, 99));
-  app.add_option("--cpu", options.cpu, "Pin to this CPU with --realtime (-1: no pinning)")->check(CLI::Range(-1, 1023));
+  app.add_option("--cpu", options.cpu, "Pin the loop to this CPU under real time (realtime.cpu; -1: no pinning)")
+      ->check(CLI::Range(-1, 1023));
 }
 
 SystemConfig resolveConfig(const CommonOptions& options) {
@@ -30,7 +36,12 @@ SystemConfig resolveConfig(const CommonOptions& options) {
     checkChannelPrefix(*options.channel_prefix, "--channel-prefix");
     config.lcm.channel_prefix = *options.channel_prefix;
   }
-  if (options.realtime) config.realtime.enabled = true;
+  if (options.realtime_mode) {
+    config.realtime.mode = *options.realtime_mode == "auto" ? RealtimeMode::Auto
+                           : *options.realtime_mode == "on" ? RealtimeMode::On
+                                                            : RealtimeMode::Off;
+  }
+  if (options.realtime) config.realtime.mode = RealtimeMode::On;
   if (options.rt_priority) config.realtime.priority = *options.rt_priority;
   if (options.cpu) config.realtime.cpu = *options.cpu;
   return config;

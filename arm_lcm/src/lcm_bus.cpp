@@ -7,7 +7,10 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <set>
 #include <utility>
+
+#include "arm_loop/thread_roles.hpp"
 
 namespace arm {
 
@@ -90,8 +93,11 @@ void LcmBus::subscribe(const std::string& channel, Handler handler, Delivery del
   subscription->checked = signing_ != nullptr && signing_->covers(channel);
   subscription->latest.reserve(kInitialBufferBytes);
   subscriptions_.reserve(subscriptions_.size() + 1);  // so that nothing throws once LCM holds the pointer
+  // udpm starts its receive thread here, with the caller's policy (real time: thread_roles.hpp): name it.
+  const std::set<int> threads_before = receive_thread_named_ || memq_ ? std::set<int>{} : threadIds();
   subscription->lcm_subscription =
       lcm_subscribe(lcm_, exactChannel(channel).c_str(), &Subscription::onMessage, subscription.get());
+  if (!receive_thread_named_ && !memq_) receive_thread_named_ = nameThreadsStartedSince(threads_before, kLcmThreadName) > 0;
   if (subscription->lcm_subscription == nullptr) {
     throw std::runtime_error("LCM could not subscribe to channel '" + channel + "'");
   }

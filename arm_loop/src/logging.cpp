@@ -8,6 +8,8 @@
 
 #include <stdexcept>
 
+#include "arm_loop/thread_roles.hpp"
+
 namespace arm {
 namespace {
 
@@ -32,7 +34,7 @@ void setupLogging(const std::string& process_name, const std::string& level) {
   sigset_t previous;
   sigfillset(&all);
   pthread_sigmask(SIG_SETMASK, &all, &previous);
-  spdlog::init_thread_pool(8192, 1);
+  spdlog::init_thread_pool(8192, 1, [] { becomeHelperThread("log-writer"); });  // a slow stderr never stalls the loop
   pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   // Logs go to stderr, so stdout stays clean for a tool's output.
   spdlog::drop(process_name);  // the start-up logger of the same name

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "arm_config/config.hpp"
+#include "arm_loop/thread_roles.hpp"
 #include "arm_signing/key_file.hpp"
 
 namespace arm {
@@ -137,6 +138,7 @@ bool KeyRing::take(KeySet& keys, int64_t now_ns) noexcept {
 }
 
 void KeyRing::watch() {
+  becomeHelperThread("key-watch");  // it reads files now and then: never at the loop's priority
   std::unique_lock<std::mutex> lock(stop_mutex_);
   while (!stop_.wait_for(lock, std::chrono::nanoseconds(kCheckInterval_ns), [this] { return stopping_; })) {
     lock.unlock();

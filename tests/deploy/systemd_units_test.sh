@@ -20,10 +20,10 @@ for p in plant controller bridge; do
   [ -f "$unit" ] || fail "no $unit"
   for setting in "Restart=on-failure" "RestartPreventExitStatus=2" "StartLimitBurst=" "LimitRTPRIO=" \
                  "LimitMEMLOCK=infinity" "User=lcm-arm" "EnvironmentFile=-/etc/lcm-arm/%i.env" \
-                 "ExecStart=/usr/local/bin/arm-$p --config /etc/lcm-arm/%i.toml \$ARM_ARGS"; do
+                 "ExecStart=/usr/local/bin/arm-$p --config /etc/lcm-arm/%i.toml --realtime-mode auto \$ARM_ARGS"; do
     grep -qxF -- "$setting" "$unit" || grep -q "^${setting//\$/\\\$}" "$unit" || fail "arm-$p@.service lacks $setting"
   done
-  grep -q '^CPUSchedulingPolicy=' "$unit" && fail "arm-$p@.service sets CPUSchedulingPolicy: real time is opt-in"
+  grep -q '^CPUSchedulingPolicy=' "$unit" && fail "arm-$p@.service sets CPUSchedulingPolicy: it would make every thread real time, the log writer too"
   # verify needs the binary that ExecStart names: point it at this build.
   sed "s#/usr/local/bin/arm-$p#$build/$p/arm-$p#" "$unit" >"$work/arm-$p@.service"
   out=$(cd "$work" && systemd-analyze verify --man=no "arm-$p@arm1.service" 2>&1) || fail "verify arm-$p@: $out"

@@ -104,7 +104,8 @@ TEST(ConfigDefaults, AreTheCourseValues) {
   EXPECT_EQ(c.controller.computed_torque.integral_bandwidth_hz, JointVector::Constant(2.0));
   EXPECT_EQ(c.safety.on_limit, LimitPolicy::Clamp);
   EXPECT_EQ(c.safety.conflict_window_ms, 100.0);
-  EXPECT_FALSE(c.realtime.enabled);  // real time is opt-in
+  // Off without the key, as in config/arm.toml: the deployments and config/physical-arm.toml ask for "auto".
+  EXPECT_EQ(c.realtime.mode, RealtimeMode::Off);
   EXPECT_EQ(c.realtime.priority, 80);
   EXPECT_EQ(c.realtime.cpu, -1);
 }
@@ -151,8 +152,10 @@ TEST(ConfigDefaults, PhysicalArmFileParses) {
             (std::set<std::string>{"dynamics.model", "dynamics.rigid_body.viscous_Nm_s_rad",
                                    "dynamics.rigid_body.coulomb_Nm", "plant.deviations.actuation_delay_us",
                                    "controller.law", "controller.worst_case_delay_ticks", "plant.torque_limit_Nm",
-                                   "can.torque_limits_Nm", "controller.joint_control.velocity.torque_max_Nm"}))
+                                   "can.torque_limits_Nm", "controller.joint_control.velocity.torque_max_Nm",
+                                   "realtime.mode"}))
       << joined(differences(c, defaults()));
+  EXPECT_EQ(c.realtime.mode, RealtimeMode::Auto);  // real time where the machine allows it
 }
 
 }  // namespace

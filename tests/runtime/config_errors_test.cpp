@@ -147,6 +147,8 @@ TEST(ConfigErrors, NameTheKeyAndTheValue) {
       {"[plant.can]\nencoder_rate_hz = -1", {"'plant.can.encoder_rate_hz'", "-1"}},
       {"[realtime]\nenabled = 1", {"'realtime.enabled'", "true or false", "1"}},
       {"[realtime]\nenabled = \"yes\"", {"'realtime.enabled'", "\"yes\""}},
+      {"[realtime]\nmode = \"fast\"", {"'realtime.mode'", "one of \"auto\" \"on\" \"off\"", "\"fast\""}},
+      {"[realtime]\nmode = true", {"'realtime.mode'", "one of", "true"}},
       {"[realtime]\npriority = 0", {"'realtime.priority'", "[1, 99]", "0"}},
       {"[realtime]\npriority = 100", {"'realtime.priority'", "100"}},
       {"[realtime]\npriority = 50.5", {"'realtime.priority'", "50.5"}},

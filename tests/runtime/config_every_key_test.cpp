@@ -140,7 +140,7 @@ status_rate_hz = 5.0
 on_limit = "refuse"
 conflict_window_ms = 150.0
 [realtime]
-enabled = true
+mode = "auto"
 priority = 40
 cpu = 1
 )";
@@ -271,7 +271,7 @@ cpu = 1
   EXPECT_EQ(c.bridge.status_rate_hz, 5.0);
   EXPECT_EQ(c.safety.on_limit, LimitPolicy::Refuse);
   EXPECT_EQ(c.safety.conflict_window_ms, 150.0);
-  EXPECT_TRUE(c.realtime.enabled);
+  EXPECT_EQ(c.realtime.mode, RealtimeMode::Auto);
   EXPECT_EQ(c.realtime.priority, 40);
   EXPECT_EQ(c.realtime.cpu, 1);
 

@@ -21,6 +21,7 @@ struct Rename {
   std::string key;
   std::string value;  // TOML, not the default
   std::string field;  // the SystemConfig field both spellings set
+  std::string new_value = "";  // the new spelling's value, when its type changed; else `value`
 };
 
 const std::vector<Rename> kRenames = {
@@ -30,10 +31,14 @@ const std::vector<Rename> kRenames = {
     {"controller", "velocity_max_rad_s", "velocity_limit_rad_s", "[1.5, 2.5, 3.5]",
      "controller.joint_control.velocity_max_rad_s"},
     {"can", "torque_limits_Nm", "torque_limit_Nm", "[10.0, 11.0, 2.0]", "can.torque_limits_Nm"},
+    {"realtime", "enabled", "mode", "true", "realtime.mode", "\"on\""},  // the flag became a choice
 };
 
 std::string dotted(const Rename& r, const std::string& key) { return r.section + "." + key; }
-std::string line(const Rename& r, const std::string& key) { return "[" + r.section + "]\n" + key + " = " + r.value; }
+std::string line(const Rename& r, const std::string& key) {
+  const std::string& value = key == r.key && !r.new_value.empty() ? r.new_value : r.value;
+  return "[" + r.section + "]\n" + key + " = " + value;
+}
 
 TEST(ConfigRenamedKeys, AreTheOnesTheReaderKnows) {
   std::vector<std::pair<std::string, std::string>> known, tested;

@@ -113,7 +113,7 @@ inline SystemConfig defaults() { return parseConfig("", "defaults"); }
   X(bridge.status_rate_hz) \
   X(safety.on_limit) \
   X(safety.conflict_window_ms) \
-  X(realtime.enabled) \
+  X(realtime.mode) \
   X(realtime.priority) \
   X(realtime.cpu)
 

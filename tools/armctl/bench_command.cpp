@@ -35,7 +35,7 @@ int runBench(const Options& options, const BenchOptions& b) {
   std::vector<StageResult> results;
   if (wanted("baseline")) {
     // With --realtime the pinger runs under SCHED_FIFO like the plant (and the processes it starts inherit it).
-    if (config.realtime.enabled) applyRealtime(config.realtime);
+    if (config.realtime.wanted()) applyRealtime(config.realtime);
     results.push_back(bench::runBaseline(options, b, config, dir));
   }
   if (wanted("turnaround")) {

@@ -30,6 +30,7 @@ std::vector<std::string> nodeArgs(const Options& options, const std::string& url
   // Unsigned: the bench's echoes and its own targets carry no MAC. Stage arms gives each arm a key of its own.
   args.insert(args.end(), {"--set", "security.key_file = ''", "--set", "security.accept_key_file = ''"});
   if (options.common.realtime) args.emplace_back("--realtime");
+  if (options.common.realtime_mode) args.insert(args.end(), {"--realtime-mode", *options.common.realtime_mode});
   if (options.common.rt_priority) args.insert(args.end(), {"--rt-priority", std::to_string(*options.common.rt_priority)});
   return args;
 }
@@ -37,6 +38,7 @@ std::vector<std::string> nodeArgs(const Options& options, const std::string& url
 std::vector<std::string> echoArgs(const Options& options, const std::string& url) {
   std::vector<std::string> args{selfPath(), "lcm-echo", "--lcm-url", url};
   if (options.common.realtime) args.emplace_back("--realtime");
+  if (options.common.realtime_mode) args.insert(args.end(), {"--realtime-mode", *options.common.realtime_mode});
   if (options.common.rt_priority) args.insert(args.end(), {"--rt-priority", std::to_string(*options.common.rt_priority)});
   return args;
 }

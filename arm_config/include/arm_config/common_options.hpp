@@ -1,6 +1,6 @@
 #pragma once
-// The options every process shares (--config, --set, --lcm-url, --channel-prefix, --log-level, --realtime with
-// --rt-priority and --cpu), and the config they resolve to. Without CLI11: it costs seconds in every file that
+// The options every process shares (--config, --set, --lcm-url, --channel-prefix, --log-level, --realtime or
+// --realtime-mode, with --rt-priority and --cpu), and the config they resolve to. Without CLI11: it costs seconds in every file that
 // includes it, and only the files that parse a command line need it (process_cli.hpp).
 #include <optional>
 #include <string>
@@ -16,7 +16,8 @@ struct CommonOptions {
   std::optional<std::string> lcm_url;
   std::optional<std::string> channel_prefix;
   std::string log_level = "info";
-  bool realtime = false;
+  bool realtime = false;                     // --realtime: realtime.mode "on"; over --realtime-mode
+  std::optional<std::string> realtime_mode;  // --realtime-mode: auto, on or off
   std::optional<int> rt_priority;
   std::optional<int> cpu;
 };

@@ -1,6 +1,6 @@
 #pragma once
 // The command line every process shares: --config, --set, --lcm-url, --channel-prefix, --log-level,
-// and --realtime with --rt-priority and --cpu.
+// and --realtime or --realtime-mode, with --rt-priority and --cpu.
 // Flags override the file. Errors in either end the process with status 2 and a message naming the
 // flag or key.
 #include <CLI/CLI.hpp>

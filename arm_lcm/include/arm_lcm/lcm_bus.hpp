@@ -94,6 +94,7 @@ class LcmBus final : public PolledSource {
   lcm_t* lcm_;
   const ClockSource& clock_;
   bool memq_;                 // LCM's in-process provider: every message goes through this bus
+  bool receive_thread_named_ = false;  // udpm's receive thread, started by the first subscription, is "lcm-recv"
   int64_t memq_queued_ = 0;  // memq://: messages queued and not yet handled
   bool readable_ = false;
   int64_t catch_up_age_us_ = 0;

@@ -1,18 +1,29 @@
 #pragma once
-// Opt-in real-time set-up of a process (--realtime, [realtime] in the config): lock memory (mlockall),
+// Real-time set-up of a process ([realtime] mode in the config, --realtime): lock memory (mlockall),
 // SCHED_FIFO at a priority, and optionally pin to one CPU. Done once, on the loop's thread, before the
-// loop and before LCM starts its thread (which inherits the policy). A missing permission is an error
-// that names the capability or the limit to raise; the process never silently runs without.
+// loop and before LCM starts its thread (which inherits the policy). Three modes:
+// - On (--realtime): a missing permission is an error that names the capability or the limit to raise.
+// - Auto: what the machine allows is set up; what it refuses is said in one warning that names the fix, and the
+//   process runs on with normal scheduling.
+// - Off: normal scheduling.
 #include <stdexcept>
 #include <string>
 
 namespace arm {
 
+enum class RealtimeMode { Off, Auto, On };
+
 struct RealtimeConfig {
-  bool enabled = false;
+  // Off when the key is absent: the built-in defaults are config/arm.toml's (the lecture's demo), and a lockstep
+  // plant under SCHED_FIFO would take a whole core. Deployments and the physical arm ask for Auto.
+  RealtimeMode mode = RealtimeMode::Off;
   int priority = 80;  // SCHED_FIFO priority, 1..99
   int cpu = -1;       // pin to this CPU; -1: no pinning
+
+  bool wanted() const { return mode != RealtimeMode::Off; }
 };
+
+const char* toString(RealtimeMode mode);  // "off", "auto", "on"
 
 // Exit status 2, with the message.
 class RealtimeError : public std::runtime_error {
@@ -20,8 +31,18 @@ class RealtimeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Applies the config to the calling thread (nothing when not enabled). Returns a line for the log.
-// Throws RealtimeError with an actionable message.
-std::string applyRealtime(const RealtimeConfig& config);
+// What applyRealtime set up, in words for the log: one line, a warning when Auto was refused any part.
+struct RealtimeOutcome {
+  bool fifo = false;           // the calling thread runs under SCHED_FIFO
+  bool memory_locked = false;  // mlockall succeeded
+  bool pinned = false;         // pinned to config.cpu
+  bool warning = false;        // Auto was refused something it asked for
+  std::string line;
+};
+
+// Applies the config to the calling thread (nothing when Off). Throws RealtimeError in mode On when refused.
+RealtimeOutcome applyRealtime(const RealtimeConfig& config);
+// The outcome's line, as "PROGRAM: line", at info, or at warn when Auto fell back.
+void logRealtime(const std::string& program, const RealtimeOutcome& outcome);
 
 }  // namespace arm
