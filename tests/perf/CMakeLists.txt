@@ -3,10 +3,10 @@ arm_add_gtest(arm_zero_allocation_tests
   SOURCES zero_allocation_test.cpp
   LIBRARIES arm_plant_core arm_controller_core arm_bridge_core arm_integration_support arm_allocation_counter
   LABELS perf TIMEOUT 300)
-# --realtime's both paths, armctl bench's JSON, and the controller's system calls per tick under strace: the
-# real processes (label integration).
+# --realtime's both paths, realtime.mode auto (every thread's policy; the fallback when refused), armctl bench's
+# JSON, and the controller's system calls per tick under strace: the real processes (label integration).
 arm_add_gtest(arm_perf_integration_tests
-  SOURCES realtime_test.cpp bench_smoke_test.cpp syscall_count_test.cpp
+  SOURCES realtime_test.cpp realtime_auto_test.cpp bench_smoke_test.cpp syscall_count_test.cpp
   LIBRARIES arm_integration_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 300)
 add_dependencies(arm_perf_integration_tests arm-plant arm-controller armctl arm-sim)

@@ -7,12 +7,12 @@
 
 #include <chrono>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "arm_system.hpp"
 #include "file_wait.hpp"
+#include "proc_threads.hpp"
 #include "arm_subprocess/child_process.hpp"
 #include "arm_subprocess/run_command.hpp"
 #include "test_directory.hpp"
@@ -21,16 +21,6 @@ namespace arm::test {
 namespace {
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-// The fields of /proc/PID/stat, numbered from 1 as proc(5) does: rt_priority is field 40, policy field 41.
-std::vector<std::string> statFields(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::istringstream rest(text.substr(text.rfind(')') + 2));
-  std::vector<std::string> fields{"", "pid", "comm"};
-  for (std::string f; rest >> f;) fields.push_back(f);
-  return fields;
-}
 
 std::string procStatus(pid_t pid, const std::string& key) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");
