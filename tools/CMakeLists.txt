@@ -7,9 +7,9 @@ target_link_libraries(arm_listener PUBLIC arm::lcm PRIVATE arm_warnings)
 
 # armctl doctor's checks are a library of their own so that tests can feed them fake readings.
 add_library(armctl_doctor STATIC armctl/doctor_checks.cpp armctl/doctor_parsing.cpp armctl/doctor_threads.cpp
-  armctl/proc_files.cpp)
+  armctl/doctor_process_config.cpp armctl/proc_files.cpp)
 target_include_directories(armctl_doctor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
-target_link_libraries(armctl_doctor PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohmann_json arm_warnings)
+target_link_libraries(armctl_doctor PUBLIC fmt::fmt arm::loop PRIVATE arm::config nlohmann_json::nlohmann_json arm_warnings)
 
 # armctl bridge jog's law, a library of its own so that a test drives it against the simulated arm.
 add_library(armctl_jog STATIC armctl/jog_law.cpp)

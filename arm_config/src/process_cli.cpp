@@ -36,11 +36,7 @@ SystemConfig resolveConfig(const CommonOptions& options) {
     checkChannelPrefix(*options.channel_prefix, "--channel-prefix");
     config.lcm.channel_prefix = *options.channel_prefix;
   }
-  if (options.realtime_mode) {
-    config.realtime.mode = *options.realtime_mode == "auto" ? RealtimeMode::Auto
-                           : *options.realtime_mode == "on" ? RealtimeMode::On
-                                                            : RealtimeMode::Off;
-  }
+  if (options.realtime_mode) config.realtime.mode = parseRealtimeMode(*options.realtime_mode).value_or(RealtimeMode::Off);
   if (options.realtime) config.realtime.mode = RealtimeMode::On;
   if (options.rt_priority) config.realtime.priority = *options.rt_priority;
   if (options.cpu) config.realtime.cpu = *options.cpu;

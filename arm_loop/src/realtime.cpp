@@ -148,6 +148,13 @@ const char* toString(RealtimeMode mode) {
   return "?";
 }
 
+std::optional<RealtimeMode> parseRealtimeMode(const std::string& text) {
+  for (const RealtimeMode mode : {RealtimeMode::Off, RealtimeMode::Auto, RealtimeMode::On}) {
+    if (text == toString(mode)) return mode;
+  }
+  return std::nullopt;
+}
+
 RealtimeOutcome applyRealtime(const RealtimeConfig& config) {
   switch (config.mode) {
     case RealtimeMode::On: return applyRequired(config);

@@ -1,13 +1,19 @@
 // armctl doctor's real-time readings in force: a thread's policy and priority parsed from /proc's stat line (a
 // comm with spaces and parentheses too), the kernel's real-time throttle judged, each arm process's threads
-// listed with a warning when its loop is not SCHED_FIFO, and the reading of a live process: this test's own.
+// listed by name with a warning when its loop is not SCHED_FIFO (naming the refusal when its config asks for real
+// time), when LCM's thread is not real time beside a real-time loop and when a helper thread is; what a process
+// asked for, read back from its command line and config; and the reading of a live process: this test's own.
 #include <gtest/gtest.h>
 #include <sched.h>
 #include <unistd.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <future>
 #include <thread>
 
+#include "doctor_process_config.hpp"
 #include "doctor_threads.hpp"
 
 namespace arm::doctor {
@@ -64,6 +70,71 @@ TEST(DoctorThreads, ReadsEveryThreadOfALiveProcessMainThreadFirst) {
   ASSERT_GE(self.threads.size(), 2u);
   EXPECT_EQ(self.threads.front().tid, ::getpid());
   EXPECT_EQ(self.threads.front().policy, ::sched_getscheduler(0));
+}
+
+TEST(DoctorThreads, EveryThreadAsIntendedIsOkAndListedByName) {
+  const ProcessThreads p{10, "arm-plant",
+                         {{10, "arm-plant", SCHED_FIFO, 80}, {11, "log-writer", SCHED_OTHER, 0},
+                          {12, "lcm-recv", SCHED_FIFO, 80}, {13, "key-watch", SCHED_OTHER, 0}},
+                         RealtimeMode::Auto};
+  const Check c = checkArmThreads({p}).front();
+  EXPECT_EQ(c.level, Level::Ok) << c.detail;
+  EXPECT_NE(c.detail.find("(realtime.mode auto): 10 arm-plant SCHED_FIFO 80, 11 log-writer SCHED_OTHER, "
+                          "12 lcm-recv SCHED_FIFO 80, 13 key-watch SCHED_OTHER"),
+            std::string::npos)
+      << c.detail;
+}
+
+TEST(DoctorThreads, ALoopNotRealTimeThoughItsConfigAsksForItNamesTheRefusalAndTheLimits) {
+  for (const RealtimeMode asked : {RealtimeMode::Auto, RealtimeMode::On}) {
+    const ProcessThreads p{20, "arm-controller", {{20, "arm-controller", SCHED_OTHER, 0}}, asked};
+    const Check c = checkArmThreads({p}).front();
+    EXPECT_EQ(c.level, Level::Warn);
+    EXPECT_NE(c.detail.find(std::string("asks for real time (realtime.mode ") + toString(asked) + ")"),
+              std::string::npos) << c.detail;
+    ASSERT_FALSE(c.fix.empty());
+    EXPECT_NE(c.fix[0].find("LimitRTPRIO="), std::string::npos) << c.fix[0];
+    EXPECT_NE(c.fix[0].find("ulimit -r"), std::string::npos) << c.fix[0];
+  }
+  // Off, it asked for none: the fix says how to ask.
+  const Check off = checkArmThreads({{20, "arm-controller", {{20, "arm-controller", SCHED_OTHER, 0}}, RealtimeMode::Off}}).front();
+  EXPECT_EQ(off.level, Level::Warn);
+  ASSERT_EQ(off.fix.size(), 2u);
+  EXPECT_NE(off.fix[1].find("realtime.mode = \"auto\""), std::string::npos) << off.fix[1];
+}
+
+TEST(DoctorThreads, LcmsThreadNotRealTimeBesideARealTimeLoopWarns) {
+  const ProcessThreads p{10, "arm-plant", {{10, "arm-plant", SCHED_FIFO, 80}, {12, "lcm-recv", SCHED_OTHER, 0}},
+                         RealtimeMode::Auto};
+  const Check c = checkArmThreads({p}).front();
+  EXPECT_EQ(c.level, Level::Warn);
+  EXPECT_NE(c.detail.find("LCM's receive thread 12 runs at normal scheduling"), std::string::npos) << c.detail;
+}
+
+TEST(DoctorThreads, AHelperThreadUnderRealTimeWarns) {
+  for (const char* helper : {"log-writer", "can-log", "key-watch"}) {
+    const ProcessThreads p{30, "arm-bridge", {{30, "arm-bridge", SCHED_FIFO, 80}, {31, helper, SCHED_FIFO, 80}},
+                           RealtimeMode::Auto};
+    const Check c = checkArmThreads({p}).front();
+    EXPECT_EQ(c.level, Level::Warn) << helper;
+    EXPECT_NE(c.detail.find(std::string(helper) + " (31) runs real time"), std::string::npos) << c.detail;
+  }
+}
+
+TEST(DoctorProcessConfig, ReadsTheModeFromTheCommandLineAndTheConfigItNames) {
+  char pattern[] = "/tmp/doctor-config-XXXXXX";
+  ASSERT_NE(mkdtemp(pattern), nullptr);
+  const std::string dir = pattern;
+  std::ofstream(dir + "/auto.toml") << "[realtime]\nmode = \"auto\"\n";
+  EXPECT_EQ(askedRealtime({"arm-plant"}, dir), RealtimeMode::Off);  // the built-in default
+  EXPECT_EQ(askedRealtime({"arm-plant", "--config", "auto.toml"}, dir), RealtimeMode::Auto);  // relative to its cwd
+  EXPECT_EQ(askedRealtime({"arm-plant", "--config=" + dir + "/auto.toml"}, "/"), RealtimeMode::Auto);
+  EXPECT_EQ(askedRealtime({"arm-plant", "--config", "auto.toml", "--set", "realtime.mode = 'off'", "--lcm-url", "x"}, dir),
+            RealtimeMode::Off);
+  EXPECT_EQ(askedRealtime({"arm-plant", "--realtime-mode", "auto", "--realtime-mode", "on"}, dir), RealtimeMode::On);
+  EXPECT_EQ(askedRealtime({"arm-plant", "--config", "auto.toml", "--realtime"}, dir), RealtimeMode::On);
+  EXPECT_EQ(askedRealtime({"arm-plant", "--config", "gone.toml"}, dir), std::nullopt);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

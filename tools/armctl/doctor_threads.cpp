@@ -8,6 +8,8 @@
 #include <array>
 #include <sstream>
 
+#include "arm_loop/thread_roles.hpp"
+#include "doctor_process_config.hpp"
 #include "proc_files.hpp"
 
 namespace arm::doctor {
@@ -34,6 +36,57 @@ std::string withoutLineEnd(std::string text) {
 }
 
 constexpr std::array<const char*, 3> kArmPrograms{"arm-plant", "arm-controller", "arm-bridge"};
+
+bool realTime(const ThreadReading& t) { return t.policy == SCHED_FIFO || t.policy == SCHED_RR; }
+
+std::string describe(const ThreadReading& t) {
+  if (t.policy == SCHED_OTHER) return fmt::format("{} {} {}", t.tid, t.name, policyName(t.policy));
+  return fmt::format("{} {} {} {}", t.tid, t.name, policyName(t.policy), t.priority);
+}
+
+// The helper threads (thread_roles.hpp) that must never run real time.
+bool isHelper(const std::string& name) {
+  for (const char* helper : {"log-writer", "can-log", "key-watch"}) {
+    if (name == helper) return true;
+  }
+  return false;
+}
+
+Check checkProcessThreads(const ProcessThreads& p) {
+  Check c{fmt::format("{} threads", p.program), Level::Ok, "", {}};
+  std::string list;
+  for (const ThreadReading& t : p.threads) list += (list.empty() ? std::string() : std::string(", ")) + describe(t);
+  const std::string asked = p.asked ? fmt::format("realtime.mode {}", toString(*p.asked)) : "realtime.mode unknown";
+  c.detail = fmt::format("pid {} ({}): {}", p.pid, asked, list.empty() ? std::string("no threads could be read") : list);
+  const bool loop_real_time = !p.threads.empty() && p.threads.front().tid == p.pid && realTime(p.threads.front());
+  std::vector<std::string> problems;
+  if (!loop_real_time) {
+    if (p.asked && *p.asked != RealtimeMode::Off) {
+      problems.push_back(fmt::format("its config asks for real time ({}), yet its loop runs at normal scheduling: "
+                                     "the machine refused it, and its log's warning at start says what", asked));
+      c.fix = {"LimitRTPRIO=90 and LimitMEMLOCK=infinity in its systemd unit (deploy/systemd), or `ulimit -r 90 -l "
+               "unlimited` in the shell that starts it, or CAP_SYS_NICE; then restart it"};
+    } else {
+      problems.push_back("its loop runs at normal scheduling, so other work on this machine delays its ticks");
+      c.fix = {fmt::format("{} --realtime ...   # required: exits 2 if refused", p.program),
+               "or realtime.mode = \"auto\" in its [realtime] config: real time where the machine allows it"};
+    }
+  }
+  for (const ThreadReading& t : p.threads) {
+    if (loop_real_time && t.name == kLcmThreadName && !realTime(t)) {
+      problems.push_back(fmt::format("LCM's receive thread {} runs at normal scheduling beside a real-time loop: "
+                                     "it started before the policy was set, and delays every message", t.tid));
+    }
+    if (isHelper(t.name) && realTime(t)) {
+      problems.push_back(fmt::format("{} ({}) runs real time: it competes with the loop", t.name, t.tid));
+    }
+  }
+  if (!problems.empty()) {
+    c.level = Level::Warn;
+    for (const std::string& problem : problems) c.detail += "; " + problem;
+  }
+  return c;
+}
 
 }  // namespace
 
@@ -93,6 +146,7 @@ std::vector<ProcessThreads> readArmProcesses() {
     const std::string comm = withoutLineEnd(readFile("/proc/" + std::to_string(pid) + "/comm").value_or(""));
     if (std::find(kArmPrograms.begin(), kArmPrograms.end(), comm) != kArmPrograms.end()) {
       found.push_back(readProcessThreads(pid, comm));
+      found.back().asked = readAskedRealtime(pid);
     }
   }
   return found;
@@ -131,24 +185,7 @@ std::vector<Check> checkArmThreads(const std::vector<ProcessThreads>& processes)
     checks.push_back({"arm threads", Level::Skip, "no arm-plant, arm-controller or arm-bridge runs on this machine", {}});
     return checks;
   }
-  for (const ProcessThreads& p : processes) {
-    Check c{fmt::format("{} threads", p.program), Level::Ok, "", {}};
-    std::string list;
-    for (const ThreadReading& t : p.threads) {
-      if (!list.empty()) list += ", ";
-      list += t.policy == SCHED_OTHER ? fmt::format("{} {} {}", t.tid, t.name, policyName(t.policy))
-                                      : fmt::format("{} {} {} {}", t.tid, t.name, policyName(t.policy), t.priority);
-    }
-    const bool loop_real_time = !p.threads.empty() && p.threads.front().tid == p.pid &&
-                                (p.threads.front().policy == SCHED_FIFO || p.threads.front().policy == SCHED_RR);
-    c.detail = fmt::format("pid {}: {}", p.pid, list.empty() ? std::string("no threads could be read") : list);
-    if (!loop_real_time) {
-      c.level = Level::Warn;
-      c.detail += "; its loop runs at normal scheduling, so other work on this machine delays its ticks";
-      c.fix = {fmt::format("{} --realtime ...   # or [realtime] enabled = true in its config", p.program)};
-    }
-    checks.push_back(c);
-  }
+  for (const ProcessThreads& p : processes) checks.push_back(checkProcessThreads(p));
   return checks;
 }
 

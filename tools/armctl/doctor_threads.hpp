@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "arm_loop/realtime.hpp"
 #include "doctor_checks.hpp"
 
 namespace arm::doctor {
@@ -21,6 +22,7 @@ struct ProcessThreads {
   int pid = 0;
   std::string program;  // arm-plant, arm-controller or arm-bridge
   std::vector<ThreadReading> threads;  // the main thread (tid == pid) first
+  std::optional<RealtimeMode> asked;   // its realtime.mode (command line and config); nullopt: unknown
 };
 
 struct RtThrottle {
@@ -40,7 +42,9 @@ RtThrottle readRtThrottle();
 
 // A warning without a throttle (-1) or with no time at all (0); ok with the share it leaves real-time threads.
 Check checkRtThrottle(const RtThrottle& throttle);
-// One check a process: its threads' policies; a warning when its loop (the main thread) is not SCHED_FIFO.
+// One check a process: its threads' policies by name. A warning when its loop (the main thread) is not SCHED_FIFO
+// (naming the refusal when its config asks for real time), when LCM's receive thread is not real time beside a
+// real-time loop, and when a helper thread (log-writer, can-log, key-watch) is: it would compete with the loop.
 std::vector<Check> checkArmThreads(const std::vector<ProcessThreads>& processes);
 
 }  // namespace arm::doctor

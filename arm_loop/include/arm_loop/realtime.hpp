@@ -6,6 +6,7 @@
 // - Auto: what the machine allows is set up; what it refuses is said in one warning that names the fix, and the
 //   process runs on with normal scheduling.
 // - Off: normal scheduling.
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -24,6 +25,7 @@ struct RealtimeConfig {
 };
 
 const char* toString(RealtimeMode mode);  // "off", "auto", "on"
+std::optional<RealtimeMode> parseRealtimeMode(const std::string& text);  // the inverse; nullopt for another word
 
 // Exit status 2, with the message.
 class RealtimeError : public std::runtime_error {
