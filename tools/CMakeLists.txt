@@ -26,6 +26,11 @@ add_library(armctl_deployment STATIC armctl/deployment_arm.cpp)
 target_include_directories(armctl_deployment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
 target_link_libraries(armctl_deployment PUBLIC arm::config PRIVATE tomlplusplus::tomlplusplus arm_warnings)
 
+# armctl bench --load's busy processes, a library of its own so that a test starts and stops them.
+add_library(armctl_bench_load STATIC armctl/bench_load.cpp)
+target_include_directories(armctl_bench_load PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
+target_link_libraries(armctl_bench_load PRIVATE arm_warnings)
+
 add_executable(armctl
   armctl/main.cpp
   armctl/kinematics_commands.cpp
@@ -59,6 +64,6 @@ target_link_libraries(armctl PRIVATE arm::lcm arm::signing arm::config arm::list
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")
 target_sources(armctl PRIVATE armctl/doctor_command.cpp armctl/doctor_readings.cpp)
-target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program armctl_deployment)
+target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program armctl_deployment armctl_bench_load)
 install(TARGETS armctl RUNTIME DESTINATION bin)
 install(PROGRAMS lcm-spy.sh DESTINATION bin RENAME arm-lcm-spy)

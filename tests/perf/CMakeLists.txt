@@ -13,3 +13,5 @@ add_dependencies(arm_perf_integration_tests arm-plant arm-controller armctl arm-
 target_compile_definitions(arm_perf_integration_tests PRIVATE ARM_SIM_BIN="$<TARGET_FILE:arm-sim>"
   ARM_DEMO_SCENARIO="${PROJECT_SOURCE_DIR}/config/demo-scenario.toml")
 target_compile_definitions(arm_zero_allocation_tests PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
+# armctl bench --load's busy processes: started, normal scheduling, and none left behind.
+arm_add_gtest(arm_bench_load_tests SOURCES bench_load_test.cpp LIBRARIES armctl_bench_load LABELS unit)

@@ -97,5 +97,18 @@ TEST(Bench, TheArmsStageMeasuresEachSignedArm) {
   EXPECT_FALSE(j["stages"].contains("arm3"));
 }
 
+// --load: the loop stage runs beside two busy processes and reports the same figures; the report says so.
+TEST(Bench, TheLoopStageRunsBesideItsLoad) {
+  const RunResult r = runCommand({ARM_ARMCTL_BIN, "bench", "--stages", "loop", "--load", "2", "--duration", "2",
+                                  "--json", "--lcm-url", privateLcmUrl(7933)},
+                                 std::chrono::seconds(120), testDirectory("bench_load") + "/armctl.log");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const auto begin = r.output.find('{');
+  const auto j = nlohmann::json::parse(r.output.substr(begin, r.output.rfind('}') - begin + 1));
+  EXPECT_EQ(j.at("load").get<int>(), 2);
+  expectSaneStage(j["stages"]["loop"], "loop");
+  EXPECT_TRUE(j["stages"]["loop"].contains("overruns"));
+}
+
 }  // namespace
 }  // namespace arm::test

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "arm_loop/realtime.hpp"
+#include "bench_load.hpp"
 #include "bench_report.hpp"
 #include "bench_stages.hpp"
 #include "lcm_echo.hpp"
@@ -43,8 +44,11 @@ int runBench(const Options& options, const BenchOptions& b) {
   }
   if (wanted("lockstep")) results.push_back(bench::runLockstep(options, b, dir));
   if (wanted("batch")) results.push_back(bench::runBatch(options, b, dir));
-  if (wanted("loop")) results.push_back(bench::runLoop(options, b, dir, false));
-  if (wanted("bridge")) results.push_back(runBridgeStage(options, b, dir));
+  {
+    const bench::BusyLoad load(b.load);  // beside the loop's stages only; stopped before the next
+    if (wanted("loop")) results.push_back(bench::runLoop(options, b, dir, false));
+    if (wanted("bridge")) results.push_back(runBridgeStage(options, b, dir));
+  }
   if (wanted("arms")) {
     for (StageResult& r : bench::runArms(options, b, dir)) results.push_back(std::move(r));
   }
@@ -72,6 +76,8 @@ void addBenchCommands(CLI::App& app, BenchOptions& o) {
   o.bench->add_option("--stages", o.stages, "Comma-separated subset of baseline,turnaround,lockstep,batch,loop,bridge; "
                       "also arms: several signed arms at once, free-running (not in the default set)");
   o.bench->add_option("--arms", o.arms, "Stage arms: how many arms (default 4)")->check(CLI::Range(1, 16));
+  o.bench->add_option("--load", o.load, "N busy processes (spinning, normal scheduling) beside the loop and bridge "
+                      "stages, as other work on the machine; stopped after them")->check(CLI::Range(0, 64));
   o.bench->add_option("--bin-dir", o.bin_dir, "Folder of arm-plant, arm-controller, arm-bridge and arm-sim");
   o.echo = app.add_subcommand("lcm-echo", "(bench's floor) a bare LCM echo: republish every message it hears");
   o.echo->group("");  // hidden: only armctl bench starts it

@@ -20,6 +20,7 @@ struct BenchOptions {
   std::string can;            // stage 3 here, on this CAN interface (a machine with vcan0)
   std::string stages = "baseline,turnaround,lockstep,batch,loop,bridge";  // "arms" only when asked for
   int arms = 4;               // stage arms: how many
+  int load = 0;               // busy processes beside the stages that run the loop (loop, bridge here)
   std::string bin_dir;        // where arm-plant, arm-controller, arm-bridge are; default: next to armctl
   CLI::App* bench = nullptr;
   CLI::App* echo = nullptr;

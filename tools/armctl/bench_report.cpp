@@ -49,19 +49,23 @@ void printRatio(const json& ratio, const char* what, double p50_target, double p
 }
 
 void printTable(const std::vector<StageResult>& results, const json& m, const BenchOptions& b, double rate_hz) {
-  std::cout << fmt::format("armctl bench: {} s per stage at {:.0f} Hz on {} ({} CPUs, {})\n", b.duration_s, rate_hz,
-                           m["cpu"].get<std::string>(), m["cpus"].get<unsigned>(), m["kernel"].get<std::string>());
-  std::cout << fmt::format("{:<10} {:>13} {:>9} {:>9} {:>8} {:>6} {:>7} {:>21} {:>14}\n", "stage", "round trip p50",
-                           "p99", "max", "n", "late", "missed", "jitter p50/p99/max", "ctl p50/p99");
+  std::cout << fmt::format("armctl bench: {} s per stage at {:.0f} Hz on {} ({} CPUs, {}){}\n", b.duration_s, rate_hz,
+                           m["cpu"].get<std::string>(), m["cpus"].get<unsigned>(), m["kernel"].get<std::string>(),
+                           b.load > 0 ? fmt::format("; {} busy processes beside loop and bridge", b.load) : "");
+  std::cout << fmt::format("{:<10} {:>13} {:>9} {:>9} {:>8} {:>6} {:>7} {:>8} {:>21} {:>14}\n", "stage",
+                           "round trip p50", "p99", "max", "n", "late", "missed", "overruns", "jitter p50/p99/max",
+                           "ctl p50/p99");
   for (const auto& r : results) {
     if (r.skipped.empty() && (r.turnaround || r.name == "lockstep" || r.name == "batch")) continue;
     if (!r.skipped.empty()) {
       std::cout << fmt::format("{:<10} skipped: {}\n", r.name, r.skipped);
       continue;
     }
-    std::cout << fmt::format("{:<10} {:>10.1f} us {:>6.1f} us {:>6.0f} us {:>8} {:>6} {:>7} {:>6.1f}/{:.1f}/{:.0f} us {:>5.1f}/{:.1f} us\n",
-                             r.name, r.round_trip_p50_us, r.round_trip_p99_us, r.round_trip_max_us, r.round_trips, r.ticks_late, r.ticks_missed,
-                             r.wakeup_jitter_p50_us, r.wakeup_jitter_p99_us, r.wakeup_jitter_max_us, r.handler_p50_us, r.handler_p99_us);
+    std::cout << fmt::format("{:<10} {:>10.1f} us {:>6.1f} us {:>6.0f} us {:>8} {:>6} {:>7} {:>8} {:>6.1f}/{:.1f}/{:.0f} us "
+                             "{:>5.1f}/{:.1f} us\n",
+                             r.name, r.round_trip_p50_us, r.round_trip_p99_us, r.round_trip_max_us, r.round_trips,
+                             r.ticks_late, r.ticks_missed, r.overruns, r.wakeup_jitter_p50_us, r.wakeup_jitter_p99_us,
+                             r.wakeup_jitter_max_us, r.handler_p50_us, r.handler_p99_us);
   }
   printRatio(ratioOf(results, "loop", "baseline"), "loop / baseline", 1.3, 2);
   bool header = false;
@@ -101,8 +105,8 @@ void printReport(const std::vector<StageResult>& results, const BenchOptions& be
   }
   json stages = json::object();
   for (const auto& r : results) stages[r.name] = toJson(r);
-  json out = {{"machine", m}, {"duration_s", bench.duration_s}, {"rate_hz", rate_hz}, {"stages", stages},
-              {"logs", logs_dir}};
+  json out = {{"machine", m}, {"duration_s", bench.duration_s}, {"rate_hz", rate_hz}, {"load", bench.load},
+              {"stages", stages}, {"logs", logs_dir}};
   if (const json ratio = ratioOf(results, "loop", "baseline"); !ratio.is_null()) out["loop_over_baseline"] = ratio;
   if (const json ratio = ratioOf(results, "controller", "echo"); !ratio.is_null()) out["controller_over_echo"] = ratio;
   for (const auto& r : results) {
