@@ -6,6 +6,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "arm_system.hpp"
 #include "arm_subprocess/run_command.hpp"
@@ -33,13 +34,21 @@ void expectSaneStage(const nlohmann::json& stage, const std::string& name) {
   EXPECT_LE(classified, stage["round_trips"].get<int64_t>());
 }
 
-TEST(Bench, JsonHasEveryStageAndConsistentFigures) {
-  const RunResult r = runCommand({ARM_ARMCTL_BIN, "bench", "--duration", "2", "--json", "--lcm-url",
-                                  privateLcmUrl(7895)},
-                                 std::chrono::seconds(120), testDirectory("bench_smoke") + "/armctl.log");
-  ASSERT_EQ(r.exit_status, 0) << r.output;
+// Runs `armctl bench ARGS --json` on its own port and returns its report; null (and a failure) when it failed.
+nlohmann::json benchReport(const std::vector<std::string>& args, int port, const std::string& name) {
+  std::vector<std::string> argv{ARM_ARMCTL_BIN, "bench"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  argv.insert(argv.end(), {"--json", "--lcm-url", privateLcmUrl(port)});
+  const RunResult r = runCommand(argv, std::chrono::seconds(120), testDirectory(name) + "/armctl.log");
+  EXPECT_EQ(r.exit_status, 0) << r.output;
   const auto begin = r.output.find('{');
-  const auto j = nlohmann::json::parse(r.output.substr(begin, r.output.rfind('}') - begin + 1));
+  if (r.exit_status != 0 || begin == std::string::npos) return nullptr;
+  return nlohmann::json::parse(r.output.substr(begin, r.output.rfind('}') - begin + 1));
+}
+
+TEST(Bench, JsonHasEveryStageAndConsistentFigures) {
+  const nlohmann::json j = benchReport({"--duration", "2"}, 7895, "bench_smoke");
+  ASSERT_FALSE(j.is_null());
   ASSERT_TRUE(j.contains("machine"));
   EXPECT_FALSE(j["machine"]["cpu"].get<std::string>().empty());
   EXPECT_EQ(j["duration_s"].get<double>(), 2.0);
@@ -84,12 +93,8 @@ TEST(Bench, JsonHasEveryStageAndConsistentFigures) {
 
 // Stage arms: two signed arms at once on one URL, each with its own prefix and key, each moved and measured.
 TEST(Bench, TheArmsStageMeasuresEachSignedArm) {
-  const RunResult r = runCommand({ARM_ARMCTL_BIN, "bench", "--stages", "arms", "--arms", "2", "--duration", "2",
-                                  "--json", "--lcm-url", privateLcmUrl(7920)},
-                                 std::chrono::seconds(120), testDirectory("bench_arms") + "/armctl.log");
-  ASSERT_EQ(r.exit_status, 0) << r.output;
-  const auto begin = r.output.find('{');
-  const auto j = nlohmann::json::parse(r.output.substr(begin, r.output.rfind('}') - begin + 1));
+  const nlohmann::json j = benchReport({"--stages", "arms", "--arms", "2", "--duration", "2"}, 7920, "bench_arms");
+  ASSERT_FALSE(j.is_null());
   for (const char* name : {"arm1", "arm2"}) {
     expectSaneStage(j["stages"][name], name);
     EXPECT_GE(j["stages"][name]["targets_accepted"].get<int64_t>(), 1) << name << ": its signed target was refused";
@@ -99,12 +104,8 @@ TEST(Bench, TheArmsStageMeasuresEachSignedArm) {
 
 // --load: the loop stage runs beside two busy processes and reports the same figures; the report says so.
 TEST(Bench, TheLoopStageRunsBesideItsLoad) {
-  const RunResult r = runCommand({ARM_ARMCTL_BIN, "bench", "--stages", "loop", "--load", "2", "--duration", "2",
-                                  "--json", "--lcm-url", privateLcmUrl(7933)},
-                                 std::chrono::seconds(120), testDirectory("bench_load") + "/armctl.log");
-  ASSERT_EQ(r.exit_status, 0) << r.output;
-  const auto begin = r.output.find('{');
-  const auto j = nlohmann::json::parse(r.output.substr(begin, r.output.rfind('}') - begin + 1));
+  const nlohmann::json j = benchReport({"--stages", "loop", "--load", "2", "--duration", "2"}, 7933, "bench_load");
+  ASSERT_FALSE(j.is_null());
   EXPECT_EQ(j.at("load").get<int>(), 2);
   expectSaneStage(j["stages"]["loop"], "loop");
   EXPECT_TRUE(j["stages"]["loop"].contains("overruns"));
