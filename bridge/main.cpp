@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     // and CPU, or a slow disk would stall the loop after all.
     std::unique_ptr<arm::can::CandumpLog> can_log;
     if (!can_log_path.empty()) can_log = std::make_unique<arm::can::CandumpLog>(can_log_path, config.can.interface);
-    arm::logRealtime("arm-bridge", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
+    arm::logRealtime("arm-bridge", arm::applyRealtime(config.realtime.forProcess("arm-bridge")));  // before LCM, whose thread inherits it
     auto protocol = arm::can::makeMotorProtocol(config.can);
     std::vector<arm::can::CanFilter> filters;
     for (const int node : config.can.node_ids) {

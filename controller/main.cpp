@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
     spdlog::info("arm-controller: {}; states later than {} ticks are late for the loop_delay reflex",
                  arm::enforceStableFallback(config), arm::toleratedDelayTicks(config));
     arm::StopSignals signals;  // before LCM starts its thread
-    arm::logRealtime("arm-controller", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
+    arm::logRealtime("arm-controller", arm::applyRealtime(config.realtime.forProcess("arm-controller")));  // before LCM, whose thread inherits it
     arm::LcmBus bus(config.lcm.url);
     spdlog::info("arm-controller: {}", arm::authenticateBus(bus, config));
     arm::ControllerNode node(config, bus, arm::systemClock());

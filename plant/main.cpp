@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     arm::SystemConfig config = arm::resolveConfig(options);
     arm::setupLogging("arm-plant", options.log_level);
     arm::StopSignals signals;  // before LCM starts its thread
-    arm::logRealtime("arm-plant", arm::applyRealtime(config.realtime));  // before LCM, whose thread inherits it
+    arm::logRealtime("arm-plant", arm::applyRealtime(config.realtime.forProcess("arm-plant")));  // before LCM, whose thread inherits it
     arm::LcmBus bus(config.lcm.url);
     spdlog::info("arm-plant: {}", arm::authenticateBus(bus, config));
     int status = 0;

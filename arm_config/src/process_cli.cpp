@@ -39,7 +39,10 @@ SystemConfig resolveConfig(const CommonOptions& options) {
   if (options.realtime_mode) config.realtime.mode = parseRealtimeMode(*options.realtime_mode).value_or(RealtimeMode::Off);
   if (options.realtime) config.realtime.mode = RealtimeMode::On;
   if (options.rt_priority) config.realtime.priority = *options.rt_priority;
-  if (options.cpu) config.realtime.cpu = *options.cpu;
+  if (options.cpu) {  // this process's own CPU, over the file's for every process
+    config.realtime.cpu = *options.cpu;
+    config.realtime.plant_cpu = config.realtime.controller_cpu = config.realtime.bridge_cpu = -1;
+  }
   return config;
 }
 

@@ -148,6 +148,14 @@ const char* toString(RealtimeMode mode) {
   return "?";
 }
 
+RealtimeConfig RealtimeConfig::forProcess(const std::string& program) const {
+  RealtimeConfig out = *this;
+  const int own = program == "arm-plant" ? plant_cpu : program == "arm-controller" ? controller_cpu
+                : program == "arm-bridge" ? bridge_cpu : -1;
+  if (own >= 0) out.cpu = own;
+  return out;
+}
+
 std::optional<RealtimeMode> parseRealtimeMode(const std::string& text) {
   for (const RealtimeMode mode : {RealtimeMode::Off, RealtimeMode::Auto, RealtimeMode::On}) {
     if (text == toString(mode)) return mode;

@@ -108,6 +108,9 @@ TEST(ConfigDefaults, AreTheCourseValues) {
   EXPECT_EQ(c.realtime.mode, RealtimeMode::Off);
   EXPECT_EQ(c.realtime.priority, 80);
   EXPECT_EQ(c.realtime.cpu, -1);
+  EXPECT_EQ(c.realtime.plant_cpu, -1);
+  EXPECT_EQ(c.realtime.controller_cpu, -1);
+  EXPECT_EQ(c.realtime.bridge_cpu, -1);
 }
 
 TEST(ConfigDefaults, ShippedFileEqualsBuiltInDefaultsFieldByField) {
@@ -153,9 +156,12 @@ TEST(ConfigDefaults, PhysicalArmFileParses) {
                                    "dynamics.rigid_body.coulomb_Nm", "plant.deviations.actuation_delay_us",
                                    "controller.law", "controller.worst_case_delay_ticks", "plant.torque_limit_Nm",
                                    "can.torque_limits_Nm", "controller.joint_control.velocity.torque_max_Nm",
-                                   "realtime.mode"}))
+                                   "realtime.mode", "realtime.plant_cpu", "realtime.controller_cpu"}))
       << joined(differences(c, defaults()));
   EXPECT_EQ(c.realtime.mode, RealtimeMode::Auto);  // real time where the machine allows it
+  EXPECT_EQ(c.realtime.forProcess("arm-plant").cpu, 0);  // the plant (or the bridge) and the controller apart
+  EXPECT_EQ(c.realtime.forProcess("arm-controller").cpu, 1);
+  EXPECT_EQ(c.realtime.forProcess("arm-bridge").cpu, -1);
 }
 
 }  // namespace

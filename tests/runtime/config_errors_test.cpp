@@ -153,6 +153,7 @@ TEST(ConfigErrors, NameTheKeyAndTheValue) {
       {"[realtime]\npriority = 100", {"'realtime.priority'", "100"}},
       {"[realtime]\npriority = 50.5", {"'realtime.priority'", "50.5"}},
       {"[realtime]\ncpu = -2", {"'realtime.cpu'", "-2"}},
+      {"[realtime]\ncontroller_cpu = -3", {"'realtime.controller_cpu'", "-3"}},
       {"[realtime]\naffinity = 1", {"'realtime.affinity'", "not a known setting"}},
       // Joint limits: min must be below max, per joint.
       {"[arm]\njoint_min_rad = [0.0, 1.0, 0.0]\njoint_max_rad = [1.0, 1.0, 1.0]",

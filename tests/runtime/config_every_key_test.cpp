@@ -143,6 +143,9 @@ conflict_window_ms = 150.0
 mode = "auto"
 priority = 40
 cpu = 1
+plant_cpu = 0
+controller_cpu = 1
+bridge_cpu = 0
 )";
   const SystemConfig c = parseConfig(text, "full.toml");
   EXPECT_EQ(c.lcm.url, "memq://");
@@ -274,6 +277,9 @@ cpu = 1
   EXPECT_EQ(c.realtime.mode, RealtimeMode::Auto);
   EXPECT_EQ(c.realtime.priority, 40);
   EXPECT_EQ(c.realtime.cpu, 1);
+  EXPECT_EQ(c.realtime.plant_cpu, 0);
+  EXPECT_EQ(c.realtime.controller_cpu, 1);
+  EXPECT_EQ(c.realtime.bridge_cpu, 0);
 
   // The text sets every key, so every field differs from its default but the two that have only one choice.
   std::set<std::string> expected = allFields();

@@ -29,6 +29,22 @@ TEST(ConfigOverrides, AChannelPrefixFlagWithAControlCharacterIsRefusedNamingTheF
   EXPECT_EQ(resolveConfig(options).lcm.channel_prefix, "lab.arm1.");
 }
 
+// The real-time flags: --realtime-mode, then --realtime over it; --cpu is this process's CPU, over the file's
+// CPU for each process.
+TEST(ConfigOverrides, RealTimeFlagsOverTheFile) {
+  CommonOptions options;
+  options.overrides = {"realtime.plant_cpu = 1", "realtime.controller_cpu = 0"};
+  EXPECT_EQ(resolveConfig(options).realtime.mode, RealtimeMode::Off);
+  EXPECT_EQ(resolveConfig(options).realtime.forProcess("arm-plant").cpu, 1);
+  options.realtime_mode = "auto";
+  EXPECT_EQ(resolveConfig(options).realtime.mode, RealtimeMode::Auto);
+  options.realtime = true;
+  EXPECT_EQ(resolveConfig(options).realtime.mode, RealtimeMode::On);
+  options.cpu = 0;
+  EXPECT_EQ(resolveConfig(options).realtime.forProcess("arm-plant").cpu, 0);
+  EXPECT_EQ(resolveConfig(options).realtime.forProcess("arm-controller").cpu, 0);
+}
+
 TEST(ConfigOverrides, ApplyOverTheShippedFile) {
   const SystemConfig c = loadConfigFile(ARM_DEFAULT_CONFIG, {"controller.elbow = \"down\"", "loop.rate_hz = 500"});
   EXPECT_EQ(c.controller.default_elbow, ElbowChoice::Down);

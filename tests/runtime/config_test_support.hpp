@@ -115,7 +115,10 @@ inline SystemConfig defaults() { return parseConfig("", "defaults"); }
   X(safety.conflict_window_ms) \
   X(realtime.mode) \
   X(realtime.priority) \
-  X(realtime.cpu)
+  X(realtime.cpu) \
+  X(realtime.plant_cpu) \
+  X(realtime.controller_cpu) \
+  X(realtime.bridge_cpu)
 
 // Names of the fields that differ between two configs.
 inline std::set<std::string> differences(const SystemConfig& a, const SystemConfig& b) {

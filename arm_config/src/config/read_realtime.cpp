@@ -16,6 +16,9 @@ void readRealtime(TableReader realtime, RealtimeConfig& out) {
   }
   realtime.integer("priority", out.priority, 1, 99);
   realtime.integer("cpu", out.cpu, -1, CPU_SETSIZE - 1);
+  realtime.integer("plant_cpu", out.plant_cpu, -1, CPU_SETSIZE - 1);
+  realtime.integer("controller_cpu", out.controller_cpu, -1, CPU_SETSIZE - 1);
+  realtime.integer("bridge_cpu", out.bridge_cpu, -1, CPU_SETSIZE - 1);
   realtime.rejectUnknownKeys();
 }
 

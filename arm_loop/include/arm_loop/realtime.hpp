@@ -20,8 +20,15 @@ struct RealtimeConfig {
   RealtimeMode mode = RealtimeMode::Off;
   int priority = 80;  // SCHED_FIFO priority, 1..99
   int cpu = -1;       // pin to this CPU; -1: no pinning
+  // One process's own CPU over `cpu` (-1: `cpu`), so that one file pins the plant (or the bridge) and the
+  // controller of one host apart: each with its LCM thread on a CPU of its own, they do not wait on each other.
+  int plant_cpu = -1;
+  int controller_cpu = -1;
+  int bridge_cpu = -1;
 
   bool wanted() const { return mode != RealtimeMode::Off; }
+  // The config for one program (arm-plant, arm-controller, arm-bridge; any other: as it is), its CPU resolved.
+  RealtimeConfig forProcess(const std::string& program) const;
 };
 
 const char* toString(RealtimeMode mode);  // "off", "auto", "on"
