@@ -17,6 +17,6 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leak
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 cd "$build"
 # Not the perf label either: the zero-allocation test replaces malloc itself, which ASan must own; nor the
-# --realtime tests (and the system-call count, which runs its processes so): mlockall would try to lock ASan's
-# terabytes of shadow memory.
-ctest --output-on-failure --timeout 600 -j "$(nproc)" -LE "vm|perf|bench" -E '^(Realtime|SyscallCount)\.' "$@"
+# real-time tests (and the system-call count, which runs its processes so): mlockall would try to lock ASan's
+# terabytes of shadow memory, so a sanitizer build refuses it (realtime.cpp), which those tests do not expect.
+ctest --output-on-failure --timeout 600 -j "$(nproc)" -LE "vm|perf|bench" -E '^(Realtime|RealtimeAuto|SyscallCount)\.' "$@"

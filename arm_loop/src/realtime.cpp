@@ -34,8 +34,22 @@ std::string capabilityText(const char* name, int bit) {
                               : std::string(name) + " missing";
 }
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitizerShadow = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kSanitizerShadow = true;
+#else
+constexpr bool kSanitizerShadow = false;
+#endif
+#else
+constexpr bool kSanitizerShadow = false;
+#endif
+
 // Each step returns the system's reason when refused, "" when done.
 std::string lockMemory() {
+  // A sanitizer maps terabytes of shadow memory: locking it would fill the machine's RAM.
+  if (kSanitizerShadow) return "not in a sanitizer build, whose shadow memory it would lock";
   if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) return "";
   return std::strerror(errno);
 }
