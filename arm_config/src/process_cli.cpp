@@ -36,7 +36,9 @@ SystemConfig resolveConfig(const CommonOptions& options) {
     checkChannelPrefix(*options.channel_prefix, "--channel-prefix");
     config.lcm.channel_prefix = *options.channel_prefix;
   }
-  if (options.realtime_mode) config.realtime.mode = parseRealtimeMode(*options.realtime_mode).value_or(RealtimeMode::Off);
+  if (options.realtime_mode) {  // CLI11 accepts only the three words
+    config.realtime.mode = parseRealtimeMode(*options.realtime_mode).value_or(RealtimeMode::Off);
+  }
   if (options.realtime) config.realtime.mode = RealtimeMode::On;
   if (options.rt_priority) config.realtime.priority = *options.rt_priority;
   if (options.cpu) {  // this process's own CPU, over the file's for every process

@@ -79,7 +79,8 @@ RealtimeOutcome applyRequired(const RealtimeConfig& config) {
   if (const std::string error = lockMemory(); !error.empty()) {
     throw RealtimeError("--realtime: mlockall(MCL_CURRENT | MCL_FUTURE) failed: " + error +
                         ". Locking memory needs CAP_IPC_LOCK or a large enough RLIMIT_MEMLOCK (now " +
-                        limitText(RLIMIT_MEMLOCK) + " bytes): raise it with `ulimit -l unlimited`, or in "
+                        limitText(RLIMIT_MEMLOCK) +
+                        " bytes): raise it with `ulimit -l unlimited`, or in "
                         "/etc/security/limits.conf `@realtime - memlock unlimited`, or run without --realtime");
   }
   const std::string p = std::to_string(config.priority);
@@ -131,20 +132,26 @@ RealtimeOutcome applyAllowed(const RealtimeConfig& config) {
   }
   if (!out.memory_locked) {
     refused += (refused.empty() ? "" : "; ") + std::string("mlockall refused (") + memlock_error +
-               "; RLIMIT_MEMLOCK is " + limitText(RLIMIT_MEMLOCK) + " bytes, " + capabilityText("CAP_IPC_LOCK", CAP_IPC_LOCK) + ")";
+               "; RLIMIT_MEMLOCK is " + limitText(RLIMIT_MEMLOCK) + " bytes, " +
+               capabilityText("CAP_IPC_LOCK", CAP_IPC_LOCK) + ")";
     fixes += (fixes.empty() ? "" : "; and ") +
              std::string("LimitMEMLOCK=infinity in its unit, `ulimit -l unlimited`, or CAP_IPC_LOCK");
   }
   if (!pin_error.empty()) {
-    refused += std::string(refused.empty() ? "" : "; ") + "pinning to CPU " + std::to_string(config.cpu) + " refused (" +
-               pin_error + ")";
-    fixes += (fixes.empty() ? "" : "; and ") + std::string("a realtime.cpu this process may use (`taskset -p $$`)");
+    refused += std::string(refused.empty() ? "" : "; ") + "pinning to CPU " + std::to_string(config.cpu) +
+               " refused (" + pin_error + ")";
+    fixes += (fixes.empty() ? "" : "; and ") +
+             std::string(
+                 "a CPU this process may use (`nproc`, `taskset -p $$`) in realtime.cpu or its own "
+                 "realtime.plant_cpu, controller_cpu or bridge_cpu");
   }
+  const std::string memory =
+      out.memory_locked ? "memory locked" : "memory NOT locked: a page fault can still stall the loop";
   const std::string running =
-      out.fifo ? "running under SCHED_FIFO priority " + p + ", " + pinningText(config, out.pinned) +
-                     ", memory NOT locked: a page fault can still stall the loop"
-               : std::string("running on with normal scheduling (memory ") + (out.memory_locked ? "locked" : "not locked") +
-                     "): other work on this machine will delay its ticks";
+      out.fifo
+          ? "running under SCHED_FIFO priority " + p + ", " + pinningText(config, out.pinned) + ", " + memory
+          : std::string("running on with normal scheduling (memory ") + (out.memory_locked ? "locked" : "not locked") +
+                "): other work on this machine will delay its ticks";
   const char* extent = !out.fifo && !out.memory_locked ? "refused" : "only in part";
   out.line = std::string("real time (realtime.mode auto) ") + extent + ": " + refused + "; " + running +
              ". To allow it: " + fixes + "; or realtime.mode = \"off\" to ask for none";
@@ -164,8 +171,10 @@ const char* toString(RealtimeMode mode) {
 
 RealtimeConfig RealtimeConfig::forProcess(const std::string& program) const {
   RealtimeConfig out = *this;
-  const int own = program == "arm-plant" ? plant_cpu : program == "arm-controller" ? controller_cpu
-                : program == "arm-bridge" ? bridge_cpu : -1;
+  const int own = program == "arm-plant"        ? plant_cpu
+                  : program == "arm-controller" ? controller_cpu
+                  : program == "arm-bridge"     ? bridge_cpu
+                                                : -1;
   if (own >= 0) out.cpu = own;
   return out;
 }
@@ -183,7 +192,8 @@ RealtimeOutcome applyRealtime(const RealtimeConfig& config) {
     case RealtimeMode::Auto: return applyAllowed(config);
     case RealtimeMode::Off: break;
   }
-  return {false, false, false, false, "real time: off (normal scheduling; realtime.mode = \"auto\" or --realtime asks for it)"};
+  return {false, false, false, false,
+          "real time: off (normal scheduling; realtime.mode = \"auto\" or --realtime asks for it)"};
 }
 
 void logRealtime(const std::string& program, const RealtimeOutcome& outcome) {

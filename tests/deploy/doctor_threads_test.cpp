@@ -97,7 +97,8 @@ TEST(DoctorThreads, ALoopNotRealTimeThoughItsConfigAsksForItNamesTheRefusalAndTh
     EXPECT_NE(c.fix[0].find("ulimit -r"), std::string::npos) << c.fix[0];
   }
   // Off, it asked for none: the fix says how to ask.
-  const Check off = checkArmThreads({{20, "arm-controller", {{20, "arm-controller", SCHED_OTHER, 0}}, RealtimeMode::Off}}).front();
+  const ProcessThreads asked_none{20, "arm-controller", {{20, "arm-controller", SCHED_OTHER, 0}}, RealtimeMode::Off};
+  const Check off = checkArmThreads({asked_none}).front();
   EXPECT_EQ(off.level, Level::Warn);
   ASSERT_EQ(off.fix.size(), 2u);
   EXPECT_NE(off.fix[1].find("realtime.mode = \"auto\""), std::string::npos) << off.fix[1];
@@ -129,8 +130,9 @@ TEST(DoctorProcessConfig, ReadsTheModeFromTheCommandLineAndTheConfigItNames) {
   EXPECT_EQ(askedRealtime({"arm-plant"}, dir), RealtimeMode::Off);  // the built-in default
   EXPECT_EQ(askedRealtime({"arm-plant", "--config", "auto.toml"}, dir), RealtimeMode::Auto);  // relative to its cwd
   EXPECT_EQ(askedRealtime({"arm-plant", "--config=" + dir + "/auto.toml"}, "/"), RealtimeMode::Auto);
-  EXPECT_EQ(askedRealtime({"arm-plant", "--config", "auto.toml", "--set", "realtime.mode = 'off'", "--lcm-url", "x"}, dir),
-            RealtimeMode::Off);
+  EXPECT_EQ(
+      askedRealtime({"arm-plant", "--config", "auto.toml", "--set", "realtime.mode = 'off'", "--lcm-url", "x"}, dir),
+      RealtimeMode::Off);
   EXPECT_EQ(askedRealtime({"arm-plant", "--realtime-mode", "auto", "--realtime-mode", "on"}, dir), RealtimeMode::On);
   EXPECT_EQ(askedRealtime({"arm-plant", "--config", "auto.toml", "--realtime"}, dir), RealtimeMode::On);
   EXPECT_EQ(askedRealtime({"arm-plant", "--config", "gone.toml"}, dir), std::nullopt);

@@ -44,7 +44,8 @@ void expectIntendedPolicies(pid_t pid, const std::string& program, int priority)
   SCOPED_TRACE(program);
   const auto threads = byName(pid);
   std::string seen;
-  for (const auto& [name, t] : threads) seen += name + " " + std::to_string(t.policy) + "/" + std::to_string(t.priority) + "; ";
+  for (const auto& [name, t] : threads)
+    seen += name + " " + std::to_string(t.policy) + "/" + std::to_string(t.priority) + "; ";
   const std::map<std::string, int> intended = {
       {program, 1}, {"lcm-recv", 1}, {"log-writer", 0}, {"key-watch", 0}};  // 1 SCHED_FIFO, 0 SCHED_OTHER
   for (const auto& [name, policy] : intended) {
@@ -66,7 +67,8 @@ TEST(RealtimeAuto, EveryThreadOfThePlantAndControllerHasItsIntendedPolicy) {
   if (::geteuid() != 0) GTEST_SKIP() << "needs root, so that auto gets real time";
   ArmSystem arm("realtime_auto_threads", 7930);
   const std::string key = arm.dir() + "/arm.key";
-  const RunResult keygen = runCommand({ARM_ARMCTL_BIN, "keygen", key}, std::chrono::seconds(20), arm.dir() + "/keygen.log");
+  const RunResult keygen =
+      runCommand({ARM_ARMCTL_BIN, "keygen", key}, std::chrono::seconds(20), arm.dir() + "/keygen.log");
   ASSERT_EQ(keygen.exit_status, 0) << keygen.output;
   arm.useKey(key);  // the key watcher's thread too
   const std::vector<std::string> auto_mode{"--realtime-mode", "auto", "--rt-priority", "43"};
@@ -76,7 +78,8 @@ TEST(RealtimeAuto, EveryThreadOfThePlantAndControllerHasItsIntendedPolicy) {
   arm.startController(auto_mode);
   ASSERT_TRUE(arm.waitFor([&] { return arm.listener().hasPlantStatus() && arm.listener().hasStatus(); }))
       << arm.diagnostics();
-  EXPECT_TRUE(waitForLogText(arm.plant(), arm.dir() + "/plant.log", "SCHED_FIFO priority 43, not pinned (realtime.mode auto)"))
+  EXPECT_TRUE(
+      waitForLogText(arm.plant(), arm.dir() + "/plant.log", "SCHED_FIFO priority 43, not pinned (realtime.mode auto)"))
       << arm.diagnostics();
   expectIntendedPolicies(arm.plant().pid(), "arm-plant", 43);
   expectIntendedPolicies(arm.controller().pid(), "arm-controller", 43);
@@ -87,8 +90,8 @@ std::vector<std::string> refusedRealTime(std::vector<std::string> limits, const 
                                          const std::vector<std::string>& args) {
   std::vector<std::string> argv{"/usr/bin/prlimit"};
   argv.insert(argv.end(), limits.begin(), limits.end());
-  argv.insert(argv.end(), {"/usr/bin/setpriv", "--inh-caps=" + caps, "--bounding-set=" + caps, "--",
-                           ARM_CONTROLLER_BIN, "--lcm-url", privateLcmUrl(7931)});
+  argv.insert(argv.end(), {"/usr/bin/setpriv", "--inh-caps=" + caps, "--bounding-set=" + caps, "--", ARM_CONTROLLER_BIN,
+                           "--lcm-url", privateLcmUrl(7931)});
   argv.insert(argv.end(), args.begin(), args.end());
   return argv;
 }
@@ -98,9 +101,9 @@ TEST(RealtimeAuto, RefusedItWarnsOnceNamingTheFixAndRunsOn) {
   LcmBus bus(privateLcmUrl(7931));
   ArmListener listener(bus, Channels::withPrefix(""));
   ChildProcess plant({ARM_PLANT_BIN, "--lcm-url", privateLcmUrl(7931)}, dir + "/plant.log");
-  ChildProcess controller(refusedRealTime({"--rtprio=0:0", "--memlock=0:0"}, "-sys_nice,-ipc_lock",
-                                          {"--realtime-mode", "auto"}),
-                          dir + "/controller.log");
+  ChildProcess controller(
+      refusedRealTime({"--rtprio=0:0", "--memlock=0:0"}, "-sys_nice,-ipc_lock", {"--realtime-mode", "auto"}),
+      dir + "/controller.log");
   // It runs on: it answers the plant's states and publishes its status (a bound for a failing test, not a
   // timing assertion).
   auto answering = [&] {
@@ -129,9 +132,9 @@ TEST(RealtimeAuto, FifoAllowedButMemlockRefusedSaysWhichPartIsMissing) {
   ASSERT_TRUE(waitForLogText(controller, dir + "/controller.log", "listening on")) << controller.log();
   const std::string log = controller.log();
   EXPECT_EQ(occurrences(log, "real time"), 1u) << log;
-  for (const char* part : {"warning", "only in part", "mlockall refused", "CAP_IPC_LOCK missing",
-                           "running under SCHED_FIFO priority 80", "memory NOT locked", "LimitMEMLOCK=infinity",
-                           "ulimit -l unlimited"}) {
+  for (const char* part :
+       {"warning", "only in part", "mlockall refused", "CAP_IPC_LOCK missing", "running under SCHED_FIFO priority 80",
+        "memory NOT locked", "LimitMEMLOCK=infinity", "ulimit -l unlimited"}) {
     EXPECT_TRUE(mentions(log, part)) << "missing \"" << part << "\" in: " << log;
   }
   EXPECT_EQ(statFields(controller.pid())[41], "1") << "SCHED_FIFO";
@@ -145,8 +148,9 @@ TEST(RealtimeAuto, OnRefusedStillExitsTwo) {
   EXPECT_EQ(r.exit_status, 2) << r.output;
   EXPECT_TRUE(mentions(r.output, "SCHED_FIFO at priority 80 refused")) << r.output;
   // --realtime over a unit's --realtime-mode auto: required, whatever came before.
-  const RunResult flag = runCommand(refusedRealTime({"--rtprio=0:0"}, "-sys_nice", {"--realtime-mode", "auto", "--realtime"}),
-                                    std::chrono::seconds(20), testDirectory("realtime_on_refused") + "/flag.log");
+  const RunResult flag =
+      runCommand(refusedRealTime({"--rtprio=0:0"}, "-sys_nice", {"--realtime-mode", "auto", "--realtime"}),
+                 std::chrono::seconds(20), testDirectory("realtime_on_refused") + "/flag.log");
   EXPECT_EQ(flag.exit_status, 2) << flag.output;
 }
 

@@ -57,7 +57,8 @@ Check checkProcessThreads(const ProcessThreads& p) {
   std::string list;
   for (const ThreadReading& t : p.threads) list += (list.empty() ? std::string() : std::string(", ")) + describe(t);
   const std::string asked = p.asked ? fmt::format("realtime.mode {}", toString(*p.asked)) : "realtime.mode unknown";
-  c.detail = fmt::format("pid {} ({}): {}", p.pid, asked, list.empty() ? std::string("no threads could be read") : list);
+  c.detail =
+      fmt::format("pid {} ({}): {}", p.pid, asked, list.empty() ? std::string("no threads could be read") : list);
   const bool loop_real_time = !p.threads.empty() && p.threads.front().tid == p.pid && realTime(p.threads.front());
   std::vector<std::string> problems;
   if (!loop_real_time) {
