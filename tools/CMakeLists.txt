@@ -7,9 +7,9 @@ target_link_libraries(arm_listener PUBLIC arm::lcm PRIVATE arm_warnings)
 
 # armctl doctor's checks are a library of their own so that tests can feed them fake readings.
 add_library(armctl_doctor STATIC armctl/doctor_checks.cpp armctl/doctor_parsing.cpp armctl/doctor_threads.cpp
-  armctl/proc_files.cpp)
+  armctl/doctor_process_config.cpp armctl/proc_files.cpp)
 target_include_directories(armctl_doctor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
-target_link_libraries(armctl_doctor PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohmann_json arm_warnings)
+target_link_libraries(armctl_doctor PUBLIC fmt::fmt arm::loop PRIVATE arm::config nlohmann_json::nlohmann_json arm_warnings)
 
 # armctl bridge jog's law, a library of its own so that a test drives it against the simulated arm.
 add_library(armctl_jog STATIC armctl/jog_law.cpp)
@@ -25,6 +25,11 @@ target_link_libraries(armctl_program PUBLIC arm::lcmtypes PRIVATE tomlplusplus::
 add_library(armctl_deployment STATIC armctl/deployment_arm.cpp)
 target_include_directories(armctl_deployment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
 target_link_libraries(armctl_deployment PUBLIC arm::config PRIVATE tomlplusplus::tomlplusplus arm_warnings)
+
+# armctl bench --load's busy processes, a library of its own so that a test starts and stops them.
+add_library(armctl_bench_load STATIC armctl/bench_load.cpp)
+target_include_directories(armctl_bench_load PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
+target_link_libraries(armctl_bench_load PRIVATE arm_warnings)
 
 add_executable(armctl
   armctl/main.cpp
@@ -59,6 +64,6 @@ target_link_libraries(armctl PRIVATE arm::lcm arm::signing arm::config arm::list
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")
 target_sources(armctl PRIVATE armctl/doctor_command.cpp armctl/doctor_readings.cpp)
-target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program armctl_deployment)
+target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program armctl_deployment armctl_bench_load)
 install(TARGETS armctl RUNTIME DESTINATION bin)
 install(PROGRAMS lcm-spy.sh DESTINATION bin RENAME arm-lcm-spy)

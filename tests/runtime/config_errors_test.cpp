@@ -147,10 +147,13 @@ TEST(ConfigErrors, NameTheKeyAndTheValue) {
       {"[plant.can]\nencoder_rate_hz = -1", {"'plant.can.encoder_rate_hz'", "-1"}},
       {"[realtime]\nenabled = 1", {"'realtime.enabled'", "true or false", "1"}},
       {"[realtime]\nenabled = \"yes\"", {"'realtime.enabled'", "\"yes\""}},
+      {"[realtime]\nmode = \"fast\"", {"'realtime.mode'", "one of \"auto\" \"on\" \"off\"", "\"fast\""}},
+      {"[realtime]\nmode = true", {"'realtime.mode'", "one of", "true"}},
       {"[realtime]\npriority = 0", {"'realtime.priority'", "[1, 99]", "0"}},
       {"[realtime]\npriority = 100", {"'realtime.priority'", "100"}},
       {"[realtime]\npriority = 50.5", {"'realtime.priority'", "50.5"}},
       {"[realtime]\ncpu = -2", {"'realtime.cpu'", "-2"}},
+      {"[realtime]\ncontroller_cpu = -3", {"'realtime.controller_cpu'", "-3"}},
       {"[realtime]\naffinity = 1", {"'realtime.affinity'", "not a known setting"}},
       // Joint limits: min must be below max, per joint.
       {"[arm]\njoint_min_rad = [0.0, 1.0, 0.0]\njoint_max_rad = [1.0, 1.0, 1.0]",

@@ -140,9 +140,12 @@ status_rate_hz = 5.0
 on_limit = "refuse"
 conflict_window_ms = 150.0
 [realtime]
-enabled = true
+mode = "auto"
 priority = 40
 cpu = 1
+plant_cpu = 0
+controller_cpu = 1
+bridge_cpu = 0
 )";
   const SystemConfig c = parseConfig(text, "full.toml");
   EXPECT_EQ(c.lcm.url, "memq://");
@@ -271,9 +274,12 @@ cpu = 1
   EXPECT_EQ(c.bridge.status_rate_hz, 5.0);
   EXPECT_EQ(c.safety.on_limit, LimitPolicy::Refuse);
   EXPECT_EQ(c.safety.conflict_window_ms, 150.0);
-  EXPECT_TRUE(c.realtime.enabled);
+  EXPECT_EQ(c.realtime.mode, RealtimeMode::Auto);
   EXPECT_EQ(c.realtime.priority, 40);
   EXPECT_EQ(c.realtime.cpu, 1);
+  EXPECT_EQ(c.realtime.plant_cpu, 0);
+  EXPECT_EQ(c.realtime.controller_cpu, 1);
+  EXPECT_EQ(c.realtime.bridge_cpu, 0);
 
   // The text sets every key, so every field differs from its default but the two that have only one choice.
   std::set<std::string> expected = allFields();
