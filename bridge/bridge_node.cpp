@@ -172,6 +172,7 @@ void BridgeNode::sendCommand(int64_t now_ns, const ActuatorCommand& command, int
     if (!all_sent) protocol_->frameLost(axis.mapping.node_id);
   }
   applied_command_seq_ = seq;
+  sent_state_seq_ = seq >= 0 ? command_state_seq_ : -1;
 }
 
 void BridgeNode::sendRound(int64_t now_ns) {

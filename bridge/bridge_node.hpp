@@ -133,6 +133,7 @@ class BridgeNode {
   Deadline command_applied_{msToNs(config_.bridge.command_timeout_ms)};
   int64_t command_seq_ = -1;
   int64_t command_state_seq_ = -1;  // the state command_ answers
+  int64_t sent_state_seq_ = -1;     // the state the command the drives last got answers
   // Armed at the newest command of the session followed (a late one too): the controller lives.
   Deadline followed_{msToNs(config_.bridge.idle_timeout_ms)};
   int64_t period_ns_;

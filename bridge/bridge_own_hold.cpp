@@ -8,11 +8,14 @@ namespace arm {
 int64_t BridgeNode::answeredStateSeq(int64_t now_ns) const {
   const bool applies = arming_.state() == BridgeState::Armed && gate_.tickAction() == GateAction::Apply &&
                        command_applied_.armed() && !command_applied_.expired(now_ns);
-  return applies ? command_state_seq_ : -1;
+  if (!applies) return -1;
+  // Held, the answers accepted are what is watched for coming on time; else the one the drives last got (on drives
+  // that only answer, a command accepted goes out with the next round).
+  return own_hold_.holding() ? command_state_seq_ : sent_state_seq_;
 }
 
 void BridgeNode::sendHold(int64_t now_ns) {
-  sendCommand(now_ns, gate_.guard(own_hold_.command(), axes_.positions_rad(), axes_.velocities_rad_s()), -1);
+  sendCommand(now_ns, gate_.clamp(own_hold_.command(), axes_.positions_rad(), axes_.velocities_rad_s()), -1);
   last_round_ns_ = now_ns;
   command_unsent_ = false;
 }

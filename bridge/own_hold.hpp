@@ -3,7 +3,8 @@
 // (controller.worst_case_delay_ticks), for more than the loop_delay reflex's limit of its window, the host's loop
 // cannot be trusted, and every drive is put into its own position hold at where the arm is: ODrive position control,
 // MIT stiffness and damping, with the model's gravity there as the feed-forward. The drives close that hold at their
-// own rate, whatever the host does, and the arm does not sag under gravity. It lets go once a whole window of states
+// own rate, however late the controller is, and the arm does not sag under gravity (the bridge still feeds their
+// watchdogs). It lets go once a whole window of states
 // has been answered on time again; the controller, told by the state's reflex_hold, has latched its own loop_delay by
 // then and holds too, until the operator recovers. Nothing here allocates or throws after construction.
 #include <memory>

@@ -247,7 +247,7 @@ void ControllerStatus::publish(int64_t now_ns) {
   if (reflex.tripped()) {
     s.reflex = reflexName(reflex.reflex);
     s.reflex_reaction = reactionName(reflexes.reaction().reaction());
-    s.reflex_unit = reflexUnit(reflex.reflex);  // within the short string's own buffer
+    s.reflex_unit = reflex.by_peer ? "" : reflexUnit(reflex.reflex);  // within the short string's own buffer
   } else {
     s.reflex.clear();
     s.reflex_reaction.clear();

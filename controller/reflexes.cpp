@@ -96,7 +96,7 @@ const ReflexResult& ReflexSupervisor::update(const ReflexInput& input) noexcept 
   check(input);
   if (loop_delay_trips) trip(Reflex::LoopDelay, -1, loop_delay_.lateOrLost(), config_.loop_delay.late_or_lost_limit);
   if (input.peer_hold && !result_.tripped()) {
-    trip(Reflex::LoopDelay, -1, loop_delay_.lateOrLost(), config_.loop_delay.late_or_lost_limit);
+    trip(Reflex::LoopDelay, -1, 0.0, 0.0);  // the count is the plant's or bridge's, in its status
     result_.by_peer = true;
   }
   if (result_.tripped()) ++ticks_since_trip_;

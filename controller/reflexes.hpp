@@ -58,7 +58,7 @@ struct ReflexResult {
   Reflex preceded_by = Reflex::None;
   int preceded_by_joint = 0;
   // loop_delay tripped on the plant's or bridge's own evidence (ReflexInput::peer_hold), not on this controller's
-  // count: value is then the count here, threshold its limit.
+  // count: value and threshold are then 0, and the status gives no unit (the count is in the plant's or bridge's).
   bool by_peer = false;
 
   bool tripped() const { return reflex != Reflex::None; }

@@ -141,6 +141,7 @@ void PlantNode::onTick(uint64_t expirations, int64_t now_ns) {
       arm_.release();
       step(-1);
       command_state_seq_ = -1;
+      loop_watch_.reset();  // the brakes are off: the state must not say that they hold the arm
       break;
     case GateAction::Apply:
     case GateAction::Refuse: stepOrBrake(now_ns); break;

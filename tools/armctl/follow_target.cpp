@@ -29,6 +29,11 @@ std::string describeStatus(const arm::controller_status_t& s) {
 std::string describeReflex(const arm::controller_status_t& s) {
   const std::string& unit = s.reflex_unit;
   const std::string where = s.reflex_joint > 0 ? fmt::format(" on joint {}", s.reflex_joint) : std::string();
+  // The plant or bridge holds the arm on its own reflex: its status has the count, the message says so.
+  if (unit.empty()) {
+    return fmt::format("reflex {}{}: the plant or bridge holds the arm on its own (see its status), reaction {}",
+                       s.reflex, where, s.reflex_reaction);
+  }
   return fmt::format("reflex {}{}: {:.4g} {} beyond {:.4g} {}, reaction {}", s.reflex, where, s.reflex_value, unit,
                      s.reflex_threshold, unit, s.reflex_reaction);
 }

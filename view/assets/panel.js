@@ -89,9 +89,11 @@ function showReflex(r) {
     return;
   }
   const unit = r.unit;
-  el.textContent = "REFLEX " + r.name + (r.joint > 0 ? " on joint " + r.joint : "") + ": " + fixed(r.value, 3) + " " +
-    unit + " beyond " + fixed(r.threshold, 3) + " " + unit + "; reaction " + r.reaction + ". armctl recover, once the " +
-    "cause is gone.";
+  // Without a unit the plant or bridge holds the arm on its own reflex: the count is in its status.
+  const measured = unit ? fixed(r.value, 3) + " " + unit + " beyond " + fixed(r.threshold, 3) + " " + unit
+    : "the plant or bridge holds the arm (see its status)";
+  el.textContent = "REFLEX " + r.name + (r.joint > 0 ? " on joint " + r.joint : "") + ": " + measured + "; reaction " +
+    r.reaction + ". armctl recover, once the cause is gone.";
   el.dataset.reflex = r.name;
   el.dataset.joint = String(r.joint);
   el.dataset.value = String(r.value);

@@ -102,6 +102,11 @@ class CommandGate {
   ActuatorCommand guard(const ActuatorCommand& command, const JointVector& q, const JointVector& w) const {
     return guardCommand(command, config_.torque_limit_Nm, config_.joint_limits, q, w, config_.on_limit).command;
   }
+  // The node's own command (the bridge's hold), always clamped to the limits whatever on_limit says: refused, it
+  // would be zero torque, and the arm would drop just when it is to be held.
+  ActuatorCommand clamp(const ActuatorCommand& command, const JointVector& q, const JointVector& w) const {
+    return guardCommand(command, config_.torque_limit_Nm, config_.joint_limits, q, w, LimitPolicy::Clamp).command;
+  }
 
   LinkState state() const { return state_; }
   LinkState previousState() const { return previous_; }  // before the last change
