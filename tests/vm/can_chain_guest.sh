@@ -22,8 +22,7 @@ slow_controller="--set controller.state_timeout_ms=2000"  # lockstep under emula
 . "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
 
 log "1. the whole chain moves the arm to a pose target"
-candump -L vcan0 > "$out/candump.log" 2>&1 &
-dump=$!
+capture_can "$out/candump.log"
 start plant arm-plant --config "$cfg" $slow --can vcan0 --lockstep
 start bridge arm-bridge --config "$cfg" $slow --can vcan0 --arm --can-log "$out/bridge-frames.log"
 start controller arm-controller --config "$cfg" $slow_controller

@@ -75,6 +75,13 @@ move_or_reflex() {
   fi
   fail "armctl $*: $(cat "$move_log")"
 }
+# capture_can FILE: candump -L of vcan0 into FILE, in the background ($dump is its pid). Beside the real-time loops
+# (realtime.mode auto, granted to the guest's root) a candump at normal priority may not run for a while: its socket
+# gets a buffer for tens of seconds of the chain's frames (SO_RCVBUFFORCE, as root), so that none is dropped.
+capture_can() {
+  candump -r 33554432 -L vcan0 > "$1" 2>&1 &
+  dump=$!
+}
 # The controller has taken states: its status is idle and no longer waits for ARM_STATE (each look waits for its next
 # status, armctl watch --count 1).
 took_state() {

@@ -27,8 +27,7 @@ slow_controller="--set controller.state_timeout_ms=500"
 hanging='plant.initial_position_rad=[-1.5707963267948966, 0.0, 0.0]'  # at rest: resting drives give no torque
 
 log "1. MIT mode through the whole chain: arm, then a joint target and a pose target"
-candump -L vcan0 > "$out/candump.log" 2>&1 &
-dump=$!
+capture_can "$out/candump.log"
 start plant arm-plant --config "$cfg" $slow $mit --can vcan0 --lockstep --set "$hanging"
 start bridge arm-bridge --config "$cfg" $slow $mit --can vcan0
 start controller arm-controller --config "$cfg" $slow_controller $mit
