@@ -14,8 +14,9 @@ namespace arm::test {
 struct DriveChain {
   static constexpr int64_t kTickNs = 1'000'000;
 
-  DriveChain(const std::string& protocol, const std::string& config_name)
-      : chain(parseConfig("[can]\nprotocol = \"" + protocol + "\"\n", config_name)),
+  // `more_toml`: further settings, after [can]'s protocol.
+  DriveChain(const std::string& protocol, const std::string& config_name, const std::string& more_toml = "")
+      : chain(parseConfig("[can]\nprotocol = \"" + protocol + "\"\n" + more_toml, config_name)),
         plant_lcm("memq://"),
         plant(chain.config, CanPlantOptions{}, plant_lcm, chain.can.drives, chain.clock),
         commands(chain.lcm, chain.channels.command) {

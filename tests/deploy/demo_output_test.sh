@@ -14,11 +14,15 @@ port=$((${3:-7887} + ${ARM_TEST_PORT_OFFSET:-0}))
 
 # The run is real time: on a shared machine a process can be descheduled for tens of ms, which the default
 # timeouts (50 ms, meant for the control loop) would take for a dead peer, and the loop_delay reflex (the plant's
-# brakes, then the controller's latch until armctl recover) for a loop that cannot be trusted. This test is about the
-# output.
+# brakes, then the controller's latch until armctl recover) for a loop that cannot be trusted. Late states also make
+# the lecture's law (made for no delay) overshoot: joint 3 passed its 4 rad/s limit by 0.5 % in CI and the
+# joint_velocity reflex stopped the demo. So the loops run real time where the machine allows it (realtime.mode auto,
+# what a user on a busy machine should do; docs/realtime.md), and the velocity limit gets a margin. This test is
+# about the output; the reflexes are tested in tests/controller, tests/nodes and the VM.
 bash "$root/tools/demo.sh" --bin "$build" --config "$config" --run-dir "$work/run" \
   --set controller.state_timeout_ms=1000 --set plant.command_timeout_ms=1000 \
   --set controller.reflexes.loop_delay_window_ticks=1000 --set controller.reflexes.loop_delay_late_states=999 \
+  --set 'realtime.mode="auto"' --set 'arm.joint_velocity_limit_rad_s=[8.0, 8.0, 8.0]' \
   --lcm-url "udpm://239.255.76.67:$port?ttl=0" --view-listen 127.0.0.1:0 >"$log" 2>&1 </dev/null ||
   fail "the demo exited with $?"
 

@@ -15,16 +15,12 @@ mkdir -p "$out"
 # is exactly the timing a fast enough machine gives. The bus traffic is the real protocol either way.
 # Software emulation also stalls a process for tens of milliseconds now and then: the watchdogs get
 # ten times their defaults here, which are meant for real hardware.
-# The lecture's law is made for no delay (controller.worst_case_delay_ticks = 0), which emulation cannot keep: the
-# bridge's own loop_delay (the drives' own hold) gets the patience of tests/integration's patientPeers. This test is
-# about the chain over real CAN; the hold is tested in-process (OwnHoldChainTest) and in the physical chain here.
-bridge_patience="--set controller.reflexes.loop_delay_window_ticks=1000 --set controller.reflexes.loop_delay_late_states=999"
+# shellcheck source=tests/vm/guest_helpers.sh
+. "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
 slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=500 \
 --set bridge.heartbeat_timeout_ms=1500 --set bridge.command_timeout_ms=200 --set bridge.idle_timeout_ms=1000 \
 $bridge_patience"
 slow_controller="--set controller.state_timeout_ms=2000"  # lockstep under emulation: states come every 20-200 ms
-# shellcheck source=tests/vm/guest_helpers.sh
-. "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
 
 log "1. the whole chain moves the arm to a pose target"
 capture_can "$out/candump.log"

@@ -15,15 +15,11 @@ mkdir -p "$out"
 # Lockstep drives, and watchdogs far beyond their defaults: under software emulation, with a cansend or an
 # armctl process starting every few hundred milliseconds, a process stalls for up to a second now and then
 # (see can_chain_guest.sh). The faults tested here do not depend on these timeouts.
-# The lecture's law is made for no delay (controller.worst_case_delay_ticks = 0), which emulation cannot keep: the
-# bridge's own loop_delay (the drives' own hold) gets the patience of tests/integration's patientPeers. This test is
-# about the chain over real CAN; the hold is tested in-process (OwnHoldChainTest) and in the physical chain here.
-bridge_patience="--set controller.reflexes.loop_delay_window_ticks=1000 --set controller.reflexes.loop_delay_late_states=999"
+# shellcheck source=tests/vm/guest_helpers.sh
+. "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
 slow="--set plant.can.watchdog_timeout_ms=3000 --set bridge.encoder_timeout_ms=2000 \
 --set bridge.heartbeat_timeout_ms=3000 --set bridge.command_timeout_ms=1000 --set bridge.idle_timeout_ms=5000 \
 --set bridge.startup_timeout_ms=10000 $bridge_patience"
-# shellcheck source=tests/vm/guest_helpers.sh
-. "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
 snapshot() { cp "$out/bridge-status.json" "$out/status-$1.json"; }  # the status last seen, as status-NAME.json
 move() {  # move NAME ARGS...: an armctl move that must be reached
   name=$1; shift

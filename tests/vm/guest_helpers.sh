@@ -8,6 +8,11 @@
 # the bridge's next status (armctl bridge status waits for one, at 10 Hz).
 # shellcheck shell=sh disable=SC2154  # $cfg and $out are the scenario's
 pids=""
+# For the chains that are about CAN, not the loop's timing: the bridge's own loop_delay (the drives' own hold) gets the
+# patience of tests/integration's patientPeers. Emulation cannot keep the delay the config's law is made for (the
+# lecture's: none), and armctl's jog at normal priority answers late beside the real-time plant and bridge. The hold
+# is tested in-process (OwnHoldChainTest) and, under load, in the physical chain (physical_arm_chain_guest.sh).
+bridge_patience="--set controller.reflexes.loop_delay_window_ticks=1000 --set controller.reflexes.loop_delay_late_states=999"
 log() { echo "[guest $(date +%H:%M:%S)] $*"; }
 on_failure() { :; }
 fail() { log "FAIL: $*"; on_failure; for f in "$out"/*.log; do echo "--- $f"; tail -n 20 "$f"; done; exit 1; }

@@ -19,11 +19,12 @@ mit='--set can.protocol="mit" --set plant.actuation_delay_us=0.0 --set bridge.an
 --set can.mit.models=["custom","custom","custom"] --set can.mit.custom.torque_Nm=[18.0,15.0,1.0]
 --set can.mit.custom.kp_max=[1000.0,500.0,500.0] --set can.mit.custom.kd_max=[50.0,10.0,5.0]'
 # Slow-emulation watchdogs, as in physical_arm_chain_guest.sh: software emulation stalls processes for tens of ms.
-slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=500 \
---set bridge.heartbeat_timeout_ms=1500 --set bridge.command_timeout_ms=200 --set bridge.idle_timeout_ms=1000"
-slow_controller="--set controller.state_timeout_ms=500"
 # shellcheck source=tests/vm/guest_helpers.sh
 . "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
+slow="--set plant.can.watchdog_timeout_ms=1000 --set bridge.encoder_timeout_ms=500 \
+--set bridge.heartbeat_timeout_ms=1500 --set bridge.command_timeout_ms=200 --set bridge.idle_timeout_ms=1000 \
+$bridge_patience"
+slow_controller="--set controller.state_timeout_ms=500"
 hanging='plant.initial_position_rad=[-1.5707963267948966, 0.0, 0.0]'  # at rest: resting drives give no torque
 
 log "1. MIT mode through the whole chain: arm, then a joint target and a pose target"

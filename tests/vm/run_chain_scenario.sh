@@ -4,7 +4,7 @@
 #   chain_test_start "$@"                    the test's own arguments: BUILD_DIR [--direct]
 #   run_chain_scenario GUEST_SCRIPT [CONFIG]  runs it and leaves its evidence in $out
 #   fail MESSAGE                             the test's verdict: FAIL, exit 1
-#   check_joint_speeds LIMIT                 no joint passed 1.5 x LIMIT rad/s; after a reflex, the arm came to rest
+#   check_joint_speeds LIMIT [FACTOR]        no joint passed FACTOR (1.5) x LIMIT rad/s; after a reflex, it came to rest
 #   check_reflex_named WATCH-LOG             the controller's status names the reflex that ended the moves
 #   pass_if_reflex WATCH-LOG WHAT            after check_joint_speeds: a reflex ended the moves, named: PASS, exit 0
 
@@ -36,7 +36,7 @@ check_joint_speeds() {
   outcome=$(cat "$out/outcome.txt")
   local rest=()
   [ "$outcome" = reflex ] && rest=(--rest-last-s 0.5 --rest-rad-s 0.1)
-  python3 "$here/check_joint_speeds.py" "$out/states.csv" --limit "$1" --factor 1.5 "${rest[@]}" ||
+  python3 "$here/check_joint_speeds.py" "$out/states.csv" --limit "$1" --factor "${2:-1.5}" "${rest[@]}" ||
     fail "the joints' speeds (states.csv)"
 }
 
