@@ -1,11 +1,12 @@
 #include "own_hold.hpp"
 
 #include "arm_math/drive_hold.hpp"
+#include "fallback_check.hpp"
 
 namespace arm {
 
 OwnHold::OwnHold(const SystemConfig& config)
-    : watch_(peerLoopWatch(config.controller)),
+    : watch_(peerLoopWatch(config)),
       model_(makeDynamicsModel(config.dynamics)),
       gains_(holdGains(config.controller.reflexes.reaction)) {}
 

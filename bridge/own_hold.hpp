@@ -1,6 +1,6 @@
 #pragma once
 // The bridge's own reflex: when the commands it applies answer states older than the controller was made for
-// (controller.worst_case_delay_ticks), for more than the loop_delay reflex's limit of its window, the host's loop
+// (the delay its loops are proven stable with, at least controller.worst_case_delay_ticks), for more than the loop_delay reflex's limit of its window, the host's loop
 // cannot be trusted, and every drive is put into its own position hold at where the arm is: ODrive position control,
 // MIT stiffness and damping, with the model's gravity there as the feed-forward. The drives close that hold at their
 // own rate, however late the controller is, and the arm does not sag under gravity (the bridge still feeds their

@@ -19,10 +19,17 @@ add_library(arm_reflexes reflexes.cpp oscillation_detector.cpp loop_delay_meter.
 target_include_directories(arm_reflexes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_reflexes PUBLIC arm::math arm::safety arm_motion_controller PRIVATE fmt::fmt arm_warnings)
 
-add_library(arm_controller_core velocity_loop_check.cpp fallback_check.cpp controller_node.cpp controller_status.cpp target_intake.cpp
+# The start-up checks of the controller's loops: the delay its velocity loops bear, and the fallback's. The plant and
+# the bridge judge the loop by the same delay (peerLoopWatch), so they link them too.
+add_library(arm_controller_checks velocity_loop_check.cpp fallback_check.cpp)
+target_include_directories(arm_controller_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(arm_controller_checks PUBLIC arm::config arm::math arm::safety PRIVATE arm_warnings)
+
+add_library(arm_controller_core controller_node.cpp controller_status.cpp target_intake.cpp
   motion_commands.cpp program_message.cpp)
 target_include_directories(arm_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_controller_core PUBLIC arm_motion_controller arm_reflexes arm::lcm arm::signing arm::config PRIVATE arm_warnings)
+target_link_libraries(arm_controller_core PUBLIC arm_controller_checks arm_motion_controller arm_reflexes arm::lcm arm::signing
+  arm::config PRIVATE arm_warnings)
 
 add_executable(arm-controller main.cpp)
 target_link_libraries(arm-controller PRIVATE arm_controller_core arm_warnings)

@@ -19,14 +19,6 @@ struct ControllerConfig : MotionSettings {
   ReflexSettings reflexes;          // [controller.reflexes]
 };
 
-// How the plant and the bridge judge the loop on their own evidence (arm_safety/loop_watch.hpp): by the delay the
-// controller was made for, with its loop_delay reflex's window.
-inline LoopDelayConfig peerLoopWatch(const ControllerConfig& controller) {
-  LoopDelayConfig watch = controller.reflexes.supervision.loop_delay;
-  watch.worst_case_delay_ticks = controller.worst_case_delay_ticks;
-  return watch;
-}
-
 // Reads [controller] over the defaults in `out` (parseConfig calls it). Throws ConfigError naming the key.
 void readController(TableReader controller, ControllerConfig& out);
 

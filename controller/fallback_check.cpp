@@ -142,4 +142,10 @@ int toleratedDelayTicks(const SystemConfig& config) {
   return tolerated;
 }
 
+LoopDelayConfig peerLoopWatch(const SystemConfig& config) {
+  LoopDelayConfig watch = config.controller.reflexes.supervision.loop_delay;
+  watch.worst_case_delay_ticks = toleratedDelayTicks(config);
+  return watch;
+}
+
 }  // namespace arm

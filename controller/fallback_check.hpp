@@ -28,4 +28,8 @@ std::string enforceStableFallback(const SystemConfig& config);
 // joint's velocity loop is still stable: a state later than that is late for the loop_delay reflex.
 int toleratedDelayTicks(const SystemConfig& config);
 
+// How the plant and the bridge judge the loop on their own evidence (arm_safety/loop_watch.hpp): late beyond the same
+// delay as the controller's loop_delay (toleratedDelayTicks), with its window and limit.
+LoopDelayConfig peerLoopWatch(const SystemConfig& config);
+
 }  // namespace arm

@@ -9,7 +9,8 @@ target_link_libraries(arm_plant_config PUBLIC arm::math PRIVATE arm::config_read
 
 add_library(arm_plant_core simulated_arm.cpp wall_obstacle.cpp plant_node.cpp odrive_emulator.cpp mit_emulator.cpp can_plant_node.cpp)
 target_include_directories(arm_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arm_plant_core PUBLIC arm::lcm arm::signing arm::safety arm::config arm::can PRIVATE arm_warnings)
+target_link_libraries(arm_plant_core PUBLIC arm::lcm arm::signing arm::safety arm::config arm::can arm_controller_checks
+  PRIVATE arm_warnings)
 
 add_executable(arm-plant main.cpp)
 target_link_libraries(arm-plant PRIVATE arm_plant_core arm_warnings)

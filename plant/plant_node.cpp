@@ -12,6 +12,7 @@
 #include "arm_loop/latency_report.hpp"
 #include "arm_loop/periodic_timer.hpp"
 #include "arm_signing/message_auth.hpp"
+#include "fallback_check.hpp"
 
 namespace arm {
 namespace {
@@ -38,7 +39,7 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.plant_status, kMaxStatusBytes),
       gate_(gateConfig(config)),
-      loop_watch_(peerLoopWatch(config.controller)),
+      loop_watch_(peerLoopWatch(config)),
       round_trip_(static_cast<int64_t>(std::llround(config.loop.period_s() * 1e9))) {
   sizeForTheArm(state_msg_);
   sizeForTheArm(command_msg_);  // decoding into it then allocates nothing
@@ -55,7 +56,8 @@ PlantNode::PlantNode(const SystemConfig& config, const PlantOptions& options, Lc
       "loop_delay: more than " + std::to_string(loop_watch_.config().late_or_lost_limit) + " of the last " +
           std::to_string(loop_watch_.config().window_ticks) + " ticks ran on a command answering a state more than " +
           std::to_string(loop_watch_.config().worst_case_delay_ticks) +
-          " ticks old (controller.worst_case_delay_ticks): the brakes hold the arm until commands come on time for " +
+          " ticks old (the delay the controller's loops are proven stable with): the brakes hold the arm until commands "
+          "come on time for " +
           std::to_string(loop_watch_.config().window_ticks) + " ticks",
       "loop on time again: " + std::to_string(loop_watch_.config().window_ticks) +
           " ticks on commands within the worst-case delay; the brakes are off"};

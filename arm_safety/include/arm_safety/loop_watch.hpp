@@ -2,7 +2,8 @@
 // The plant's and the bridge's own evidence that the loop cannot be trusted (the plant free-running: in lockstep
 // simulated time waits for the controller): on each tick, how many ticks old the state is that the command in force answers. When more than
 // controller.reflexes.loop_delay_late_states of the last loop_delay_window_ticks ticks ran on a command older than
-// controller.worst_case_delay_ticks, the arm is held (the plant's brakes, the drives' own position hold), until a
+// the worst case (the delay the controller's loops are proven stable with: controller/fallback_check.hpp's
+// peerLoopWatch), the arm is held (the plant's brakes, the drives' own position hold), until a
 // whole window of ticks has run on time again.
 // Fixed-size: no allocation, no exception.
 #include <cstdint>
