@@ -13,12 +13,6 @@ using can::CanFrame;
 bool isEnter(const CanFrame& f) { return mit::isSpecialFrame(f) && f.data[7] == 0xFC; }
 bool isExit(const CanFrame& f) { return mit::isSpecialFrame(f) && f.data[7] == 0xFD; }
 
-std::vector<CanFrame> framesTo(const std::vector<CanFrame>& frames, uint32_t motor) {
-  std::vector<CanFrame> out;
-  std::copy_if(frames.begin(), frames.end(), std::back_inserter(out), [&](const CanFrame& f) { return f.id == motor; });
-  return out;
-}
-
 TEST_F(MitBridgeTest, ArmsEachMotorWithAZeroCommandBeforeMotorMode) {
   bridge_.arm(now_);
   const std::vector<CanFrame> sent = bridge_can_.takeSent();
@@ -73,23 +67,18 @@ TEST_F(MitGearedBridgeTest, SendsTheNewestCommandWithItsImpedanceMappedThroughTh
   c.velocity_ref_rad_s = JointVector(0.1, 0.0, 0.0);
   c.stiffness_Nm_rad = JointVector(40.0, 30.0, 0.0);
   c.damping_Nm_s_rad = JointVector(2.0, 1.0, 0.0);
-  command_ = c;
-  run(3);
-  const std::vector<CanFrame> sent = tick();
-  const auto j1 = mit::decodeCommand(framesTo(sent, 1).at(0), ranges(0));
-  const auto j2 = mit::decodeCommand(framesTo(sent, 2).at(0), ranges(1));
-  ASSERT_TRUE(j1 && j2);
+  const auto [j1, j2] = sentToMotors1And2(c);
   // Joint 1, motor side: torque -2/2 = -1 N m; angle -2 x 0.5 rad; gains / 2^2 (the direction cancels).
-  EXPECT_NEAR(j1->torque_Nm, -1.0, 36.0 / 4095);
-  EXPECT_NEAR(j1->position_rad, -1.0, 25.0 / 65535);
-  EXPECT_NEAR(j1->velocity_rad_s, -0.2, 100.0 / 4095);
-  EXPECT_NEAR(j1->kp, 10.0, 500.0 / 4095);
-  EXPECT_NEAR(j1->kd, 0.5, 5.0 / 4095);
+  EXPECT_NEAR(j1.torque_Nm, -1.0, 36.0 / 4095);
+  EXPECT_NEAR(j1.position_rad, -1.0, 25.0 / 65535);
+  EXPECT_NEAR(j1.velocity_rad_s, -0.2, 100.0 / 4095);
+  EXPECT_NEAR(j1.kp, 10.0, 500.0 / 4095);
+  EXPECT_NEAR(j1.kd, 0.5, 5.0 / 4095);
   // Joint 2 on AK60-6 ranges (T +-15, V +-45): decoded with them, it reads back what was sent.
-  EXPECT_NEAR(j2->torque_Nm, 1.0, 30.0 / 4095);
-  EXPECT_NEAR(j2->position_rad, -0.2, 25.0 / 65535);
-  EXPECT_NEAR(j2->kp, 30.0, 500.0 / 4095);
-  EXPECT_NEAR(j2->kd, 1.0, 5.0 / 4095);
+  EXPECT_NEAR(j2.torque_Nm, 1.0, 30.0 / 4095);
+  EXPECT_NEAR(j2.position_rad, -0.2, 25.0 / 65535);
+  EXPECT_NEAR(j2.kp, 30.0, 500.0 / 4095);
+  EXPECT_NEAR(j2.kd, 1.0, 5.0 / 4095);
   // The emulated drive applies the same law at the joint: 2 + 40 (0.5 - q) + 2 (0.1 - w) on joint 1.
   run(2);
   const ActuatorCommand applied = drives_.actuation(now_);
@@ -180,23 +169,18 @@ TEST_F(MitBridgeTest, AGainOrTorqueBeyondTheDrivesRangeSaturatesAtItAndIsCounted
   c.position_ref_rad = JointVector::Zero();  // where the arm starts: the effort stays within can.torque_limit_Nm
   c.stiffness_Nm_rad = JointVector(40.0, 600.0, 1.0);
   c.damping_Nm_s_rad = JointVector(24.0, 1.0, 0.1);
-  command_ = c;
-  run(3);
-  const std::vector<CanFrame> sent = tick();
-  const auto j1 = mit::decodeCommand(framesTo(sent, 1).at(0), ranges(0));
-  const auto j2 = mit::decodeCommand(framesTo(sent, 2).at(0), ranges(1));
-  ASSERT_TRUE(j1 && j2);
-  EXPECT_NEAR(j1->torque_Nm, 18.0, 36.0 / 4095) << "the drive's torque range";
-  EXPECT_NEAR(j1->kd, 5.0, 5.0 / 4095) << "its kd range";
-  EXPECT_NEAR(j1->kp, 40.0, 500.0 / 4095) << "what fits stays";
-  EXPECT_NEAR(j2->kp, 500.0, 500.0 / 4095) << "its kp range";
-  EXPECT_NEAR(j2->kd, 1.0, 5.0 / 4095);
+  const auto [j1, j2] = sentToMotors1And2(c);
+  EXPECT_NEAR(j1.torque_Nm, 18.0, 36.0 / 4095) << "the drive's torque range";
+  EXPECT_NEAR(j1.kd, 5.0, 5.0 / 4095) << "its kd range";
+  EXPECT_NEAR(j1.kp, 40.0, 500.0 / 4095) << "what fits stays";
+  EXPECT_NEAR(j2.kp, 500.0, 500.0 / 4095) << "its kp range";
+  EXPECT_NEAR(j2.kd, 1.0, 5.0 / 4095);
   bridge_.publishStatus(now_);
   chain_.lcm.handleReady();
   ASSERT_TRUE(status_.has_value());
   EXPECT_GE(status_->commands_fitted, 3);
   EXPECT_EQ(status_->commands_unexpressible, 0);
-  EXPECT_EQ(drives_.actuation(now_).damping_Nm_s_rad[0], j1->kd) << "the drive applies the saturated damping";
+  EXPECT_EQ(drives_.actuation(now_).damping_Nm_s_rad[0], j1.kd) << "the drive applies the saturated damping";
 }
 
 }  // namespace

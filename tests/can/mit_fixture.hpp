@@ -8,7 +8,10 @@
 #include <arm/joint_state_t.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,14 @@ namespace arm::test {
 
 inline constexpr int64_t kMitMs = 1'000'000;
 inline const char* const kMitConfig = "[can]\nprotocol = \"mit\"\n";
+
+// The frames of `frames` sent to one motor (MIT: a motor's commands go to its own id).
+inline std::vector<can::CanFrame> framesTo(const std::vector<can::CanFrame>& frames, uint32_t motor) {
+  std::vector<can::CanFrame> out;
+  std::copy_if(frames.begin(), frames.end(), std::back_inserter(out),
+               [&](const can::CanFrame& f) { return f.id == motor; });
+  return out;
+}
 
 class MitBridgeTest : public ::testing::Test {
  protected:
@@ -63,6 +74,15 @@ class MitBridgeTest : public ::testing::Test {
     sizeForTheArm(m);
     fill(m, c);
     ASSERT_TRUE(command_publisher_.publish(m));
+  }
+  // The test's controller answers every state with `c` for a few ticks; what the next tick sends motors 1 and 2,
+  // decoded with their ranges (a frame that does not decode fails the test with bad_optional_access).
+  std::pair<can::mit::Command, can::mit::Command> sentToMotors1And2(const ActuatorCommand& c) {
+    command_ = c;
+    run(3);
+    const std::vector<can::CanFrame> sent = tick();
+    return {can::mit::decodeCommand(framesTo(sent, 1).at(0), ranges(0)).value(),
+            can::mit::decodeCommand(framesTo(sent, 2).at(0), ranges(1)).value()};
   }
   void armAndWait() {
     bridge_.arm(now_);
