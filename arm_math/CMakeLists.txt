@@ -18,7 +18,8 @@ add_library(arm_math
   src/inertia_survey.cpp
   src/momentum_observer.cpp
   src/drive_hold_stability.cpp
-  src/fourier_trajectory.cpp)
+  src/fourier_trajectory.cpp
+  src/dynamics_regressor.cpp)
 add_library(arm::math ALIAS arm_math)
 target_include_directories(arm_math PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(arm_math PUBLIC Eigen3::Eigen PRIVATE arm_warnings)

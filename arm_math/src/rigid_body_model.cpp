@@ -22,10 +22,14 @@ RigidBodyParams RigidBodyParams::withPayload(double payload_kg) const {
   if (payload_kg == 0.0 || mass <= 0.0) return p;
   const double tip = link_lengths_m[2];
   // The combined body's centre of mass, and its inertia about it (parallel axis theorem).
-  const double com = (last.mass_kg * last.com_m + payload_kg * tip) / mass;
-  last.inertia_kg_m2 += last.mass_kg * (last.com_m - com) * (last.com_m - com) + payload_kg * (tip - com) * (tip - com);
+  const double com_x = (last.mass_kg * last.com_m + payload_kg * tip) / mass;
+  const double com_y = last.mass_kg * last.com_y_m / mass;
+  auto squared = [](double x, double y) { return x * x + y * y; };
+  last.inertia_kg_m2 += last.mass_kg * squared(last.com_m - com_x, last.com_y_m - com_y) +
+                        payload_kg * squared(tip - com_x, com_y);
   last.mass_kg = mass;
-  last.com_m = com;
+  last.com_m = com_x;
+  last.com_y_m = com_y;
   return p;
 }
 
@@ -36,16 +40,25 @@ RigidBodyDynamics::RigidBodyDynamics(const RigidBodyParams& params) : params_(pa
   const RigidLink& b2 = params.links[1];
   const RigidLink& b3 = params.links[2];
   const double m1 = b1.mass_kg, m2 = b2.mass_kg, m3 = b3.mass_kg;
-  const double r1 = b1.com_m, r2 = b2.com_m, r3 = b3.com_m;
-  a3_ = b3.inertia_kg_m2 + m3 * r3 * r3;
-  a2_ = b2.inertia_kg_m2 + m2 * r2 * r2 + m3 * l2 * l2 + a3_;
-  a1_ = b1.inertia_kg_m2 + m1 * r1 * r1 + (m2 + m3) * l1 * l1 + a2_;
-  b12_ = l1 * (m2 * r2 + m3 * l2);
-  b13_ = l1 * m3 * r3;
-  b23_ = l2 * m3 * r3;
-  k1_ = m1 * r1 + (m2 + m3) * l1;
-  k2_ = m2 * r2 + m3 * l2;
-  k3_ = m3 * r3;
+  // Each link's inertia about its joint (parallel axis theorem).
+  auto about_joint = [](const RigidLink& b) {
+    return b.inertia_kg_m2 + b.mass_kg * (b.com_m * b.com_m + b.com_y_m * b.com_y_m);
+  };
+  a3_ = about_joint(b3);
+  a2_ = about_joint(b2) + m3 * l2 * l2 + a3_;
+  a1_ = about_joint(b1) + (m2 + m3) * l1 * l1 + a2_;
+  k1_ = m1 * b1.com_m + (m2 + m3) * l1;
+  k2_ = m2 * b2.com_m + m3 * l2;
+  k3_ = m3 * b3.com_m;
+  ky1_ = m1 * b1.com_y_m;
+  ky2_ = m2 * b2.com_y_m;
+  ky3_ = m3 * b3.com_y_m;
+  b12_ = l1 * k2_;
+  b13_ = l1 * k3_;
+  b23_ = l2 * k3_;
+  d12_ = l1 * ky2_;
+  d13_ = l1 * ky3_;
+  d23_ = l2 * ky3_;
 }
 
 RigidBodyDynamics::Trig::Trig(const JointVector& q) {
@@ -66,14 +79,14 @@ RigidBodyDynamics::Trig::Trig(const JointVector& q) {
 JointMatrix RigidBodyDynamics::massMatrix(const JointVector& q) const { return massMatrix(Trig(q)); }
 
 JointMatrix RigidBodyDynamics::massMatrix(const Trig& t) const {
-  const double c2 = t.c2, c3 = t.c3, c23 = t.c23;
+  const double e12 = b12_ * t.c2 - d12_ * t.s2, e13 = b13_ * t.c23 - d13_ * t.s23, e23 = b23_ * t.c3 - d23_ * t.s3;
   const JointVector& armature = params_.armature_kg_m2;
   JointMatrix m;
-  m(0, 0) = a1_ + armature[0] + 2.0 * (b12_ * c2 + b13_ * c23 + b23_ * c3);
-  m(0, 1) = a2_ + b12_ * c2 + b13_ * c23 + 2.0 * b23_ * c3;
-  m(0, 2) = a3_ + b13_ * c23 + b23_ * c3;
-  m(1, 1) = a2_ + armature[1] + 2.0 * b23_ * c3;
-  m(1, 2) = a3_ + b23_ * c3;
+  m(0, 0) = a1_ + armature[0] + 2.0 * (e12 + e13 + e23);
+  m(0, 1) = a2_ + e12 + e13 + 2.0 * e23;
+  m(0, 2) = a3_ + e13 + e23;
+  m(1, 1) = a2_ + armature[1] + 2.0 * e23;
+  m(1, 2) = a3_ + e23;
   m(2, 2) = a3_ + armature[2];
   m(1, 0) = m(0, 1);
   m(2, 0) = m(0, 2);
@@ -82,18 +95,20 @@ JointMatrix RigidBodyDynamics::massMatrix(const Trig& t) const {
 }
 
 JointMatrix RigidBodyDynamics::massMatrixDerivative(const JointVector& q, int k) const {
-  const double s2 = std::sin(q[1]), s3 = std::sin(q[2]), s23 = std::sin(q[1] + q[2]);
+  // d e12 / dq2 = -h12, d e13 / dq2 = d e13 / dq3 = -h13, d e23 / dq3 = -h23.
+  const Trig t(q);
+  const double h12 = b12_ * t.s2 + d12_ * t.c2, h13 = b13_ * t.s23 + d13_ * t.c23, h23 = b23_ * t.s3 + d23_ * t.c3;
   JointMatrix d = JointMatrix::Zero();
   if (k == 1) {
-    d(0, 0) = -2.0 * (b12_ * s2 + b13_ * s23);
-    d(0, 1) = -(b12_ * s2 + b13_ * s23);
-    d(0, 2) = -b13_ * s23;
+    d(0, 0) = -2.0 * (h12 + h13);
+    d(0, 1) = -(h12 + h13);
+    d(0, 2) = -h13;
   } else if (k == 2) {
-    d(0, 0) = -2.0 * (b13_ * s23 + b23_ * s3);
-    d(0, 1) = -(b13_ * s23 + 2.0 * b23_ * s3);
-    d(0, 2) = -(b13_ * s23 + b23_ * s3);
-    d(1, 1) = -2.0 * b23_ * s3;
-    d(1, 2) = -b23_ * s3;
+    d(0, 0) = -2.0 * (h13 + h23);
+    d(0, 1) = -(h13 + 2.0 * h23);
+    d(0, 2) = -(h13 + h23);
+    d(1, 1) = -2.0 * h23;
+    d(1, 2) = -h23;
   }
   d(1, 0) = d(0, 1);
   d(2, 0) = d(0, 2);
@@ -119,9 +134,8 @@ JointVector RigidBodyDynamics::coriolis(const JointVector& q, const JointVector&
 
 JointVector RigidBodyDynamics::coriolis(const Trig& t, const JointVector& w) const {
   // The closed form of C(q, w) w for this chain: only products of speeds with the sines of q2, q3, q2 + q3.
-  const double s2 = t.s2, s3 = t.s3, s23 = t.s23;
   const double w1 = w[0], w12 = w[0] + w[1], w123 = w[0] + w[1] + w[2];
-  const double h12 = b12_ * s2, h13 = b13_ * s23, h23 = b23_ * s3;
+  const double h12 = b12_ * t.s2 + d12_ * t.c2, h13 = b13_ * t.s23 + d13_ * t.c23, h23 = b23_ * t.s3 + d23_ * t.c3;
   // Each term is a centripetal force of an outer body felt at an inner joint, or the reverse.
   return {-h12 * (w12 * w12 - w1 * w1) - h13 * (w123 * w123 - w1 * w1) - h23 * (w123 * w123 - w12 * w12),
           h12 * w1 * w1 + h13 * w1 * w1 - h23 * (w123 * w123 - w12 * w12),
@@ -132,7 +146,8 @@ JointVector RigidBodyDynamics::gravity(const JointVector& q) const { return grav
 
 JointVector RigidBodyDynamics::gravity(const Trig& t) const {
   const double g = params_.gravity_m_s2;
-  return {g * (k1_ * t.c1 + k2_ * t.c12 + k3_ * t.c123), g * (k2_ * t.c12 + k3_ * t.c123), g * k3_ * t.c123};
+  const double g1 = k1_ * t.c1 - ky1_ * t.s1, g2 = k2_ * t.c12 - ky2_ * t.s12, g3 = k3_ * t.c123 - ky3_ * t.s123;
+  return {g * (g1 + g2 + g3), g * (g2 + g3), g * g3};
 }
 
 JointVector RigidBodyDynamics::friction(const JointVector& w) const {
@@ -161,8 +176,9 @@ double RigidBodyDynamics::kineticEnergy(const JointVector& q, const JointVector&
 }
 
 double RigidBodyDynamics::potentialEnergy(const JointVector& q) const {
-  const double s1 = std::sin(q[0]), s12 = std::sin(q[0] + q[1]), s123 = std::sin(q[0] + q[1] + q[2]);
-  return params_.gravity_m_s2 * (k1_ * s1 + k2_ * s12 + k3_ * s123);
+  const Trig t(q);
+  return params_.gravity_m_s2 *
+         (k1_ * t.s1 + ky1_ * t.c1 + k2_ * t.s12 + ky2_ * t.c12 + k3_ * t.s123 + ky3_ * t.c123);
 }
 
 RigidBodyModel::RigidBodyModel(const RigidBodyParams& params, double period_s, int substeps)

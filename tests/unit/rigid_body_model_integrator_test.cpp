@@ -104,7 +104,7 @@ TEST_F(RigidBody, EnergyDriftOfRungeKuttaIsFourthOrderAndBounded) {
     // Body i's COM is at most sum_(j<i) l_j + |r_i| above or below the base: V spans 2 g sum m_i that.
     double moment_kg_m = 0.0, reach_m = 0.0;
     for (size_t i = 0; i < kNumJoints; ++i) {
-      moment_kg_m += p.links[i].mass_kg * (reach_m + std::abs(p.links[i].com_m));
+      moment_kg_m += p.links[i].mass_kg * (reach_m + std::hypot(p.links[i].com_m, p.links[i].com_y_m));
       reach_m += p.link_lengths_m[i];
     }
     const double energy_scale_J = 2.0 * p.gravity_m_s2 * moment_kg_m;

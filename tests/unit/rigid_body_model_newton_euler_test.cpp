@@ -19,15 +19,15 @@ namespace {
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // Recursive Newton-Euler for the planar chain, independent of the closed form: link i's absolute angle is
-// q1 + ... + qi, its COM lies com_i along it from joint i, and joint i + 1 sits length_i along it.
+// q1 + ... + qi, its COM lies at (com_i, com_y_i) in its frame from joint i, and joint i + 1 sits length_i along it.
 // Forward pass: each link's angular velocity and acceleration, the linear acceleration of each joint and COM.
 // Backward pass: the force f_i and moment n_i that link i - 1 applies to link i at joint i,
 //   f_i = m_i (a_ci - g_vec) + f_(i+1),
-//   n_i = I_i alpha_i + n_(i+1) + (com_i u_i) x m_i (a_ci - g_vec) + (length_i u_i) x f_(i+1),
+//   n_i = I_i alpha_i + n_(i+1) + r_ci x m_i (a_ci - g_vec) + (length_i u_i) x f_(i+1),  r_ci = com_i u_i + com_y_i u_i',
 // with g_vec = (0, -g). The joint torque is n_i plus the rotor's armature_i a_i and the joint's friction.
 JointVector rnea(const RigidBodyParams& p, const JointVector& q, const JointVector& w, const JointVector& a) {
   const Eigen::Vector2d gravity_vec(0.0, -p.gravity_m_s2);
-  std::array<Eigen::Vector2d, kNumJoints> u, force;  // link direction; m (a_c - g_vec)
+  std::array<Eigen::Vector2d, kNumJoints> u, r_com, force;  // link direction; joint to COM; m (a_c - g_vec)
   std::array<double, kNumJoints> alpha{};
   double theta = 0.0, omega = 0.0, angular_acc = 0.0;
   Eigen::Vector2d joint_acc = Eigen::Vector2d::Zero();  // the base does not move
@@ -38,9 +38,13 @@ JointVector rnea(const RigidBodyParams& p, const JointVector& q, const JointVect
     angular_acc += a[k];
     u[i] = {std::cos(theta), std::sin(theta)};
     const Eigen::Vector2d normal(-u[i].y(), u[i].x());
-    // A point r along the link accelerates as the joint plus alpha x (r u) + omega x (omega x r u).
-    const Eigen::Vector2d along = angular_acc * normal - omega * omega * u[i];
-    const Eigen::Vector2d com_acc = joint_acc + p.links[i].com_m * along;
+    // A point r of the link accelerates as the joint plus alpha x r + omega x (omega x r).
+    auto accelerationOf = [&](const Eigen::Vector2d& r) {
+      return Eigen::Vector2d(angular_acc * Eigen::Vector2d(-r.y(), r.x()) - omega * omega * r);
+    };
+    const Eigen::Vector2d along = accelerationOf(u[i]);
+    r_com[i] = p.links[i].com_m * u[i] + p.links[i].com_y_m * normal;
+    const Eigen::Vector2d com_acc = joint_acc + accelerationOf(r_com[i]);
     force[i] = p.links[i].mass_kg * (com_acc - gravity_vec);
     alpha[i] = angular_acc;
     joint_acc += p.link_lengths_m[i] * along;
@@ -50,7 +54,7 @@ JointVector rnea(const RigidBodyParams& p, const JointVector& q, const JointVect
   double n_next = 0.0;
   for (int i = kNumJoints - 1; i >= 0; --i) {
     const auto s = static_cast<size_t>(i);
-    const double n = p.links[s].inertia_kg_m2 * alpha[s] + n_next + cross2(p.links[s].com_m * u[s], force[s]) +
+    const double n = p.links[s].inertia_kg_m2 * alpha[s] + n_next + cross2(r_com[s], force[s]) +
                      cross2(p.link_lengths_m[s] * u[s], f_next);
     f_next = force[s] + f_next;
     n_next = n;

@@ -20,7 +20,7 @@ constexpr int kSamples = 200;
 inline RigidBodyParams lecture() { return RigidBodyParams::lectureArm({0.2, 0.2, 0.02}, 0.5, 0.5, 0.5, 9.81); }
 
 // A random arm: every term of the model non-zero. The centre of mass may lie a little behind the joint or
-// beyond the link's end; each link keeps some inertia so that M stays positive definite.
+// beyond the link's end, and off the link's axis; each link keeps some inertia so that M stays positive definite.
 inline RigidBodyParams randomArm(std::mt19937_64& rng, bool with_friction) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   RigidBodyParams p;
@@ -30,6 +30,7 @@ inline RigidBodyParams randomArm(std::mt19937_64& rng, bool with_friction) {
     RigidLink& link = p.links[static_cast<size_t>(i)];
     link.mass_kg = 0.1 + 1.9 * unit(rng);
     link.com_m = length * (-0.2 + 1.4 * unit(rng));
+    link.com_y_m = length * (-0.3 + 0.6 * unit(rng));
     link.inertia_kg_m2 = link.mass_kg * length * length * (0.01 + 0.1 * unit(rng));
     p.armature_kg_m2[i] = 0.01 * unit(rng);
     if (with_friction) {

@@ -1,7 +1,7 @@
 #pragma once
 // "rigid_body": the planar 3R chain as a physical arm, M(q) q'' + C(q, q') q' + g(q) + f(q') = tau.
 // Relative joint angles and gravity along -y of the base frame, as in the kinematics. Each link carries
-// one rigid body (mass, centre of mass along the link, inertia about the centre of mass); each joint has
+// one rigid body (mass, centre of mass in the link's plane, inertia about the centre of mass); each joint has
 // the rotor inertia reflected through its gear (armature), viscous and Coulomb friction.
 // Every term is in closed form; nothing allocates. The lecture's arm is the case of point masses at the
 // link ends (RigidBodyParams::lectureArm).
@@ -13,8 +13,9 @@ namespace arm {
 
 struct RigidLink {
   double mass_kg = 0.5;
-  double com_m = 0.2;               // centre of mass along the link, from the joint that drives it
+  double com_m = 0.2;               // centre of mass along the link (x), from the joint that drives it
   double inertia_kg_m2 = 0.0;       // about the centre of mass, normal to the plane
+  double com_y_m = 0.0;             // centre of mass across the link (y, 90 degrees ahead of x)
 };
 
 struct RigidBodyParams {
@@ -70,11 +71,15 @@ class RigidBodyDynamics {
   JointVector gravity(const Trig& t) const;
 
   RigidBodyParams params_;
-  // M11 = a1 + 2 b12 c2 + 2 b13 c23 + 2 b23 c3, M12 = a2 + b12 c2 + b13 c23 + 2 b23 c3, and so on.
+  // With e12 = b12 c2 - d12 s2, e13 = b13 c23 - d13 s23, e23 = b23 c3 - d23 s3 (the d terms from centres of mass
+  // off the link's axis): M11 = a1 + 2 (e12 + e13 + e23), M12 = a2 + e12 + e13 + 2 e23, and so on.
   double a1_ = 0.0, a2_ = 0.0, a3_ = 0.0;
   double b12_ = 0.0, b13_ = 0.0, b23_ = 0.0;
-  // g1 = g (k1 c1 + k2 c12 + k3 c123), g2 = g (k2 c12 + k3 c123), g3 = g k3 c123.
+  double d12_ = 0.0, d13_ = 0.0, d23_ = 0.0;
+  // Link k's first moment about its joint, the links beyond it counted at its end: along (kx) and across (ky).
+  // gravity: G_k = kx_k cos(theta_k) - ky_k sin(theta_k); g1 = g (G1 + G2 + G3), g2 = g (G2 + G3), g3 = g G3.
   double k1_ = 0.0, k2_ = 0.0, k3_ = 0.0;
+  double ky1_ = 0.0, ky2_ = 0.0, ky3_ = 0.0;
 };
 
 // The integrator of RigidBodyModel, named so: the classical fourth-order Runge-Kutta method.
