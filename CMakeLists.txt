@@ -47,6 +47,7 @@ target_compile_options(arm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 
 add_subdirectory(lcmtypes)
 add_subdirectory(arm_math)
+add_subdirectory(arm_identify)
 add_subdirectory(arm_loop)
 add_subdirectory(arm_lcm)
 add_subdirectory(arm_config)

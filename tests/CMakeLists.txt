@@ -17,6 +17,7 @@ endfunction()
 
 add_subdirectory(allocation_counter)
 add_subdirectory(unit)
+add_subdirectory(identify)
 add_subdirectory(runtime)
 add_subdirectory(plant)
 add_subdirectory(controller)

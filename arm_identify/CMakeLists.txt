@@ -1,0 +1,12 @@
+# arm_identify: identification of the arm's dynamics, pure C++ with no I/O: the excitation, the filtering, the
+# estimation of the base and the physically consistent parameters, and the validation.
+add_library(arm_identify
+  src/recording.cpp
+  # the estimation
+
+  # the excitation
+
+)
+add_library(arm::identify ALIAS arm_identify)
+target_include_directories(arm_identify PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(arm_identify PUBLIC arm::math Eigen3::Eigen PRIVATE arm_warnings)
