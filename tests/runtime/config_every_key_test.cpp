@@ -35,7 +35,7 @@ end_mass_kg = 0.4
 damping = 0.3
 [dynamics.rigid_body]
 link_mass_kg = [1.5, 1.25, 0.25]
-link_com_m = [0.15, 0.125, 0.05]
+link_com_m = [[0.15, 0.01], [0.125, -0.02], 0.05]
 link_inertia_kg_m2 = [0.01, 0.005, 0.0001]
 armature_kg_m2 = [0.002, 0.001, 0.0005]
 viscous_friction_Nm_s_rad = [0.1, 0.05, 0.01]
@@ -171,10 +171,12 @@ bridge_cpu = 0
   EXPECT_EQ(d.seed.link_lengths_m, (std::array<double, 3>{0.3, 0.25, 0.05}));
   EXPECT_EQ(d.rigid_body.link_lengths_m, (std::array<double, 3>{0.3, 0.25, 0.05}));
   const std::array<double, 3> mass{1.5, 1.25, 0.25}, com{0.15, 0.125, 0.05}, inertia{0.01, 0.005, 0.0001};
+  const std::array<double, 3> com_y{0.01, -0.02, 0.0};  // the last link's is a number: on its axis
   for (size_t i = 0; i < 3; ++i) {
     SCOPED_TRACE("link " + std::to_string(i + 1));
     EXPECT_EQ(d.rigid_body.links[i].mass_kg, mass[i]);
     EXPECT_EQ(d.rigid_body.links[i].com_m, com[i]);
+    EXPECT_EQ(d.rigid_body.links[i].com_y_m, com_y[i]);
     EXPECT_EQ(d.rigid_body.links[i].inertia_kg_m2, inertia[i]);
   }
   EXPECT_EQ(d.rigid_body.armature_kg_m2, JointVector(0.002, 0.001, 0.0005));
@@ -285,6 +287,7 @@ bridge_cpu = 0
   std::set<std::string> expected = allFields();
   expected.erase("can.protocol");
   expected.erase("dynamics.integrator");
+  expected.erase("dynamics.rigid_body.links[2].com_y_m");  // given as a number: on the link's axis, as by default
   EXPECT_EQ(differences(c, defaults()), expected) << "changed: " << joined(differences(c, defaults()));
 }
 

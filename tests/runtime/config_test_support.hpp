@@ -44,12 +44,15 @@ inline SystemConfig defaults() { return parseConfig("", "defaults"); }
   X(dynamics.rigid_body.links[0].mass_kg) \
   X(dynamics.rigid_body.links[0].com_m) \
   X(dynamics.rigid_body.links[0].inertia_kg_m2) \
+  X(dynamics.rigid_body.links[0].com_y_m) \
   X(dynamics.rigid_body.links[1].mass_kg) \
   X(dynamics.rigid_body.links[1].com_m) \
   X(dynamics.rigid_body.links[1].inertia_kg_m2) \
+  X(dynamics.rigid_body.links[1].com_y_m) \
   X(dynamics.rigid_body.links[2].mass_kg) \
   X(dynamics.rigid_body.links[2].com_m) \
   X(dynamics.rigid_body.links[2].inertia_kg_m2) \
+  X(dynamics.rigid_body.links[2].com_y_m) \
   X(dynamics.rigid_body.armature_kg_m2) \
   X(dynamics.rigid_body.viscous_Nm_s_rad) \
   X(dynamics.rigid_body.coulomb_Nm) \

@@ -42,6 +42,9 @@ TEST(ConfigText, EachKeyChangesOnlyItsOwnField) {
       {"[dynamics.rigid_body]\nlink_mass_kg = [0.5, 0.7, 0.5]", {"dynamics.rigid_body.links[1].mass_kg"}},
       {"[dynamics.rigid_body]\nlink_com_m = [0.1, 0.2, 0.02]", {"dynamics.rigid_body.links[0].com_m"}},
       {"[dynamics.rigid_body]\nlink_com_m = [0.2, 0.2, 0.01]", {"dynamics.rigid_body.links[2].com_m"}},
+      // A centre of mass off the link's axis is a pair [along, across]; a number alone means on the axis.
+      {"[dynamics.rigid_body]\nlink_com_m = [0.2, [0.2, -0.01], 0.02]", {"dynamics.rigid_body.links[1].com_y_m"}},
+      {"[dynamics.rigid_body]\nlink_com_m = [[0.15, 0.0], 0.2, 0.02]", {"dynamics.rigid_body.links[0].com_m"}},
       {"[dynamics.rigid_body]\nlink_inertia_kg_m2 = [0.0, 0.0, 1e-5]", {"dynamics.rigid_body.links[2].inertia_kg_m2"}},
       {"[dynamics.rigid_body]\narmature_kg_m2 = [0.01, 0.0, 0.0]", {"dynamics.rigid_body.armature_kg_m2"}},
       {"[dynamics.rigid_body]\nviscous_friction_Nm_s_rad = [0.0, 0.1, 0.0]", {"dynamics.rigid_body.viscous_Nm_s_rad"}},

@@ -47,6 +47,9 @@ class TableReader {
   void numbers(const std::string& key, double* out, int count, const NumberRule& rule);
   void joints(const std::string& key, JointVector& out, const NumberRule& rule);
   void joints(const std::string& key, std::array<double, kNumJoints>& out, const NumberRule& rule);
+  // Per joint a point in a plane: a number x (y stays as it is; callers default it to 0) or a pair [x, y].
+  void jointPoints(const std::string& key, std::array<double, kNumJoints>& x, std::array<double, kNumJoints>& y,
+                   const NumberRule& x_rule, const NumberRule& y_rule);
   void integers(const std::string& key, std::array<int, kNumJoints>& out, bool (*accepts)(int64_t),
                 const std::string& expected);
   void texts(const std::string& key, std::array<std::string, kNumJoints>& out, bool (*accepts)(const std::string&),

@@ -16,10 +16,11 @@ void readRigidBody(TableReader rigid, const ArmGeometry& geometry, DynamicsConfi
   const auto& lengths = geometry.link_lengths_m;
   // By default each link's mass sits at its end: the lecture's point masses.
   JointVector mass(r.links[0].mass_kg, r.links[1].mass_kg, r.links[2].mass_kg);
-  JointVector com(lengths[0], lengths[1], lengths[2]);
+  std::array<double, kNumJoints> com = lengths;
+  std::array<double, kNumJoints> com_y{};  // on the link's axis unless given: older configs mean y = 0
   JointVector inertia(r.links[0].inertia_kg_m2, r.links[1].inertia_kg_m2, r.links[2].inertia_kg_m2);
   rigid.joints("link_mass_kg", mass, kNonNegative);
-  rigid.joints("link_com_m", com, kNonNegative);
+  rigid.jointPoints("link_com_m", com, com_y, kNonNegative, kFinite);
   rigid.joints("link_inertia_kg_m2", inertia, kNonNegative);
   rigid.joints("armature_kg_m2", r.armature_kg_m2, kNonNegative);
   rigid.joints("viscous_friction_Nm_s_rad", r.viscous_Nm_s_rad, kNonNegative);
@@ -28,7 +29,10 @@ void readRigidBody(TableReader rigid, const ArmGeometry& geometry, DynamicsConfi
   rigid.choice<RigidBodyIntegrator>("integrator", d.integrator, {{"rk4", RigidBodyIntegrator::RungeKutta4}});
   rigid.integer("substeps", d.substeps, 1, 1000);
   rigid.rejectUnknownKeys();
-  for (int i = 0; i < kNumJoints; ++i) r.links[static_cast<size_t>(i)] = {mass[i], com[i], inertia[i]};
+  for (size_t i = 0; i < kNumJoints; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    r.links[i] = {mass[k], com[i], inertia[k], com_y[i]};
+  }
 }
 
 }  // namespace

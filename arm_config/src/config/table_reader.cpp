@@ -82,6 +82,28 @@ void TableReader::joints(const std::string& key, std::array<double, kNumJoints>&
   out = {v[0], v[1], v[2]};
 }
 
+void TableReader::jointPoints(const std::string& key, std::array<double, kNumJoints>& x,
+                              std::array<double, kNumJoints>& y, const NumberRule& x_rule, const NumberRule& y_rule) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  const auto* array = node->as_array();
+  const std::string what = "an array of " + std::to_string(kNumJoints) + " entries, each a number x (" +
+                           x_rule.expected + ") or a pair [x, y] (y " + y_rule.expected + ")";
+  if (array == nullptr || array->size() != static_cast<size_t>(kNumJoints)) fail(name(key), *node, what);
+  for (size_t i = 0; i < kNumJoints; ++i) {
+    const std::string element = name(key) + "[" + std::to_string(i) + "]";
+    const toml::node& entry = *array->get(i);
+    const auto* pair = entry.as_array();
+    if (pair == nullptr) {
+      x[i] = toNumber(element, entry, x_rule);
+      continue;
+    }
+    if (pair->size() != 2) fail(element, entry, "a number x or a pair [x, y]");
+    x[i] = toNumber(element + "[0]", *pair->get(0), x_rule);
+    y[i] = toNumber(element + "[1]", *pair->get(1), y_rule);
+  }
+}
+
 void TableReader::integers(const std::string& key, std::array<int, kNumJoints>& out, bool (*accepts)(int64_t),
                            const std::string& expected) {
   const toml::node* node = find(key);

@@ -34,6 +34,11 @@ void checkCentresOfMass(const RigidBodyParams& r, const ArmGeometry& geometry) {
       throw ConfigError("config key 'dynamics.rigid_body.link_com_m[" + std::to_string(i) + "]': expected at most the " +
                         "link's length " + text(length) + " m (arm.link_lengths_m), got " + text(r.links[i].com_m));
     }
+    if (std::abs(r.links[i].com_y_m) > length) {
+      throw ConfigError("config key 'dynamics.rigid_body.link_com_m[" + std::to_string(i) + "][1]': expected the " +
+                        "centre of mass at most the link's length " + text(length) + " m off its axis, got " +
+                        text(r.links[i].com_y_m));
+    }
   }
 }
 
