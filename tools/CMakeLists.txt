@@ -31,6 +31,11 @@ add_library(armctl_bench_load STATIC armctl/bench_load.cpp)
 target_include_directories(armctl_bench_load PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
 target_link_libraries(armctl_bench_load PRIVATE arm_warnings)
 
+# armctl identify's recording and output, a library of its own so that tests read and write them.
+add_library(armctl_identify STATIC armctl/identified_config.cpp armctl/lcm_log_writer.cpp)
+target_include_directories(armctl_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
+target_link_libraries(armctl_identify PUBLIC arm::math PRIVATE fmt::fmt PkgConfig::LCM arm_warnings)
+
 add_executable(armctl
   armctl/main.cpp
   armctl/kinematics_commands.cpp
@@ -64,6 +69,7 @@ target_link_libraries(armctl PRIVATE arm::lcm arm::signing arm::config arm::list
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")
 target_sources(armctl PRIVATE armctl/doctor_command.cpp armctl/doctor_readings.cpp)
-target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program armctl_deployment armctl_bench_load)
+target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program armctl_deployment armctl_bench_load
+  armctl_identify)
 install(TARGETS armctl RUNTIME DESTINATION bin)
 install(PROGRAMS lcm-spy.sh DESTINATION bin RENAME arm-lcm-spy)

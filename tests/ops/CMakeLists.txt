@@ -59,3 +59,9 @@ set_tests_properties(ops.docs_links PROPERTIES LABELS ops TIMEOUT 60)
 # armctl run's program files.
 arm_add_gtest(program_file_test SOURCES program_file_test.cpp LIBRARIES armctl_program LABELS unit)
 target_compile_definitions(program_file_test PRIVATE ARM_DEMO_PROGRAM="${PROJECT_SOURCE_DIR}/config/programs/demo-program.toml")
+
+# armctl identify's config output and its LCM log.
+arm_add_gtest(identified_config_test SOURCES identified_config_test.cpp ${PROJECT_SOURCE_DIR}/tools/armctl/log_reader.cpp
+  LIBRARIES armctl_identify arm::config PkgConfig::LCM LABELS unit)
+target_compile_definitions(identified_config_test PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml"
+  ARM_LECTURE_CONFIG="${PROJECT_SOURCE_DIR}/config/arm.toml")
