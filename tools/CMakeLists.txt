@@ -52,6 +52,7 @@ add_executable(armctl
   armctl/run_log.cpp
   armctl/log2csv_command.cpp
   armctl/plot_command.cpp
+  armctl/gnuplot_png.cpp
   armctl/bench_command.cpp
   armctl/bench_stage_result.cpp
   armctl/bench_processes.cpp

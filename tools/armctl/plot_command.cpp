@@ -3,52 +3,19 @@
 // are marked where each starts.
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
-#include <sstream>
-#include <optional>
 #include <stdexcept>
-#include <system_error>
 
-#include "arm_subprocess/run_command.hpp"
 #include "armctl.hpp"
+#include "gnuplot_png.hpp"
 #include "run_log.hpp"
 
 namespace arm::armctl {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A private directory for the CSV and the script, removed when the command ends.
-class TempDir {
- public:
-  TempDir() {
-    const char* tmp = std::getenv("TMPDIR");
-    std::string pattern = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/armctl-plot-XXXXXX";
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("cannot create a temporary directory: " + pattern);
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;  // best effort: a left-over temp dir is no reason to fail the plot
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-// A gnuplot single-quoted string: only the quote itself needs escaping, by doubling it.
-std::string quoted(const std::string& text) {
-  std::string out = "'";
-  for (const char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
 
 // A program's moves: a dotted line and a label in the time plots where each starts, and its number on the tool path.
 struct MoveMarks {
@@ -136,25 +103,6 @@ unset multiplot
                      fmt::arg("moves_in_time", marks.in_time), fmt::arg("moves_on_path", marks.on_path));
 }
 
-// Runs gnuplot on the script; its output goes to `log`. Returns gnuplot's exit status (-1 when it hung and
-// was killed), or nothing when gnuplot is not installed.
-std::optional<int> runGnuplot(const fs::path& script_path, const fs::path& log) {
-  constexpr auto kTimeout = std::chrono::minutes(2);  // a plot of a long run takes seconds
-  try {
-    return runCommand({"gnuplot", script_path.string()}, kTimeout, log.string()).exit_status;
-  } catch (const std::system_error& e) {
-    if (e.code() == std::errc::no_such_file_or_directory) return std::nullopt;
-    throw;
-  }
-}
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 }  // namespace
 
 int plot(const Options& options) {
@@ -182,19 +130,7 @@ int plot(const Options& options) {
   const double reach_m = g.link_lengths_m[0] + g.link_lengths_m[1] + std::abs(g.tcp_offset_m);
   std::ofstream(script_path) << script(csv, png, title, reach_m, moveMarks(moveStarts(run)));
 
-  fs::remove(png);  // so that a stale picture never passes for this one
-  const auto status = runGnuplot(script_path, dir.path() / "gnuplot.log");
-  if (!status) {
-    std::cerr << "armctl: gnuplot not found: install Debian's gnuplot-nox (tools/deps.sh does)\n";
-    return 1;
-  }
-  std::error_code ec;
-  if (*status != 0 || !fs::exists(png, ec) || fs::file_size(png, ec) == 0) {
-    std::cerr << "armctl: gnuplot failed (status " << *status << "):\n" << readText(dir.path() / "gnuplot.log");
-    return 1;
-  }
-  std::cout << "wrote " << png.string() << "\n";
-  return 0;
+  return drawPng(script_path, png, dir);
 }
 
 }  // namespace arm::armctl
