@@ -8,7 +8,8 @@ add_library(arm::controller_config ALIAS arm_controller_config)
 target_include_directories(arm_controller_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_controller_config PUBLIC arm::math arm::safety PRIVATE arm::config_reader arm_warnings)
 
-add_library(arm_motion_controller motion_controller.cpp program_planner.cpp joint_law.cpp)
+add_library(arm_motion_controller motion_controller.cpp motion_controller_excitation.cpp excitation_player.cpp
+  program_planner.cpp joint_law.cpp)
 target_include_directories(arm_motion_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_motion_controller PUBLIC arm::math PRIVATE arm_warnings)
 
@@ -26,7 +27,7 @@ target_include_directories(arm_controller_checks PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(arm_controller_checks PUBLIC arm::config arm::math arm::safety PRIVATE arm_warnings)
 
 add_library(arm_controller_core controller_node.cpp controller_status.cpp target_intake.cpp
-  motion_commands.cpp program_message.cpp)
+  motion_commands.cpp program_message.cpp excitation_from_message.cpp)
 target_include_directories(arm_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_controller_core PUBLIC arm_controller_checks arm_motion_controller arm_reflexes arm::lcm arm::signing
   arm::config PRIVATE arm_warnings)

@@ -40,6 +40,8 @@ ControllerNode::ControllerNode(const SystemConfig& config, LcmBus& bus, const Cl
                  [this](const uint8_t* d, size_t n, int64_t t) { onTarget(TargetKind::Joint, d, n, t); });
   bus_.subscribe(channels_.program,
                  [this](const uint8_t* d, size_t n, int64_t t) { onTarget(TargetKind::Program, d, n, t); });
+  bus_.subscribe(channels_.excitation,
+                 [this](const uint8_t* d, size_t n, int64_t t) { onTarget(TargetKind::Excitation, d, n, t); });
   // Every motion command is taken in: garbage on the channel must not hide a stop behind it.
   bus_.subscribe(channels_.motion, [this](const uint8_t* d, size_t n, int64_t t) { onMotion(d, n, t); },
                  LcmBus::Delivery::Each);

@@ -22,6 +22,7 @@ int8_t targetTypeOf(TargetKind kind) {
     case TargetKind::Pose: return arm::controller_status_t::TARGET_POSE;
     case TargetKind::Joint: return arm::controller_status_t::TARGET_JOINT;
     case TargetKind::Program: return arm::controller_status_t::TARGET_PROGRAM;
+    case TargetKind::Excitation: return arm::controller_status_t::TARGET_EXCITATION;
   }
   return arm::controller_status_t::TARGET_NONE;
 }
@@ -203,17 +204,19 @@ void ControllerStatus::publish(int64_t now_ns) {
   s.pose_error[2] = has_target ? wrapToPi(target.alpha - tool.alpha) : 0.0;
   s.position_error_m = std::hypot(s.pose_error[0], s.pose_error[1]);
   s.trajectory_progress = c.trajectoryProgress();
-  s.path_space = !has_target                             ? arm::controller_status_t::PATH_NONE
+  // An excitation is no line or curve: no path is shown for it.
+  const bool has_path = has_target && c.targetKind() != TargetKind::Excitation;
+  s.path_space = !has_path                               ? arm::controller_status_t::PATH_NONE
                  : c.pathSpace() == PathSpace::Pose ? arm::controller_status_t::PATH_POSE
                                                      : arm::controller_status_t::PATH_JOINT;
   const PathPiece& piece = c.currentPiece();
   const Eigen::Vector3d mid = piece.point(0.5 * piece.length());
   for (int i = 0; i < 3; ++i) {
-    s.path_start[i] = has_target ? piece.start()[i] : 0.0;
-    s.path_goal[i] = has_target ? piece.end()[i] : 0.0;
-    s.path_mid[i] = has_target ? mid[i] : 0.0;
+    s.path_start[i] = has_path ? piece.start()[i] : 0.0;
+    s.path_goal[i] = has_path ? piece.end()[i] : 0.0;
+    s.path_mid[i] = has_path ? mid[i] : 0.0;
   }
-  s.path_curved = has_target && piece.kind() != PathPiece::Kind::Line ? 1 : 0;
+  s.path_curved = has_path && piece.kind() != PathPiece::Kind::Line ? 1 : 0;
   s.motion_state = toString(c.motionState());
   s.speed_override = c.speedOverride();
   s.speed_rate = c.speedRate();
@@ -223,7 +226,7 @@ void ControllerStatus::publish(int64_t now_ns) {
   s.motion_refused = motion.refused() ? 1 : 0;
   s.motion_reply = motion.reply();
   const bool program = c.targetKind() == TargetKind::Program;
-  if (program) {
+  if (program || c.targetKind() == TargetKind::Excitation) {
     s.program_name = sources_.intake.programName();  // into the message's own capacity
   } else {
     s.program_name.clear();

@@ -62,7 +62,9 @@ JointVector MotionController::update(const JointVector& q, const JointVector& w,
   // A move to start again from here waits for prepare(): it is not played from where it was planned.
   if (first || !followed || replan_) return track(applied);
 
-  if (target_kind_ != TargetKind::None && moving()) {
+  if (target_kind_ == TargetKind::Excitation && moving()) {
+    playExcitation(dt);
+  } else if (target_kind_ != TargetKind::None && moving()) {
     const PathSample now = path().sample(trajectory_t_s_);
     trajectory_t_s_ += scaling_.advance(dt, now.velocity.norm(), now.acceleration, path().run(now.piece).limits);
     followPath();
@@ -83,6 +85,13 @@ void MotionController::prepare(const JointVector& q, bool followed) {
   if (!replan_ || feed_ != Feed::Live || !followed) return;
   replan_ = false;
   q_ = q;
+  if (target_kind_ == TargetKind::Excitation) {
+    drop_reason_ = "the excitation was interrupted (a fault, or the arm not followed): it is not played again from "
+                   "the middle; move to its start and send it again";
+    ++targets_dropped_;
+    dropTarget();
+    return;
+  }
   if (!replanFrom(moveIndex())) {
     ++targets_dropped_;
     dropTarget();
@@ -261,6 +270,17 @@ TargetDecision MotionController::accept(TargetKind kind, const ProgramMove* move
   active_ = spare;
   std::copy(moves, moves + count, moves_.begin());
   move_count_ = count;
+  startTarget(kind, id);
+  if (kind != TargetKind::Program) return {true, describeMove(moves[0], plan().moves[0])};
+  int blends = 0;
+  for (int i = 0; i < path().pieceCount(); ++i) blends += path().piece(i).kind() == PathPiece::Kind::Blend ? 1 : 0;
+  char text[160];
+  std::snprintf(text, sizeof text, "program of %d moves, %.1f s at full speed, %d corners blended", count,
+                path().duration_s(), blends / CompositePath::kBlendParts);
+  return {true, text};
+}
+
+void MotionController::startTarget(TargetKind kind, int64_t id) {
   first_move_ = 0;
   target_kind_ = kind;
   target_id_ = id;
@@ -272,13 +292,6 @@ TargetDecision MotionController::accept(TargetKind kind, const ProgramMove* move
   progress_ = 0.0;
   move_ = 0;
   piece_ = 0;
-  if (kind != TargetKind::Program) return {true, describeMove(moves[0], plan().moves[0])};
-  int blends = 0;
-  for (int i = 0; i < path().pieceCount(); ++i) blends += path().piece(i).kind() == PathPiece::Kind::Blend ? 1 : 0;
-  char text[160];
-  std::snprintf(text, sizeof text, "program of %d moves, %.1f s at full speed, %d corners blended", count,
-                path().duration_s(), blends / CompositePath::kBlendParts);
-  return {true, text};
 }
 
 bool MotionController::replanFrom(int from) {

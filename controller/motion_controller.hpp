@@ -1,5 +1,5 @@
 #pragma once
-// The controller's logic without I/O: targets and programs, their path, IK and the joint cascade, and the
+// The controller's logic without I/O: targets, programs and excitations, their path, IK and the joint cascade, and the
 // operator's stop, pause, resume and speed override. update() runs once per measured state; it does not plan, does
 // not allocate and does not throw. A move that must start again from where the arm is (after a fault, or while the
 // arm was not followed) is planned again by prepare(), which the node calls before update().
@@ -12,6 +12,7 @@
 #include "arm_math/kinematics.hpp"
 #include "arm_math/motion_settings.hpp"
 #include "arm_math/time_scaling.hpp"
+#include "excitation_player.hpp"
 #include "joint_law.hpp"
 #include "program_planner.hpp"
 
@@ -21,7 +22,7 @@ namespace arm {
 enum class ControllerMode { Idle, Moving, Holding, Fault };
 const char* toString(ControllerMode mode);
 
-enum class TargetKind { None, Pose, Joint, Program };
+enum class TargetKind { None, Pose, Joint, Program, Excitation };
 
 // How the active move is played: at the speed override, braking for a stop or a pause, or paused at rest.
 enum class MotionState { Running, Stopping, Pausing, Paused };
@@ -55,6 +56,11 @@ class MotionController {
   TargetDecision setPoseTarget(const Pose2d& pose, ElbowChoice elbow, int64_t id);
   TargetDecision setJointTarget(const JointVector& q_target, int64_t id);
   TargetDecision setProgram(const ProgramMove* moves, int count, int64_t id);
+  // An excitation (identification): checked whole against the limits, and refused unless the arm is at rest at its
+  // start. It plays at the override, brakes for a stop or a pause, and then holds q_start. Interrupted by a fault
+  // or by not being followed, it is dropped: it is not played again from the middle.
+  TargetDecision setExcitation(const FourierTrajectory& trajectory, int64_t id);
+  const ExcitationPlayer& excitation() const { return excitation_; }
 
   // The operator's layer. None of these is ever refused, except an override outside 1..100 %; each says what it did.
   // stop(): brake along the path at the trajectory's deceleration, then hold there with the target dropped (mode
@@ -89,6 +95,7 @@ class MotionController {
   const ActuatorCommand& command() const { return command_; }
   Pose2d toolPose() const { return forwardKinematics(config_.geometry, q_); }
   double trajectoryProgress() const { return progress_; }  // 0..1 of the whole path's length
+  double trajectoryTime() const { return trajectory_t_s_; }  // the path's (or excitation's) own time tau [s]
   // The program's moves: the one running (0-based) and how many; a single target is a program of one move.
   int moveIndex() const { return first_move_ + move_; }
   int moveCount() const { return move_count_; }
@@ -105,10 +112,14 @@ class MotionController {
  private:
   const ProgramPlan& plan() const { return plans_[active_]; }
   const CompositePath& path() const { return plans_[active_].path; }
-  const PlannedMove& current() const { return plan().moves[static_cast<size_t>(move_)]; }
+  const PlannedMove& current() const {
+    return target_kind_ == TargetKind::Excitation ? excitation_end_ : plan().moves[static_cast<size_t>(move_)];
+  }
   const PlannedMove& last() const { return plan().moves[static_cast<size_t>(std::max(plan().count - 1, 0))]; }
   // Plans moves into the spare plan and, if it holds, makes it the active one from its first move.
   TargetDecision accept(TargetKind kind, const ProgramMove* moves, int count, int64_t id);
+  // The accepted target runs from its start, at the override, unpaused.
+  void startTarget(TargetKind kind, int64_t id);
   // Plans the moves from `from` (of the whole program) again from where the arm is now (after a fault, or while not
   // followed); false when they cannot go on from there, with drop_reason_ saying why.
   bool replanFrom(int from);
@@ -118,6 +129,9 @@ class MotionController {
   // The reference while moving: position, and for a law with feed-forward its rates by central differences.
   void followPath();
   bool targetReached() const;
+  // The excitation's tick (motion_controller_excitation.cpp): tau advanced, the reference, a stop's end, the hold.
+  void playExcitation(double dt_s);
+  bool excitationReached() const;
   bool moving() const { return motion_ == Motion::Running || motion_ == Motion::Stopping || motion_ == Motion::Pausing; }
   void finishStop();  // braked to rest: the target is dropped and the arm holds where it is
   void dropTarget();
@@ -156,6 +170,9 @@ class MotionController {
   std::string drop_reason_;
   std::string replan_reason_;  // the joint-space attempt's reason, kept apart for drop_reason_
   int64_t targets_dropped_ = 0;
+
+  ExcitationPlayer excitation_;
+  PlannedMove excitation_end_;  // the excitation as a target: q_start, and its tool pose
 
   double trajectory_t_s_ = 0.0;  // the path's own time: it runs at scaling_'s rate
   double progress_ = 1.0;

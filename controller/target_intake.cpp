@@ -7,6 +7,7 @@
 #include "arm_lcm/message_checks.hpp"
 #include "arm_lcm/message_conversions.hpp"
 #include "arm_lcm/status_checks.hpp"
+#include "excitation_from_message.hpp"
 #include "program_message.hpp"
 
 namespace arm {
@@ -16,6 +17,7 @@ const char* targetKindName(TargetKind kind) {
     case TargetKind::Pose: return "pose";
     case TargetKind::Joint: return "joint";
     case TargetKind::Program: return "program";
+    case TargetKind::Excitation: return "excitation";
     case TargetKind::None: break;
   }
   return "no";
@@ -63,9 +65,10 @@ TargetIntake::Outcome TargetIntake::take(TargetKind kind, const uint8_t* data, s
   pause_due_ = false;
   if (defer(kind, data, size, stale)) return Outcome::Nothing;
   if (!decode(kind, data, size)) {
-    const std::string& channel = kind == TargetKind::Pose    ? channels_.pose_target
-                                 : kind == TargetKind::Joint ? channels_.joint_target
-                                                             : channels_.program;
+    const std::string& channel = kind == TargetKind::Pose         ? channels_.pose_target
+                                 : kind == TargetKind::Joint      ? channels_.joint_target
+                                 : kind == TargetKind::Excitation ? channels_.excitation
+                                                                  : channels_.program;
     drops_.drop(channel, DropReason::Undecodable, now_ns);
     return Outcome::Nothing;
   }
@@ -90,6 +93,7 @@ TargetIntake::Outcome TargetIntake::take(TargetKind kind, const uint8_t* data, s
   if (supersededByStop()) return decide(kind, id, false, Refusal::SupersededByStop, 0, program_unfit_);
   const TargetDecision decision = apply(kind);
   if (decision.accepted && kind == TargetKind::Program) program_name_ = program_msg_.name;
+  if (decision.accepted && kind == TargetKind::Excitation) program_name_ = excitation_msg_.name;
   // A pause that reached this host after the target, in the same wake-up, was done before the target was taken:
   // it applies to the target (unless a resume came after it).
   pause_due_ = decision.accepted && pausedAfter();
@@ -101,18 +105,33 @@ bool TargetIntake::decode(TargetKind kind, const uint8_t* data, size_t size) {
     case TargetKind::Pose: return decodeChecked(pose_msg_, data, size);
     case TargetKind::Joint: return decodeChecked(joint_msg_, data, size);
     case TargetKind::Program: return decodeChecked(program_msg_, data, size);
+    case TargetKind::Excitation: return decodeChecked(excitation_msg_, data, size);
     case TargetKind::None: break;
   }
   return false;
 }
 
 int64_t TargetIntake::utimeOf(TargetKind kind) const {
-  return kind == TargetKind::Pose ? pose_msg_.utime : kind == TargetKind::Joint ? joint_msg_.utime : program_msg_.utime;
+  switch (kind) {
+    case TargetKind::Pose: return pose_msg_.utime;
+    case TargetKind::Joint: return joint_msg_.utime;
+    case TargetKind::Excitation: return excitation_msg_.utime;
+    case TargetKind::Program:
+    case TargetKind::None: break;
+  }
+  return program_msg_.utime;
 }
 
 Refusal TargetIntake::check(TargetKind kind, int64_t& detail, DropReason& reason) {
   if (kind == TargetKind::Program) {
     const auto unfit = toProgramMoves(program_msg_, program_moves_, program_count_);
+    if (!unfit) return Refusal::None;
+    reason = unfit->reason;
+    program_unfit_ = unfit->message;
+    return Refusal::Described;
+  }
+  if (kind == TargetKind::Excitation) {
+    const auto unfit = toFourierTrajectory(excitation_msg_, excitation_);
     if (!unfit) return Refusal::None;
     reason = unfit->reason;
     program_unfit_ = unfit->message;
@@ -141,6 +160,7 @@ Refusal TargetIntake::check(TargetKind kind, int64_t& detail, DropReason& reason
 TargetDecision TargetIntake::apply(TargetKind kind) {
   const int64_t id = utimeOf(kind);
   if (kind == TargetKind::Program) return controller_.setProgram(program_moves_.data(), program_count_, id);
+  if (kind == TargetKind::Excitation) return controller_.setExcitation(excitation_, id);
   if (kind == TargetKind::Joint) return controller_.setJointTarget(toJointVector(joint_msg_.position), id);
   const auto& t = pose_msg_;
   const ElbowChoice elbow = elbowChoiceOfCode(t.elbow).value_or(ElbowChoice::Default);  // checked: a known code

@@ -1,11 +1,12 @@
 #pragma once
-// Takes in pose targets, joint targets and programs through one sequence: wait for the first state, decode,
+// Takes in pose targets, joint targets, programs and excitations through one sequence: wait for the first state, decode,
 // check, answer a repeat, refuse (its check, an older utime, a stale state, a stop after it), hand it to the
 // MotionController, and apply a pause that came after it. Owns the target messages, the one target waiting for the
 // first state (latest wins), the newest target's utime, and the order of this wake-up's stop and pause.
 // Before the first state every target waits for it; while the state is stale, targets are refused instead.
 #include <arm/joint_target_t.hpp>
 #include <arm/pose_target_t.hpp>
+#include <arm/excitation_t.hpp>
 #include <arm/program_t.hpp>
 
 #include <array>
@@ -37,7 +38,7 @@ enum class Refusal {
 
 // One decision on a target, for the status and the log.
 struct TargetDecisionRecord {
-  TargetKind kind = TargetKind::None;  // Pose, Joint or Program
+  TargetKind kind = TargetKind::None;  // Pose, Joint, Program or Excitation
   int64_t id = 0;                      // the target's utime
   bool accepted = false;
   Refusal refusal = Refusal::None;
@@ -46,7 +47,7 @@ struct TargetDecisionRecord {
 };
 // The decision in words: how the target will be reached, or why it is refused.
 std::string describe(const TargetDecisionRecord& decision, const std::string& state_channel);
-const char* targetKindName(TargetKind kind);  // "pose", "joint", "program"
+const char* targetKindName(TargetKind kind);  // "pose", "joint", "program", "excitation"
 
 class TargetIntake {
  public:
@@ -85,14 +86,15 @@ class TargetIntake {
   void clearDeferredPause() { deferred_paused_ = false; }
 
   const TargetDecisionRecord& decision() const { return decision_; }
-  const std::string& programName() const { return program_name_; }  // of the last program accepted
+  const std::string& programName() const { return program_name_; }  // of the last program or excitation accepted
   int64_t accepted() const { return accepted_; }
   int64_t rejected() const { return rejected_; }
   int64_t lastRejectedId() const { return last_rejected_id_; }
 
  private:
   bool decode(TargetKind kind, const uint8_t* data, size_t size);
-  // The decoded target's own check: sizes, finite values, codes; for a program, its moves.
+  // The decoded target's own check: sizes, finite values, codes; for a program, its moves; for an excitation, its
+  // series.
   Refusal check(TargetKind kind, int64_t& detail, DropReason& reason);
   TargetDecision apply(TargetKind kind);
   int64_t utimeOf(TargetKind kind) const;
@@ -111,7 +113,9 @@ class TargetIntake {
   arm::program_t program_msg_;
   std::array<ProgramMove, kMaxProgramMoves> program_moves_{};
   int program_count_ = 0;
-  std::string program_unfit_;  // why the program just decoded cannot be run
+  arm::excitation_t excitation_msg_;
+  FourierTrajectory excitation_;
+  std::string program_unfit_;  // why the program or excitation just decoded cannot be run
   std::string program_name_;
 
   int64_t target_recv_utime_ = 0;  // when the target being taken in reached this host

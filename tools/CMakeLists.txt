@@ -21,6 +21,11 @@ add_library(armctl_program STATIC armctl/program_file.cpp)
 target_include_directories(armctl_program PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
 target_link_libraries(armctl_program PUBLIC arm::lcmtypes PRIVATE tomlplusplus::tomlplusplus arm_warnings)
 
+# An excitation as the ARM_EXCITATION message, and its sending (armctl identify), a library so that tests send one.
+add_library(armctl_excitation STATIC armctl/excitation_message.cpp)
+target_include_directories(armctl_excitation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
+target_link_libraries(armctl_excitation PUBLIC arm::lcm arm::math PRIVATE arm_warnings)
+
 # armctl --arm's reading of a deployment file, a library of its own so that a test reads them.
 add_library(armctl_deployment STATIC armctl/deployment_arm.cpp)
 target_include_directories(armctl_deployment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
@@ -64,6 +69,7 @@ target_link_libraries(armctl PRIVATE arm::lcm arm::signing arm::config arm::list
 # armctl bench --vm runs stage 3 in the VM harness of this source tree (ARM_RUN_IN_VM overrides it).
 target_compile_definitions(armctl PRIVATE ARM_RUN_IN_VM_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh")
 target_sources(armctl PRIVATE armctl/doctor_command.cpp armctl/doctor_readings.cpp)
-target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program armctl_deployment armctl_bench_load)
+target_link_libraries(armctl PRIVATE armctl_doctor armctl_jog armctl_program armctl_deployment armctl_bench_load
+  armctl_excitation)
 install(TARGETS armctl RUNTIME DESTINATION bin)
 install(PROGRAMS lcm-spy.sh DESTINATION bin RENAME arm-lcm-spy)

@@ -47,6 +47,7 @@ const char* targetTypeName(int8_t type) {
     case arm::controller_status_t::TARGET_POSE: return "pose";
     case arm::controller_status_t::TARGET_JOINT: return "joint";
     case arm::controller_status_t::TARGET_PROGRAM: return "program";
+    case arm::controller_status_t::TARGET_EXCITATION: return "excitation";
     default: return "none";
   }
 }

@@ -137,4 +137,12 @@ bool decodeChecked(arm::program_t& message, const uint8_t* data, size_t size) {
   return decodeWalked(message, walk, data, size);
 }
 
+bool decodeChecked(arm::excitation_t& message, const uint8_t* data, size_t size) {
+  constexpr size_t kCoefficients = 2 * 3 * arm::excitation_t::MAX_HARMONICS * kF64;  // a, b
+  WireWalk walk(data, size);
+  walk.skip(kI64).string().skip(kF64 + 2 * kI32 + 3 * kF64 + kCoefficients);  // utime, name ... q_start, a, b
+  walk.skip(kAuthWireBytes);
+  return decodeWalked(message, walk, data, size);
+}
+
 }  // namespace arm

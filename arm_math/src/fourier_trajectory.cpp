@@ -12,7 +12,8 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 FourierSample FourierTrajectory::sample(double t_s) const {
   FourierSample s;
   const double w = kTwoPi * base_frequency_hz;
-  for (int l = 1; l <= harmonics; ++l) {
+  const int count = std::clamp(harmonics, 0, kMaxFourierHarmonics);  // never past the coefficient arrays
+  for (int l = 1; l <= count; ++l) {
     const double lw = l * w;
     const double sn = std::sin(lw * t_s), cs = std::cos(lw * t_s);
     for (int i = 0; i < kNumJoints; ++i) {
@@ -29,14 +30,16 @@ FourierSample FourierTrajectory::sample(double t_s) const {
 
 void FourierTrajectory::makeRestAtStart() {
   // Project each coefficient vector c onto {c : k . c = 0}: c -= k (k . c) / (k . k).
-  auto project = [this](std::array<double, kMaxFourierHarmonics>& c, int power) {
+  const int count = std::clamp(harmonics, 0, kMaxFourierHarmonics);
+  if (count == 0) return;
+  auto project = [count](std::array<double, kMaxFourierHarmonics>& c, int power) {
     double kc = 0.0, kk = 0.0;
-    for (int l = 1; l <= harmonics; ++l) {
+    for (int l = 1; l <= count; ++l) {
       const double k = std::pow(static_cast<double>(l), power);
       kc += k * c[static_cast<size_t>(l - 1)];
       kk += k * k;
     }
-    for (int l = 1; l <= harmonics; ++l) c[static_cast<size_t>(l - 1)] -= std::pow(static_cast<double>(l), power) * kc / kk;
+    for (int l = 1; l <= count; ++l) c[static_cast<size_t>(l - 1)] -= std::pow(static_cast<double>(l), power) * kc / kk;
   };
   for (int i = 0; i < kNumJoints; ++i) {
     project(a[static_cast<size_t>(i)], 1);

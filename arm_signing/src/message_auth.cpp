@@ -42,7 +42,8 @@ int64_t newSender() {
 
 std::vector<std::string> signedChannels(const Channels& channels) {
   return {channels.state,         channels.command, channels.pose_target, channels.joint_target,
-          channels.bridge_command, channels.motion,  channels.program};
+          channels.bridge_command, channels.motion,  channels.program,
+          channels.excitation};
 }
 
 const char* authVerdictName(AuthVerdict verdict) {

@@ -5,7 +5,8 @@ arm_add_gtest(arm_controller_tests
           motion_controller_joint_targets_test.cpp motion_controller_elbow_test.cpp motion_controller_torques_test.cpp
           motion_controller_operator_test.cpp motion_controller_program_test.cpp
           bumpless_test.cpp physical_arm_test.cpp drive_impedance_delay_test.cpp target_intake_test.cpp
-  LIBRARIES arm_controller_core arm_plant_core arm_sim_core)
+          motion_controller_excitation_test.cpp excitation_refusals_test.cpp
+  LIBRARIES arm_controller_core arm_plant_core arm_sim_core armctl_excitation)
 target_compile_definitions(arm_controller_tests PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
 # The reflexes: each trips at its threshold and not below, latches, and allocates nothing on the tick.
 arm_add_gtest(arm_reflex_tests

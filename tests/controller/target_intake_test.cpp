@@ -1,6 +1,6 @@
-// TargetIntake on its own, over a MotionController and no LCM: the one sequence that pose targets, joint targets and
-// programs go through (wait for the first state, repeats, refusals and their codes, the stop and pause of the
-// same wake-up), run once for each kind.
+// TargetIntake on its own, over a MotionController and no LCM: the one sequence that pose targets, joint targets,
+// programs and excitations go through (wait for the first state, repeats, refusals and their codes, the stop and
+// pause of the same wake-up), run once for each kind.
 #include <arm/joint_target_t.hpp>
 #include <arm/pose_target_t.hpp>
 #include <arm/program_move_t.hpp>
@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "arm_config/config.hpp"
+#include "excitation_fixture.hpp"
+#include "excitation_message.hpp"
 #include "target_intake.hpp"
 
 namespace arm {
@@ -41,6 +43,9 @@ std::vector<uint8_t> targetBytes(TargetKind kind, int64_t utime) {
     t.num_joints = 3;
     t.position = {0.5, -0.5, 0.2};
     return encoded(t);
+  }
+  if (kind == TargetKind::Excitation) {  // from where firstState() leaves the arm
+    return encoded(armctl::toExcitationMessage(test::smallExcitation(JointVector::Zero()), "identify", utime));
   }
   arm::program_t p{};
   p.utime = utime;
@@ -180,7 +185,8 @@ TEST_P(TargetIntakeSequence, BytesThatDoNotDecodeAreDroppedAndCounted) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryKind, TargetIntakeSequence,
-                         ::testing::Values(TargetKind::Pose, TargetKind::Joint, TargetKind::Program),
+                         ::testing::Values(TargetKind::Pose, TargetKind::Joint, TargetKind::Program,
+                                           TargetKind::Excitation),
                          [](const ::testing::TestParamInfo<TargetKind>& info) {
                            return std::string(targetKindName(info.param));
                          });

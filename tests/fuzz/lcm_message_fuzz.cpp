@@ -5,6 +5,7 @@
 #include <arm/bridge_command_t.hpp>
 #include <arm/bridge_status_t.hpp>
 #include <arm/controller_status_t.hpp>
+#include <arm/excitation_t.hpp>
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <arm/joint_target_t.hpp>
@@ -84,6 +85,7 @@ bool accept(arm::plant_status_t& m, const uint8_t* d, size_t n) { return arm::de
 bool accept(arm::bridge_status_t& m, const uint8_t* d, size_t n) { return arm::decodeChecked(m, d, n); }
 bool accept(arm::bridge_command_t& m, const uint8_t* d, size_t n) { return arm::decodeChecked(m, d, n); }
 bool accept(arm::program_t& m, const uint8_t* d, size_t n) { return arm::decodeChecked(m, d, n); }
+bool accept(arm::excitation_t& m, const uint8_t* d, size_t n) { return arm::decodeChecked(m, d, n); }
 
 void requireFit(const arm::controller_status_t& m) {
   ARM_FUZZ_REQUIRE(m.num_joints == arm::kNumJoints);
@@ -123,6 +125,7 @@ void requireFit(const arm::program_t& m) {
   ARM_FUZZ_REQUIRE(m.moves.size() == static_cast<size_t>(m.num_moves));
   requireString(m.name);
 }
+void requireFit(const arm::excitation_t& m) { requireString(m.name); }  // its values: the controller's check
 
 }  // namespace
 

@@ -127,6 +127,18 @@ def control_messages():
     string_variants("lcm_program_t", good, 16)
     signed_variants("lcm_program_t", good)
 
+    ex = unsigned(arm.excitation_t())
+    ex.utime, ex.name, ex.base_frequency_hz, ex.harmonics, ex.periods = 13, "identify", 0.1, 3, 1
+    ex.q_start = [0.3, -0.6, 0.2]
+    ex.a = [[0.1, -0.05, 0.0, 0, 0, 0, 0, 0] for _ in range(3)]
+    ex.b = [[0.08, -0.02, 0.0, 0, 0, 0, 0, 0] for _ in range(3)]
+    good = ex.encode()
+    hostile_variants("lcm_excitation_t", good)
+    string_variants("lcm_excitation_t", good, 16)
+    signed_variants("lcm_excitation_t", good)
+    name_end = 16 + 4 + len(ex.name) + 1
+    write("lcm_excitation_t", "nan", good[:name_end] + struct.pack(">d", NAN) + good[name_end + 8:])
+
 
 def status_messages():
     cs = arm.controller_status_t()

@@ -26,6 +26,15 @@ target_compile_definitions(arm_physical_arm_integration_tests PRIVATE
   ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
 add_dependencies(arm_physical_arm_integration_tests arm-plant arm-controller armctl)
 
+# An excitation (identification) played by the controller on the physical arm's lockstep plant.
+arm_add_gtest(arm_excitation_integration_tests
+  SOURCES excitation_test.cpp
+  LIBRARIES arm_integration_support armctl_excitation
+  LABELS integration TIMEOUT 600)
+target_compile_definitions(arm_excitation_integration_tests PRIVATE
+  ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
+add_dependencies(arm_excitation_integration_tests arm-plant arm-controller)
+
 # Fault injection (docs/safety.md): kill, stop and resume, two controllers, garbage floods, a lossy link.
 add_executable(lossy_lcm_proxy lossy_lcm_proxy.cpp)
 target_link_libraries(lossy_lcm_proxy PRIVATE arm::lcm arm_warnings)

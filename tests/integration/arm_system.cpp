@@ -143,6 +143,10 @@ int64_t ArmSystem::sendJointTarget(const std::vector<double>& q) {
   return sendUntilAcknowledged(channels_.joint_target, target);
 }
 
+int64_t ArmSystem::sendExcitation(arm::excitation_t excitation) {
+  return sendUntilAcknowledged(channels_.excitation, excitation);
+}
+
 bool ArmSystem::targetSettled(int64_t id) const {
   if (!listener_->hasStatus()) return false;
   const auto& s = listener_->status();

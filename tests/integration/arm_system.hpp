@@ -2,6 +2,7 @@
 // Test fixture: the real arm-plant and arm-controller processes on a private LCM URL, and a probe
 // that listens and sends over real LCM. Timeouts here only bound a failing test; no assertion
 // depends on how fast the machine is.
+#include <arm/excitation_t.hpp>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -78,6 +79,8 @@ class ArmSystem {
   // that says which, when the bus refuses to publish the target or no status names it (taken or rejected) in 30 s.
   int64_t sendPoseTarget(double x, double y, double alpha, int8_t elbow = 0);
   int64_t sendJointTarget(const std::vector<double>& q);
+  // Sends an excitation (its utime set to now) until the controller acknowledges it, as a target; returns its id.
+  int64_t sendExcitation(arm::excitation_t excitation);
   bool targetSettled(int64_t id) const;  // holding it, or rejected it
   // Sends a joint target and waits until the controller holds it: false if it was rejected or never settled.
   bool reachedJointTarget(const std::vector<double>& q);

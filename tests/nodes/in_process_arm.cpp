@@ -80,11 +80,13 @@ void InProcessArm::linkController(int slot) {
   network_.link(kObserver, name, channels_.joint_target);
   network_.link(kObserver, name, channels_.motion);
   network_.link(kObserver, name, channels_.program);
+  network_.link(kObserver, name, channels_.excitation);
   network_.link(kIntruder, name, channels_.state);
   network_.link(kIntruder, name, channels_.pose_target);
   network_.link(kIntruder, name, channels_.joint_target);
   network_.link(kIntruder, name, channels_.motion);
   network_.link(kIntruder, name, channels_.program);
+  network_.link(kIntruder, name, channels_.excitation);
 }
 
 void InProcessArm::startController(int slot) {
@@ -181,6 +183,14 @@ int64_t InProcessArm::sendProgram(arm::program_t program) {
   program.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
   network_.bus(kObserver).publish(channels_.program, bytes.data(), bytes.size());
   return program.utime;
+}
+
+int64_t InProcessArm::sendExcitation(arm::excitation_t excitation) {
+  excitation.utime = ++target_utime_;
+  std::vector<uint8_t> bytes(static_cast<size_t>(excitation.getEncodedSize()));
+  excitation.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  network_.bus(kObserver).publish(channels_.excitation, bytes.data(), bytes.size());
+  return excitation.utime;
 }
 
 void InProcessArm::publishAsIntruder(const std::string& channel, const std::vector<uint8_t>& bytes) {

@@ -5,6 +5,7 @@
 // sleeps and nothing reads the machine's clock, so every run is the same, however busy the machine is.
 // A killed controller is destroyed and made anew; a stopped node (SIGSTOP) neither ticks nor takes messages in.
 #include <arm/controller_status_t.hpp>
+#include <arm/excitation_t.hpp>
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <arm/plant_status_t.hpp>
@@ -61,6 +62,8 @@ class InProcessArm {
   int64_t sendMotion(int8_t action, double speed = 0.0, int64_t utime = 0);
   // An ARM_PROGRAM, with the next of the test's utimes; returns it.
   int64_t sendProgram(arm::program_t program);
+  // An ARM_EXCITATION, likewise.
+  int64_t sendExcitation(arm::excitation_t excitation);
   // Bytes from a node of nobody's: a forger, or garbage.
   void publishAsIntruder(const std::string& channel, const std::vector<uint8_t>& bytes);
   // Holds once the target is reached and the arm holds it (or it was rejected).

@@ -2,6 +2,7 @@
 arm_add_gtest(arm_zero_allocation_tests
   SOURCES zero_allocation_test.cpp
   LIBRARIES arm_plant_core arm_controller_core arm_bridge_core arm_integration_support arm_allocation_counter
+            armctl_excitation
   LABELS perf TIMEOUT 300)
 # --realtime's both paths, realtime.mode auto (every thread's policy; the fallback when refused), armctl bench's
 # JSON, and the controller's system calls per tick under strace: the real processes (label integration).

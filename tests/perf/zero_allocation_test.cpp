@@ -30,6 +30,8 @@
 #include "arm_system.hpp"
 #include "../can/bridge_chain.hpp"
 #include "controller_node.hpp"
+#include "excitation_message.hpp"
+#include "../controller/excitation_fixture.hpp"
 #include "mit_emulator.hpp"
 #include "odrive_emulator.hpp"
 #include "plant_node.hpp"
@@ -240,18 +242,21 @@ void sendProgram(LcmBus& bus, const Channels& channels) {
   Publisher<arm::program_t>(bus, channels.program).publish(program);
 }
 
+// An override of 70 % before the counted ticks: the ramps of the rate run inside them.
+void sendSpeedOverride(LcmBus& bus, const Channels& channels) {
+  arm::motion_command_t speed{};
+  speed.utime = 3;
+  speed.action = arm::motion_command_t::SET_SPEED;
+  speed.speed = 0.7;
+  Publisher<arm::motion_command_t>(bus, channels.motion).publish(speed);
+}
+
 TEST(ZeroAllocation, AProgramWithBlendsAndASpeedOverrideAllocatesNothingOnceWarm) {
   PlantAndController loop(7893);
   for (int i = 0; i < kWarmupTicks; ++i) {
     ASSERT_TRUE(loop.tick()) << "no command answered tick " << i << " of the warm-up";
     if (i == 100) sendProgram(loop.bus(), loop.channels());
-    if (i == 200) {  // an override before the counted ticks: the ramps of the rate run inside them
-      arm::motion_command_t speed{};
-      speed.utime = 3;
-      speed.action = arm::motion_command_t::SET_SPEED;
-      speed.speed = 0.7;
-      Publisher<arm::motion_command_t>(loop.bus(), loop.channels().motion).publish(speed);
-    }
+    if (i == 200) sendSpeedOverride(loop.bus(), loop.channels());
   }
   const int64_t allocations = allocationsOver([&] { return loop.tick(); });
   EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of a program";
@@ -261,6 +266,34 @@ TEST(ZeroAllocation, AProgramWithBlendsAndASpeedOverrideAllocatesNothingOnceWarm
   ASSERT_TRUE(pumpUntil({&loop.bus()}, [&] { listener.spinOnce(0); }, [&] { return listener.hasStatus(); }));
   EXPECT_EQ(listener.status().target_type, arm::controller_status_t::TARGET_PROGRAM) << listener.status().message;
   EXPECT_GE(listener.status().program_move, 3) << "the counted ticks ran through a blend and a dwell into the arc";
+  EXPECT_DOUBLE_EQ(listener.status().speed_override, 0.7);
+}
+
+// An excitation played under computed torque (its feed-forward from the series) at a speed override: the counted
+// ticks run inside it, and the status shows it with its name.
+TEST(ZeroAllocation, AnExcitationAtASpeedOverrideAllocatesNothingOnceWarm) {
+  PlantAndController loop(7926, ARM_PHYSICAL_CONFIG);
+  for (int i = 0; i < kWarmupTicks; ++i) {
+    ASSERT_TRUE(loop.tick()) << "no command answered tick " << i << " of the warm-up";
+    if (i == 10) sendJointTarget(loop.bus(), loop.channels(), JointVector::Zero());  // held, at rest, at its start
+    if (i == 400) {
+      const auto message = arm::armctl::toExcitationMessage(arm::test::smallExcitation(JointVector::Zero()),
+                                                       "an excitation whose name does not fit in a short string", 2);
+      arm::armctl::publishExcitation(loop.bus(), loop.channels(), message);
+    }
+    if (i == 450) sendSpeedOverride(loop.bus(), loop.channels());
+  }
+  const int64_t allocations = allocationsOver([&] { return loop.tick(); });
+  EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of an excitation";
+
+  ArmListener listener(loop.bus(), loop.channels());
+  loop.publishStatuses();
+  ASSERT_TRUE(pumpUntil({&loop.bus()}, [&] { listener.spinOnce(0); }, [&] { return listener.hasStatus(); }));
+  EXPECT_EQ(listener.status().target_type, arm::controller_status_t::TARGET_EXCITATION)
+      << listener.status().message << " / " << listener.status().last_rejection;
+  EXPECT_EQ(listener.status().mode, "moving");
+  EXPECT_GT(listener.status().trajectory_progress, 0.1);
+  EXPECT_EQ(listener.status().program_name, "an excitation whose name does not fit in a short string");
   EXPECT_DOUBLE_EQ(listener.status().speed_override, 0.7);
 }
 

@@ -3,6 +3,7 @@
 #include "arm_signing/message_auth.hpp"
 
 #include <arm/bridge_command_t.hpp>
+#include <arm/excitation_t.hpp>
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <arm/joint_target_t.hpp>
@@ -158,6 +159,9 @@ TEST(SignedTypes, AuthIsTheLastFortyEightBytesOfEveryOne) {
   program.num_moves = 2;
   program.moves.resize(2);
   expectAuthIsLast(program);
+  arm::excitation_t excitation{};
+  excitation.name = "e";
+  expectAuthIsLast(excitation);
 }
 
 TEST(MessageAuth, ASealedMessageIsAcceptedAndCarriesSenderAndCounter) {

@@ -22,4 +22,5 @@ arm_add_gtest(arm_math_tests
     rigid_body_model_payload_test.cpp
     loop_stability_test.cpp
     momentum_observer_test.cpp
+    fourier_trajectory_test.cpp
   LIBRARIES arm::math)

@@ -53,6 +53,9 @@ function targetLine(c) {
   } else if (c.target_type === "program") {
     line = "program " + (c.program_name ? "“" + c.program_name + "” " : "") + "move " + c.program_move + " of " +
       c.program_moves + ": to x " + fixed(c.target_pose[0], 4) + " m, y " + fixed(c.target_pose[1], 4) + " m";
+  } else if (c.target_type === "excitation") {
+    line = "excitation " + (c.program_name ? "“" + c.program_name + "” " : "") + "from joints " +
+      c.target_q.map((q) => fixed(deg(q), 2) + "°").join(", ");
   }
   if (c.target_type !== "none") line += "; progress " + fixed(c.progress * 100, 0) + " %";
   return line;

@@ -15,12 +15,13 @@ struct Channels {
   std::string bridge_command;
   std::string motion;   // stop, pause, resume, speed override
   std::string program;  // a program of moves
+  std::string excitation;  // an excitation trajectory (identification)
 
   static Channels withPrefix(const std::string& prefix) {
     return {prefix + "ARM_STATE",        prefix + "ARM_COMMAND",           prefix + "ARM_TARGET",
             prefix + "ARM_JOINT_TARGET", prefix + "ARM_CONTROLLER_STATUS", prefix + "ARM_PLANT_STATUS",
             prefix + "ARM_BRIDGE_STATUS", prefix + "ARM_BRIDGE_COMMAND",     prefix + "ARM_MOTION",
-            prefix + "ARM_PROGRAM"};
+            prefix + "ARM_PROGRAM",      prefix + "ARM_EXCITATION"};
   }
 };
 

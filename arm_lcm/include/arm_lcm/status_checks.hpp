@@ -7,6 +7,7 @@
 #include <arm/bridge_command_t.hpp>
 #include <arm/bridge_status_t.hpp>
 #include <arm/controller_status_t.hpp>
+#include <arm/excitation_t.hpp>
 #include <arm/plant_status_t.hpp>
 #include <arm/program_t.hpp>
 
@@ -29,5 +30,7 @@ bool decodeChecked(arm::bridge_status_t& message, const uint8_t* data, size_t si
 bool decodeChecked(arm::bridge_command_t& message, const uint8_t* data, size_t size);
 // A program: at most program_t::MAX_MOVES moves. Its values are checked by the controller (program_message.hpp).
 bool decodeChecked(arm::program_t& message, const uint8_t* data, size_t size);
+// An excitation: its name is walked; its values are checked by the controller (excitation_message.hpp).
+bool decodeChecked(arm::excitation_t& message, const uint8_t* data, size_t size);
 
 }  // namespace arm

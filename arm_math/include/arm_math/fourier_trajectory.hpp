@@ -3,7 +3,8 @@
 // identification plays on the arm. Written so that it starts at q_start:
 //   q_i(t) = q_start_i + sum_l [ a_il sin(l w t) + b_il (cos(l w t) - 1) ],  w = 2 pi base_frequency_hz,
 // at rest when sum_l l a_il = 0 (no speed) and sum_l l^2 b_il = 0 (no acceleration). Being periodic, it is at
-// rest at q_start again after every whole period. Nothing allocates.
+// rest at q_start again after every whole period. Harmonics outside 1..8 are read as clamped into 0..8. Nothing
+// allocates.
 #include <array>
 
 #include "arm_math/types.hpp"
