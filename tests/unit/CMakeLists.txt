@@ -23,4 +23,5 @@ arm_add_gtest(arm_math_tests
     loop_stability_test.cpp
     momentum_observer_test.cpp
     dynamics_regressor_test.cpp
+    fourier_trajectory_test.cpp
   LIBRARIES arm::math)
