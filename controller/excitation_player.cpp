@@ -21,6 +21,24 @@ int worstJoint(const JointVector& excess) {
 
 }  // namespace
 
+JointVector peakModelTorque(const FourierTrajectory& t, const DynamicsConfig& dynamics, int samples) {
+  // On the stack, not through makeDynamicsModel: taking a target in allocates only for a refusal's reason.
+  const SeedModel seed(dynamics.seed);
+  const RigidBodyModel rigid(dynamics.rigid_body, dynamics.period_s, dynamics.substeps);
+  const DynamicsModel& model = dynamics.model == DynamicsModelKind::Seed ? static_cast<const DynamicsModel&>(seed)
+                                                                         : static_cast<const DynamicsModel&>(rigid);
+  JointVector peak = JointVector::Zero();
+  const int n = std::max(samples, 2);
+  for (int k = 0; k < n; ++k) {
+    const FourierSample s = t.sample(t.period_s() * k / n);
+    const JointVector& q = s.position_rad;
+    const JointVector& w = s.velocity_rad_s;
+    const JointVector torque = model.massMatrix(q) * s.acceleration_rad_s2 + model.motionBias(q, w) + model.friction(w);
+    peak = peak.cwiseMax(torque.cwiseAbs());
+  }
+  return peak;
+}
+
 bool checkExcitation(const FourierTrajectory& t, const MotionControllerConfig& config, std::string& reason) {
   char text[256];
   if (t.startSpeed() > kExcitationRestSpeed_rad_s || t.startAcceleration() > kExcitationRestAcceleration_rad_s2) {
@@ -43,23 +61,28 @@ bool checkExcitation(const FourierTrajectory& t, const MotionControllerConfig& c
     reason = text;
     return false;
   }
-  const ProfileLimits& trajectory = config.motion.joint_trajectory;
-  const JointVector too_fast = e.max_speed_rad_s.array() - trajectory.max_velocity;
+  // The speed the position loop may ask for (w_max) and the arm's own limit, whichever is lower.
+  const JointVector speed_limit = config.motion.joint_control.velocity_max_rad_s.cwiseMin(limits.velocity_max_rad_s);
+  const JointVector too_fast = e.max_speed_rad_s - speed_limit;
   if (too_fast.maxCoeff() > 0.0) {
     const int j = worstJoint(too_fast);
     std::snprintf(text, sizeof text,
-                  "the excitation is too fast: joint %d reaches %.4f rad/s, the joint trajectory's max_velocity is %.4f",
-                  j + 1, e.max_speed_rad_s[j], trajectory.max_velocity);
+                  "the excitation is too fast: joint %d reaches %.4f rad/s, its velocity limit is %.4f "
+                  "(controller.velocity_limit_rad_s, arm.joint_velocity_limit_rad_s)",
+                  j + 1, e.max_speed_rad_s[j], speed_limit[j]);
     reason = text;
     return false;
   }
-  const double acceleration = std::min(trajectory.acceleration, trajectory.deceleration);
-  const JointVector too_hard = e.max_acceleration_rad_s2.array() - acceleration;
+  // An excitation is as hard as its torque allows: what the controller's model needs along it, against T_max.
+  const JointVector torque = peakModelTorque(t, config.dynamics, kExcitationCheckSamples);
+  const JointVector& torque_limit = config.motion.joint_control.velocity.torque_max_Nm;
+  const JointVector too_hard = torque - torque_limit;
   if (too_hard.maxCoeff() > 0.0) {
     const int j = worstJoint(too_hard);
     std::snprintf(text, sizeof text,
-                  "the excitation accelerates too hard: joint %d reaches %.4f rad/s^2, the joint trajectory allows %.4f",
-                  j + 1, e.max_acceleration_rad_s2[j], acceleration);
+                  "the excitation needs too much torque: joint %d needs %.4f N m by the controller's model, its "
+                  "limit is %.4f (controller.torque_limit_Nm)",
+                  j + 1, torque[j], torque_limit[j]);
     reason = text;
     return false;
   }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "arm_math/computed_torque_control.hpp"
+#include "arm_math/dynamics_config.hpp"
 #include "arm_math/fourier_trajectory.hpp"
 #include "arm_math/motion_settings.hpp"
 #include "arm_math/time_scaling.hpp"
@@ -21,10 +22,13 @@ inline constexpr double kMaxExcitationDuration_s = 600.0;
 // Points per period at which the limits are checked (the highest harmonic gets 256 a cycle).
 inline constexpr int kExcitationCheckSamples = 2048;
 
-// The trajectory against the limits (joint angles, the joint trajectory's speed and acceleration, per joint) and
-// at rest at its start. False with the reason in words.
+// The trajectory against the limits, per joint: the joint angles, the velocity limits (the controller's w_max and
+// the arm's), and the torque the controller's model needs along it (T_max); and at rest at its start. False with
+// the reason in words.
 bool checkExcitation(const FourierTrajectory& trajectory, const MotionControllerConfig& config, std::string& reason);
 // The arm (at q, moving at w) is at the trajectory's start. False with what to do.
+// The largest |M(q) q'' + bias + friction| per joint over one period, on the model of `dynamics`.
+JointVector peakModelTorque(const FourierTrajectory& trajectory, const DynamicsConfig& dynamics, int samples);
 bool atExcitationStart(const FourierTrajectory& trajectory, const JointVector& q, const JointVector& w,
                        std::string& reason);
 

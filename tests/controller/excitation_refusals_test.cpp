@@ -126,25 +126,45 @@ TargetDecision decisionOn(const MotionControllerConfig& config) {
   return d;
 }
 
-MotionControllerConfig withTrajectory(double max_velocity, double acceleration) {
-  MotionControllerConfig c = motionControllerConfig(parseConfig("", "defaults"));
-  c.motion.joint_trajectory.max_velocity = max_velocity;
-  c.motion.joint_trajectory.acceleration = acceleration;
-  return c;
+MotionControllerConfig defaults() { return motionControllerConfig(parseConfig("", "defaults")); }
+
+TEST(ExcitationLimits, TooFastForTheControllersVelocityLimit) {
+  MotionControllerConfig c = defaults();
+  c.motion.joint_control.velocity_max_rad_s[1] = 0.05;
+  const TargetDecision d = decisionOn(c);
+  EXPECT_FALSE(d.accepted);
+  EXPECT_TRUE(says(d.message, "the excitation is too fast: joint 2 reaches")) << d.message;
+  EXPECT_TRUE(says(d.message, "its velocity limit is 0.0500")) << d.message;
 }
 
-TEST(ExcitationLimits, TooFast) {
-  const TargetDecision d = decisionOn(withTrajectory(0.05, 0.5));
+TEST(ExcitationLimits, TooFastForTheArmsVelocityLimit) {
+  MotionControllerConfig c = defaults();
+  c.limits.velocity_max_rad_s[2] = 0.04;
+  const TargetDecision d = decisionOn(c);
   EXPECT_FALSE(d.accepted);
-  EXPECT_TRUE(says(d.message, "the excitation is too fast: joint")) << d.message;
-  EXPECT_TRUE(says(d.message, "the joint trajectory's max_velocity is 0.0500")) << d.message;
+  EXPECT_TRUE(says(d.message, "the excitation is too fast: joint 3 reaches")) << d.message;
+  EXPECT_TRUE(says(d.message, "its velocity limit is 0.0400")) << d.message;
 }
 
-TEST(ExcitationLimits, AcceleratesTooHard) {
-  const TargetDecision d = decisionOn(withTrajectory(1.0, 0.05));
+TEST(ExcitationLimits, NeedsMoreTorqueThanTheLimit) {
+  MotionControllerConfig c = defaults();
+  // Holding the lecture's arm against gravity takes more than this on joint 1.
+  c.motion.joint_control.velocity.torque_max_Nm[0] = 0.5;
+  const TargetDecision d = decisionOn(c);
   EXPECT_FALSE(d.accepted);
-  EXPECT_TRUE(says(d.message, "the excitation accelerates too hard: joint")) << d.message;
-  EXPECT_TRUE(says(d.message, "the joint trajectory allows 0.0500")) << d.message;
+  EXPECT_TRUE(says(d.message, "the excitation needs too much torque: joint 1 needs")) << d.message;
+  EXPECT_TRUE(says(d.message, "its limit is 0.5000 (controller.torque_limit_Nm)")) << d.message;
+}
+
+TEST(ExcitationLimits, ThePeakTorqueIsTheModelsAlongTheTrajectory) {
+  // At rest at the start the torque is gravity's; the peak over the period is at least that.
+  const MotionControllerConfig c = defaults();
+  const FourierTrajectory t = test::smallExcitation(kRefusalStart);
+  const JointVector peak = peakModelTorque(t, c.dynamics, 512);
+  const auto model = makeDynamicsModel(c.dynamics);
+  const JointVector hold = model->motionBias(kRefusalStart, JointVector::Zero()).cwiseAbs();
+  for (int j = 0; j < 3; ++j) EXPECT_GE(peak[j], hold[j] - 1e-12) << "joint " << j + 1;
+  EXPECT_GT(peak.maxCoeff(), 0.0);
 }
 
 TEST(ExcitationLimits, OutsideTheJointLimits) {
