@@ -5,6 +5,11 @@ add_library(arm_identify
   # the estimation
 
   # the excitation
+  src/excitation_limits.cpp
+  src/excitation_check.cpp
+  src/excitation_fit.cpp
+  src/excitation_conditioning.cpp
+  src/excitation_planner.cpp
 
 )
 add_library(arm::identify ALIAS arm_identify)

@@ -5,5 +5,12 @@ arm_add_gtest(arm_identify_tests
     # the estimation
 
     # the excitation
+    excitation_plan_test.cpp
+    excitation_limits_test.cpp
 
   LIBRARIES arm::identify)
+
+# The excitation's tests plan for the shipped configs' arms, config/arm.toml and config/physical-arm.toml.
+target_link_libraries(arm_identify_tests PRIVATE arm::config)
+target_compile_definitions(arm_identify_tests PRIVATE ARM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/arm.toml"
+  ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
