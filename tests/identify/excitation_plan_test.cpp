@@ -34,7 +34,7 @@ void expectAGoodPlan(const ExcitationPlan& plan, const SystemConfig& config) {
   EXPECT_TRUE(checkExcitation(plan.trajectory, limitsOf(config), {}).verdict.ok());
 }
 
-TEST(ExcitationPlan, TheLectureArmsIsInsideItsLimitsAndWellConditioned) {
+TEST(ExcitationPlan, ForTheLectureArmItIsInsideItsLimitsAndWellConditioned) {
   const SystemConfig config = lectureConfig();
   const ExcitationPlan plan = plannedAndShown(limitsOf(config));
   expectAGoodPlan(plan, config);
@@ -42,13 +42,35 @@ TEST(ExcitationPlan, TheLectureArmsIsInsideItsLimitsAndWellConditioned) {
   EXPECT_DOUBLE_EQ(plan.duration_s, 40.0);
 }
 
-TEST(ExcitationPlan, ThePhysicalArmsIsInsideItsLimitsAndWellConditioned) {
+TEST(ExcitationPlan, ForThePhysicalArmItIsInsideItsLimitsAndWellConditioned) {
   // Its joint 1 may give 10 N m; stretched out, the arm needs 5.0 to be held, above the 4.5 the model may ask
   // for: the start pose and the swing must keep it out of that.
   const SystemConfig config = physicalConfig();
   const ExcitationPlan plan = plannedAndShown(limitsOf(config));
   expectAGoodPlan(plan, config);
   EXPECT_LE(plan.peak_torque_Nm[0], 4.5);
+}
+
+TEST(ExcitationPlan, AnArmTwiceAsHeavyAsItsModelStaysWithinTheTorqueLimits) {
+  // The torque is linear in the inertial parameters: doubled, the model's 45 % becomes 90 %, and friction, which
+  // does not double, adds at most its own share.
+  const SystemConfig config = physicalConfig();
+  const ExcitationPlan plan = planExcitation(limitsOf(config));
+  ASSERT_TRUE(plan.ok()) << plan.reason();
+  RigidBodyParams heavy = config.dynamics.rigid_body;
+  for (RigidLink& link : heavy.links) {
+    link.mass_kg *= 2.0;
+    link.inertia_kg_m2 *= 2.0;
+  }
+  heavy.armature_kg_m2 *= 2.0;
+  const RigidBodyDynamics model(heavy);
+  const JointVector limit = config.controller.joint_control.velocity.torque_max_Nm;
+  const JointVector friction_Nm = heavy.coulomb_Nm + heavy.viscous_Nm_s_rad.cwiseProduct(plan.extremes.max_speed_rad_s);
+  for (int k = 0; k < 4001; ++k) {
+    const FourierSample s = plan.trajectory.sample(plan.trajectory.period_s() * k / 4001);
+    const JointVector tau = model.inverseDynamics(s.position_rad, s.velocity_rad_s, s.acceleration_rad_s2);
+    for (int i = 0; i < kNumJoints; ++i) ASSERT_LE(std::abs(tau[i]), 0.9 * limit[i] + friction_Nm[i]) << i << " " << k;
+  }
 }
 
 TEST(ExcitationPlan, TheReportedExtremesAndTorqueAreThoseOfTheTrajectory) {
