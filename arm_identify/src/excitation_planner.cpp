@@ -190,9 +190,14 @@ ExcitationPlan planExcitation(const ExcitationLimits& limits, const ExcitationOp
   best.makeRestAtStart();
   plan.verdict = ExcitationFit(limits, options.margins, options.amplitude_scale, kExcitationCheckSamples)
                      .fit(best, &plan.bound_by);
-  plan.trajectory = best;
   plan.duration_s = best.duration_s();
-  if (!plan.ok()) return plan;
+  if (!plan.ok()) {  // nothing fits: the plan holds no motion that could be played by mistake
+    best.a = {};
+    best.b = {};
+    plan.trajectory = best;
+    return plan;
+  }
+  plan.trajectory = best;
   const ExcitationCheck check = checkExcitation(best, limits, options.margins);
   plan.verdict = check.verdict;
   plan.extremes = check.extremes;

@@ -54,6 +54,7 @@ TEST(ExcitationLimits, ATorqueLimitBelowTheHoldTorqueIsNamed) {
   EXPECT_EQ(plan.verdict.fault, ExcitationFault::HoldTorqueTooHigh);
   EXPECT_EQ(plan.verdict.joint, 0);
   EXPECT_GT(plan.verdict.value, 4.5);
+  EXPECT_EQ(plan.trajectory.sample(3.0).velocity_rad_s, JointVector::Zero());  // nothing to play by mistake
   EXPECT_NE(plan.reason().find("joint 1 needs"), std::string::npos) << plan.reason();
   EXPECT_NE(plan.reason().find("45 % of controller.torque_limit_Nm (4.500 of 10.000 N m)"), std::string::npos)
       << plan.reason();

@@ -32,6 +32,8 @@ struct ExcitationOptions {
 
 struct ExcitationPlan {
   ExcitationVerdict verdict;  // ok, or why no trajectory fits
+  // When nothing fits, it stays still at the start pose found. When the best is refused as poorly conditioned,
+  // it is that trajectory, inside the limits.
   FourierTrajectory trajectory;
   double condition_number = 0.0;
   double start_condition_number = 0.0;  // the first random start, fitted: what the search improved on
