@@ -3,6 +3,10 @@
 add_library(arm_identify
   src/recording.cpp
   # the estimation
+  src/signal_filter.cpp
+  src/filtered_motion.cpp
+  src/regression_data.cpp
+  src/base_fit.cpp
 
   # the excitation
 

@@ -3,6 +3,9 @@ arm_add_gtest(arm_identify_tests
   SOURCES
     recording_test.cpp
     # the estimation
+    simulated_runs.cpp
+    signal_filter_test.cpp
+    base_fit_test.cpp
 
     # the excitation
 
