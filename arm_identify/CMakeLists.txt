@@ -7,6 +7,9 @@ add_library(arm_identify
   src/filtered_motion.cpp
   src/regression_data.cpp
   src/base_fit.cpp
+  src/physical_bounds.cpp
+  src/consistent_fit.cpp
+  src/torque_validation.cpp
 
   # the excitation
 

@@ -1,5 +1,8 @@
 #include "arm_identify/filtered_motion.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace arm {
 
 namespace {
@@ -12,6 +15,19 @@ std::vector<double> component(const std::vector<JointVector>& v, int joint) {
 
 void setComponent(std::vector<JointVector>& v, int joint, const std::vector<double>& values) {
   for (size_t k = 0; k < v.size(); ++k) v[k][joint] = values[k];
+}
+
+// The torque at each tick's instant, from torques that act `lag` periods after their tick: linear between ticks.
+void alignTorque(std::vector<JointVector>& torque, double lag) {
+  if (lag == 0.0 || torque.size() < 2) return;
+  const std::vector<JointVector> recorded = torque;
+  const auto last = static_cast<double>(recorded.size() - 1);
+  for (size_t k = 0; k < torque.size(); ++k) {
+    const double at = std::clamp(static_cast<double>(k) - lag, 0.0, last);
+    const auto below = static_cast<size_t>(std::min(std::floor(at), last - 1.0));
+    const double s = at - static_cast<double>(below);
+    torque[k] = (1.0 - s) * recorded[below] + s * recorded[below + 1];
+  }
 }
 
 }  // namespace
@@ -31,6 +47,7 @@ FilteredMotion filterMotion(const Recording& recording, const FilterOptions& opt
     m.w[k] = grid[k].velocity_rad_s;
     m.torque_Nm[k] = grid[k].torque_Nm;
   }
+  alignTorque(m.torque_Nm, options.torque_lag_periods);
   if (options.enabled) m.filter.emplace(options.cutoff_hz, options.period_s);
   for (int j = 0; j < kNumJoints; ++j) {
     std::vector<double> q = component(m.q, j), w = component(m.w, j), tau = component(m.torque_Nm, j);

@@ -6,6 +6,8 @@ arm_add_gtest(arm_identify_tests
     simulated_runs.cpp
     signal_filter_test.cpp
     base_fit_test.cpp
+    consistent_fit_test.cpp
+    torque_validation_test.cpp
 
     # the excitation
 

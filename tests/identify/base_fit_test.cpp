@@ -11,18 +11,13 @@
 namespace arm {
 namespace {
 
-BaseFit fitOf(const Recording& run, const RigidBodyParams& shape, const FilterOptions& filter = {}) {
-  const DynamicsRegressor regressor(shape);
-  return fitBaseParameters(stackRegression(filterMotion(run, filter), regressor, filter.decimation));
-}
-
 double worstRelativeError(const BaseParameters& fitted, const BaseParameters& truth) {
   return ((fitted - truth).cwiseAbs().array() / truth.cwiseAbs().array()).maxCoeff();
 }
 
 TEST(BaseFit, RecoversTheBaseParametersOfExactDataThroughTheFilter) {
   const RigidBodyParams arm = test::unusualArm();
-  const BaseFit fit = fitOf(test::exactRun(arm, test::excitation(7, 2)), arm);
+  const BaseFit fit = test::baseFitOf(test::exactRun(arm, test::excitation(7, 2)), arm);
   ASSERT_TRUE(fit.ok()) << fit.reason;
   EXPECT_EQ(fit.rank, kBaseParameters);
   const BaseParameters truth = DynamicsRegressor(arm).baseOf(arm);
@@ -38,7 +33,7 @@ TEST(BaseFit, RecoversThemUnfilteredToo) {
   const RigidBodyParams arm = test::unusualArm();
   FilterOptions raw;
   raw.enabled = false;
-  const BaseFit fit = fitOf(test::exactRun(arm, test::excitation(7, 1)), arm, raw);
+  const BaseFit fit = test::baseFitOf(test::exactRun(arm, test::excitation(7, 1)), arm, raw);
   ASSERT_TRUE(fit.ok()) << fit.reason;
   EXPECT_LT(worstRelativeError(fit.beta, DynamicsRegressor(arm).baseOf(arm)), 1e-6);
 }
@@ -48,7 +43,7 @@ TEST(BaseFit, AJointThatNeverMovesIsNamedAndNoParametersAreGiven) {
   FourierTrajectory locked = test::excitation(7, 1);
   locked.a[2].fill(0.0);
   locked.b[2].fill(0.0);
-  const BaseFit fit = fitOf(test::exactRun(arm, locked), arm);
+  const BaseFit fit = test::baseFitOf(test::exactRun(arm, locked), arm);
   ASSERT_FALSE(fit.ok());
   EXPECT_EQ(fit.error, BaseFitError::Singular);
   EXPECT_EQ(fit.not_excited, (std::vector<int>{kBaseArmature3, kBaseViscous1 + 2, kBaseCoulomb1 + 2}));
@@ -63,7 +58,7 @@ TEST(BaseFit, AnArmAtRestShowsOnlyItsWeight) {
   FourierTrajectory still = test::excitation(7, 1);
   for (auto& joint : still.a) joint.fill(0.0);
   for (auto& joint : still.b) joint.fill(0.0);
-  const BaseFit fit = fitOf(test::exactRun(arm, still), arm);
+  const BaseFit fit = test::baseFitOf(test::exactRun(arm, still), arm);
   ASSERT_FALSE(fit.ok());
   EXPECT_EQ(fit.error, BaseFitError::Singular);
   // Held still, the torques are three constants: three of the six moments and every inertia and friction are lost.

@@ -103,4 +103,8 @@ Recording simulatedRun(const RigidBodyParams& arm, const FourierTrajectory& traj
   return r;
 }
 
+BaseFit baseFitOf(const Recording& run, const RigidBodyParams& shape, const FilterOptions& filter) {
+  return fitBaseParameters(stackRegression(filterMotion(run, filter), DynamicsRegressor(shape), filter.decimation));
+}
+
 }  // namespace arm::test

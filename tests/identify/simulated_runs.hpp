@@ -4,6 +4,7 @@
 // torque with a tick of delay, an encoder and noise).
 #include <cstdint>
 
+#include "arm_identify/base_fit.hpp"
 #include "arm_identify/recording.hpp"
 #include "arm_math/fourier_trajectory.hpp"
 #include "arm_math/rigid_body_model.hpp"
@@ -34,5 +35,8 @@ struct MeasurementNoise {
 // the torque acting from that state on.
 Recording simulatedRun(const RigidBodyParams& arm, const FourierTrajectory& trajectory, const MeasurementNoise& noise,
                        double period_s = 1e-3);
+
+// The base fit of a run, on the arm's lengths, filtered as `filter` says.
+BaseFit baseFitOf(const Recording& run, const RigidBodyParams& shape, const FilterOptions& filter = {});
 
 }  // namespace arm::test

@@ -21,6 +21,10 @@ struct FilterOptions {
   // Fit every n-th tick. After a 5 Hz filter neighbouring ticks carry the same information; 200 Hz is still
   // 40 times the cutoff, and the stacked regressor is five times smaller to factor.
   int decimation = 5;
+  // Where the recorded torque acts, in periods after its state: 0 for a torque measured with the state (a drive's
+  // current), 0.5 for one held over the tick after it (a zero-order hold): the state halfway through that tick is
+  // the one it accelerates. Left uncorrected, half a tick biases the viscous friction by dg/dq dt / 2 (5 % here).
+  double torque_lag_periods = 0.0;
 };
 
 struct FilteredMotion {
