@@ -47,35 +47,32 @@ void expectTheConfigAccepts(const RigidBodyParams& p) {
   EXPECT_TRUE(surveyInertia(model).positiveDefinite());
 }
 
-TEST(ConsistentFit, APhysicalBaseFitIsKeptAndThePriorFillsWhatTheTorquesCannotSee) {
+// The consistent fit of the unusual arm's exact run from `prior`: its base parameters are the arm's to 1e-6, and
+// the config accepts it.
+ConsistentFit fitExactRunFrom(const RigidBodyParams& prior) {
   const RigidBodyParams arm = test::unusualArm();
   const BaseFit base = test::baseFitOf(test::exactRun(arm, test::excitation(7, 2)), arm);
-  ASSERT_TRUE(base.ok()) << base.reason;
+  EXPECT_TRUE(base.ok()) << base.reason;
   const DynamicsRegressor regressor(arm);
-  const ConsistentFit fit = fitConsistentParameters(base, regressor, cadGuess());
-  ASSERT_TRUE(fit.ok()) << fit.reason;
-  EXPECT_TRUE(fit.active_bounds.empty()) << describeBound(fit.active_bounds.front());
+  const ConsistentFit fit = fitConsistentParameters(base, regressor, prior);
+  EXPECT_TRUE(fit.ok()) << fit.reason;
   const BaseParameters truth = regressor.baseOf(arm);
   EXPECT_LT(((fit.base - truth).cwiseAbs().array() / truth.cwiseAbs().array()).maxCoeff(), 1e-6);
+  expectTheConfigAccepts(fit.params);
+  return fit;
+}
+
+TEST(ConsistentFit, APhysicalBaseFitIsKeptAndThePriorFillsWhatTheTorquesCannotSee) {
+  const ConsistentFit fit = fitExactRunFrom(cadGuess());
+  EXPECT_TRUE(fit.active_bounds.empty()) << describeBound(fit.active_bounds.front());
   // m1 shows in no torque: it stays the prior's.
   EXPECT_NEAR(fit.params.links[0].mass_kg, cadGuess().links[0].mass_kg, 1e-6);
   EXPECT_LT(fit.newton_steps, 400);
-  expectTheConfigAccepts(fit.params);
 }
 
 // The lecture's point masses, far from this arm, pull the torques' unseen part against a bound; the torques are
 // still fitted as well as before.
-TEST(ConsistentFit, APriorFarFromTheArmMovesOnlyWhatTheTorquesCannotSee) {
-  const RigidBodyParams arm = test::unusualArm();
-  const BaseFit base = test::baseFitOf(test::exactRun(arm, test::excitation(7, 2)), arm);
-  ASSERT_TRUE(base.ok()) << base.reason;
-  const DynamicsRegressor regressor(arm);
-  const ConsistentFit fit = fitConsistentParameters(base, regressor, lecturePrior());
-  ASSERT_TRUE(fit.ok()) << fit.reason;
-  const BaseParameters truth = regressor.baseOf(arm);
-  EXPECT_LT(((fit.base - truth).cwiseAbs().array() / truth.cwiseAbs().array()).maxCoeff(), 1e-6);
-  expectTheConfigAccepts(fit.params);
-}
+TEST(ConsistentFit, APriorFarFromTheArmMovesOnlyWhatTheTorquesCannotSee) { fitExactRunFrom(lecturePrior()); }
 
 // Link 3 a motor on joint 3 (its mass on the joint, no inertia of its own), and a torque sensor whose tare took
 // off a tool's inertia: the base fit's I3 is below zero, which no arm has.
