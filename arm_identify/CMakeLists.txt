@@ -3,6 +3,13 @@
 add_library(arm_identify
   src/recording.cpp
   # the estimation
+  src/signal_filter.cpp
+  src/filtered_motion.cpp
+  src/regression_data.cpp
+  src/base_fit.cpp
+  src/physical_bounds.cpp
+  src/consistent_fit.cpp
+  src/torque_validation.cpp
 
   # the excitation
   src/excitation_limits.cpp
