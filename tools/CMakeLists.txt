@@ -36,10 +36,14 @@ add_library(armctl_bench_load STATIC armctl/bench_load.cpp)
 target_include_directories(armctl_bench_load PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
 target_link_libraries(armctl_bench_load PRIVATE arm_warnings)
 
-# armctl identify's recording and output, a library of its own so that tests read and write them.
-add_library(armctl_identify STATIC armctl/identified_config.cpp armctl/lcm_log_writer.cpp)
+# armctl identify: its log, recordings, estimation, report and config output, a library of its own for the tests
+# (and the LCM log reader, which plot and log2csv use too).
+add_library(armctl_identify STATIC armctl/identified_config.cpp armctl/lcm_log_writer.cpp armctl/log_reader.cpp
+  armctl/identify_recordings.cpp
+  armctl/identify_estimate.cpp armctl/identify_report.cpp)
 target_include_directories(armctl_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/armctl)
-target_link_libraries(armctl_identify PUBLIC arm::math PRIVATE fmt::fmt PkgConfig::LCM arm_warnings)
+target_link_libraries(armctl_identify PUBLIC arm::math arm::identify arm::lcm armctl_excitation nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt PkgConfig::LCM arm_warnings)
 
 add_executable(armctl
   armctl/main.cpp
@@ -53,11 +57,13 @@ add_executable(armctl
   armctl/watch_command.cpp
   armctl/bridge_commands.cpp
   armctl/jog_command.cpp
-  armctl/log_reader.cpp
   armctl/run_log.cpp
   armctl/log2csv_command.cpp
   armctl/plot_command.cpp
   armctl/gnuplot_png.cpp
+  armctl/identify_plot.cpp
+  armctl/identify_run.cpp
+  armctl/identify_command.cpp
   armctl/bench_command.cpp
   armctl/bench_stage_result.cpp
   armctl/bench_processes.cpp

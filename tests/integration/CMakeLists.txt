@@ -54,3 +54,12 @@ arm_add_gtest(arm_authentication_tests
   LABELS integration TIMEOUT 300)
 target_compile_definitions(arm_authentication_tests PRIVATE ARM_BUS_ATTACKER_BIN="$<TARGET_FILE:bus_attacker>")
 add_dependencies(arm_authentication_tests arm-plant arm-controller bus_attacker)
+
+# armctl identify on a lockstep arm unlike its config, and the identified config driving the demo's lines.
+arm_add_gtest(arm_identify_integration_tests
+  SOURCES identify_test.cpp
+  LIBRARIES arm_integration_support nlohmann_json::nlohmann_json
+  LABELS integration TIMEOUT 900)
+target_compile_definitions(arm_identify_integration_tests PRIVATE
+  ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")
+add_dependencies(arm_identify_integration_tests arm-plant arm-controller armctl)

@@ -61,7 +61,12 @@ arm_add_gtest(program_file_test SOURCES program_file_test.cpp LIBRARIES armctl_p
 target_compile_definitions(program_file_test PRIVATE ARM_DEMO_PROGRAM="${PROJECT_SOURCE_DIR}/config/programs/demo-program.toml")
 
 # armctl identify's config output and its LCM log.
-arm_add_gtest(identified_config_test SOURCES identified_config_test.cpp ${PROJECT_SOURCE_DIR}/tools/armctl/log_reader.cpp
+arm_add_gtest(identified_config_test SOURCES identified_config_test.cpp
   LIBRARIES armctl_identify arm::config PkgConfig::LCM LABELS unit)
 target_compile_definitions(identified_config_test PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml"
   ARM_LECTURE_CONFIG="${PROJECT_SOURCE_DIR}/config/arm.toml")
+
+# armctl identify --from-log: logs of a simulated arm, good and bad.
+arm_add_gtest(identify_from_log_test SOURCES identify_from_log_test.cpp
+  LIBRARIES armctl_identify arm::config PkgConfig::LCM LABELS unit TIMEOUT 300)
+target_compile_definitions(identify_from_log_test PRIVATE ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml")

@@ -3,6 +3,7 @@
 
 #include "armctl.hpp"
 #include "bench_command.hpp"
+#include "identify_command.hpp"
 #include "deployment_arm.hpp"
 #include "arm_config/process_cli.hpp"
 #include "arm_loop/logging.hpp"
@@ -111,6 +112,8 @@ int main(int argc, char** argv) {
   bridge->add_flag("--json", o.json, "JSON output (status)");
   arm::armctl::BenchOptions bench;
   arm::armctl::addBenchCommands(app, bench);
+  arm::armctl::IdentifyOptions identify;
+  arm::armctl::addIdentifyCommand(app, identify);
 
   auto* log2csv = app.add_subcommand("log2csv", "Export an LCM log (lcm-logger) as CSV: one row per joint state, "
                                      "with the controller's q_ref, target and mode (docs/recording.md: columns)");
@@ -151,6 +154,7 @@ int main(int argc, char** argv) {
     if (*log2csv) return arm::armctl::log2csv(o);
     if (*plot) return arm::armctl::plot(o);
     if (const auto status = arm::armctl::runBenchCommands(o, bench)) return *status;
+    if (const auto status = arm::armctl::runIdentifyCommand(o, identify)) return *status;
     return arm::armctl::watch(o);
   });
 }

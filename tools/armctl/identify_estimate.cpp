@@ -1,0 +1,72 @@
+#include "identify_estimate.hpp"
+
+#include <fmt/format.h>
+
+#include "arm_identify/regression_data.hpp"
+
+namespace arm::armctl {
+namespace {
+
+constexpr double kFollowedShare = 0.2;
+constexpr double kMinRunPeriods = 0.5;  // a run shorter than half its excitation's period excites too little
+
+std::string runProblem(const ExcitationRecording& run, double period_s) {
+  if (!run.completed) {
+    return fmt::format("the {} run did not run to its end{}", run.name, run.ended.empty() ? "" : ": " + run.ended);
+  }
+  const int min_ticks = static_cast<int>(kMinRunPeriods * run.trajectory.period_s() / period_s);
+  if (const std::string problem = recordingProblem(run.ticks, period_s, min_ticks); !problem.empty()) {
+    return "the " + run.name + " run: " + problem;
+  }
+  return followedProblem(run);
+}
+
+}  // namespace
+
+std::string followedProblem(const ExcitationRecording& run) {
+  const FourierExtremes planned = extremesOf(run.trajectory, 1000);
+  JointVector low = JointVector::Constant(1e300), high = JointVector::Constant(-1e300);
+  for (const RecordedTick& tick : run.ticks) {
+    low = low.cwiseMin(tick.position_rad);
+    high = high.cwiseMax(tick.position_rad);
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double asked = planned.max_position_rad[j] - planned.min_position_rad[j];
+    const double moved = run.ticks.empty() ? 0.0 : high[j] - low[j];
+    if (moved < kFollowedShare * asked) {
+      return fmt::format("joint {} moved {:.4f} rad of the {:.4f} rad the {} excitation asks: the arm did not "
+                         "follow (brakes on, a drive disarmed, or the plant not taking commands?)",
+                         j + 1, moved, asked, run.name);
+    }
+  }
+  return "";
+}
+
+Identification identifyArm(const ExcitationRecording& identify, const ExcitationRecording& validate,
+                           const RigidBodyParams& prior, const FilterOptions& filter) {
+  Identification result;
+  for (const ExcitationRecording* run : {&identify, &validate}) {
+    if (std::string problem = runProblem(*run, filter.period_s); !problem.empty()) {
+      result.error = std::move(problem);
+      return result;
+    }
+  }
+  result.ticks = static_cast<int>(identify.ticks.size());
+  result.duration_s = identify.ticks.back().t_s - identify.ticks.front().t_s;
+  const DynamicsRegressor regressor(prior);
+  const FilteredMotion motion = filterMotion(identify.ticks, filter);
+  result.base = fitBaseParameters(stackRegression(motion, regressor, filter.decimation));
+  if (!result.base.ok()) {
+    result.error = "the fit: " + result.base.reason;
+    return result;
+  }
+  result.consistent = fitConsistentParameters(result.base, regressor, prior);
+  if (!result.consistent.ok()) {
+    result.error = "the physically consistent fit: " + result.consistent.reason;
+    return result;
+  }
+  result.validation = validateTorque(result.consistent.params, validate.ticks, filter);
+  return result;
+}
+
+}  // namespace arm::armctl

@@ -1,0 +1,37 @@
+#pragma once
+// armctl identify reads what it needs from an LCM log of the run, its own or one lcm-logger wrote: each
+// excitation sent (ARM_EXCITATION), and the states while the controller played it, that is while its status named
+// the excitation and said "moving". A live run and --from-log on its log therefore see the same data.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "arm_identify/recording.hpp"
+#include "arm_lcm/channels.hpp"
+#include "arm_math/fourier_trajectory.hpp"
+
+namespace arm::armctl {
+
+struct ExcitationRecording {
+  std::string name;  // "identify" or "validate", as armctl identify names them
+  int64_t id = 0;    // the excitation's utime
+  FourierTrajectory trajectory;
+  Recording ticks;
+  bool completed = false;  // the controller held after it: it ran to its end
+  std::string ended;       // how it ended otherwise, in words ("" while unknown)
+};
+
+struct IdentifyLog {
+  std::vector<ExcitationRecording> excitations;  // in the order they were sent
+  int64_t events = 0;
+  int64_t malformed = 0;       // undecodable states, statuses or excitations: counted and skipped
+  int64_t repeated_states = 0;  // a lockstep resend (the same seq) is kept once
+};
+
+// Throws std::runtime_error when the file cannot be opened.
+IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels);
+
+// The last recording of that name, or null.
+const ExcitationRecording* findExcitation(const IdentifyLog& log, const std::string& name);
+
+}  // namespace arm::armctl

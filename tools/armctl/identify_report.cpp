@@ -1,0 +1,102 @@
+#include "identify_report.hpp"
+
+#include <fmt/format.h>
+
+namespace arm::armctl {
+namespace {
+
+std::vector<double> three(const JointVector& v) { return {v[0], v[1], v[2]}; }
+
+std::vector<std::string> boundsInWords(const Identification& id) {
+  std::vector<std::string> words;
+  for (const BoundName& b : id.consistent.active_bounds) words.push_back(describeBound(b));
+  return words;
+}
+
+std::vector<std::string> names(const std::vector<int>& indices) {
+  std::vector<std::string> out;
+  for (const int i : indices) out.emplace_back(baseParameterName(i));
+  return out;
+}
+
+std::string percents(const JointVector& v) {
+  return fmt::format("{:.2f} %, {:.2f} %, {:.2f} %", v[0] * 100.0, v[1] * 100.0, v[2] * 100.0);
+}
+
+std::string newtons(const JointVector& v) { return fmt::format("{:.4g}, {:.4g}, {:.4g} N m", v[0], v[1], v[2]); }
+
+}  // namespace
+
+nlohmann::json identificationJson(const Identification& id, const std::string& source) {
+  const RigidBodyParams& p = id.consistent.params;
+  nlohmann::json links = nlohmann::json::array();
+  for (const RigidLink& l : p.links) {
+    links.push_back({{"mass_kg", l.mass_kg}, {"com_m", {l.com_m, l.com_y_m}}, {"inertia_kg_m2", l.inertia_kg_m2}});
+  }
+  nlohmann::json base = nlohmann::json::array();
+  for (int i = 0; i < kBaseParameters; ++i) {
+    base.push_back({{"name", baseParameterName(i)},
+                    {"value", id.base.beta[i]},
+                    {"std", id.base.std_dev[i]},
+                    {"relative_std", id.base.relative_std[i]},
+                    {"consistent_value", id.consistent.base[i]}});
+  }
+  return {{"source", source},
+          {"condition_number", id.base.condition_number},
+          {"parameters",
+           {{"links", links},
+            {"armature_kg_m2", three(p.armature_kg_m2)},
+            {"viscous_friction_Nm_s_rad", three(p.viscous_Nm_s_rad)},
+            {"coulomb_friction_Nm", three(p.coulomb_Nm)},
+            {"coulomb_smoothing_rad_s", p.coulomb_smoothing_rad_s}}},
+          {"base_parameters", base},
+          {"validation_rms_Nm", three(id.validation.rms_Nm)},
+          {"validation_nrms", three(id.validation.nrms)},
+          {"duration_s", id.duration_s},
+          {"samples", id.ticks},
+          {"bound_constraints", boundsInWords(id)},
+          {"not_excited", names(id.base.not_excited)},
+          {"poorly_determined", names(id.base.poorly_determined)}};
+}
+
+std::string identificationText(const Identification& id) {
+  std::string text = fmt::format("identified from {} ticks ({:.1f} s): condition number {:.1f}, rank {}\n", id.ticks,
+                                 id.duration_s, id.base.condition_number, id.base.rank);
+  text += "base parameters (value, standard deviation):\n";
+  for (int i = 0; i < kBaseParameters; ++i) {
+    text += fmt::format("  {:<34} {:>12.6g}  +- {:.2g} ({:.2g} %)\n", baseParameterName(i), id.base.beta[i],
+                        id.base.std_dev[i], id.base.relative_std[i] * 100.0);
+  }
+  for (const std::string& name : names(id.base.not_excited)) text += "  not excited, taken from the config: " + name + "\n";
+  for (const std::string& name : names(id.base.poorly_determined)) text += "  poorly determined: " + name + "\n";
+  const auto bounds = boundsInWords(id);
+  if (bounds.empty()) text += "physically consistent as fitted: no bound met\n";
+  for (const std::string& bound : bounds) text += "bound: " + bound + "\n";
+  const RigidBodyParams& p = id.consistent.params;
+  for (size_t k = 0; k < p.links.size(); ++k) {
+    const RigidLink& l = p.links[k];
+    text += fmt::format("link {}: mass {:.4g} kg, centre of mass ({:.4g}, {:.4g}) m, inertia {:.4g} kg m^2\n", k + 1,
+                        l.mass_kg, l.com_m, l.com_y_m, l.inertia_kg_m2);
+  }
+  text += fmt::format("armature {}; viscous {}; Coulomb {}\n",
+                      fmt::format("{:.4g}, {:.4g}, {:.4g} kg m^2", p.armature_kg_m2[0], p.armature_kg_m2[1], p.armature_kg_m2[2]),
+                      fmt::format("{:.4g}, {:.4g}, {:.4g} N m s/rad", p.viscous_Nm_s_rad[0], p.viscous_Nm_s_rad[1], p.viscous_Nm_s_rad[2]),
+                      newtons(p.coulomb_Nm));
+  text += "validation on the second run: torque RMS " + newtons(id.validation.rms_Nm) + "; NRMS " +
+          percents(id.validation.nrms) + "\n";
+  return text;
+}
+
+std::vector<std::string> identificationComments(const Identification& id, const std::string& source,
+                                                const std::string& date) {
+  std::vector<std::string> lines{
+      fmt::format("[dynamics] identified by armctl identify on {} from {}", date, source),
+      fmt::format("condition number {:.1f} over {} ticks ({:.1f} s)", id.base.condition_number, id.ticks, id.duration_s),
+      "validation on a second excitation: torque RMS " + newtons(id.validation.rms_Nm) + ", NRMS " +
+          percents(id.validation.nrms)};
+  for (const std::string& bound : boundsInWords(id)) lines.push_back("bound: " + bound);
+  for (const std::string& name : names(id.base.not_excited)) lines.push_back("not excited (from the config): " + name);
+  return lines;
+}
+
+}  // namespace arm::armctl

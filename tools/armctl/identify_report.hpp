@@ -1,0 +1,20 @@
+#pragma once
+// What armctl identify tells: the report for people, the --json report, and the comments above the identified
+// tables in the --out config.
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "identify_estimate.hpp"
+
+namespace arm::armctl {
+
+// Keys: condition_number, parameters, validation_rms_Nm (3), validation_nrms (3), duration_s, samples; and
+// base_parameters, bound_constraints, not_excited, poorly_determined, source.
+nlohmann::json identificationJson(const Identification& id, const std::string& source);
+std::string identificationText(const Identification& id);
+std::vector<std::string> identificationComments(const Identification& id, const std::string& source,
+                                                const std::string& date);
+
+}  // namespace arm::armctl

@@ -1,0 +1,23 @@
+#pragma once
+// armctl identify on the arm: moves it to an excitation's start with a joint target, plays the excitation in the
+// controller, and logs every state, controller status and the excitation itself, so that the run can be
+// identified again offline (--from-log). It follows the controller's status and the states' own clock, so a
+// lockstep plant that runs faster or slower than real time is followed alike; the wall clock only catches an arm
+// that went silent. Ctrl-C stops the arm, as with armctl move; so do a reflex and a fault, which are printed.
+#include <string>
+
+#include "arm_math/fourier_trajectory.hpp"
+#include "arm_session.hpp"
+#include "lcm_log_writer.hpp"
+
+namespace arm::armctl {
+
+// Every state and controller status the session hears from now on goes into `log`.
+void logArmTraffic(ArmSession& session, LcmLogWriter& log);
+
+// Returns 0 when the excitation ran to its end and the arm holds; kExitRejected (refused, stopped, interrupted,
+// a fault), kExitReflex or kExitTimeout otherwise, having said why.
+int playExcitation(ArmSession& session, LcmLogWriter& log, const FourierTrajectory& trajectory,
+                   const std::string& name, double silence_timeout_s);
+
+}  // namespace arm::armctl
