@@ -97,7 +97,7 @@ bool atExcitationStart(const FourierTrajectory& t, const JointVector& q, const J
   if (off > kExcitationStartTolerance_rad) {
     std::snprintf(text, sizeof text, " (the arm is %.4f rad from it, more than %.3g)", off, kExcitationStartTolerance_rad);
   } else {
-    std::snprintf(text, sizeof text, " (the arm moves at %.4f rad/s: it must be at rest)", speed);
+    std::snprintf(text, sizeof text, " (the arm moves at %.4f rad/s: it must be nearly at rest)", speed);
   }
   reason = joints("move to the excitation's start first: joint target %.6f %.6f %.6f rad", t.q_start) + text;
   return false;

@@ -14,7 +14,9 @@ namespace arm {
 
 // How close the arm must be to the excitation's start, and how still, for it to be taken.
 inline constexpr double kExcitationStartTolerance_rad = 0.01;
-inline constexpr double kExcitationStartSpeed_rad_s = 0.05;
+// Not stiller than a hold on a quantised encoder is: at 4096 counts a turn it jitters by a count, 0.1 to 0.2 rad/s
+// for a tick or two. The reference starts at rest, so the first ticks brake whatever is left.
+inline constexpr double kExcitationStartSpeed_rad_s = 0.25;
 // An excitation starts at rest: its speed and acceleration at t = 0 at most these.
 inline constexpr double kExcitationRestSpeed_rad_s = 1e-6;
 inline constexpr double kExcitationRestAcceleration_rad_s2 = 1e-6;

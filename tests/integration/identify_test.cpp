@@ -1,8 +1,10 @@
 // armctl identify against the real processes: arm-plant --lockstep simulates an arm whose parameters the controller
 // does not know (masses, off-axis centres of mass, inertias, friction and armature unlike config/physical-arm.toml,
-// with encoder quantisation, noise and two ticks of actuation delay); arm-controller starts from
+// and two ticks of actuation delay); arm-controller starts from
 // config/physical-arm.toml. armctl identify writes a config; with it the controller reaches and holds the demo's
-// targets, its tool within 0.1 mm of the straight line. Lockstep makes every run the same on a busy machine.
+// targets, its tool within 0.1 mm of the straight line. Exact encoders here: a 4096-count one alone puts the
+// measured tool 0.3 mm off (tests/identify has quantisation and noise). Lockstep makes every run the same on a busy
+// machine.
 #include <gtest/gtest.h>
 
 #include <arm/joint_state_t.hpp>
@@ -34,9 +36,11 @@ const std::vector<std::string> kHiddenArm{
     "--set", "dynamics.rigid_body.viscous_friction_Nm_s_rad = [0.05, 0.03, 0.0008]",
     "--set", "dynamics.rigid_body.coulomb_friction_Nm = [0.03, 0.02, 0.0006]",
     "--set", "plant.actuation_delay_us = 2000.0",
-    "--set", "plant.encoder_counts_per_turn = 4096",
-    "--set", "plant.velocity_noise_rad_s = 0.002",
+    // A lockstep loop spins as fast as it can: under SCHED_FIFO (physical-arm.toml's realtime.mode "auto") the two
+    // processes would take both cores from armctl, which records every state.
+    "--realtime-mode", "off",
 };
+const std::vector<std::string> kNormalScheduling{"--realtime-mode", "off"};
 
 // Distance of p from the segment a-b in x-y.
 double offLine(const Pose2d& p, const Pose2d& a, const Pose2d& b) {
@@ -53,7 +57,10 @@ TEST(Identify, AnUnknownArmIsIdentifiedAndItsConfigHoldsTheDemosLines) {
   ArmSystem arm("identify", 7941);
   arm.useConfig(ARM_PHYSICAL_CONFIG);
   arm.startPlant(/*lockstep=*/true, kHiddenArm);
-  arm.startController();
+  // Its model's error alone reads as an external torque above config/physical-arm.toml's collision thresholds
+  // (1.4 N m on joint 1 at rest): for the identification run, thresholds above that error, as docs/model.md says.
+  arm.startController({"--realtime-mode", "off", "--set", "controller.reflexes.contact_threshold_Nm = [5.0, 2.5, 0.25]",
+                       "--set", "controller.reflexes.collision_threshold_Nm = [6.0, 3.0, 0.3]"});
   const std::string out = arm.dir() + "/identified.toml";
   const std::string report = arm.dir() + "/report.json";
   const RunResult r = runCommand({ARM_ARMCTL_BIN, "identify", "--lcm-url", arm.url(), "--config", ARM_PHYSICAL_CONFIG,
@@ -72,23 +79,23 @@ TEST(Identify, AnUnknownArmIsIdentifiedAndItsConfigHoldsTheDemosLines) {
   // What a user runs next: the controller on the identified config.
   arm.stopController(SIGTERM);
   arm.useConfig(out);
-  arm.startController();
+  arm.startController(kNormalScheduling);
 
+  const double deg = kPi / 180.0;
+  ASSERT_TRUE(arm.reachedJointTarget({0.0, 0.0, 0.0})) << arm.diagnostics();  // where tools/demo.sh starts
+  // Every state from here on, in order: the arm holds at the start until the first target.
   LcmBus tap(arm.url());
-  Pose2d tool;
   std::vector<Pose2d> path;
   arm::joint_state_t state;
   tap.subscribe(arm.channels().state, [&](const uint8_t* data, size_t size, int64_t) {
     if (state.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size)) {
-      tool = forwardKinematics(identified.geometry, toJointVector(state.position));
-      path.push_back(tool);
+      path.push_back(forwardKinematics(identified.geometry, toJointVector(state.position)));
     }
   }, LcmBus::Delivery::Each);
-  const double deg = kPi / 180.0;
+  // Each line starts where the arm holds: at the last target (it holds within microns, checked below).
+  Pose2d from = forwardKinematics(identified.geometry, JointVector::Zero());
   for (const PoseMove& m : {PoseMove{0.30, 0.10, 30}, PoseMove{0.15, 0.25, 90}, PoseMove{0.35, 0.05, 0}}) {
     SCOPED_TRACE(testing::Message() << "move to (" << m.x << ", " << m.y << ", " << m.alpha_deg << ")");
-    ASSERT_TRUE(arm.waitFor([&] { return tap.handleWithin(0) >= 0 && !path.empty(); })) << arm.diagnostics();
-    const Pose2d from = tool;
     path.clear();
     const int64_t id = arm.sendPoseTarget(m.x, m.y, m.alpha_deg * deg);
     ASSERT_TRUE(arm.waitFor([&] { return tap.handleWithin(0) >= 0 && arm.targetSettled(id); }, std::chrono::seconds(300)))
@@ -96,9 +103,17 @@ TEST(Identify, AnUnknownArmIsIdentifiedAndItsConfigHoldsTheDemosLines) {
     ASSERT_EQ(arm.listener().status().mode, "holding") << arm.listener().status().message;
     double worst = 0.0;
     for (const Pose2d& p : path) worst = std::max(worst, offLine(p, from, Pose2d{m.x, m.y, m.alpha_deg * deg}));
-    std::cout << "identified model: " << path.size() << " states, " << worst * 1e6 << " um off the straight line\n";
+    // And it holds there: the next 500 states.
+    const size_t reached = path.size();
+    ASSERT_TRUE(arm.waitFor([&] { return tap.handleWithin(0) >= 0 && path.size() >= reached + 500; })) << arm.diagnostics();
+    double drift = 0.0;
+    for (size_t k = reached; k < path.size(); ++k) drift = std::max(drift, std::hypot(path[k].x - m.x, path[k].y - m.y));
+    std::cout << "identified model: " << reached << " states, " << worst * 1e6 << " um off the straight line; held within "
+              << drift * 1e6 << " um of the target\n";
     EXPECT_LT(worst, 1e-4);
-    EXPECT_GT(path.size(), 100u);
+    EXPECT_LT(drift, 1e-3);  // within the reached tolerance, 1 mm
+    EXPECT_GT(reached, 100u);
+    from = Pose2d{m.x, m.y, m.alpha_deg * deg};
   }
 }
 

@@ -92,7 +92,9 @@ bool planRuns(const SystemConfig& config, const IdentifyOptions& o, ExcitationPl
 int runOnArm(const Options& options, const IdentifyOptions& o, const ExcitationPlan& identify,
              const ExcitationPlan& validate, const std::string& log_path) {
   LcmLogWriter log(log_path);  // outlives the session, whose handlers write into it
-  ArmSession session(options, ArmSession::CtrlC::Catch);
+  Options recorder = options;
+  recorder.common.lcm_url = recorderUrl(resolveConfig(options.common).lcm.url);
+  ArmSession session(recorder, ArmSession::CtrlC::Catch);
   std::cout << "logging the run into " << log_path << "\n" << std::flush;
   logArmTraffic(session, log);
   for (const auto& [plan, name] : {std::pair{&identify, kIdentifyRun}, std::pair{&validate, kValidateRun}}) {

@@ -7,9 +7,16 @@ namespace {
 
 std::vector<double> three(const JointVector& v) { return {v[0], v[1], v[2]}; }
 
+// A bound met at no cost to the fit (the base parameters as fitted, to a thousandth of their standard deviation)
+// sits where the config put a parameter the torques cannot see, such as a point mass's zero inertia: it is the
+// config's value, not something the data pushed against.
+constexpr double kFreeShiftStd = 1e-3;
+bool boundsCostNothing(const Identification& id) { return id.consistent.largest_base_shift_std < kFreeShiftStd; }
+
 std::vector<std::string> boundsInWords(const Identification& id) {
   std::vector<std::string> words;
-  for (const BoundName& b : id.consistent.active_bounds) words.push_back(describeBound(b));
+  const char* why = boundsCostNothing(id) ? " (the config's value: the torques do not see it)" : "";
+  for (const BoundName& b : id.consistent.active_bounds) words.push_back(describeBound(b) + why);
   return words;
 }
 
@@ -70,7 +77,11 @@ std::string identificationText(const Identification& id) {
   for (const std::string& name : names(id.base.not_excited)) text += "  not excited, taken from the config: " + name + "\n";
   for (const std::string& name : names(id.base.poorly_determined)) text += "  poorly determined: " + name + "\n";
   const auto bounds = boundsInWords(id);
-  if (bounds.empty()) text += "physically consistent as fitted: no bound met\n";
+  if (bounds.empty() || boundsCostNothing(id)) text += "physically consistent as fitted\n";
+  if (!bounds.empty() && !boundsCostNothing(id)) {
+    text += fmt::format("the fit was not physical as it was: the bounds below moved a base parameter by up to {:.2g} "
+                        "standard deviations\n", id.consistent.largest_base_shift_std);
+  }
   for (const std::string& bound : bounds) text += "bound: " + bound + "\n";
   const RigidBodyParams& p = id.consistent.params;
   for (size_t k = 0; k < p.links.size(); ++k) {

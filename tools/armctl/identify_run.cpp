@@ -5,6 +5,7 @@
 #include <arm/motion_command_t.hpp>
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <vector>
@@ -64,8 +65,14 @@ int followUntilHeld(ArmSession& session, int64_t id, const std::function<void()>
       std::cout << what << " rejected: " << s.last_rejection << "\n";
       return kExitRejected;
     }
-    if (acknowledged && !s.reflex.empty()) {
+    if (!s.reflex.empty()) {
       std::cout << describeReflex(s) << "\n" << s.message << "\n";
+      // The arm is not yet known: the model's error reads as a torque from outside.
+      if (s.reflex == "collision") {
+        std::cout << "an arm unlike its config's model trips the collision reflex on the model's error alone: for "
+                     "its identification, raise controller.reflexes.collision_threshold_Nm (and contact_threshold_Nm) "
+                     "above that error (docs/model.md, \"Identifying a real arm\"), then armctl recover\n";
+      }
       return kExitReflex;
     }
     if (s.target_utime != id) {
@@ -92,6 +99,13 @@ int followUntilHeld(ArmSession& session, int64_t id, const std::function<void()>
 }
 
 }  // namespace
+
+std::string recorderUrl(const std::string& url) {
+  const char* env = std::getenv("LCM_DEFAULT_URL");
+  std::string u = !url.empty() ? url : (env != nullptr && *env != '\0' ? env : "udpm://239.255.76.67:7667?ttl=0");
+  if (u.rfind("udpm://", 0) != 0 || u.find("recv_buf_size=") != std::string::npos) return u;
+  return u + (u.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=" + std::to_string(kRecorderReceiveBufferBytes);
+}
 
 void logArmTraffic(ArmSession& session, LcmLogWriter& log) {
   for (const std::string& channel : {session.channels.state, session.channels.controller_status}) {

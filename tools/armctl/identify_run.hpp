@@ -12,6 +12,12 @@
 
 namespace arm::armctl {
 
+// The URL with a deep receive buffer, for a recorder: a lockstep plant runs many times faster than real time, and
+// the kernel drops what a descheduled reader has no room for (LCM's udpm takes recv_buf_size, up to
+// net.core.rmem_max). "" is LCM's default URL. Other providers stay as they are.
+inline constexpr int kRecorderReceiveBufferBytes = 4 << 20;
+std::string recorderUrl(const std::string& url);
+
 // Every state and controller status the session hears from now on goes into `log`.
 void logArmTraffic(ArmSession& session, LcmLogWriter& log);
 
