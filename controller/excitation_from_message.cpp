@@ -47,9 +47,10 @@ std::optional<ProgramRefusal> toFourierTrajectory(const arm::excitation_t& m, Fo
     return ProgramRefusal{DropReason::OutOfRange,
                           "the excitation has " + std::to_string(m.periods) + " periods: at least 1"};
   }
-  if (!(m.base_frequency_hz > 0.0)) {
-    return ProgramRefusal{DropReason::OutOfRange, "the excitation's base frequency " +
-                                                      number(m.base_frequency_hz) + " Hz must be > 0"};
+  if (!(m.base_frequency_hz > 0.0 && m.base_frequency_hz <= kMaxExcitationBaseFrequency_hz)) {
+    return ProgramRefusal{DropReason::OutOfRange, "the excitation's base frequency " + number(m.base_frequency_hz) +
+                                                      " Hz must be > 0 and at most " +
+                                                      number(kMaxExcitationBaseFrequency_hz)};
   }
   const double duration_s = m.periods / m.base_frequency_hz;
   if (duration_s > kMaxExcitationDuration_s) {

@@ -41,7 +41,7 @@ JointVector peakModelTorque(const FourierTrajectory& t, const DynamicsConfig& dy
 
 bool checkExcitation(const FourierTrajectory& t, const MotionControllerConfig& config, std::string& reason) {
   char text[256];
-  if (t.startSpeed() > kExcitationRestSpeed_rad_s || t.startAcceleration() > kExcitationRestAcceleration_rad_s2) {
+  if (!(t.startSpeed() <= kExcitationRestSpeed_rad_s) || !(t.startAcceleration() <= kExcitationRestAcceleration_rad_s2)) {
     std::snprintf(text, sizeof text,
                   "the excitation does not start at rest (speed %.3g rad/s, acceleration %.3g rad/s^2 at t = 0): "
                   "sum_l l a_il and sum_l l^2 b_il must be 0 for every joint",
@@ -49,7 +49,7 @@ bool checkExcitation(const FourierTrajectory& t, const MotionControllerConfig& c
     reason = text;
     return false;
   }
-  const FourierExtremes e = extremesOf(t, kExcitationCheckSamples);
+  const FourierExtremes e = extremesOf(t, kControllerExcitationSamples);
   const JointLimits& limits = config.limits;
   const JointVector below = limits.min_rad - e.min_position_rad;
   const JointVector above = e.max_position_rad - limits.max_rad;
@@ -74,7 +74,7 @@ bool checkExcitation(const FourierTrajectory& t, const MotionControllerConfig& c
     return false;
   }
   // An excitation is as hard as its torque allows: what the controller's model needs along it, against T_max.
-  const JointVector torque = peakModelTorque(t, config.dynamics, kExcitationCheckSamples);
+  const JointVector torque = peakModelTorque(t, config.dynamics, kControllerExcitationSamples);
   const JointVector& torque_limit = config.motion.joint_control.velocity.torque_max_Nm;
   const JointVector too_hard = torque - torque_limit;
   if (too_hard.maxCoeff() > 0.0) {

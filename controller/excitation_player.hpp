@@ -20,9 +20,10 @@ inline constexpr double kExcitationStartSpeed_rad_s = 0.25;
 // An excitation starts at rest: its speed and acceleration at t = 0 at most these.
 inline constexpr double kExcitationRestSpeed_rad_s = 1e-6;
 inline constexpr double kExcitationRestAcceleration_rad_s2 = 1e-6;
-inline constexpr double kMaxExcitationDuration_s = 600.0;
-// Points per period at which the limits are checked (the highest harmonic gets 256 a cycle).
-inline constexpr int kExcitationCheckSamples = 2048;
+// Points per period at which the controller checks the limits, on the loop's thread when the excitation arrives:
+// its top harmonic gets 64 a cycle (a sine's peak read 0.1 % low), and the check costs about a fifth of a 1 kHz tick.
+// armctl's planner checks every trajectory at 5000 a period, well inside these limits, before it sends it.
+inline constexpr int kControllerExcitationSamples = 512;
 
 // The trajectory against the limits, per joint: the joint angles, the velocity limits (the controller's w_max and
 // the arm's), and the torque the controller's model needs along it (T_max); and at rest at its start. False with

@@ -37,12 +37,15 @@ ExcitationVerdict firstPast(ExcitationFault fault, const JointVector& value, con
 }  // namespace
 
 ExcitationVerdict checkTrajectoryFields(const FourierTrajectory& t) {
-  if (!(t.base_frequency_hz > 0.0) || !std::isfinite(t.base_frequency_hz)) {
-    return ExcitationVerdict::badOption("base_frequency_hz", t.base_frequency_hz, "above 0 Hz");
+  if (!(t.base_frequency_hz > 0.0 && t.base_frequency_hz <= kMaxExcitationBaseFrequency_hz)) {
+    return ExcitationVerdict::badOption("base_frequency_hz", t.base_frequency_hz, "above 0 and at most 1 Hz");
   }
   if (t.harmonics < 1 || t.harmonics > kMaxFourierHarmonics)
     return ExcitationVerdict::badOption("harmonics", t.harmonics, "1 to 8");
   if (t.periods < 1) return ExcitationVerdict::badOption("periods", t.periods, "at least 1");
+  if (!(t.duration_s() <= kMaxExcitationDuration_s)) {
+    return ExcitationVerdict::badOption("periods / base_frequency_hz", t.duration_s(), "at most 600 s");
+  }
   if (!coefficientsFinite(t)) return ExcitationVerdict::badOption("coefficients", NAN, "finite");
   return {};
 }

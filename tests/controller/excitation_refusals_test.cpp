@@ -89,8 +89,11 @@ TEST_F(ExcitationRefusal, PeriodsFrequencyAndDuration) {
   EXPECT_EQ(refusalOf(m), "the excitation has 0 periods: at least 1");
   m = messageOf(test::smallExcitation(kRefusalStart), 11);
   m.base_frequency_hz = 0.0;
-  EXPECT_EQ(refusalOf(m), "the excitation's base frequency 0 Hz must be > 0");
-  m = messageOf(test::smallExcitation(kRefusalStart), 12);
+  EXPECT_EQ(refusalOf(m), "the excitation's base frequency 0 Hz must be > 0 and at most 1");
+  m = messageOf(test::smallExcitation(kRefusalStart), 20);
+  m.base_frequency_hz = 1e160;  // (l w)^2 would overflow to a NaN acceleration at t = 0
+  EXPECT_EQ(refusalOf(m), "the excitation's base frequency 1e+160 Hz must be > 0 and at most 1");
+  m = messageOf(test::smallExcitation(kRefusalStart), 21);
   m.periods = 61;  // 610 s at 0.1 Hz
   EXPECT_EQ(refusalOf(m), "the excitation lasts 610 s: at most 600");
   m = messageOf(test::smallExcitation(kRefusalStart), -3);

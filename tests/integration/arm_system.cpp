@@ -53,7 +53,10 @@ void ArmSystem::startPlant(bool lockstep, const std::vector<std::string>& extra)
   std::vector<std::string> argv{ARM_PLANT_BIN};
   const std::vector<std::string> common = commonArgs(plant_url_.empty() ? url_ : plant_url_);
   argv.insert(argv.end(), common.begin(), common.end());
-  if (lockstep) argv.emplace_back("--lockstep");
+  if (lockstep) {
+    argv.emplace_back("--lockstep");
+    for (const std::string& a : normalScheduling()) argv.push_back(a);
+  }
   argv.insert(argv.end(), extra.begin(), extra.end());
   plant_lockstep_ = lockstep;
   plant_ = std::make_unique<ChildProcess>(argv, dir_ + "/plant.log");
@@ -66,6 +69,7 @@ std::vector<std::string> ArmSystem::controllerArgs() const {
   if (plant_lockstep_) {
     const std::vector<std::string> patience = lockstepPatience();
     argv.insert(argv.end(), patience.begin(), patience.end());
+    for (const std::string& a : normalScheduling()) argv.push_back(a);
   }
   return argv;
 }

@@ -58,6 +58,10 @@ class ArmSystem {
   // timeout (50 ms, meant for a free-running 1 kHz loop) is wall time, and would take a descheduled plant for a
   // dead one on a busy machine. A test of the timeout itself still sees it trip, a second later.
   static std::vector<std::string> lockstepPatience() { return {"--set", "controller.state_timeout_ms = 1000"}; }
+  // A lockstep loop spins as fast as it answers: under SCHED_FIFO (realtime.mode "auto" in config/physical-arm.toml)
+  // the plant and the controller would take both cores from the test and from whatever runs beside it. With a
+  // lockstep plant both get this.
+  static std::vector<std::string> normalScheduling() { return {"--realtime-mode", "off"}; }
   // With a lockstep plant the controller gets lockstepPatience() before `extra` (which may override it).
   void startPlant(bool lockstep, const std::vector<std::string>& extra = {});
   void startController(const std::vector<std::string>& extra = {});

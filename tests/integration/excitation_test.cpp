@@ -52,8 +52,10 @@ TEST(Excitation, TheLockstepPhysicalArmPlaysItAndHoldsItsStart) {
   EXPECT_GE(played_s, excitation.duration_s() - 0.1) << "it ends only after its duration, on the states' own time";
   EXPECT_GT(moving, 20);
   EXPECT_TRUE(named) << "the status shows the excitation and its name while it plays";
-  // Measured: 2.8e-6 rad (lockstep: the same however busy the machine is); the bound is a few times that.
-  EXPECT_LT(max_error, 1e-5);
+  // Measured: 2.8e-6 to 1.2e-5 rad. The statuses come at 20 Hz of wall time, so which ticks they show depends on how
+  // fast the lockstep chain runs, and the arm starts wherever within the reached tolerance (2e-3 rad) it held: the
+  // bound is ten times what was seen, still a twentieth of that tolerance.
+  EXPECT_LT(max_error, 1e-4);
   const auto& s = l.status();
   EXPECT_EQ(s.target_type, arm::controller_status_t::TARGET_EXCITATION);
   EXPECT_DOUBLE_EQ(s.trajectory_progress, 1.0);

@@ -38,11 +38,7 @@ const std::vector<std::string> kHiddenArm{
     "--set", "dynamics.rigid_body.viscous_friction_Nm_s_rad = [0.05, 0.03, 0.0008]",
     "--set", "dynamics.rigid_body.coulomb_friction_Nm = [0.03, 0.02, 0.0006]",
     "--set", "plant.actuation_delay_us = 2000.0",
-    // A lockstep loop spins as fast as it can: under SCHED_FIFO (physical-arm.toml's realtime.mode "auto") the two
-    // processes would take both cores from armctl, which records every state.
-    "--realtime-mode", "off",
 };
-const std::vector<std::string> kNormalScheduling{"--realtime-mode", "off"};
 
 // Distance of p from the segment a-b in x-y.
 double offLine(const Pose2d& p, const Pose2d& a, const Pose2d& b) {
@@ -108,8 +104,9 @@ TEST(Identify, AnUnknownArmIsIdentifiedAndItsConfigHoldsTheDemosLines) {
   arm.startPlant(/*lockstep=*/true, kHiddenArm);
   // Its model's error alone reads as an external torque above config/physical-arm.toml's collision thresholds
   // (1.4 N m on joint 1 at rest): for the identification run, thresholds above that error, as docs/model.md says.
-  arm.startController({"--realtime-mode", "off", "--set", "controller.reflexes.contact_threshold_Nm = [5.0, 2.5, 0.25]",
-                       "--set", "controller.reflexes.collision_threshold_Nm = [6.0, 3.0, 0.3]"});
+  // (ArmSystem runs a lockstep chain under normal scheduling, which leaves armctl, recording every state, a core.)
+  arm.startController({"--set", "controller.reflexes.contact_threshold_Nm = [5.0, 2.5, 0.25]", "--set",
+                       "controller.reflexes.collision_threshold_Nm = [6.0, 3.0, 0.3]"});
   // The config's model on this arm, for comparison.
   const DemoLines with_config = demoLines(arm, loadConfigFile(ARM_PHYSICAL_CONFIG).geometry, "config/physical-arm.toml");
   const std::string out = arm.dir() + "/identified.toml";
@@ -123,13 +120,19 @@ TEST(Identify, AnUnknownArmIsIdentifiedAndItsConfigHoldsTheDemosLines) {
   const nlohmann::json j = nlohmann::json::parse(r.output.substr(json_start, r.output.rfind("}\n") - json_start + 1));
   std::cout << "identify: condition number " << j["condition_number"] << ", validation NRMS " << j["validation_nrms"]
             << ", RMS " << j["validation_rms_Nm"] << " N m over " << j["samples"] << " ticks\n";
+  for (const char* key : {"condition_number", "parameters", "validation_rms_Nm", "validation_nrms", "duration_s",
+                          "samples", "validation_samples"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_GT(j["validation_samples"].get<int>(), 5000);
+  EXPECT_NEAR(j["duration_s"].get<double>(), 20.0, 0.01);
   for (int i = 0; i < 3; ++i) EXPECT_LT(j["validation_nrms"][i].get<double>(), 0.03) << "joint " << i + 1;
   const SystemConfig identified = loadConfigFile(out);
   EXPECT_EQ(identified.dynamics.model, DynamicsModelKind::RigidBody);
   // What a user runs next: the controller on the identified config.
   arm.stopController(SIGTERM);
   arm.useConfig(out);
-  arm.startController(kNormalScheduling);
+  arm.startController();
 
   const DemoLines with_identified = demoLines(arm, identified.geometry, "identified config");
   for (size_t k = 0; k < with_identified.off_line_m.size(); ++k) {

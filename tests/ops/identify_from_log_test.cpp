@@ -195,6 +195,40 @@ TEST_F(IdentifyFromLog, AnArmThatDoesNotMoveIsNotIdentified) {
   EXPECT_NE(id.error.find("the arm did not follow"), std::string::npos) << id.error;
 }
 
+TEST_F(IdentifyFromLog, AnExcitationInTheLogThatCouldNotHaveBeenPlayedIsNamed) {
+  IdentifyLog log = makeLog("hostile");
+  log.excitations[0].trajectory.base_frequency_hz = 0.0;  // a log from anywhere: its period would be infinite
+  const Identification id = identifyLog(log);
+  EXPECT_NE(id.error.find("the identify excitation in the log: "), std::string::npos) << id.error;
+  EXPECT_NE(id.error.find("base_frequency_hz"), std::string::npos) << id.error;
+  log.excitations[0].ticks.clear();
+  log.excitations[0].trajectory = identify_;
+  EXPECT_EQ(identifyLog(log).error, "the identify run: only 0 ticks recorded: identification needs at least 5000");
+}
+
+TEST_F(IdentifyFromLog, AValidationThatTheFilterLeavesNothingOfIsNotIdentified) {
+  const std::string path = logPath("short-validation");
+  {
+    LogMaker maker(path, config_);
+    maker.play(identify_, "identify");
+    FourierTrajectory brief = validate_;
+    brief.base_frequency_hz = 0.6;  // 1.7 s, less than the filter's 1 s at each end
+    maker.play(brief, "validate");
+  }
+  const Identification id = identifyLog(readIdentifyLog(path, Channels::withPrefix("")));
+  std::filesystem::remove(path);
+  EXPECT_NE(id.error.find("the validation run leaves 0 ticks once the filter's 1 s at each end are dropped: it needs "
+                          "500"),
+            std::string::npos)
+      << id.error;
+}
+
+TEST_F(IdentifyFromLog, ACutoffTheLoopCannotCarryIsRefused) {
+  const IdentifyLog log = makeLog("cutoff");
+  filter_.cutoff_hz = 501.0;
+  EXPECT_EQ(identifyLog(log).error, "the filter's cutoff 501 Hz: it must be 0.05 Hz to 400 Hz, 0.4 of the loop's 1000 Hz");
+}
+
 TEST_F(IdentifyFromLog, ALogWithoutTheRunsHasNone) {
   const std::string path = logPath("empty");
   { LcmLogWriter empty(path); }

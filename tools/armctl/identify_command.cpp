@@ -106,23 +106,32 @@ int runOnArm(const Options& options, const IdentifyOptions& o, const ExcitationP
   return 0;
 }
 
+// The picture first, the config last: nothing is written unless everything held. The config goes to a file beside
+// it and is renamed into place, so that an interrupted write never leaves half a config.
 int writeOutputs(const Options& options, const IdentifyOptions& o, const SystemConfig& config,
                  const Identification& id, const std::string& source) {
-  if (!o.out_path.empty()) {
-    const std::string text = identifiedConfigText(fileText(options.common.config_path), id.consistent.params,
-                                                  config.dynamics.substeps,
-                                                  identificationComments(id, source, utcNow("%Y-%m-%d %H:%M UTC")));
-    parseConfig(text, o.out_path);  // it must load as it is written, or it is not written
-    std::ofstream out(o.out_path);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write '" + o.out_path + "'");
-    std::cerr << "wrote " << o.out_path << "\n";
-  }
   if (!o.plot_path.empty()) {
     TorqueComparison c{id.validation.t_s, id.validation.measured_Nm, id.validation.predicted_Nm, id.validation.rms_Nm,
                        id.validation.nrms};
     if (plotTorqueComparison(c, o.plot_path, "validation: measured and identified torque") != 0) return 1;
   }
+  if (o.out_path.empty()) return 0;
+  if (!options.common.overrides.empty()) {
+    std::cerr << "armctl: the --set overrides are not written into " << o.out_path
+              << ": it is the --config file with [dynamics] replaced\n";
+  }
+  const std::string text = identifiedConfigText(fileText(options.common.config_path), id.consistent.params,
+                                                config.dynamics.substeps,
+                                                identificationComments(id, source, utcNow("%Y-%m-%d %H:%M UTC")));
+  parseConfig(text, o.out_path);  // it must load as it is written, or it is not written
+  const std::string partial = o.out_path + ".partial";
+  {
+    std::ofstream out(partial);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write '" + partial + "'");
+  }
+  std::filesystem::rename(partial, o.out_path);
+  std::cerr << "wrote " << o.out_path << "\n";
   return 0;
 }
 

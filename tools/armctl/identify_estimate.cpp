@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
+#include "arm_identify/excitation_check.hpp"
 #include "arm_identify/regression_data.hpp"
 
 namespace arm::armctl {
@@ -9,12 +12,22 @@ namespace {
 
 constexpr double kFollowedShare = 0.2;
 constexpr double kMinRunPeriods = 0.5;  // a run shorter than half its excitation's period excites too little
+constexpr int kMinRunTicks = 100;
+// The validation must compare something: at least this many ticks left once the filter's edges are trimmed.
+constexpr int kMinValidationTicks = 500;
+// The zero-phase filter's cutoff must stay well below the loop's Nyquist frequency (half its rate).
+constexpr double kMaxCutoffShareOfRate = 0.4;
+constexpr double kMinCutoff_hz = 0.05;
 
 std::string runProblem(const ExcitationRecording& run, double period_s) {
+  // What a log says was played is checked as the planner checks it: a log may come from anywhere.
+  if (const ExcitationVerdict fields = checkTrajectoryFields(run.trajectory); !fields.ok()) {
+    return "the " + run.name + " excitation in the log: " + describe(fields);
+  }
   if (!run.completed) {
     return fmt::format("the {} run did not run to its end{}", run.name, run.ended.empty() ? "" : ": " + run.ended);
   }
-  const int min_ticks = static_cast<int>(kMinRunPeriods * run.trajectory.period_s() / period_s);
+  const int min_ticks = std::max(kMinRunTicks, static_cast<int>(kMinRunPeriods * run.trajectory.period_s() / period_s));
   if (const std::string problem = recordingProblem(run.ticks, period_s, min_ticks); !problem.empty()) {
     return "the " + run.name + " run: " + problem;
   }
@@ -45,6 +58,12 @@ std::string followedProblem(const ExcitationRecording& run) {
 Identification identifyArm(const ExcitationRecording& identify, const ExcitationRecording& validate,
                            const RigidBodyParams& prior, const FilterOptions& filter) {
   Identification result;
+  const double rate_hz = 1.0 / filter.period_s;
+  if (!(filter.cutoff_hz >= kMinCutoff_hz && filter.cutoff_hz <= kMaxCutoffShareOfRate * rate_hz)) {
+    result.error = fmt::format("the filter's cutoff {} Hz: it must be {} Hz to {} Hz, 0.4 of the loop's {} Hz",
+                               filter.cutoff_hz, kMinCutoff_hz, kMaxCutoffShareOfRate * rate_hz, rate_hz);
+    return result;
+  }
   for (const ExcitationRecording* run : {&identify, &validate}) {
     if (std::string problem = runProblem(*run, filter.period_s); !problem.empty()) {
       result.error = std::move(problem);
@@ -55,7 +74,12 @@ Identification identifyArm(const ExcitationRecording& identify, const Excitation
   result.duration_s = identify.ticks.back().t_s - identify.ticks.front().t_s;
   const DynamicsRegressor regressor(prior);
   const FilteredMotion motion = filterMotion(identify.ticks, filter);
-  result.base = fitBaseParameters(stackRegression(motion, regressor, filter.decimation));
+  const RegressionData data = stackRegression(motion, regressor, filter.decimation);
+  if (!data.regressor.allFinite() || !data.torque_Nm.allFinite()) {
+    result.error = "the filtered recording is not finite: check --cutoff and the recorded values";
+    return result;
+  }
+  result.base = fitBaseParameters(data);
   if (!result.base.ok()) {
     result.error = "the fit: " + result.base.reason;
     return result;
@@ -66,6 +90,12 @@ Identification identifyArm(const ExcitationRecording& identify, const Excitation
     return result;
   }
   result.validation = validateTorque(result.consistent.params, validate.ticks, filter);
+  if (result.validation.samples() < kMinValidationTicks || !result.validation.nrms.allFinite()) {
+    result.error = fmt::format("the validation run leaves {} ticks once the filter's {} s at each end are dropped: "
+                               "it needs {}; play a longer one (a lower --base-frequency) or raise --cutoff",
+                               result.validation.samples(), motion.filter ? motion.filter->edgeTicks() * filter.period_s : 0.0,
+                               kMinValidationTicks);
+  }
   return result;
 }
 

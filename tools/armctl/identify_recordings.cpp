@@ -19,7 +19,8 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
   arm::joint_state_t state;
   arm::controller_status_t status;
   arm::excitation_t excitation;
-  ExcitationRecording* playing = nullptr;  // the excitation the latest status says the controller plays
+  // The excitation the latest status says the controller plays: an index, as the vector grows while it plays.
+  int playing = -1;
   int64_t last_seq = -1;
   while (const auto event = reader.next()) {
     ++log.events;
@@ -40,16 +41,21 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
         ++log.malformed;
         continue;
       }
-      ExcitationRecording* named = nullptr;
-      for (ExcitationRecording& e : log.excitations) {
-        if (e.id == status.target_utime) named = &e;
+      int named = -1;
+      for (size_t i = 0; i < log.excitations.size(); ++i) {
+        if (log.excitations[i].id == status.target_utime) named = static_cast<int>(i);
       }
-      if (playing != nullptr && playing != named && playing->ended.empty() && !playing->completed) {
-        playing->ended = status.message.empty() ? "the controller took another target" : status.message;
+      if (playing >= 0 && playing != named) {
+        ExcitationRecording& left = log.excitations[static_cast<size_t>(playing)];
+        if (left.ended.empty() && !left.completed) {
+          left.ended = status.message.empty() ? "the controller took another target" : status.message;
+        }
       }
-      playing = named != nullptr && status.mode == "moving" ? named : nullptr;
-      if (named != nullptr && status.mode == "holding") named->completed = true;
-      if (named != nullptr && !status.reflex.empty()) named->ended = fmt::format("reflex {}: {}", status.reflex, status.message);
+      playing = named >= 0 && status.mode == "moving" ? named : -1;
+      if (named < 0) continue;
+      ExcitationRecording& e = log.excitations[static_cast<size_t>(named)];
+      if (status.mode == "holding") e.completed = true;
+      if (!status.reflex.empty()) e.ended = fmt::format("reflex {}: {}", status.reflex, status.message);
     } else if (event->channel == channels.state) {
       if (!decodeChecked(state, event->data, event->size) || check(state)) {
         ++log.malformed;
@@ -60,8 +66,8 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
         continue;
       }
       last_seq = state.seq;
-      if (playing == nullptr) continue;
-      RecordedTick& tick = playing->ticks.emplace_back();
+      if (playing < 0) continue;
+      RecordedTick& tick = log.excitations[static_cast<size_t>(playing)].ticks.emplace_back();
       tick.t_s = static_cast<double>(state.utime) * 1e-6;
       tick.position_rad = toJointVector(state.position);
       tick.velocity_rad_s = toJointVector(state.velocity);

@@ -61,6 +61,8 @@ nlohmann::json identificationJson(const Identification& id, const std::string& s
           {"validation_nrms", three(id.validation.nrms)},
           {"duration_s", id.duration_s},
           {"samples", id.ticks},
+          {"samples_fitted", id.base.samples},
+          {"validation_samples", id.validation.samples()},
           {"bound_constraints", boundsInWords(id)},
           {"not_excited", names(id.base.not_excited)},
           {"poorly_determined", names(id.base.poorly_determined)}};

@@ -10,7 +10,8 @@
 
 namespace arm::armctl {
 
-// Keys: condition_number, parameters, validation_rms_Nm (3), validation_nrms (3), duration_s, samples; and
+// Keys: condition_number, parameters, validation_rms_Nm (3), validation_nrms (3), duration_s, samples (the ticks
+// recorded), samples_fitted (after the filter's edges, every decimation-th), validation_samples; and
 // base_parameters, bound_constraints, not_excited, poorly_determined, source.
 nlohmann::json identificationJson(const Identification& id, const std::string& source);
 std::string identificationText(const Identification& id);

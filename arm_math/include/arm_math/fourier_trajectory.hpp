@@ -12,6 +12,10 @@
 namespace arm {
 
 inline constexpr int kMaxFourierHarmonics = 8;
+// What any excitation may be, wherever it is checked (the planner, the controller): at most this long, and its base
+// frequency at most this (its top harmonic then moves at most 8 Hz: a 1 kHz loop samples it 125 times a cycle).
+inline constexpr double kMaxExcitationDuration_s = 600.0;
+inline constexpr double kMaxExcitationBaseFrequency_hz = 1.0;
 
 struct FourierSample {
   JointVector position_rad = JointVector::Zero();
