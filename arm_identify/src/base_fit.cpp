@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace arm {
 
@@ -70,7 +71,27 @@ BaseFit fitBaseParameters(const RegressionData& data, const BaseFitOptions& opti
   std::vector<bool> unexcited(kBaseParameters, false);
   const ScaledSolve ordinary(data.regressor, options, unexcited);
   fit.rank = static_cast<int>(ordinary.qr.rank());
-  if (fit.rank < kBaseParameters) {
+  // The recording misses only what no motion could show: those keep the prior's values.
+  const auto unseen = [&options](int c) {
+    return std::find(options.unseen_by_any_motion.begin(), options.unseen_by_any_motion.end(), c) !=
+           options.unseen_by_any_motion.end();
+  };
+  int zero_columns = 0;
+  bool only_unseen = true;
+  for (int c = 0; c < kBaseParameters; ++c) {
+    if (!unexcited[static_cast<size_t>(c)]) continue;
+    ++zero_columns;
+    only_unseen = only_unseen && unseen(c);
+  }
+  const bool pin_to_prior =
+      options.prior.has_value() && zero_columns > 0 && only_unseen && fit.rank + zero_columns == kBaseParameters;
+  if (pin_to_prior) {
+    for (int c = 0; c < kBaseParameters; ++c) {
+      if (unexcited[static_cast<size_t>(c)]) fit.from_prior.push_back(c);
+    }
+    fit.not_excited = fit.from_prior;
+  }
+  if (fit.rank < kBaseParameters && !pin_to_prior) {
     // The unexcited columns, then the pivots the QR put last: the ones that depend on the others.
     for (int c = 0; c < kBaseParameters; ++c) {
       if (unexcited[static_cast<size_t>(c)]) fit.not_excited.push_back(c);
@@ -106,14 +127,29 @@ BaseFit fitBaseParameters(const RegressionData& data, const BaseFitOptions& opti
   fit.information = weighted.unscaledFactor();
   fit.residual_sq = (weighted_tau - weighted_y * fit.beta).squaredNorm();
 
+  // The condition number of what the data showed; then the prior's values, where they showed nothing.
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(fit.information));
   const Eigen::VectorXd singular = svd.singularValues();
-  fit.condition_number = singular[0] / singular[kBaseParameters - 1];
+  fit.condition_number = singular[0] / singular[kBaseParameters - 1 - static_cast<int>(fit.from_prior.size())];
+  // U's rows are in the QR's pivot order, its last (zero) rows those of the zero columns: each one becomes a datum
+  // that holds its parameter at the prior's value.
+  const double firmest = fit.information.cwiseAbs().maxCoeff();
+  int free_row = fit.rank;
+  for (const int c : fit.from_prior) {
+    fit.beta[c] = (*options.prior)[c];
+    fit.information.row(free_row).setZero();
+    fit.information.col(c).setZero();
+    fit.information(free_row++, c) = firmest;
+  }
   // sigma^2 (W'W)^-1, sigma^2 the weighted residual's variance (near 1 once weighted).
   const double sigma_sq = fit.residual_sq / (rows - kBaseParameters);
   const Square inverse_factor = fit.information.inverse();
   const Square covariance = sigma_sq * inverse_factor * inverse_factor.transpose();
   for (int c = 0; c < kBaseParameters; ++c) {
+    if (std::find(fit.from_prior.begin(), fit.from_prior.end(), c) != fit.from_prior.end()) {
+      fit.std_dev[c] = fit.relative_std[c] = std::numeric_limits<double>::quiet_NaN();  // not measured at all
+      continue;
+    }
     fit.std_dev[c] = std::sqrt(covariance(c, c));
     fit.relative_std[c] = fit.std_dev[c] / std::max(std::abs(fit.beta[c]), 1e-300);
     if (fit.relative_std[c] > options.poorly_determined_relative_std) fit.poorly_determined.push_back(c);

@@ -185,8 +185,12 @@ ConsistentFit fitConsistentParameters(const BaseFit& base, const DynamicsRegress
   }
   const double shift_sq = (base.information * (fit.base - base.beta)).squaredNorm();
   fit.residual_ratio = std::sqrt((base.residual_sq + shift_sq) / std::max(base.residual_sq, 1e-300));
-  fit.largest_base_shift_std =
-      ((fit.base - base.beta).cwiseAbs().array() / base.std_dev.cwiseMax(1e-300).array()).maxCoeff();
+  fit.largest_base_shift_std = 0.0;
+  for (int c = 0; c < kBaseParameters; ++c) {
+    if (std::isnan(base.std_dev[c])) continue;  // kept at the prior's value, not measured
+    fit.largest_base_shift_std =
+        std::max(fit.largest_base_shift_std, std::abs(fit.base[c] - base.beta[c]) / std::max(base.std_dev[c], 1e-300));
+  }
   fit.params = onTheBounds(fromStandard(pi, prior));
   return fit;
 }

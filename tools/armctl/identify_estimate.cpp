@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "arm_identify/excitation_check.hpp"
+#include "arm_identify/excitation_conditioning.hpp"
 #include "arm_identify/regression_data.hpp"
 
 namespace arm::armctl {
@@ -79,7 +80,10 @@ Identification identifyArm(const ExcitationRecording& identify, const Excitation
     result.error = "the filtered recording is not finite: check --cutoff and the recorded values";
     return result;
   }
-  result.base = fitBaseParameters(data);
+  BaseFitOptions options;
+  options.prior = regressor.baseOf(prior);  // what no motion of this arm shows keeps the config's value
+  options.unseen_by_any_motion = unexcitedBaseParameters(regressor);
+  result.base = fitBaseParameters(data, options);
   if (!result.base.ok()) {
     result.error = "the fit: " + result.base.reason;
     return result;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace arm::armctl {
 namespace {
 
@@ -73,6 +75,10 @@ std::string identificationText(const Identification& id) {
                                  id.duration_s, id.base.condition_number, id.base.rank);
   text += "base parameters (value, standard deviation):\n";
   for (int i = 0; i < kBaseParameters; ++i) {
+    if (std::isnan(id.base.std_dev[i])) {
+      text += fmt::format("  {:<34} {:>12.6g}  (not seen: the config's value)\n", baseParameterName(i), id.base.beta[i]);
+      continue;
+    }
     text += fmt::format("  {:<34} {:>12.6g}  +- {:.2g} ({:.2g} %)\n", baseParameterName(i), id.base.beta[i],
                         id.base.std_dev[i], id.base.relative_std[i] * 100.0);
   }

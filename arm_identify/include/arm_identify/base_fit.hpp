@@ -5,6 +5,7 @@
 // the inertial and the friction columns are not orthogonal over a recording (Coulomb's sign(q') correlates with
 // gravity and with q'' on any finite run), so fitting one set with the other left out biases it, and one solve
 // of 17 columns costs nothing more.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,12 @@ struct BaseFitOptions {
   double rank_tolerance = 1e-8;
   // Estimated, but no better than this relative standard deviation: reported, not an error.
   double poorly_determined_relative_std = 0.1;
+  // The base parameters of the arm the user starts from, and those that no motion of this arm can show
+  // (unexcitedBaseParameters: link 1's moments without gravity). Those keep the prior's value, pinned in the
+  // information as firmly as the best-seen parameter, instead of making the fit singular. Any other parameter the
+  // recording does not show (a joint that does not move) is still an error.
+  std::optional<BaseParameters> prior;
+  std::vector<int> unseen_by_any_motion;
 };
 
 enum class BaseFitError { None, TooFewSamples, Singular };
@@ -28,6 +35,7 @@ struct BaseFit {
   BaseFitError error = BaseFitError::None;
   std::string reason;                 // in words, when not ok: what the data do not excite
   std::vector<int> not_excited;       // base indices (BaseParameter) that the data cannot tell
+  std::vector<int> from_prior;        // of those, the ones kept at the prior's value (options.prior): std_dev NaN
   std::vector<int> poorly_determined; // estimated, with a relative standard deviation beyond the option's
   int rank = 0;
   int samples = 0;
