@@ -82,3 +82,7 @@ add_executable(can_stamp_probe can_stamp_probe.cpp)
 target_link_libraries(can_stamp_probe PRIVATE arm::can arm_warnings)
 arm_add_vm_test(vm.can_receive_stamps SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/can_stamps_guest.sh BINS can_stamp_probe
   TIMEOUT 200)
+
+# armctl identify through the bridge and the emulated ODrive drives over a real vcan0 (identify_chain_test.sh): a
+# short identification runs to its end and writes a config that loads. About 3 minutes under emulation.
+arm_add_vm_host_test(vm.identify_chain identify_chain_test.sh 900 ${CMAKE_BINARY_DIR})

@@ -173,7 +173,8 @@ int identify(const Options& options, const IdentifyOptions& o) {
   filter.period_s = config.loop.period_s();
   filter.cutoff_hz = o.cutoff_hz;
   filter.torque_lag_periods = o.torque_lag_periods;
-  const Identification id = identifyArm(*identify_run, *validate_run, config.dynamics.rigid_body, filter);
+  const Identification id =
+      identifyArm(*identify_run, *validate_run, config.dynamics.rigid_body, filter, o.max_gap_periods);
   if (!id.ok()) {
     std::cout << "not identified: " << id.error << "\nno config written\n";
     return kExitNotIdentified;
@@ -213,6 +214,9 @@ void addIdentifyCommand(CLI::App& app, IdentifyOptions& o) {
                  "the tick that ended at the state, as arm-plant and arm-bridge publish it; 0: sampled with the state)")
       ->check(CLI::Range(-2.0, 2.0));
   c->add_option("--seed", o.seed, "Of the excitation's search (default 1)");
+  c->add_option("--max-gap", o.max_gap_periods, "States lost for up to this many periods are interpolated over; a "
+                 "longer gap refuses the run (default 10)")
+      ->check(CLI::Range(1.0, 1000.0));
   c->add_option("--silence-timeout", o.silence_timeout_s, "No state for this long ends the run [s] (default 5)")
       ->check(CLI::PositiveNumber);
   c->add_flag("--json", o.json, "Print the report as JSON (the progress goes to stderr)");

@@ -35,6 +35,7 @@ struct IdentifyOptions {
   double torque_lag_periods = -0.5;
   std::uint64_t seed = 1;
   double silence_timeout_s = 5.0;  // no state for this long: the arm is gone
+  double max_gap_periods = 10.0;   // states lost for longer than this refuse the run
   CLI::App* command = nullptr;
 };
 

@@ -20,7 +20,7 @@ constexpr int kMinValidationTicks = 500;
 constexpr double kMaxCutoffShareOfRate = 0.4;
 constexpr double kMinCutoff_hz = 0.05;
 
-std::string runProblem(const ExcitationRecording& run, double period_s) {
+std::string runProblem(const ExcitationRecording& run, double period_s, double max_gap_periods) {
   // What a log says was played is checked as the planner checks it: a log may come from anywhere.
   if (const ExcitationVerdict fields = checkTrajectoryFields(run.trajectory); !fields.ok()) {
     return "the " + run.name + " excitation in the log: " + describe(fields);
@@ -29,7 +29,7 @@ std::string runProblem(const ExcitationRecording& run, double period_s) {
     return fmt::format("the {} run did not run to its end{}", run.name, run.ended.empty() ? "" : ": " + run.ended);
   }
   const int min_ticks = std::max(kMinRunTicks, static_cast<int>(kMinRunPeriods * run.trajectory.period_s() / period_s));
-  if (const std::string problem = recordingProblem(run.ticks, period_s, min_ticks); !problem.empty()) {
+  if (const std::string problem = recordingProblem(run.ticks, period_s, min_ticks, max_gap_periods); !problem.empty()) {
     return "the " + run.name + " run: " + problem;
   }
   return followedProblem(run);
@@ -57,7 +57,7 @@ std::string followedProblem(const ExcitationRecording& run) {
 }
 
 Identification identifyArm(const ExcitationRecording& identify, const ExcitationRecording& validate,
-                           const RigidBodyParams& prior, const FilterOptions& filter) {
+                           const RigidBodyParams& prior, const FilterOptions& filter, double max_gap_periods) {
   Identification result;
   const double rate_hz = 1.0 / filter.period_s;
   if (!(filter.cutoff_hz >= kMinCutoff_hz && filter.cutoff_hz <= kMaxCutoffShareOfRate * rate_hz)) {
@@ -66,7 +66,7 @@ Identification identifyArm(const ExcitationRecording& identify, const Excitation
     return result;
   }
   for (const ExcitationRecording* run : {&identify, &validate}) {
-    if (std::string problem = runProblem(*run, filter.period_s); !problem.empty()) {
+    if (std::string problem = runProblem(*run, filter.period_s, max_gap_periods); !problem.empty()) {
       result.error = std::move(problem);
       return result;
     }

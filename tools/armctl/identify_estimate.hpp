@@ -26,7 +26,9 @@ struct Identification {
 // follow (brakes, a disarmed drive, a reflex): "" or the reason.
 std::string followedProblem(const ExcitationRecording& run);
 
+// A gap of states up to max_gap_periods is interpolated over; a longer one refuses the run.
 Identification identifyArm(const ExcitationRecording& identify, const ExcitationRecording& validate,
-                           const RigidBodyParams& prior, const FilterOptions& filter);
+                           const RigidBodyParams& prior, const FilterOptions& filter,
+                           double max_gap_periods = kMaxRecordingGapPeriods);
 
 }  // namespace arm::armctl

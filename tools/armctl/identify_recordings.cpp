@@ -67,8 +67,20 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
       }
       last_seq = state.seq;
       if (playing < 0) continue;
-      RecordedTick& tick = log.excitations[static_cast<size_t>(playing)].ticks.emplace_back();
-      tick.t_s = static_cast<double>(state.utime) * 1e-6;
+      Recording& ticks = log.excitations[static_cast<size_t>(playing)].ticks;
+      // A bridge may stamp two states alike (their frames read in one go): the later one is the newer measurement.
+      // One stamped before the last (a frame read late keeps its own time) says nothing the fit can place: skipped.
+      const double t_s = static_cast<double>(state.utime) * 1e-6;
+      if (!ticks.empty() && t_s < ticks.back().t_s) {
+        ++log.out_of_order_states;
+        continue;
+      }
+      if (!ticks.empty() && ticks.back().t_s == t_s) {
+        ++log.same_time_states;
+        ticks.pop_back();
+      }
+      RecordedTick& tick = ticks.emplace_back();
+      tick.t_s = t_s;
       tick.position_rad = toJointVector(state.position);
       tick.velocity_rad_s = toJointVector(state.velocity);
       tick.torque_Nm = toJointVector(state.torque);

@@ -26,6 +26,8 @@ struct IdentifyLog {
   int64_t events = 0;
   int64_t malformed = 0;       // undecodable states, statuses or excitations: counted and skipped
   int64_t repeated_states = 0;  // a lockstep resend (the same seq) is kept once
+  int64_t same_time_states = 0;  // two states stamped alike: the later one is kept
+  int64_t out_of_order_states = 0;  // stamped before the state before them: skipped
 };
 
 // Throws std::runtime_error when the file cannot be opened.
