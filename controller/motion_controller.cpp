@@ -41,7 +41,9 @@ const char* toString(MotionState state) {
 }
 
 MotionController::MotionController(const MotionControllerConfig& config)
-    : config_(config), law_(config) {}
+    : config_(config), law_(config) {
+  drop_reason_.reserve(256);  // a dropped excitation's reason is set on the tick after a fault: no allocation there
+}
 
 JointVector MotionController::update(const JointVector& q, const JointVector& w, const JointVector& applied,
                                      bool followed, double t_s) {

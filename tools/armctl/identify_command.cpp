@@ -96,9 +96,11 @@ int runOnArm(const Options& options, const IdentifyOptions& o, const ExcitationP
   recorder.common.lcm_url = recorderUrl(resolveConfig(options.common).lcm.url);
   ArmSession session(recorder, ArmSession::CtrlC::Catch);
   std::cout << "logging the run into " << log_path << "\n" << std::flush;
-  logArmTraffic(session, log);
+  std::string write_error;
+  logArmTraffic(session, log, write_error);
   for (const auto& [plan, name] : {std::pair{&identify, kIdentifyRun}, std::pair{&validate, kValidateRun}}) {
-    if (const int code = playExcitation(session, log, plan->trajectory, name, o.silence_timeout_s); code != 0) {
+    if (const int code = playExcitation(session, log, plan->trajectory, name, o.silence_timeout_s, write_error);
+        code != 0) {
       std::cout << "no config written; the run so far is logged in " << log_path << "\n";
       return code;
     }

@@ -27,7 +27,7 @@ int64_t wallUtimeNow() { return systemClock().wallUtime(); }
 // Follows one target of the controller's until it holds after it. `send` publishes it; it is repeated until the
 // status names it.
 int followUntilHeld(ArmSession& session, int64_t id, const std::function<void()>& send, double silence_timeout_s,
-                    const char* what) {
+                    const char* what, std::string& write_error) {
   ArmListener& listener = session.listener;
   int64_t last_send = 0;
   bool acknowledged = false;
@@ -37,8 +37,10 @@ int followUntilHeld(ArmSession& session, int64_t id, const std::function<void()>
   double next_progress_s = kProgressInterval_s;
   int64_t state_count = 0;
   while (true) {
-    if (session.signals().consume() != 0) {
-      std::cout << "interrupted: stopping the arm\n" << std::flush;
+    const bool interrupted = session.signals().consume() != 0;
+    if (interrupted || !write_error.empty()) {
+      std::cout << (interrupted ? "interrupted" : "the log cannot be written (" + write_error + ")")
+                << ": stopping the arm\n" << std::flush;
       if (sendMotion(session, arm::motion_command_t::STOP, 0.0, kStopWait_s) == 0) waitUntilStopped(session, kStopWait_s);
       return kExitRejected;
     }
@@ -107,16 +109,24 @@ std::string recorderUrl(const std::string& url) {
   return u + (u.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=" + std::to_string(kRecorderReceiveBufferBytes);
 }
 
-void logArmTraffic(ArmSession& session, LcmLogWriter& log) {
+void logArmTraffic(ArmSession& session, LcmLogWriter& log, std::string& write_error) {
   for (const std::string& channel : {session.channels.state, session.channels.controller_status}) {
     session.bus.subscribe(
-        channel, [&log, channel](const uint8_t* data, size_t size, int64_t recv_utime) { log.write(recv_utime, channel, data, size); },
+        channel,
+        [&log, &write_error, channel](const uint8_t* data, size_t size, int64_t recv_utime) {
+          if (!write_error.empty()) return;
+          try {
+            log.write(recv_utime, channel, data, size);
+          } catch (const std::exception& e) {
+            write_error = e.what();
+          }
+        },
         LcmBus::Delivery::Each);
   }
 }
 
 int playExcitation(ArmSession& session, LcmLogWriter& log, const FourierTrajectory& trajectory,
-                   const std::string& name, double silence_timeout_s) {
+                   const std::string& name, double silence_timeout_s, std::string& write_error) {
   // To its start, by the controller's own joint move.
   arm::joint_target_t start;
   start.utime = wallUtimeNow();
@@ -127,7 +137,7 @@ int playExcitation(ArmSession& session, LcmLogWriter& log, const FourierTrajecto
                            start.position[1], start.position[2])
             << std::flush;
   if (const int code = followUntilHeld(session, start.utime, [&] { targets.publish(start); }, silence_timeout_s,
-                                       "the move to the start");
+                                       "the move to the start", write_error);
       code != 0) {
     return code;
   }
@@ -141,9 +151,13 @@ int playExcitation(ArmSession& session, LcmLogWriter& log, const FourierTrajecto
       session, message.utime,
       [&] {
         excitations.publish(message);
-        log.write(wallUtimeNow(), session.channels.excitation, bytes.data(), bytes.size());
+        try {
+          log.write(wallUtimeNow(), session.channels.excitation, bytes.data(), bytes.size());
+        } catch (const std::exception& e) {
+          write_error = e.what();  // the loop stops the arm
+        }
       },
-      silence_timeout_s, name.c_str());
+      silence_timeout_s, name.c_str(), write_error);
 }
 
 }  // namespace arm::armctl

@@ -18,12 +18,13 @@ namespace arm::armctl {
 inline constexpr int kRecorderReceiveBufferBytes = 4 << 20;
 std::string recorderUrl(const std::string& url);
 
-// Every state and controller status the session hears from now on goes into `log`.
-void logArmTraffic(ArmSession& session, LcmLogWriter& log);
+// Every state and controller status the session hears from now on goes into `log`. A write that fails (a full
+// disk) is kept in `write_error`, and playExcitation stops the arm on it: a run whose log has holes is no run.
+void logArmTraffic(ArmSession& session, LcmLogWriter& log, std::string& write_error);
 
 // Returns 0 when the excitation ran to its end and the arm holds; kExitRejected (refused, stopped, interrupted,
 // a fault), kExitReflex or kExitTimeout otherwise, having said why.
 int playExcitation(ArmSession& session, LcmLogWriter& log, const FourierTrajectory& trajectory,
-                   const std::string& name, double silence_timeout_s);
+                   const std::string& name, double silence_timeout_s, std::string& write_error);
 
 }  // namespace arm::armctl
