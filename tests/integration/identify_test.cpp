@@ -1,5 +1,6 @@
 // armctl identify against the real processes: arm-plant --lockstep simulates an arm whose parameters the controller
-// does not know (masses, off-axis centres of mass, inertias, friction and armature unlike config/physical-arm.toml,
+// does not know (masses up to twice the config's, off-axis centres of mass, inertias, friction and armature unlike
+// config/physical-arm.toml,
 // and two ticks of actuation delay); arm-controller starts from
 // config/physical-arm.toml. armctl identify writes a config; with it the controller reaches and holds the demo's
 // targets, its tool within 0.1 mm of the straight line. Exact encoders here: a 4096-count one alone puts the
@@ -31,7 +32,7 @@ namespace {
 
 // The arm on the bench, which nobody told the controller about.
 const std::vector<std::string> kHiddenArm{
-    "--set", "dynamics.rigid_body.link_mass_kg = [0.8, 0.6, 0.3]",
+    "--set", "dynamics.rigid_body.link_mass_kg = [1.0, 1.0, 0.3]",  // 2x, 2x and 0.6x the config's 0.5 kg
     "--set", "dynamics.rigid_body.link_com_m = [[0.11, 0.008], [0.09, -0.006], [0.012, 0.003]]",
     "--set", "dynamics.rigid_body.link_inertia_kg_m2 = [0.004, 0.002, 2e-5]",
     "--set", "dynamics.rigid_body.armature_kg_m2 = [0.001, 0.0005, 2e-5]",
@@ -140,7 +141,7 @@ TEST(Identify, AnUnknownArmIsIdentifiedAndItsConfigHoldsTheDemosLines) {
     EXPECT_LT(with_identified.off_line_m[k], 1e-4);
     EXPECT_LT(with_identified.drift_m[k], 1e-3);  // within the reached tolerance, 1 mm
   }
-  // Measured: 94 um with the config's model, 8 um with the identified one.
+  // Measured: 190 um with the config's model (it fails the 0.1 mm), 8 um with the identified one.
   EXPECT_LT(with_identified.worst(), 0.25 * with_config.worst()) << "identification made the difference";
 }
 
