@@ -1,8 +1,6 @@
 // armctl identify against the real processes: arm-plant --lockstep simulates an arm whose parameters the controller
 // does not know (masses up to twice the config's, off-axis centres of mass, inertias, friction and armature unlike
-// config/physical-arm.toml,
-// and two ticks of actuation delay); arm-controller starts from
-// config/physical-arm.toml. armctl identify writes a config; with it the controller reaches and holds the demo's
+// config/physical-arm.toml, and two ticks of actuation delay); arm-controller starts from config/physical-arm.toml. armctl identify writes a config; with it the controller reaches and holds the demo's
 // targets, its tool within 0.1 mm of the straight line. Exact encoders here: a 4096-count one alone puts the
 // measured tool 0.3 mm off (tests/identify has quantisation and noise). Lockstep makes every run the same on a busy
 // machine.
@@ -104,7 +102,7 @@ TEST(Identify, AnUnknownArmIsIdentifiedAndItsConfigHoldsTheDemosLines) {
   arm.useConfig(ARM_PHYSICAL_CONFIG);
   arm.startPlant(/*lockstep=*/true, kHiddenArm);
   // Its model's error alone reads as an external torque above config/physical-arm.toml's collision thresholds
-  // (1.4 N m on joint 1 at rest): for the identification run, thresholds above that error, as docs/model.md says.
+  // at rest already: for the identification run, thresholds above that error, as docs/model.md says.
   // (ArmSystem runs a lockstep chain under normal scheduling, which leaves armctl, recording every state, a core.)
   arm.startController({"--set", "controller.reflexes.contact_threshold_Nm = [5.0, 2.5, 0.25]", "--set",
                        "controller.reflexes.collision_threshold_Nm = [6.0, 3.0, 0.3]"});
