@@ -1,9 +1,9 @@
 // armctl identify against the real processes: arm-plant --lockstep simulates an arm whose parameters the controller
 // does not know (masses up to twice the config's, off-axis centres of mass, inertias, friction and armature unlike
-// config/physical-arm.toml, and two ticks of actuation delay); arm-controller starts from config/physical-arm.toml. armctl identify writes a config; with it the controller reaches and holds the demo's
-// targets, its tool within 0.1 mm of the straight line. Exact encoders here: a 4096-count one alone puts the
-// measured tool 0.3 mm off (tests/identify has quantisation and noise). Lockstep makes every run the same on a busy
-// machine.
+// config/physical-arm.toml, and two ticks of actuation delay); arm-controller starts from config/physical-arm.toml.
+// armctl identify writes a config; with it the controller reaches and holds the demo's targets, its tool within
+// 0.1 mm of the straight line. Exact encoders here: a 4096-count one alone puts the measured tool 0.3 mm off
+// (tests/identify has quantisation and noise). Lockstep makes every run the same on a busy machine.
 #include <gtest/gtest.h>
 
 #include <arm/joint_state_t.hpp>
