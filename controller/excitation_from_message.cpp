@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "arm_lcm/excitation_conversion.hpp"
 #include "excitation_player.hpp"
 
 namespace arm {
@@ -57,16 +58,7 @@ std::optional<ProgramRefusal> toFourierTrajectory(const arm::excitation_t& m, Fo
     return ProgramRefusal{DropReason::OutOfRange, "the excitation lasts " + number(duration_s) +
                                                       " s: at most " + number(kMaxExcitationDuration_s)};
   }
-  t.base_frequency_hz = m.base_frequency_hz;
-  t.harmonics = m.harmonics;
-  t.periods = m.periods;
-  for (int i = 0; i < kNumJoints; ++i) {
-    t.q_start[i] = m.q_start[i];
-    for (int l = 0; l < kMaxFourierHarmonics; ++l) {
-      t.a[static_cast<size_t>(i)][static_cast<size_t>(l)] = m.a[i][l];
-      t.b[static_cast<size_t>(i)][static_cast<size_t>(l)] = m.b[i][l];
-    }
-  }
+  t = fourierTrajectoryOf(m);
   return std::nullopt;
 }
 

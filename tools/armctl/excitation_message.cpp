@@ -23,21 +23,6 @@ arm::excitation_t toExcitationMessage(const FourierTrajectory& trajectory, const
   return m;  // auth: the bus signs it, or leaves it all zero
 }
 
-FourierTrajectory fromExcitationMessage(const arm::excitation_t& m) {
-  FourierTrajectory t;
-  t.base_frequency_hz = m.base_frequency_hz;
-  t.harmonics = std::clamp(m.harmonics, 0, static_cast<int32_t>(kMaxFourierHarmonics));
-  t.periods = m.periods;
-  for (int i = 0; i < kNumJoints; ++i) {
-    t.q_start[i] = m.q_start[i];
-    for (int l = 0; l < kMaxFourierHarmonics; ++l) {
-      t.a[static_cast<size_t>(i)][static_cast<size_t>(l)] = m.a[i][l];
-      t.b[static_cast<size_t>(i)][static_cast<size_t>(l)] = m.b[i][l];
-    }
-  }
-  return t;
-}
-
 bool publishExcitation(LcmBus& bus, const Channels& channels, const arm::excitation_t& message) {
   return Publisher<arm::excitation_t>(bus, channels.excitation).publish(message);
 }

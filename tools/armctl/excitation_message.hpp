@@ -16,10 +16,6 @@ namespace arm::armctl {
 // Coefficients past the trajectory's harmonics are sent as 0.
 arm::excitation_t toExcitationMessage(const FourierTrajectory& trajectory, const std::string& name, int64_t utime);
 
-// The trajectory a message holds, as sent (armctl identify --from-log reads it back from the log); the controller
-// checks it (controller/excitation_from_message.hpp).
-FourierTrajectory fromExcitationMessage(const arm::excitation_t& message);
-
 // Publishes it on channels.excitation; false if it could not be sent.
 bool publishExcitation(LcmBus& bus, const Channels& channels, const arm::excitation_t& message);
 

@@ -5,10 +5,10 @@
 #include <arm/joint_state_t.hpp>
 #include <fmt/format.h>
 
+#include "arm_lcm/excitation_conversion.hpp"
 #include "arm_lcm/message_checks.hpp"
 #include "arm_lcm/message_conversions.hpp"
 #include "arm_lcm/status_checks.hpp"
-#include "excitation_message.hpp"
 #include "log_reader.hpp"
 
 namespace arm::armctl {
@@ -35,7 +35,7 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
       ExcitationRecording& e = log.excitations.emplace_back();
       e.name = excitation.name;
       e.id = excitation.utime;
-      e.trajectory = fromExcitationMessage(excitation);
+      e.trajectory = fourierTrajectoryOf(excitation);
     } else if (event->channel == channels.controller_status) {
       if (!decodeChecked(status, event->data, event->size)) {
         ++log.malformed;
