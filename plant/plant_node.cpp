@@ -138,7 +138,13 @@ void PlantNode::onTick(uint64_t expirations, int64_t now_ns) {
     return;
   }
   switch (gate_.tickAction()) {
-    case GateAction::Brake: holdStill(); break;
+    case GateAction::Brake:
+      // A tick braked for the link (no controller yet, a conflict) answers no command: the loop's window starts
+      // again when commands do, or the braked ticks would count as states lost, late with the first command after
+      // them. A hold the watch latched stays.
+      loop_watch_.tick(seq_, -1);
+      holdStill();
+      break;
     case GateAction::Zero:
       arm_.release();
       step(-1);
