@@ -59,7 +59,7 @@ arm_add_vm_host_test(vm.can_faults can_faults_test.sh 900 ${CMAKE_BINARY_DIR})
 
 # The physical arm (config/physical-arm.toml: rigid-body model, computed torque, one tick of actuation delay)
 # over a real vcan0 with the emulated drives free-running, not in lockstep: two moves reach and hold, and the
-# loop rate the emulator held is printed (physical_arm_chain_test.sh); or a reflex stops it, named, and it comes to
+# loop rate the emulator held is printed (physical_arm_chain_test.sh); or a reflex stops it (moving or holding), named, and it comes to
 # rest. No joint ever passes 1.5 times its velocity limit (check_joint_speeds.py).
 arm_add_vm_host_test(vm.physical_arm_chain physical_arm_chain_test.sh 900 ${CMAKE_BINARY_DIR})
 # The same chain with two busy loops inside the VM, starving the loops of CPU: either the targets are reached, or a

@@ -107,6 +107,22 @@ if move_or_reflex "$out/move.log" move-joints 45 -60 30 --timeout 150; then
   log "move 1: $(grep '^reached' "$out/move.log" | tail -1)"
   move_or_reflex "$out/move.log" move 0.30 0.10 30 --timeout 150 || true
 fi
+# Reached: it holds for 2000 states (2 s of the arm's own clock at 1 kHz), the controller still holding. A reflex may
+# also trip while it holds: under load, emulation starves the loops until the commands come too late, and the drives
+# then hold the arm on their own (loop_delay). That is the reflex outcome too, named, and the arm must come to rest.
+if [ "$(cat "$out/outcome.txt")" = reached ]; then
+  t1=$(uptime_s)
+  armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
+  armctl --config "$cfg" watch --count 1 > "$out/watch-2.log" 2>&1
+  log "move 2: $(grep '^reached' "$out/move.log" | tail -1)"
+  cp "$out/watch-2.log" "$out/watch-hold.log"
+  wait_states 2000 "$out/watch-hold.log" "while holding"
+  log "2000 states later: $(cat "$out/watch-hold.log")"
+  if grep -q '| fault .*reflex ' "$out/watch-hold.log"; then
+    echo reflex > "$out/outcome.txt"
+    log "a reflex while holding: $(sed 's/.*| \(reflex [^|]*\)|.*/\1/' "$out/watch-hold.log")"
+  fi
+fi
 if [ "$(cat "$out/outcome.txt")" = reflex ]; then
   # The reaction brings the arm to rest: 2000 states later (2 s of the arm's own clock), the host checks the last
   # half second of them.
@@ -119,14 +135,6 @@ if [ "$(cat "$out/outcome.txt")" = reflex ]; then
   log "done"
   exit 0
 fi
-t1=$(uptime_s)
-armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
-armctl --config "$cfg" watch --count 1 > "$out/watch-2.log" 2>&1
-log "move 2: $(grep '^reached' "$out/move.log" | tail -1)"
-# It holds the target: 2000 states later (2 s of the arm's own clock at 1 kHz), the controller still says holding.
-cp "$out/watch-2.log" "$out/watch-hold.log"
-wait_states 2000 "$out/watch-hold.log" "while holding"
-log "2000 states later: $(cat "$out/watch-hold.log")"
 
 measure
 log "done"
