@@ -11,7 +11,8 @@ set(ARM_LCM_FILES
   motion_command_t.lcm
   program_move_t.lcm
   program_t.lcm
-  excitation_t.lcm)
+  excitation_t.lcm
+  drive_torque_t.lcm)
 lcm_add_types(arm_lcmtypes FILES ${ARM_LCM_FILES})
 add_library(arm::lcmtypes ALIAS arm_lcmtypes)
 set(ARM_LCMTYPES_PYTHON_DIR ${arm_lcmtypes_PYTHON_DIR} CACHE INTERNAL "")

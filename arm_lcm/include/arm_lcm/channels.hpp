@@ -16,12 +16,13 @@ struct Channels {
   std::string motion;   // stop, pause, resume, speed override
   std::string program;  // a program of moves
   std::string excitation;  // an excitation trajectory (identification)
+  std::string drive_torque;  // each torque a drive reports (arm-bridge, ODrive's Get_Torques)
 
   static Channels withPrefix(const std::string& prefix) {
     return {prefix + "ARM_STATE",        prefix + "ARM_COMMAND",           prefix + "ARM_TARGET",
             prefix + "ARM_JOINT_TARGET", prefix + "ARM_CONTROLLER_STATUS", prefix + "ARM_PLANT_STATUS",
             prefix + "ARM_BRIDGE_STATUS", prefix + "ARM_BRIDGE_COMMAND",     prefix + "ARM_MOTION",
-            prefix + "ARM_PROGRAM",      prefix + "ARM_EXCITATION"};
+            prefix + "ARM_PROGRAM",      prefix + "ARM_EXCITATION",        prefix + "ARM_DRIVE_TORQUE"};
   }
 };
 
