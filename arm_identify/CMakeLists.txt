@@ -2,6 +2,7 @@
 # estimation of the base and the physically consistent parameters, and the validation.
 add_library(arm_identify
   src/recording.cpp
+  src/reported_torque.cpp
   # the estimation
   src/signal_filter.cpp
   src/filtered_motion.cpp

@@ -2,6 +2,7 @@
 arm_add_gtest(arm_identify_tests
   SOURCES
     recording_test.cpp
+    reported_torque_test.cpp
     # the estimation
     simulated_runs.cpp
     signal_filter_test.cpp

@@ -3,6 +3,7 @@
 // controller's statuses and the excitations go into an LCM log. From the log: the recordings of each run, the
 // fit, the consistent arm and the validation; and each bad log gets its reason and no parameters.
 #include <arm/controller_status_t.hpp>
+#include <arm/drive_torque_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <gtest/gtest.h>
 
@@ -24,6 +25,7 @@ namespace arm::armctl {
 namespace {
 
 constexpr double kPeriod_s = 1e-3;
+constexpr int64_t kReportAfter_us = 150;
 
 RigidBodyParams hiddenArm(const RigidBodyParams& shape) {
   RigidBodyParams p = shape;
@@ -42,10 +44,17 @@ struct RunFaults {
   bool braked = false;         // the arm does not move
 };
 
+// Drives that report their torque apart from the states, as ODrive's Get_Torques does through the bridge.
+struct DriveReports {
+  int every_ticks = 0;          // 0: none; the states' torque is then what the arm got
+  double commanded_share = 1.0;  // the states carry the command: the drive gives only this share of it
+  double report_gap_s = 0.0;    // no reports for this long, half-way through the identification run
+};
+
 class LogMaker {
  public:
-  LogMaker(const std::string& path, const SystemConfig& config)
-      : log_(path), channels_(Channels::withPrefix(config.lcm.channel_prefix)),
+  LogMaker(const std::string& path, const SystemConfig& config, const DriveReports& reports = {})
+      : reports_(reports), log_(path), channels_(Channels::withPrefix(config.lcm.channel_prefix)),
         arm_(hiddenArm(config.dynamics.rigid_body), kPeriod_s, 4), model_(arm_.dynamics()) {}
 
   // The arm tracks the excitation: the true model's torque along it plus a PD on the error. As arm-plant does, each
@@ -73,7 +82,9 @@ class LogMaker {
       if (!faults.braked) arm_.step(state_, torque);
       utime_ += 1000;
       const bool lost = faults.gap_s > 0.0 && t_s > t.duration_s() / 2 && t_s < t.duration_s() / 2 + faults.gap_s;
-      if (!lost) writeState(torque);
+      if (!lost) writeState(torque / reports_.commanded_share);
+      const bool silent = t_s > t.duration_s() / 2 && t_s < t.duration_s() / 2 + reports_.report_gap_s;
+      if (reports_.every_ticks > 0 && k % reports_.every_ticks == 0 && !silent) writeReports(torque);
     }
     status(id, "holding");
   }
@@ -95,6 +106,19 @@ class LogMaker {
     for (auto* v : {&s.target_q, &s.q_ref, &s.q, &s.q_error, &s.torque, &s.external_torque}) v->assign(3, 0.0);
     write(channels_.controller_status, s);
   }
+  // Each a little after the state it goes with (kReportAfter_us), as a frame read after the encoder estimates is
+  // stamped.
+  void writeReports(const JointVector& torque) {
+    for (int j = 0; j < 3; ++j) {
+      arm::drive_torque_t r{};
+      r.utime = utime_ + kReportAfter_us;
+      r.state_seq = seq_ - 1;
+      r.joint = j;
+      r.torque = torque[j];
+      r.torque_target = torque[j] / reports_.commanded_share;
+      write(channels_.drive_torque, r);
+    }
+  }
   void writeState(const JointVector& torque) {
     arm::joint_state_t s{};
     s.utime = utime_;
@@ -109,6 +133,7 @@ class LogMaker {
     write(channels_.state, s);
   }
 
+  DriveReports reports_;
   LcmLogWriter log_;
   Channels channels_;
   RigidBodyModel arm_;
@@ -136,10 +161,10 @@ class IdentifyFromLog : public ::testing::Test {
     return (std::filesystem::temp_directory_path() / ("identify_from_log_" + name + ".lcmlog")).string();
   }
   // Writes a log of both runs, the identification one with `faults`, and reads it back.
-  IdentifyLog makeLog(const std::string& name, const RunFaults& faults = {}) {
+  IdentifyLog makeLog(const std::string& name, const RunFaults& faults = {}, const DriveReports& reports = {}) {
     const std::string path = logPath(name);
     {
-      LogMaker maker(path, config_);
+      LogMaker maker(path, config_, reports);
       maker.play(identify_, "identify", faults);
       maker.play(validate_, "validate");
     }
@@ -150,6 +175,22 @@ class IdentifyFromLog : public ::testing::Test {
   Identification identifyLog(const IdentifyLog& log) {
     return identifyArm(*findExcitation(log, "identify"), *findExcitation(log, "validate"), config_.dynamics.rigid_body,
                        filter_);
+  }
+
+  BaseParameters hiddenBase() const {
+    return DynamicsRegressor(config_.dynamics.rigid_body).baseOf(hiddenArm(config_.dynamics.rigid_body));
+  }
+  // Every base parameter within `relative` of the hidden arm's, and the validation NRMS under 1 % per joint.
+  void expectHiddenArm(const Identification& id, double relative, const std::string& what) const {
+    const BaseParameters truth = hiddenBase();
+    double worst = 0.0;
+    for (int i = 0; i < kBaseParameters; ++i) {
+      worst = std::max(worst, std::abs(id.base.beta[i] - truth[i]) / std::abs(truth[i]));
+      EXPECT_NEAR(id.base.beta[i], truth[i], relative * std::abs(truth[i])) << baseParameterName(i);
+    }
+    std::cout << what << ": worst base parameter off by " << worst * 100.0 << " %, validation NRMS "
+              << id.validation.nrms.transpose() * 100.0 << " %\n";
+    for (int j = 0; j < 3; ++j) EXPECT_LT(id.validation.nrms[j], 0.01) << "joint " << j + 1;
   }
 
   SystemConfig config_;
@@ -167,15 +208,50 @@ TEST_F(IdentifyFromLog, EachRunsStatesAreFoundAndTheArmIsIdentified) {
   EXPECT_EQ(run.trajectory.a, identify_.a) << "the log holds the excitation as it was sent";
   const Identification id = identifyLog(log);
   ASSERT_TRUE(id.ok()) << id.error;
-  const BaseParameters truth = DynamicsRegressor(config_.dynamics.rigid_body).baseOf(hiddenArm(config_.dynamics.rigid_body));
-  double worst = 0.0;
-  for (int i = 0; i < kBaseParameters; ++i) {
-    worst = std::max(worst, std::abs(id.base.beta[i] - truth[i]) / std::abs(truth[i]));
-    EXPECT_NEAR(id.base.beta[i], truth[i], 0.01 * std::abs(truth[i])) << baseParameterName(i);
+  expectHiddenArm(id, 0.01, "from the log");
+}
+
+// Through ODrive the states carry the bridge's command, and a drive that gives 80 % of it (a torque constant off by
+// a fifth) would make every inertial parameter a quarter too large; its own reports at 100 Hz are what the fit uses.
+TEST_F(IdentifyFromLog, TheDrivesTorqueReportsAreTheTorqueFitted) {
+  const DriveReports odrive{.every_ticks = 10, .commanded_share = 0.8};
+  const IdentifyLog log = makeLog("reports", {}, odrive);
+  // Their torque is the one the state before them carries, stamped 0.15 ms later: --torque-lag says so. Left at
+  // -0.5, the smallest inertias (J2, J3) come out 3 % and 6 % off, the validation NRMS still under 0.03 %.
+  filter_.torque_lag_periods = -0.5 - static_cast<double>(kReportAfter_us) * 1e-6 / kPeriod_s;
+  EXPECT_EQ(log.torque_reports, 3 * (std::lround(identify_.duration_s() / kPeriod_s) / 10 +
+                                     std::lround(validate_.duration_s() / kPeriod_s) / 10));
+  const ExcitationRecording& run = *findExcitation(log, "identify");
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_TRUE(run.torque.reported[static_cast<size_t>(j)]);
+    EXPECT_NEAR(run.torque.rate_hz[static_cast<size_t>(j)], 100.0, 1e-6);
   }
-  std::cout << "from the log: worst base parameter off by " << worst * 100.0 << " %, validation NRMS "
-            << id.validation.nrms.transpose() * 100.0 << " %\n";
-  for (int j = 0; j < 3; ++j) EXPECT_LT(id.validation.nrms[j], 0.01) << "joint " << j + 1;
+  EXPECT_LE(run.torque.cut_ticks, 20) << "only the ticks outside the reports, at the ends";
+  const Identification id = identifyLog(log);
+  ASSERT_TRUE(id.ok()) << id.error;
+  expectHiddenArm(id, 0.02, "from the drives' reports at 100 Hz");
+  const BaseParameters truth = hiddenBase();
+
+  // The same run from the states alone: the commanded torque, a quarter too large throughout.
+  IdentifyLog commanded = log;
+  for (ExcitationRecording& e : commanded.excitations) {
+    e.torque = {};
+    for (RecordedTick& tick : e.ticks) tick.torque_Nm /= 0.8;  // as the states held it (the reports replaced it)
+  }
+  const Identification from_states = identifyLog(commanded);
+  ASSERT_TRUE(from_states.ok()) << from_states.error;
+  for (int i = 0; i < kBaseParameters; ++i) {
+    if (id.base.relative_std[i] < 1e-3) {  // the well determined ones: the command's error whole
+      EXPECT_NEAR(from_states.base.beta[i] / truth[i], 1.25, 0.002) << baseParameterName(i);
+    }
+  }
+}
+
+TEST_F(IdentifyFromLog, DrivesThatStopReportingTheirTorqueRefuseTheRun) {
+  const Identification id = identifyLog(makeLog("silent-drive", {}, {.every_ticks = 10, .report_gap_s = 0.2}));
+  EXPECT_NE(id.error.find("the identify run: joint 1's drive reported no torque for 0.2"), std::string::npos)
+      << id.error;
+  EXPECT_NE(id.error.find("(it reports every 10.0 ms): reports were lost"), std::string::npos) << id.error;
 }
 
 TEST_F(IdentifyFromLog, ARunStoppedHalfWayIsNotIdentified) {

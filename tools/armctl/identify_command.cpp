@@ -175,8 +175,8 @@ int identify(const Options& options, const IdentifyOptions& o) {
   filter.period_s = config.loop.period_s();
   filter.cutoff_hz = o.cutoff_hz;
   filter.torque_lag_periods = o.torque_lag_periods;
-  const Identification id =
-      identifyArm(*identify_run, *validate_run, config.dynamics.rigid_body, filter, o.max_gap_periods);
+  Identification id = identifyArm(*identify_run, *validate_run, config.dynamics.rigid_body, filter, o.max_gap_periods);
+  id.torque_commanded = !id.torque.any() && log.bridge_protocol == "odrive";
   if (!id.ok()) {
     std::cout << "not identified: " << id.error << "\nno config written\n";
     return kExitNotIdentified;

@@ -28,6 +28,7 @@ std::string runProblem(const ExcitationRecording& run, double period_s, double m
   if (!run.completed) {
     return fmt::format("the {} run did not run to its end{}", run.name, run.ended.empty() ? "" : ": " + run.ended);
   }
+  if (!run.torque.problem.empty()) return "the " + run.name + " run: " + run.torque.problem;
   const int min_ticks = std::max(kMinRunTicks, static_cast<int>(kMinRunPeriods * run.trajectory.period_s() / period_s));
   if (const std::string problem = recordingProblem(run.ticks, period_s, min_ticks, max_gap_periods); !problem.empty()) {
     return "the " + run.name + " run: " + problem;
@@ -71,6 +72,12 @@ Identification identifyArm(const ExcitationRecording& identify, const Excitation
       return result;
     }
   }
+  if (identify.torque.reported != validate.torque.reported) {
+    result.error = "the drives reported their torque in one run and not in the other: the two runs' torques would not "
+                   "compare";
+    return result;
+  }
+  result.torque = identify.torque;
   result.ticks = static_cast<int>(identify.ticks.size());
   result.duration_s = identify.ticks.back().t_s - identify.ticks.front().t_s;
   const DynamicsRegressor regressor(prior);

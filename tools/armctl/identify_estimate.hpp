@@ -19,6 +19,8 @@ struct Identification {
   TorqueValidation validation;
   double duration_s = 0.0;  // of the identification run
   int ticks = 0;            // recorded in it
+  ReportedTorqueUse torque;      // which joints' torque came from their drive's reports (both runs alike)
+  bool torque_commanded = false;  // the others': the bridge's command, since its drives report none (ODrive)
   bool ok() const { return error.empty(); }
 };
 

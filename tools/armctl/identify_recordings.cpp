@@ -1,9 +1,13 @@
 #include "identify_recordings.hpp"
 
+#include <arm/bridge_status_t.hpp>
 #include <arm/controller_status_t.hpp>
+#include <arm/drive_torque_t.hpp>
 #include <arm/excitation_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "arm_lcm/excitation_conversion.hpp"
 #include "arm_lcm/message_checks.hpp"
@@ -12,6 +16,13 @@
 #include "log_reader.hpp"
 
 namespace arm::armctl {
+namespace {
+
+bool usableReport(const arm::drive_torque_t& r) {
+  return r.joint >= 0 && r.joint < kNumJoints && std::isfinite(r.torque) && r.utime > 0;
+}
+
+}  // namespace
 
 IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
   LcmLogReader reader(path);
@@ -19,6 +30,9 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
   arm::joint_state_t state;
   arm::controller_status_t status;
   arm::excitation_t excitation;
+  arm::drive_torque_t report;
+  arm::bridge_status_t bridge;
+  TorqueReports reports;
   // The excitation the latest status says the controller plays: an index, as the vector grows while it plays.
   int playing = -1;
   int64_t last_seq = -1;
@@ -56,6 +70,15 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
       ExcitationRecording& e = log.excitations[static_cast<size_t>(named)];
       if (status.mode == "holding") e.completed = true;
       if (!status.reflex.empty()) e.ended = fmt::format("reflex {}: {}", status.reflex, status.message);
+    } else if (event->channel == channels.bridge_status) {
+      if (decodeChecked(bridge, event->data, event->size)) log.bridge_protocol = bridge.protocol;
+    } else if (event->channel == channels.drive_torque) {
+      if (!decodeFixedSize(report, event->data, event->size) || !usableReport(report)) {
+        ++log.malformed;
+        continue;
+      }
+      ++log.torque_reports;
+      reports[static_cast<size_t>(report.joint)].push_back({static_cast<double>(report.utime) * 1e-6, report.torque});
     } else if (event->channel == channels.state) {
       if (!decodeChecked(state, event->data, event->size) || check(state)) {
         ++log.malformed;
@@ -86,6 +109,7 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
       tick.torque_Nm = toJointVector(state.torque);
     }
   }
+  for (ExcitationRecording& e : log.excitations) e.torque = useReportedTorque(e.ticks, reports);
   return log;
 }
 

@@ -34,6 +34,33 @@ std::string percents(const JointVector& v) {
 
 std::string newtons(const JointVector& v) { return fmt::format("{:.4g}, {:.4g}, {:.4g} N m", v[0], v[1], v[2]); }
 
+// Per joint: "drive_reports" (ARM_DRIVE_TORQUE), "commanded" (the bridge's command: its drives report none) or
+// "state" (the states' own torque: the plant's, or drives that report it with each state, as MIT drives do).
+std::vector<std::string> torqueSources(const Identification& id) {
+  std::vector<std::string> sources;
+  for (int j = 0; j < kNumJoints; ++j) {
+    sources.emplace_back(id.torque.reported[static_cast<size_t>(j)] ? "drive_reports"
+                         : id.torque_commanded                      ? "commanded"
+                                                                    : "state");
+  }
+  return sources;
+}
+
+std::string torqueSourceInWords(const Identification& id) {
+  if (id.torque_commanded) {
+    return "torque: the bridge's command, since its ODrive drives report none (set axis.config.can."
+           "torques_msg_rate_ms = 10 on each): a drive's torque-constant error goes into the fit unseen";
+  }
+  if (!id.torque.any()) return "torque: the states' own (measured with each state)";
+  std::string text = "torque: the drives' own reports (";
+  for (int j = 0; j < kNumJoints; ++j) {
+    const auto i = static_cast<size_t>(j);
+    text += fmt::format("{}joint {} ", j == 0 ? "" : ", ", j + 1);
+    text += id.torque.reported[i] ? fmt::format("at {:.0f} Hz", id.torque.rate_hz[i]) : std::string("from the states");
+  }
+  return text + fmt::format("), {} ticks outside them cut", id.torque.cut_ticks);
+}
+
 }  // namespace
 
 nlohmann::json identificationJson(const Identification& id, const std::string& source) {
@@ -65,6 +92,8 @@ nlohmann::json identificationJson(const Identification& id, const std::string& s
           {"samples", id.ticks},
           {"samples_fitted", id.base.samples},
           {"validation_samples", id.validation.samples()},
+          {"torque_source", torqueSources(id)},
+          {"torque_report_rate_hz", {id.torque.rate_hz[0], id.torque.rate_hz[1], id.torque.rate_hz[2]}},
           {"bound_constraints", boundsInWords(id)},
           {"not_excited", names(id.base.not_excited)},
           {"poorly_determined", names(id.base.poorly_determined)}};
@@ -73,6 +102,7 @@ nlohmann::json identificationJson(const Identification& id, const std::string& s
 std::string identificationText(const Identification& id) {
   std::string text = fmt::format("identified from {} ticks ({:.1f} s): condition number {:.1f}, rank {}\n", id.ticks,
                                  id.duration_s, id.base.condition_number, id.base.rank);
+  text += torqueSourceInWords(id) + "\n";
   text += "base parameters (value, standard deviation):\n";
   for (int i = 0; i < kBaseParameters; ++i) {
     if (std::isnan(id.base.std_dev[i])) {
@@ -112,7 +142,8 @@ std::vector<std::string> identificationComments(const Identification& id, const 
       fmt::format("[dynamics] identified by armctl identify on {} from {}", date, source),
       fmt::format("condition number {:.1f} over {} ticks ({:.1f} s)", id.base.condition_number, id.ticks, id.duration_s),
       "validation on a second excitation: torque RMS " + newtons(id.validation.rms_Nm) + ", NRMS " +
-          percents(id.validation.nrms)};
+          percents(id.validation.nrms),
+      torqueSourceInWords(id)};
   for (const std::string& bound : boundsInWords(id)) lines.push_back("bound: " + bound);
   for (const std::string& name : names(id.base.not_excited)) lines.push_back("not excited (from the config): " + name);
   return lines;

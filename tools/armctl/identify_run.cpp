@@ -110,7 +110,9 @@ std::string recorderUrl(const std::string& url) {
 }
 
 void logArmTraffic(ArmSession& session, LcmLogWriter& log, std::string& write_error) {
-  for (const std::string& channel : {session.channels.state, session.channels.controller_status}) {
+  // The drives' torque reports and the bridge's status too: through ODrive the measured torque comes apart.
+  for (const std::string& channel : {session.channels.state, session.channels.controller_status,
+                                     session.channels.drive_torque, session.channels.bridge_status}) {
     session.bus.subscribe(
         channel,
         [&log, &write_error, channel](const uint8_t* data, size_t size, int64_t recv_utime) {

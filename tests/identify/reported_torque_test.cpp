@@ -1,0 +1,96 @@
+// The drives' torque reports put onto the recording's ticks (useReportedTorque): interpolated at each tick's time,
+// the ticks outside the reports cut, and the reports that cannot be used named.
+#include "arm_identify/reported_torque.hpp"
+
+#include <gtest/gtest.h>
+
+namespace arm {
+namespace {
+
+Recording ticksEvery1ms(int count) {
+  Recording ticks(static_cast<size_t>(count));
+  for (int k = 0; k < count; ++k) {
+    ticks[static_cast<size_t>(k)].t_s = 1.0 + k * 1e-3;
+    ticks[static_cast<size_t>(k)].torque_Nm = JointVector(9.0, 9.0, 9.0);  // what the states carried
+  }
+  return ticks;
+}
+
+// A torque that is linear in time between reports is found exactly between them.
+std::vector<TorqueReport> reportsOf(double first_s, double interval_s, int count, double slope_Nm_s) {
+  std::vector<TorqueReport> r;
+  for (int i = 0; i < count; ++i) {
+    const double t = first_s + i * interval_s;
+    r.push_back({t, slope_Nm_s * (t - 1.0)});
+  }
+  return r;
+}
+
+TEST(ReportedTorque, EachTickGetsTheReportsInterpolatedAtItsTimeAndTheTicksOutsideThemAreCut) {
+  Recording ticks = ticksEvery1ms(200);  // 1.000 s to 1.199 s
+  TorqueReports reports;
+  reports[0] = reportsOf(1.0053, 0.01, 19, 2.0);   // 1.0053 s to 1.1853 s
+  reports[1] = reportsOf(0.9953, 0.01, 21, -1.0);  // 0.9953 s to 1.1953 s
+  const ReportedTorqueUse use = useReportedTorque(ticks, reports);
+  ASSERT_EQ(use.problem, "");
+  EXPECT_TRUE(use.reported[0]);
+  EXPECT_TRUE(use.reported[1]);
+  EXPECT_FALSE(use.reported[2]);
+  EXPECT_NEAR(use.rate_hz[0], 100.0, 1e-9);
+  // Joint 1's reports span 1.0053 s to 1.1853 s: ticks 1.006 s to 1.185 s stay, 180 of the 200.
+  EXPECT_EQ(use.cut_ticks, 20);
+  ASSERT_EQ(ticks.size(), 180u);
+  EXPECT_DOUBLE_EQ(ticks.front().t_s, 1.006);
+  EXPECT_DOUBLE_EQ(ticks.back().t_s, 1.185);
+  for (const RecordedTick& t : ticks) {
+    EXPECT_NEAR(t.torque_Nm[0], 2.0 * (t.t_s - 1.0), 1e-12) << t.t_s;
+    EXPECT_NEAR(t.torque_Nm[1], -1.0 * (t.t_s - 1.0), 1e-12) << t.t_s;
+    EXPECT_EQ(t.torque_Nm[2], 9.0) << "a joint without reports keeps the states' torque";
+  }
+}
+
+TEST(ReportedTorque, WithoutReportsTheStatesTorqueStays) {
+  Recording ticks = ticksEvery1ms(50);
+  const ReportedTorqueUse use = useReportedTorque(ticks, TorqueReports{});
+  EXPECT_FALSE(use.any());
+  EXPECT_EQ(use.cut_ticks, 0);
+  EXPECT_EQ(ticks.size(), 50u);
+  EXPECT_EQ(ticks[10].torque_Nm[1], 9.0);
+}
+
+TEST(ReportedTorque, AReportStampedAtOrBeforeTheOneBeforeItIsSkipped) {
+  Recording ticks = ticksEvery1ms(100);
+  TorqueReports reports;
+  reports[2] = reportsOf(0.995, 0.01, 12, 1.0);
+  reports[2].insert(reports[2].begin() + 5, TorqueReport{1.0, 50.0});  // out of order, and wrong
+  const ReportedTorqueUse use = useReportedTorque(ticks, reports);
+  ASSERT_EQ(use.problem, "");
+  EXPECT_EQ(use.reports_out_of_order, 1);
+  for (const RecordedTick& t : ticks) EXPECT_NEAR(t.torque_Nm[2], t.t_s - 1.0, 1e-12);
+}
+
+TEST(ReportedTorque, ADriveSilentForMoreThanFiveReportsRefusesTheRun) {
+  Recording ticks = ticksEvery1ms(300);
+  TorqueReports reports;
+  reports[0] = reportsOf(0.995, 0.01, 31, 1.0);
+  reports[0].erase(reports[0].begin() + 10, reports[0].begin() + 16);  // 1.095 s to 1.145 s lost: 70 ms between two
+  const ReportedTorqueUse use = useReportedTorque(ticks, reports);
+  EXPECT_EQ(use.problem, "joint 1's drive reported no torque for 0.070 s before t = 1.155 s (it reports every 10.0 ms): "
+                         "reports were lost; record the run again");
+  // Three lost (40 ms between two) are interpolated over.
+  Recording again = ticksEvery1ms(300);
+  reports[0] = reportsOf(0.995, 0.01, 31, 1.0);
+  reports[0].erase(reports[0].begin() + 10, reports[0].begin() + 13);
+  EXPECT_EQ(useReportedTorque(again, reports).problem, "");
+}
+
+TEST(ReportedTorque, ASingleReportIsTooFew) {
+  Recording ticks = ticksEvery1ms(10);
+  TorqueReports reports;
+  reports[1] = {TorqueReport{1.002, 0.5}};
+  EXPECT_EQ(useReportedTorque(ticks, reports).problem,
+            "joint 2's drive reported its torque only once: too few to record");
+}
+
+}  // namespace
+}  // namespace arm
