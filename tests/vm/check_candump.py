@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Checks a candump -L log of the arm's CAN bus, decoding ODrive CAN Simple frames on its own
-(independently of the C++ codec), and estimates the bus load from the frames it saw. Torque control, and position
+(independently of the C++ codec), and estimates the bus load from the frames it saw (the drives' Get_Torques
+reports included). Torque control, and position
 control for commands with drive-side impedance (Set_Input_Pos, Set_Pos_Gain, Set_Vel_Gains).
 
 usage: check_candump.py LOG [--nodes 1,2,3] [--bitrate 1000000] [--torque-limit 20] [--json OUT]
@@ -19,7 +20,7 @@ HOST_COMMANDS = {0x002: "Estop", 0x003: "Get_Error", 0x007: "Set_Axis_State", 0x
 # Torque control with passthrough input; position control (a command with drive-side impedance: the reflexes' hold,
 # or controller.computed_torque.drive_impedance) with passthrough input.
 CONTROL_MODES = {(1, 1), (3, 1)}
-DRIVE_MESSAGES = {0x001: "Heartbeat", 0x003: "Get_Error", 0x009: "Get_Encoder_Estimates"}
+DRIVE_MESSAGES = {0x001: "Heartbeat", 0x003: "Get_Error", 0x009: "Get_Encoder_Estimates", 0x01C: "Get_Torques"}
 CLOSED_LOOP = 8
 IDLE = 1
 
@@ -82,6 +83,13 @@ def main():
                 pos, vel = struct.unpack("<ff", data)
                 if not (math.isfinite(pos) and math.isfinite(vel)):
                     problems.append(f"line {number}: non-finite encoder estimate {pos} {vel}")
+            elif name == "Get_Torques" and not rtr:  # Torque_Target, Torque_Estimate
+                if len(data) != 8:
+                    problems.append(f"line {number}: Get_Torques with {len(data)} bytes")
+                    continue
+                target, estimate = struct.unpack("<ff", data)
+                if not (math.isfinite(target) and math.isfinite(estimate)):
+                    problems.append(f"line {number}: non-finite torques {target} {estimate}")
             elif name == "Heartbeat":
                 if len(data) != 8:
                     problems.append(f"line {number}: heartbeat with {len(data)} bytes")

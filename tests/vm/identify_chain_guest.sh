@@ -2,7 +2,8 @@
 # Runs inside the VM (tools/vm/run-in-vm.sh), where vcan0 is a real SocketCAN bus: a short armctl identify
 # through the whole chain, arm-controller <-LCM-> arm-bridge --can vcan0 <-CAN-> arm-plant --can vcan0 (the
 # emulated ODrive drives, free-running), on the physical arm (config/physical-arm.toml) carrying a payload its
-# config does not know. What is recorded is ARM_STATE as the bridge publishes it from the drives' frames. Writes its
+# config does not know. What is recorded is ARM_STATE as the bridge publishes it from the drives' frames, and the
+# torque the drives report (Get_Torques, on ARM_DRIVE_TORQUE). Writes its
 # evidence to /out; the host checks it (identify_chain_test.sh).
 set -u
 cfg=${ARM_CONFIG:-/etc/arm/physical-arm.toml}
@@ -16,6 +17,10 @@ slow_controller="--set controller.state_timeout_ms=500"
 . "${ARM_GUEST_HELPERS:-/usr/local/lib/lcm-arm/guest_helpers.sh}"
 
 log "identify through CAN: the physical arm with an unknown 0.1 kg at its tip, drives free-running"
+# The drives' Get_Torques frames (cmd 0x01C of any node: id & 0x01F), for the host to check that what armctl
+# recorded is what the drives sent (check_drive_torques.py).
+candump -r 33554432 -L vcan0,01C:01F > "$out/torques.candump" 2>&1 &
+torque_dump=$!
 # Hanging straight down at rest, as in physical_arm_chain_guest.sh: idle drives give no torque.
 # About the CAN path, not the loop's timing: every loop_delay reflex gets the patience of the other CAN chains
 # (guest_helpers.sh says why); the hold is tested in the physical chain.
@@ -38,5 +43,7 @@ echo "$status" > "$out/identify-status"
 log "armctl identify exited $status: $(tail -n 3 "$out/identify.log" | tr '\n' ' ')"
 armctl --config "$cfg" bridge status --json > "$out/bridge-status-end.json"
 stop_all
+kill "$torque_dump" 2>/dev/null
+wait "$torque_dump" 2>/dev/null
 log "done"
 exit 0

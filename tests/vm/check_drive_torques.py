@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""Checks that the torque armctl identify recorded is the one the drives put on the bus: every ARM_DRIVE_TORQUE in
+an LCM log must be, joint by joint and in order, the Torque_Estimate of an ODrive Get_Torques frame (cmd 0x01C) of
+that joint's node in a candump -L capture, times its gear ratio and direction. Both are decoded here on their own:
+the LCM log by its file format with the generated Python types, the frames by the CAN Simple layout.
+
+usage: check_drive_torques.py CANDUMP LCMLOG TYPES_DIR [--nodes 1,2,3] [--ratios 1,1,1] [--directions 1,1,1]
+       [--channel ARM_DRIVE_TORQUE]
+Prints a JSON summary; exit status 0 when every report matches a frame, 1 otherwise."""
+import argparse
+import json
+import re
+import struct
+import sys
+
+LINE = re.compile(r"^\((\d+)\.(\d{6})\) (\S+) ([0-9A-F]{3})#([0-9A-F]*)$")
+GET_TORQUES = 0x01C
+LOG_SYNC = 0xEDA1DA01
+
+
+def lcm_log_events(path):
+    """(channel, data) of each event of an LCM log file."""
+    with open(path, "rb") as f:
+        blob = f.read()
+    at = 0
+    while at + 28 <= len(blob):
+        sync, _number, _utime, channel_len, data_len = struct.unpack_from(">IqqII", blob, at)
+        if sync != LOG_SYNC:
+            raise ValueError(f"{path}: no event sync word at byte {at}")
+        at += 28
+        channel = blob[at:at + channel_len].decode()
+        at += channel_len
+        yield channel, blob[at:at + data_len]
+        at += data_len
+
+
+def frame_torques(path, nodes):
+    """Per node, the Torque_Estimate of its Get_Torques frames, in the order they came."""
+    estimates = {n: [] for n in nodes}
+    with open(path) as f:
+        for line in f:
+            m = LINE.match(line.strip())
+            if not m:
+                continue
+            can_id = int(m.group(4), 16)
+            node, cmd = can_id >> 5, can_id & 0x1F
+            data = bytes.fromhex(m.group(5))
+            if cmd != GET_TORQUES or node not in estimates or len(data) != 8:
+                continue
+            _target, estimate = struct.unpack("<ff", data)
+            estimates[node].append(estimate)
+    return estimates
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("candump")
+    p.add_argument("lcmlog")
+    p.add_argument("types")
+    p.add_argument("--nodes", default="1,2,3")
+    p.add_argument("--ratios", default="1,1,1")
+    p.add_argument("--directions", default="1,1,1")
+    p.add_argument("--channel", default="ARM_DRIVE_TORQUE")
+    a = p.parse_args()
+    sys.path.insert(0, a.types)
+    from arm import drive_torque_t  # noqa: E402  (the generated types of this build)
+
+    nodes = [int(n) for n in a.nodes.split(",")]
+    ratios = [float(r) for r in a.ratios.split(",")]
+    directions = [int(d) for d in a.directions.split(",")]
+    frames = frame_torques(a.candump, set(nodes))
+    logged = [[] for _ in nodes]
+    for channel, data in lcm_log_events(a.lcmlog):
+        if channel == a.channel:
+            r = drive_torque_t.decode(data)
+            logged[r.joint].append(r.torque)
+    problems = []
+    summary = {"frames": {str(n): len(frames[n]) for n in nodes}, "reports": [len(r) for r in logged],
+               "matched": [], "frames_skipped": []}
+    for j, node in enumerate(nodes):
+        # The joint's torque from the motor's: torque times the gear ratio, in the joint's sense. Its float32 value
+        # times the ratio in double, as the bridge computes it.
+        joint_side = [e * ratios[j] * directions[j] for e in frames[node]]
+        k = 0
+        matched = skipped = 0
+        for torque in logged[j]:
+            start = k
+            while k < len(joint_side) and abs(joint_side[k] - torque) > 1e-9 * max(1.0, abs(torque)):
+                k += 1
+            if k == len(joint_side):
+                problems.append(f"joint {j + 1}: the report {torque!r} is no Get_Torques frame of node {node} after "
+                                f"the {start}th")
+                break
+            skipped += k - start if matched else 0
+            matched += 1
+            k += 1
+        summary["matched"].append(matched)
+        summary["frames_skipped"].append(skipped)
+        if not logged[j]:
+            problems.append(f"joint {j + 1}: no report in the log")
+        # Reports the recorder missed between two it has: LCM over UDP may drop one; more means they were not the
+        # same stream.
+        elif skipped > 0.01 * len(logged[j]) + 2:
+            problems.append(f"joint {j + 1}: {skipped} Get_Torques frames of node {node} between the logged reports "
+                            f"have no report")
+    summary["problems"] = problems
+    print(json.dumps(summary, indent=2))
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
