@@ -18,7 +18,8 @@ namespace arm::armctl {
 inline constexpr int kRecorderReceiveBufferBytes = 4 << 20;
 std::string recorderUrl(const std::string& url);
 
-// Every state and controller status the session hears from now on goes into `log`. A write that fails (a full
+// Every state, controller status, bridge status and drive torque report the session hears from now on goes into
+// `log`. A write that fails (a full
 // disk) is kept in `write_error`, and playExcitation stops the arm on it: a run whose log has holes is no run.
 void logArmTraffic(ArmSession& session, LcmLogWriter& log, std::string& write_error);
 
