@@ -39,6 +39,11 @@ const AxisStatus* AxisSupervisor::find(uint8_t node_id) const {
   return nullptr;
 }
 
+int AxisSupervisor::jointOf(uint8_t node_id) const {
+  const AxisStatus* axis = find(node_id);
+  return axis == nullptr ? -1 : static_cast<int>(axis - axes_.data());
+}
+
 bool AxisSupervisor::onFeedback(const can::DriveFeedback& feedback, int64_t now_ns) {
   auto* axis = const_cast<AxisStatus*>(find(feedback.node_id));  // the one lookup; this member may change it
   if (axis == nullptr) return false;
@@ -65,6 +70,7 @@ bool AxisSupervisor::onFeedback(const can::DriveFeedback& feedback, int64_t now_
       }
       break;
     case can::DriveFeedback::Kind::Errors: setErrors(*axis, axis->errors | feedback.errors); break;
+    case can::DriveFeedback::Kind::Torque:  // published as it comes (DriveTorqueSender); ARM_STATE keeps its torque
     case can::DriveFeedback::Kind::None: break;
   }
   return true;

@@ -62,6 +62,13 @@ constexpr uint8_t kClearErrorsNeeds = 1;
 constexpr uint8_t kSetInputPosNeeds = 8;
 constexpr uint8_t kSetPosGainNeeds = 4;
 constexpr uint8_t kSetVelGainsNeeds = 8;
+constexpr uint8_t kTorquesNeeds = 8;
+
+// A request: an RTR frame of this command, classic 11-bit, any DLC.
+bool isRequestOf(const CanFrame& frame, Cmd cmd) {
+  return frame.rtr && !frame.error && frame.id <= kMaxStandardId && frame.len <= 8 &&
+         cmdOf(frame.id) == static_cast<uint8_t>(cmd);
+}
 
 // A feed-forward in thousandths, as Set_Input_Pos carries it; the caller kept it within +-32.767.
 int16_t thousandths(float value) {
@@ -126,6 +133,12 @@ CanFrame encodeEstop(uint8_t node_id) { return makeFrame(node_id, Cmd::Estop, dl
 
 CanFrame encodeGetErrorRequest(uint8_t node_id) {
   CanFrame frame = makeFrame(node_id, Cmd::GetError, dlc::kGetErrorRequest);
+  frame.rtr = true;
+  return frame;
+}
+
+CanFrame encodeGetTorquesRequest(uint8_t node_id) {
+  CanFrame frame = makeFrame(node_id, Cmd::GetTorques, dlc::kGetTorquesRequest);
   frame.rtr = true;
   return frame;
 }
@@ -201,6 +214,13 @@ CanFrame encodeErrorStatus(uint8_t node_id, const ErrorStatus& status) {
   return frame;
 }
 
+CanFrame encodeTorques(uint8_t node_id, const Torques& torques) {
+  CanFrame frame = makeFrame(node_id, Cmd::GetTorques, dlc::kTorques);
+  putF32(frame.data, 0, torques.torque_target_Nm);    // Torque_Target, f32 [N m]
+  putF32(frame.data, 4, torques.torque_estimate_Nm);  // Torque_Estimate, f32 [N m]
+  return frame;
+}
+
 // ---- Decoders ------------------------------------------------------------------------------------------
 
 std::optional<Heartbeat> decodeHeartbeat(const CanFrame& frame) {
@@ -224,6 +244,14 @@ std::optional<EncoderEstimates> decodeEncoderEstimates(const CanFrame& frame) {
 std::optional<ErrorStatus> decodeErrorStatus(const CanFrame& frame) {
   if (!isDataFrameOf(frame, Cmd::GetError, kErrorStatusNeeds)) return std::nullopt;
   return ErrorStatus{getU32(frame.data, 0), getU32(frame.data, 4)};
+}
+
+std::optional<Torques> decodeTorques(const CanFrame& frame) {
+  if (!isDataFrameOf(frame, Cmd::GetTorques, kTorquesNeeds)) return std::nullopt;
+  const auto target = getFiniteF32(frame.data, 0);
+  const auto estimate = getFiniteF32(frame.data, 4);
+  if (!target || !estimate) return std::nullopt;
+  return Torques{*target, *estimate};
 }
 
 std::optional<AxisState> decodeSetAxisState(const CanFrame& frame) {
@@ -271,10 +299,9 @@ std::optional<bool> decodeClearErrors(const CanFrame& frame) {
 
 bool isEstop(const CanFrame& frame) { return isDataFrameOf(frame, Cmd::Estop, 0); }
 
-bool isGetErrorRequest(const CanFrame& frame) {
-  return frame.rtr && !frame.error && frame.id <= kMaxStandardId && frame.len <= 8 &&
-         cmdOf(frame.id) == static_cast<uint8_t>(Cmd::GetError);
-}
+bool isGetErrorRequest(const CanFrame& frame) { return isRequestOf(frame, Cmd::GetError); }
+
+bool isGetTorquesRequest(const CanFrame& frame) { return isRequestOf(frame, Cmd::GetTorques); }
 
 // ---- Words ---------------------------------------------------------------------------------------------
 

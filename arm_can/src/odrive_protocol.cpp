@@ -137,6 +137,15 @@ class OdriveProtocol final : public MotorProtocol {
         feedback.velocity_turns_s = estimates->velocity_turns_s;
         return DecodeResult::Feedback;
       }
+      case odrive::Cmd::GetTorques: {
+        if (frame.rtr) return DecodeResult::NotOurs;  // a request, ours or another host's
+        const auto torques = odrive::decodeTorques(frame);
+        if (!torques) return DecodeResult::Malformed;
+        feedback.kind = DriveFeedback::Kind::Torque;
+        feedback.torque_Nm = torques->torque_estimate_Nm;
+        feedback.torque_target_Nm = torques->torque_target_Nm;
+        return DecodeResult::Feedback;
+      }
       case odrive::Cmd::GetError: {
         if (frame.rtr) return DecodeResult::NotOurs;
         const auto status = odrive::decodeErrorStatus(frame);

@@ -123,6 +123,31 @@ TEST(OdriveDecode, EstopAndGetErrorRequest) {
 
 // ---- round trips -------------------------------------------------------------------------------------------
 
+TEST(OdriveDecode, Torques) {
+  // node 1: id 0x03C (0x020 | 0x1C)
+  // Torque_Target 2.25f = 1.125 * 2^1: exponent 128 = 0x80, mantissa 0x100000 -> 0x40100000 -> 00 00 10 40
+  // Torque_Estimate -0.1f -> 0xBDCCCCCD (0.1 rounded to nearest) -> CD CC CC BD
+  const auto torques = decodeTorques(dataFrame(0x03C, {0x00, 0x00, 0x10, 0x40, 0xCD, 0xCC, 0xCC, 0xBD}));
+  ASSERT_TRUE(torques);
+  EXPECT_EQ(torques->torque_target_Nm, 2.25f);
+  EXPECT_EQ(torques->torque_estimate_Nm, -0.1f);
+  EXPECT_EQ(nodeOf(0x03C), 1);
+  EXPECT_EQ(cmdOf(0x03C), static_cast<uint8_t>(Cmd::GetTorques));
+}
+
+TEST(OdriveDecode, GetTorquesRequest) {
+  CanFrame request = dataFrame(0x05C, {});  // node 2, cmd 0x01C
+  request.rtr = true;
+  EXPECT_TRUE(isGetTorquesRequest(request));
+  request.len = 8;  // any DLC
+  EXPECT_TRUE(isGetTorquesRequest(request));
+  EXPECT_FALSE(isGetTorquesRequest(dataFrame(0x05C, {})));  // a data frame is a report, not a request
+  CanFrame error_request = dataFrame(0x043, {});  // an RTR of Get_Error is not one of Get_Torques
+  error_request.rtr = true;
+  EXPECT_FALSE(isGetTorquesRequest(error_request));
+  EXPECT_FALSE(decodeTorques(request)) << "a request carries no torques";
+}
+
 TEST(OdriveRoundTrip, EveryMessageAtNodeZeroAndMax) {
   for (uint8_t node : {uint8_t{0}, uint8_t{1}, uint8_t{17}, kMaxNodeId}) {
     SCOPED_TRACE(node);
@@ -148,6 +173,8 @@ TEST(OdriveRoundTrip, EveryMessageAtNodeZeroAndMax) {
     EXPECT_EQ(decodeClearErrors(encodeClearErrors(node, false)), false);
     EXPECT_TRUE(isEstop(encodeEstop(node)));
     EXPECT_TRUE(isGetErrorRequest(encodeGetErrorRequest(node)));
+    EXPECT_TRUE(isGetTorquesRequest(encodeGetTorquesRequest(node)));
+    EXPECT_EQ(decodeTorques(encodeTorques(node, {-12.5f, 3.0625f})), (Torques{-12.5f, 3.0625f}));
   }
 }
 
@@ -157,6 +184,7 @@ TEST(OdriveRoundTrip, ExtremeFiniteFloats) {
     SCOPED_TRACE(v);
     EXPECT_EQ(decodeSetInputTorque(encodeSetInputTorque(7, v)), v);
     EXPECT_EQ(decodeEncoderEstimates(encodeEncoderEstimates(7, {v, -v})), (EncoderEstimates{v, -v}));
+    EXPECT_EQ(decodeTorques(encodeTorques(7, {v, -v})), (Torques{v, -v}));
   }
 }
 

@@ -100,6 +100,12 @@ TEST(OdriveEncode, GetErrorRequestIsRemoteFrame) {
   expectFrame(encodeGetErrorRequest(0x3F), 0x7E3, {}, true);  // 0x7E0 | 0x03
 }
 
+TEST(OdriveEncode, GetTorquesRequestIsRemoteFrame) {
+  // node 2: id = 2 << 5 = 0x040 | 0x1C = 0x05C, RTR set, no data (as for Get_Error)
+  expectFrame(encodeGetTorquesRequest(2), 0x05C, {}, /*rtr=*/true);
+  expectFrame(encodeGetTorquesRequest(0x3F), 0x7FC, {}, true);  // 0x7E0 | 0x1C
+}
+
 // ---- drive -> host encoders --------------------------------------------------------------------------------
 
 TEST(OdriveEncode, Heartbeat) {
@@ -128,6 +134,13 @@ TEST(OdriveEncode, ErrorStatus) {
   // Active_Errors DRV_FAULT = 0x00000020 -> 20 00 00 00; Disarm_Reason ESTOP_REQUESTED = 0x02000000 -> 00 00 00 02
   expectFrame(encodeErrorStatus(0x3F, {error::kDrvFault, error::kEstopRequested}), 0x7E3,
               {0x20, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x02});
+}
+
+TEST(OdriveEncode, Torques) {
+  // node 3: id = 0x060 | 0x1C = 0x07C
+  // Torque_Target 1.5f = 1.5 * 2^0: exponent 127 = 0x7F, mantissa 0x400000 -> 0x3FC00000 -> 00 00 C0 3F
+  // Torque_Estimate -0.375f = -1.5 * 2^-2: sign 1, exponent 125 = 0x7D -> 0xBEC00000 -> 00 00 C0 BE
+  expectFrame(encodeTorques(3, {1.5f, -0.375f}), 0x07C, {0x00, 0x00, 0xC0, 0x3F, 0x00, 0x00, 0xC0, 0xBE});
 }
 
 }  // namespace

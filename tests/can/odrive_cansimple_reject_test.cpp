@@ -28,7 +28,7 @@ struct Case {
   bool (*decodes)(const CanFrame&);
 };
 
-std::array<Case, 7> validCases() {
+std::array<Case, 8> validCases() {
   return {{
       {"heartbeat", encodeHeartbeat(3, {0, AxisState::Idle, 0, false}), 7,
        [](const CanFrame& f) { return decodeHeartbeat(f).has_value(); }},
@@ -44,6 +44,7 @@ std::array<Case, 7> validCases() {
        [](const CanFrame& f) { return decodeSetControllerMode(f).has_value(); }},
       {"clear errors", encodeClearErrors(3, true), 1,
        [](const CanFrame& f) { return decodeClearErrors(f).has_value(); }},
+      {"torques", encodeTorques(3, {1.0f, -1.0f}), 8, [](const CanFrame& f) { return decodeTorques(f).has_value(); }},
   }};
 }
 
@@ -61,6 +62,8 @@ TEST(OdriveReject, EncodedLengthsAreOdrives) {
   EXPECT_EQ(encodeClearErrors(0).len, 1);
   EXPECT_EQ(encodeEstop(0).len, 0);
   EXPECT_EQ(encodeGetErrorRequest(0).len, 0);
+  EXPECT_EQ(encodeTorques(0, {}).len, 8);
+  EXPECT_EQ(encodeGetTorquesRequest(0).len, 0);
 }
 
 TEST(OdriveReject, WrongCommandId) {
@@ -139,7 +142,11 @@ TEST(OdriveReject, NonFiniteFloats) {
   // Encoder estimates: NaN position with a valid velocity, and a valid position with -Inf velocity
   EXPECT_FALSE(decodeEncoderEstimates(dataFrame(0x049, {0x00, 0x00, 0xC0, 0x7F, 0x00, 0x00, 0x80, 0x3F})));
   EXPECT_FALSE(decodeEncoderEstimates(dataFrame(0x049, {0x00, 0x00, 0x80, 0x3F, 0x00, 0x00, 0x80, 0xFF})));
+  // Get_Torques (node 3, 0x07C): a NaN target with a valid estimate, a valid target with +Inf estimate
+  EXPECT_FALSE(decodeTorques(dataFrame(0x07C, {0x00, 0x00, 0xC0, 0x7F, 0x00, 0x00, 0x80, 0x3F})));
+  EXPECT_FALSE(decodeTorques(dataFrame(0x07C, {0x00, 0x00, 0x80, 0x3F, 0x00, 0x00, 0x80, 0x7F})));
   // Through the encoders too
+  EXPECT_FALSE(decodeTorques(encodeTorques(1, {0.0f, std::numeric_limits<float>::quiet_NaN()})));
   EXPECT_FALSE(decodeSetInputTorque(encodeSetInputTorque(1, std::numeric_limits<float>::quiet_NaN())));
   EXPECT_FALSE(decodeEncoderEstimates(encodeEncoderEstimates(1, {std::numeric_limits<float>::infinity(), 0.0f})));
 }

@@ -13,7 +13,7 @@ namespace arm::can {
 
 // One decoded frame from a driver.
 struct DriveFeedback {
-  enum class Kind { None, Status, Motion, Errors };
+  enum class Kind { None, Status, Motion, Errors, Torque };
   Kind kind = Kind::None;
   uint8_t node_id = 0;
   // Status: whether the axis is in closed-loop torque control, its error bits and state name.
@@ -26,6 +26,9 @@ struct DriveFeedback {
   bool has_torque = false;  // the drive reports the torque it gives (MIT)
   double torque_Nm = 0.0;
   bool has_errors = false;  // a motion frame that also carries the error state (MIT, DLC 8)
+  // Torque: a report of the torque alone (ODrive's Get_Torques), motor side: torque_Nm is the drive's estimate of
+  // what it gives, torque_target_Nm what it was told.
+  double torque_target_Nm = 0.0;
 };
 
 // The result of decoding a frame from the bus.

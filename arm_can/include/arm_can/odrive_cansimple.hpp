@@ -22,6 +22,7 @@ enum class Cmd : uint8_t {
   ClearErrors = 0x018,
   SetPosGain = 0x01A,
   SetVelGains = 0x01B,
+  GetTorques = 0x01C,  // cyclic at axis.config.can.torques_msg_rate_ms (0: off, ODrive's default), or on RTR
 };
 
 enum class AxisState : uint8_t {
@@ -87,6 +88,8 @@ inline constexpr uint8_t kSetInputPos = 8;          // DBC: 8
 inline constexpr uint8_t kSetPosGain = 4;           // one f32
 inline constexpr uint8_t kSetVelGains = 8;          // DBC: 8
 inline constexpr uint8_t kClearErrors = 1;          // DBC: 1
+inline constexpr uint8_t kTorques = 8;              // DBC: 8
+inline constexpr uint8_t kGetTorquesRequest = 0;    // RTR, as for Get_Error
 }  // namespace dlc
 
 // Encoders do not check node_id: validate it once (config time) with this. A node_id above kMaxNodeId
@@ -123,6 +126,12 @@ struct VelGains {
   float vel_integrator_gain = 0.0f;  // N m / rev
   bool operator==(const VelGains&) const = default;
 };
+// Get_Torques, motor side: what the torque controller was told, and the torque the drive estimates it gives.
+struct Torques {
+  float torque_target_Nm = 0.0f;
+  float torque_estimate_Nm = 0.0f;
+  bool operator==(const Torques&) const = default;
+};
 struct ErrorStatus {
   uint32_t active_errors = 0;
   uint32_t disarm_reason = 0;
@@ -132,6 +141,7 @@ struct ErrorStatus {
 // Host -> drive.
 CanFrame encodeEstop(uint8_t node_id);
 CanFrame encodeGetErrorRequest(uint8_t node_id);  // RTR
+CanFrame encodeGetTorquesRequest(uint8_t node_id);  // RTR
 CanFrame encodeSetAxisState(uint8_t node_id, AxisState state);
 CanFrame encodeSetControllerMode(uint8_t node_id, ControlMode control, InputMode input);
 CanFrame encodeSetInputTorque(uint8_t node_id, float torque_Nm);
@@ -143,12 +153,14 @@ CanFrame encodeClearErrors(uint8_t node_id, bool identify = false);
 CanFrame encodeHeartbeat(uint8_t node_id, const Heartbeat& heartbeat);
 CanFrame encodeEncoderEstimates(uint8_t node_id, const EncoderEstimates& estimates);
 CanFrame encodeErrorStatus(uint8_t node_id, const ErrorStatus& status);
+CanFrame encodeTorques(uint8_t node_id, const Torques& torques);
 
 // Each decode checks the command id, the length and (for floats) finiteness; nothing on mismatch.
 // RTR frames, error frames, ids beyond 11 bits and len > 8 are never decoded. Extra bytes are ignored.
 std::optional<Heartbeat> decodeHeartbeat(const CanFrame& frame);
 std::optional<EncoderEstimates> decodeEncoderEstimates(const CanFrame& frame);
 std::optional<ErrorStatus> decodeErrorStatus(const CanFrame& frame);
+std::optional<Torques> decodeTorques(const CanFrame& frame);
 std::optional<AxisState> decodeSetAxisState(const CanFrame& frame);
 std::optional<float> decodeSetInputTorque(const CanFrame& frame);
 std::optional<InputPos> decodeSetInputPos(const CanFrame& frame);
@@ -159,6 +171,7 @@ std::optional<bool> decodeClearErrors(const CanFrame& frame);  // the identify f
 // The payload-less host -> drive messages, as a drive (or its emulator) recognises them.
 bool isEstop(const CanFrame& frame);            // data frame, cmd 0x002, any len
 bool isGetErrorRequest(const CanFrame& frame);  // RTR frame, cmd 0x003, any DLC (ODrive ignores it)
+bool isGetTorquesRequest(const CanFrame& frame);  // RTR frame, cmd 0x01C, any DLC
 
 // Words for an operator: "WATCHDOG_TIMER_EXPIRED | DRV_FAULT", or "none". Known flags from the highest bit
 // down, then any unknown bits together as one hex number ("0x80").
