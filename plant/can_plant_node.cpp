@@ -36,7 +36,8 @@ CanPlantNode::CanPlantNode(const SystemConfig& config, const CanPlantOptions& op
       clock_(clock),
       arm_(simulatedArmConfig(config)),
       drives_(makeDrives(config, can)),
-      status_publisher_(bus, channels_.plant_status, kMaxStatusBytes) {}
+      status_publisher_(bus, channels_.plant_status, kMaxStatusBytes),
+      period_ns_(std::llround(config.loop.period_s() * 1e9)) {}
 
 void CanPlantNode::onTick(uint64_t expirations, int64_t now_ns) {
   if (expirations > 1) overruns_ += static_cast<int64_t>(expirations - 1);
@@ -75,6 +76,8 @@ void CanPlantNode::step(int64_t now_ns) {
     drives_->sendStreamedFeedback(arm_.measured());
     last_estimates_ns_ = now_ns;
   }
+  // After the estimates: the bridge stamps a report after the state it follows.
+  drives_->sendTorqueReports(arm_.measuredTorque(), period_ns_);
   if (options_.lockstep) drives_->sendAnswers(arm_.measured());  // lockstep: the answers carry the new state
 }
 

@@ -52,6 +52,7 @@ class CanPlantNode {
   Publisher<arm::plant_status_t> status_publisher_;
   arm::plant_status_t status_msg_;
 
+  int64_t period_ns_;  // a step's simulated time
   int64_t ticks_ = 0;
   int64_t overruns_ = 0;
   int64_t start_ns_ = 0;

@@ -22,6 +22,10 @@ class EmulatedDrives {
   // The feedback a drive sends of its own accord after a step (ODrive's encoder estimates; MIT: none).
   virtual void sendStreamedFeedback(const JointState& measured) = 0;
   virtual void sendHeartbeats() = 0;
+  // The plant stepped step_ns under these joint torques (the state's torque, measuredTorque()): a drive that reports
+  // its torque on its own (ODrive's Get_Torques, plant.can.torques_msg_rate_ms) does so when due, and answers a
+  // request for it with them. MIT drives report theirs in every answer.
+  virtual void sendTorqueReports(const JointVector& applied_Nm, int64_t step_ns) = 0;
   // The answers owed to the frames received since the last call (MIT; ODrive answers only its queries, at once).
   virtual void sendAnswers(const JointState& measured) = 0;
   // Lockstep: a full round of commands has come since the last step, so the plant may step once.

@@ -44,6 +44,7 @@ class MitEmulator final : public EmulatedDrives {
   void onFrame(const can::CanFrame& frame, int64_t now_ns) override;
   ActuatorCommand actuation(int64_t now_ns) override;
   void sendStreamedFeedback(const JointState&) override {}
+  void sendTorqueReports(const JointVector&, int64_t) override {}
   void sendHeartbeats() override {}
   void sendAnswers(const JointState& measured) override;
   bool commandRoundComplete() const override;

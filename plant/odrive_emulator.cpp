@@ -10,7 +10,9 @@ namespace arm {
 namespace odrive = can::odrive;
 
 OdriveEmulator::OdriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can)
-    : can_(can), watchdog_ns_(msToNs(drives.watchdog_timeout_ms)) {
+    : can_(can),
+      watchdog_ns_(msToNs(drives.watchdog_timeout_ms)),
+      torques_period_ns_(msToNs(drives.torques_msg_rate_ms)) {
   for (int i = 0; i < kNumJoints; ++i) axes_[static_cast<size_t>(i)].mapping = can::axisMapping(can_config, i);
 }
 
@@ -87,6 +89,10 @@ void OdriveEmulator::onFrame(const can::CanFrame& frame, int64_t now_ns) {
     case odrive::Cmd::GetError:
       if (frame.rtr) send(odrive::encodeErrorStatus(node, {axis->errors, axis->disarm_reason}));
       break;
+    case odrive::Cmd::GetTorques:
+      if (!odrive::isGetTorquesRequest(frame)) return;  // a report: another emulator's
+      sendTorques(*axis);
+      break;
     default:
       return;  // our own kind of frames (heartbeats, estimates) from another emulator: no feeding
   }
@@ -156,6 +162,29 @@ int OdriveEmulator::describeAxis(int joint, char* out, size_t room) const {
   return std::snprintf(out, room, "node %d %s%s%s%s%s", a.mapping.node_id, odrive::toString(a.state),
                        errors ? " (" : "", errors ? odrive::describeErrors(a.errors).c_str() : "", errors ? ")" : "",
                        a.silent ? " SILENT" : "");
+}
+
+void OdriveEmulator::sendTorques(const EmulatedAxis& axis) {
+  // The input torque of the axis's mode: Set_Input_Torque's, or Set_Input_Pos's feed-forward (ODrive keeps one
+  // input_torque for both).
+  const double target_Nm = axis.control_mode == odrive::ControlMode::PositionControl ? axis.input_pos.torque_ff_Nm
+                                                                                      : axis.input_torque_Nm;
+  send(odrive::encodeTorques(axis.mapping.node_id,
+                             {static_cast<float>(target_Nm), static_cast<float>(axis.torque_estimate_Nm)}));
+}
+
+void OdriveEmulator::sendTorqueReports(const JointVector& applied_Nm, int64_t step_ns) {
+  for (int i = 0; i < kNumJoints; ++i) {
+    EmulatedAxis& axis = axes_[static_cast<size_t>(i)];
+    axis.torque_estimate_Nm = can::motorTorque(axis.mapping, applied_Nm[i]);
+  }
+  if (torques_period_ns_ <= 0) return;
+  torques_elapsed_ns_ += step_ns;
+  if (torques_elapsed_ns_ < torques_period_ns_) return;
+  torques_elapsed_ns_ %= torques_period_ns_;  // once a step at most, a period shorter than a step too
+  for (const EmulatedAxis& axis : axes_) {
+    if (!axis.silent) sendTorques(axis);
+  }
 }
 
 void OdriveEmulator::sendHeartbeats() {

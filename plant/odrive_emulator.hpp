@@ -3,7 +3,9 @@
 // machine (nothing acts unless the axis is in closed-loop control), answers the frames the bridge sends, and
 // disarms with WATCHDOG_TIMER_EXPIRED when the host goes silent. In torque control it applies Set_Input_Torque; in
 // position control its cascade vel_gain (pos_gain (input_pos - pos) + vel_ff - vel) + torque_ff, closed by the
-// plant at its substeps (the gains start at 0 here, where a real ODrive has its configured ones).
+// plant at its substeps (the gains start at 0 here, where a real ODrive has its configured ones). Every axis, armed or
+// not, sends Get_Torques at plant.can.torques_msg_rate_ms of the plant's ticks (and on request): the torque the arm
+// got over the tick, and the input torque of its mode.
 #include <array>
 #include <cstdint>
 
@@ -30,6 +32,7 @@ struct EmulatedAxis {
   int64_t calibrated_at_ns = -1;  // a full calibration sequence in progress ends then
   bool silent = false;           // test aid: the driver stops sending and listening
   bool torque_since_estimate = false;  // lockstep: a torque arrived since the last encoder estimate
+  double torque_estimate_Nm = 0.0;  // motor side: what the arm got over the plant's last step (Get_Torques)
 };
 
 class OdriveEmulator final : public EmulatedDrives {
@@ -47,6 +50,7 @@ class OdriveEmulator final : public EmulatedDrives {
   void sendEncoderEstimates(const JointState& state);
   void sendStreamedFeedback(const JointState& measured) override { sendEncoderEstimates(measured); }
   void sendHeartbeats() override;
+  void sendTorqueReports(const JointVector& applied_Nm, int64_t step_ns) override;
   void sendAnswers(const JointState&) override {}
   void silence(int joint) override { axes_[static_cast<size_t>(joint)].silent = true; }
   bool silent(int joint) const override { return axis(joint).silent; }
@@ -68,10 +72,13 @@ class OdriveEmulator final : public EmulatedDrives {
 
  private:
   void send(const can::CanFrame& frame);
+  void sendTorques(const EmulatedAxis& axis);
   void disarm(EmulatedAxis& axis, uint32_t reason);
 
   can::CanBus& can_;
   int64_t watchdog_ns_;
+  int64_t torques_period_ns_;      // 0: no cyclic Get_Torques
+  int64_t torques_elapsed_ns_ = 0;  // of the plant's steps since the last
   std::array<EmulatedAxis, kNumJoints> axes_;
   int64_t frames_sent_ = 0;
   int64_t frames_received_ = 0;

@@ -23,6 +23,7 @@ void readDriveEmulator(TableReader emulator, DriveEmulatorConfig& out) {
   emulator.number("heartbeat_rate_hz", out.heartbeat_rate_hz, kPositive);
   emulator.number("encoder_rate_hz", out.encoder_rate_hz, kPositive);
   emulator.number("watchdog_timeout_ms", out.watchdog_timeout_ms, kPositive);
+  emulator.integer("torques_msg_rate_ms", out.torques_msg_rate_ms, 0, kMaxTorquesMsgRate_ms);
   emulator.number("mit_timeout_ms", out.mit_timeout_ms, kNonNegative);
   emulator.integer("mit_reply_dlc", out.mit_reply_dlc, 6, 8);
   if (out.mit_reply_dlc == 7) {

@@ -13,10 +13,14 @@ struct DriveEmulatorConfig {
   double heartbeat_rate_hz = 10.0;
   double encoder_rate_hz = 1000.0;
   double watchdog_timeout_ms = 100.0;  // ODrive's axis watchdog: disarm when the host goes silent
+  // ODrive's axis.config.can.torques_msg_rate_ms: Get_Torques every this many ms of the plant's ticks; 0: off (a real
+  // ODrive's default). 10 here: the emulator stands in for drives set up for identification.
+  int torques_msg_rate_ms = 10;
   double mit_timeout_ms = 0.0;  // MIT drives: no command for this long zeroes kp, kd and torque; 0: off (as shipped)
   int mit_reply_dlc = 8;        // 8: newer CubeMars firmware (temperature and error bytes); 6: the Katz firmware
 };
 
+inline constexpr int kMaxTorquesMsgRate_ms = 10'000;  // plant.can.torques_msg_rate_ms: a report every 10 s at most
 inline constexpr int kMaxActuationDelayTicks = 50;  // plant.actuation_delay_us, in ticks of the loop
 
 // How the simulated arm differs from its model ([dynamics]), as a real arm differs from the controller's

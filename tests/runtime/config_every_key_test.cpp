@@ -59,6 +59,7 @@ noise_seed = 42
 heartbeat_rate_hz = 5.0
 encoder_rate_hz = 500.0
 watchdog_timeout_ms = 200.0
+torques_msg_rate_ms = 20
 [plant.obstacle]
 enabled = true
 point_m = [0.25, -0.1]
@@ -200,6 +201,7 @@ bridge_cpu = 0
   EXPECT_EQ(c.plant.can.heartbeat_rate_hz, 5.0);
   EXPECT_EQ(c.plant.can.encoder_rate_hz, 500.0);
   EXPECT_EQ(c.plant.can.watchdog_timeout_ms, 200.0);
+  EXPECT_EQ(c.plant.can.torques_msg_rate_ms, 20);
 
   EXPECT_EQ(c.controller.law, ControlLaw::ComputedTorque);
   EXPECT_EQ(c.controller.worst_case_delay_ticks, 3);

@@ -75,6 +75,7 @@ inline SystemConfig defaults() { return parseConfig("", "defaults"); }
   X(plant.can.heartbeat_rate_hz) \
   X(plant.can.encoder_rate_hz) \
   X(plant.can.watchdog_timeout_ms) \
+  X(plant.can.torques_msg_rate_ms) \
   X(controller.law) \
   X(controller.joint_control.position_kp) \
   X(controller.joint_control.velocity_max_rad_s) \
