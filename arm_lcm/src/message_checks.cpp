@@ -75,4 +75,12 @@ std::optional<DropReason> check(const arm::motion_command_t& command) {
   return std::nullopt;
 }
 
+std::optional<DropReason> check(const arm::drive_torque_t& report) {
+  if (!std::isfinite(report.torque) || !std::isfinite(report.torque_target)) return DropReason::NonFinite;
+  if (report.joint < 0 || report.joint >= kNumJoints || report.state_seq < -1 || report.utime < 0) {
+    return DropReason::OutOfRange;
+  }
+  return std::nullopt;
+}
+
 }  // namespace arm

@@ -114,7 +114,7 @@ bool decodeChecked(arm::bridge_status_t& message, const uint8_t* data, size_t si
   walk.skip(kI64).string().string().skip(kI64).string().string();  // utime, state, message, ..., can_interface
   walk.count(kN).skip(kN * kI32).strings(kN).skip(kN * kI64).strings(kN).skip(kN * kI64);  // the axes
   walk.skip(4 * kI64).string();                                    // frames_sent ... error_frames, last_error_frame
-  walk.skip(kI64 + 2 * kF64 + 8 * kI64);                           // malformed_frames ... dropped_non_finite
+  walk.skip(kI64 + 2 * kF64 + 9 * kI64);                           // malformed_frames ... dropped_non_finite
   walk.string().skip(6 * kI64);                                    // command_session ... dropped_not_increasing
   walk.skip(kRealTimeFigures);                                     // round_trip_* ... wakeup_jitter_*
   walkAuthFigures(walk);

@@ -43,7 +43,7 @@ int64_t newSender() {
 std::vector<std::string> signedChannels(const Channels& channels) {
   return {channels.state,         channels.command, channels.pose_target, channels.joint_target,
           channels.bridge_command, channels.motion,  channels.program,
-          channels.excitation};
+          channels.excitation,   channels.drive_torque};
 }
 
 const char* authVerdictName(AuthVerdict verdict) {

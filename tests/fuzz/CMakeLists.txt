@@ -33,7 +33,7 @@ function(arm_add_fuzz_target name)
 endfunction()
 
 foreach(message joint_state_t joint_command_t joint_target_t pose_target_t motion_command_t program_t excitation_t
-                controller_status_t plant_status_t bridge_status_t bridge_command_t)
+                drive_torque_t controller_status_t plant_status_t bridge_status_t bridge_command_t)
   arm_add_fuzz_target(lcm_${message} SOURCES lcm_message_fuzz.cpp LIBRARIES arm::lcm
     DEFINITIONS ARM_FUZZ_MESSAGE=${message})
 endforeach()

@@ -5,6 +5,7 @@
 #include <arm/bridge_command_t.hpp>
 #include <arm/bridge_status_t.hpp>
 #include <arm/controller_status_t.hpp>
+#include <arm/drive_torque_t.hpp>
 #include <arm/excitation_t.hpp>
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
@@ -72,6 +73,11 @@ void requireFit(const arm::joint_target_t& m) {
 }
 void requireFit(const arm::pose_target_t& m) {
   ARM_FUZZ_REQUIRE(std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.alpha));
+}
+void requireFit(const arm::drive_torque_t& m) {
+  ARM_FUZZ_REQUIRE(std::isfinite(m.torque) && std::isfinite(m.torque_target));
+  ARM_FUZZ_REQUIRE(m.joint >= 0 && m.joint < arm::kNumJoints);
+  ARM_FUZZ_REQUIRE(m.state_seq >= -1);
 }
 void requireFit(const arm::motion_command_t& m) {
   ARM_FUZZ_REQUIRE(m.utime > 0);

@@ -111,6 +111,19 @@ def control_messages():
     m.action, m.speed = arm.motion_command_t.STOP, 0.0
     write("lcm_motion_command_t", "stop", m.encode())
 
+    # fingerprint 8, utime 8, state_seq 8, joint 4, torque 8 (at 28), torque_target 8 (at 36), auth
+    t = unsigned(arm.drive_torque_t())
+    t.utime, t.state_seq, t.joint, t.torque, t.torque_target = 1000, 41, 2, -0.75, -0.8
+    good = t.encode()
+    hostile_variants("lcm_drive_torque_t", good)
+    signed_variants("lcm_drive_torque_t", good)
+    write("lcm_drive_torque_t", "nan", good[:28] + struct.pack(">d", NAN) + good[36:])
+    write("lcm_drive_torque_t", "inf_target", good[:36] + struct.pack(">d", -INF) + good[44:])
+    write("lcm_drive_torque_t", "joint_negative", good[:24] + struct.pack(">i", -1) + good[28:])
+    write("lcm_drive_torque_t", "joint_three", good[:24] + struct.pack(">i", 3) + good[28:])
+    t.state_seq, t.joint = -1, 0
+    write("lcm_drive_torque_t", "before_any_state", t.encode())
+
     prog = unsigned(arm.program_t())
     prog.utime, prog.name = 12, "pick and place"
     for kind, target in ((arm.program_move_t.POSE, [0.3, 0.1, 0.5]), (arm.program_move_t.ARC, [0.1, 0.3, 1.5]),

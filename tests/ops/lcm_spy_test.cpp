@@ -3,6 +3,7 @@
 // the live channels of a running arm with their decoded types instead of "??".
 #include <arm/bridge_command_t.hpp>
 #include <arm/bridge_status_t.hpp>
+#include <arm/drive_torque_t.hpp>
 #include <arm/joint_target_t.hpp>
 #include <arm/pose_target_t.hpp>
 #include <gtest/gtest.h>
@@ -74,7 +75,7 @@ TEST(LcmSpy, TypeDatabaseDecodesEveryOneOfOurTypes) {
   EXPECT_EQ(countLines(r.output, "ok arm."), ARM_LCM_TYPE_COUNT) << r.output;
   for (const char* type : {"arm.joint_state_t", "arm.joint_command_t", "arm.pose_target_t", "arm.joint_target_t",
                            "arm.controller_status_t", "arm.plant_status_t", "arm.bridge_status_t",
-                           "arm.bridge_command_t"}) {
+                           "arm.bridge_command_t", "arm.drive_torque_t"}) {
     EXPECT_NE(r.output.find(std::string("ok ") + type + " "), std::string::npos) << type << "\n" << r.output;
   }
 }
@@ -156,6 +157,7 @@ class LiveArm {
     system_.publishRaw(c.joint_target, encode(joints));
     system_.publishRaw(c.bridge_status, encode(arm::bridge_status_t{}));
     system_.publishRaw(c.bridge_command, encode(arm::bridge_command_t{}));
+    system_.publishRaw(c.drive_torque, encode(arm::drive_torque_t{}));
   }
 
  private:
@@ -176,7 +178,7 @@ TEST(LcmSpy, ShowsEveryLiveChannelWithItsDecodedType) {
                       "-Djava.net.preferIPv4Stack=true", "-cp",
                       spyClasspath(arm.system().dir()) + ":" + ARM_SPY_TEST_CLASSES, "SpyProbe", arm.system().url(),
                       "90", c.state, c.command, c.controller_status, c.plant_status, c.pose_target, c.joint_target,
-                      c.bridge_status, c.bridge_command},
+                      c.bridge_status, c.bridge_command, c.drive_torque},
                      arm.system().dir() + "/spy-probe.log");
   // Once lcm-spy listens, one message on each of the other channels is enough. They go first, while the
   // network is quiet: the lockstep arm, started after them, sends as fast as it can and may fill the socket
@@ -194,7 +196,8 @@ TEST(LcmSpy, ShowsEveryLiveChannelWithItsDecodedType) {
            {c.state, "arm.joint_state_t"}, {c.command, "arm.joint_command_t"},
            {c.controller_status, "arm.controller_status_t"}, {c.plant_status, "arm.plant_status_t"},
            {c.pose_target, "arm.pose_target_t"}, {c.joint_target, "arm.joint_target_t"},
-           {c.bridge_status, "arm.bridge_status_t"}, {c.bridge_command, "arm.bridge_command_t"}}) {
+           {c.bridge_status, "arm.bridge_status_t"}, {c.bridge_command, "arm.bridge_command_t"},
+           {c.drive_torque, "arm.drive_torque_t"}}) {
     EXPECT_NE(seen.find(channel + " " + type + " "), std::string::npos) << channel << "\n" << seen;
   }
   // Every channel is decoded, but LCM's own: each process started after lcm-spy sends LCM_SELF_TEST.

@@ -154,6 +154,54 @@ TEST(Check, NonFiniteSurvivesTheWireAndIsCaughtAfterDecoding) {
   EXPECT_EQ(check(decoded), DropReason::NonFinite);
 }
 
+arm::drive_torque_t validDriveTorque() {
+  arm::drive_torque_t m{};
+  m.utime = 1'700'000'000'000'000;
+  m.state_seq = 41;
+  m.joint = 2;
+  m.torque = -0.75;
+  m.torque_target = -0.8;
+  return m;
+}
+
+TEST(Check, ADriveTorqueReportIsFiniteForAJointOfTheArmAfterAStateOrNone) {
+  EXPECT_EQ(check(validDriveTorque()), std::nullopt);
+  arm::drive_torque_t m = validDriveTorque();
+  m.state_seq = -1;  // before the first state
+  m.joint = 0;
+  EXPECT_EQ(check(m), std::nullopt);
+  for (const double bad : {kNaN, kInf, -kInf}) {
+    m = validDriveTorque();
+    m.torque = bad;
+    EXPECT_EQ(check(m), DropReason::NonFinite);
+    m = validDriveTorque();
+    m.torque_target = bad;
+    EXPECT_EQ(check(m), DropReason::NonFinite);
+  }
+  for (const int32_t joint : {-1, 3, std::numeric_limits<int32_t>::max()}) {
+    m = validDriveTorque();
+    m.joint = joint;
+    EXPECT_EQ(check(m), DropReason::OutOfRange) << joint;
+  }
+  m = validDriveTorque();
+  m.state_seq = -2;
+  EXPECT_EQ(check(m), DropReason::OutOfRange);
+  m = validDriveTorque();
+  m.utime = -1;
+  EXPECT_EQ(check(m), DropReason::OutOfRange);
+}
+
+TEST(Check, ADriveTorqueReportDecodesOnlyFromExactlyItsBytes) {
+  Bytes bytes = encode(validDriveTorque());
+  arm::drive_torque_t decoded;
+  ASSERT_EQ(decodeAndCheck(decoded, bytes.data(), bytes.size()), std::nullopt);
+  EXPECT_EQ(decoded.torque, -0.75);
+  EXPECT_EQ(decoded.joint, 2);
+  EXPECT_EQ(decodeAndCheck(decoded, bytes.data(), bytes.size() - 1), DropReason::Undecodable);
+  bytes.push_back(0);
+  EXPECT_EQ(decodeAndCheck(decoded, bytes.data(), bytes.size()), DropReason::Undecodable);
+}
+
 TEST(Check, ToJointVectorCopiesTheFirstThree) {
   EXPECT_EQ(toJointVector({1.0, -2.0, 3.5}), JointVector(1.0, -2.0, 3.5));
 }

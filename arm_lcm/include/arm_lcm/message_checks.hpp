@@ -3,6 +3,7 @@
 // LCM 1.3.1's generated decoders resize arrays to the length written in the message before checking
 // that the bytes are there, so a hostile length would allocate gigabytes or throw: the wire layout of
 // each type is checked first.
+#include <arm/drive_torque_t.hpp>
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <arm/joint_target_t.hpp>
@@ -93,6 +94,9 @@ inline bool decodeChecked(arm::pose_target_t& message, const uint8_t* data, size
 inline bool decodeChecked(arm::motion_command_t& message, const uint8_t* data, size_t size) {
   return decodeFixedSize(message, data, size);
 }
+inline bool decodeChecked(arm::drive_torque_t& message, const uint8_t* data, size_t size) {
+  return decodeFixedSize(message, data, size);
+}
 
 template <class Vector>
 bool allFinite(const Vector& values) {
@@ -122,6 +126,8 @@ inline const char* motionActionName(int8_t action) {
 }
 // The action must be known and utime > 0; a SET_SPEED's speed finite (its range is the controller's to refuse).
 std::optional<DropReason> check(const arm::motion_command_t& command);
+// A drive's torque report: both torques finite, joint in 0..kNumJoints-1, state_seq >= -1, utime >= 0.
+std::optional<DropReason> check(const arm::drive_torque_t& report);
 
 // Decodes and checks in one step: nothing for a message fit for use.
 template <class Message>

@@ -29,7 +29,8 @@ class LcmBus;
 inline constexpr size_t kMacBytes = 32;
 inline constexpr size_t kAuthBytes = 8 + 8 + kMacBytes;  // auth_t on the wire: sender, counter, MAC
 
-// The channels whose messages can move the arm or steer the controller: these are signed.
+// The channels whose messages can move the arm or steer the controller, and the drives' torque reports that
+// identification fits the controller's model to: these are signed.
 std::vector<std::string> signedChannels(const Channels& channels);
 
 enum class AuthVerdict : uint8_t { Accepted, Unsigned, BadMac, Replay, OutsideWindow };
