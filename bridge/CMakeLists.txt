@@ -9,7 +9,7 @@ target_link_libraries(arm_bridge_config PRIVATE arm::config_reader arm_warnings)
 
 add_library(arm_bridge_core bridge_node.cpp bridge_status.cpp bridge_operator.cpp bring_up.cpp
             arming_supervisor.cpp bridge_fault.cpp can_link.cpp axis_supervisor.cpp own_hold.cpp
-            bridge_own_hold.cpp)
+            bridge_own_hold.cpp drive_torque_sender.cpp)
 target_include_directories(arm_bridge_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arm_bridge_core PUBLIC arm::lcm arm::signing arm::safety arm::config arm::can arm_controller_checks
   PRIVATE arm_warnings)

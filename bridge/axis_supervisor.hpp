@@ -45,6 +45,7 @@ class AxisSupervisor {
 
   // The axis driven by this node, or nullptr when it is none of ours.
   const AxisStatus* find(uint8_t node_id) const;
+  int jointOf(uint8_t node_id) const;  // its joint index, or -1
   // Feedback decoded from a driver. Returns false when it is from no axis of ours.
   bool onFeedback(const can::DriveFeedback& feedback, int64_t now_ns);
   // Arming starts over: only a heartbeat after this counts as closed loop.

@@ -50,6 +50,7 @@ BridgeNode::BridgeNode(const SystemConfig& config, LcmBus& bus, can::CanBus& can
       clock_(clock),
       state_publisher_(bus, channels_.state),
       status_publisher_(bus, channels_.bridge_status, kMaxStatusBytes),
+      drive_torque_(bus, channels_.drive_torque),
       axes_(config.bridge, config.can, *protocol_),
       own_hold_(config),
       link_(can, can_log, clock_, config.can.interface, config.can.bitrate_bps),
@@ -312,7 +313,7 @@ void BridgeNode::onCommand(const uint8_t* data, size_t size) {
   if (now - last_round_ns_ >= period_ns_) sendRound(now);
 }
 
-void BridgeNode::onFrame(const can::CanFrame& frame, int64_t now_ns) {
+void BridgeNode::onFrame(const can::CanFrame& frame, int64_t received_ns, int64_t now_ns) {
   if (frame.error) {
     link_.errorFrame(frame, now_ns);
     if (!can::isBusOff(frame)) return;
@@ -329,14 +330,19 @@ void BridgeNode::onFrame(const can::CanFrame& frame, int64_t now_ns) {
     if (axes_.find(feedback.node_id) == nullptr) return;
     return link_.malformedFrame(frame, feedback.node_id, now_ns);
   }
-  axes_.onFeedback(feedback, now_ns);
+  if (!axes_.onFeedback(feedback, now_ns)) return;  // a node that is none of our axes
+  if (feedback.kind == can::DriveFeedback::Kind::Torque) {
+    const int joint = axes_.jointOf(feedback.node_id);
+    // Stamped as the states are (publishStateIfComplete), after the last of them.
+    drive_torque_.send(joint, axes_.axis(joint).mapping, feedback, clock_.utimeAt(received_ns), seq_ - 1);
+  }
 }
 
 void BridgeNode::receiveFrames(int64_t now_ns) {
   can::CanFrame frame;
   int64_t received_ns = 0;
   for (int n = 0; n < kMaxFramesPerWake && link_.receive(frame, received_ns, now_ns); ++n) {
-    onFrame(frame, now_ns);
+    onFrame(frame, received_ns, now_ns);
     publishStateIfComplete(now_ns, received_ns);
   }
   checkCanLink(now_ns);
@@ -372,9 +378,9 @@ int BridgeNode::run(int stop_fd, bool arm_on_start) {
     if (log->dropped() > 0) spdlog::warn("--can-log: {} frames dropped from the log (its disk fell behind)", log->dropped());
   }
   spdlog::info("arm-bridge: stopping; {} frames sent, {} received, {} send failures, {} error frames, {} states, "
-               "{} commands, {} handler failures", link_.counters().frames_sent, link_.counters().frames_received,
-               link_.counters().send_failures, link_.counters().error_frames, states_published_, gate_.counters().received,
-               bus_.handlerFailures());
+               "{} torque reports, {} commands, {} handler failures", link_.counters().frames_sent,
+               link_.counters().frames_received, link_.counters().send_failures, link_.counters().error_frames,
+               states_published_, drive_torque_.published(), gate_.counters().received, bus_.handlerFailures());
   spdlog::info("arm-bridge: {}; tick wake-up jitter {}", describeRoundTrip(round_trip_), describeLatency(tick_jitter_));
   return status;
 }

@@ -35,6 +35,7 @@
 #include "axis_supervisor.hpp"
 #include "bring_up.hpp"
 #include "can_link.hpp"
+#include "drive_torque_sender.hpp"
 #include "own_hold.hpp"
 #include "warning_limiter.hpp"
 
@@ -60,6 +61,7 @@ class BridgeNode {
   const std::string& message() const { return message_; }
   const AxisStatus& axis(int i) const { return axes_.axis(i); }
   const OwnHold& ownHold() const { return own_hold_; }
+  int64_t torqueReports() const { return drive_torque_.published(); }
   double busLoad(int64_t now_ns) { return link_.load(now_ns); }
 
   // Operator requests, as ARM_BRIDGE_COMMAND carries them. While commands from a session that started
@@ -80,7 +82,7 @@ class BridgeNode {
  private:
   void onCommand(const uint8_t* data, size_t size);
   void onBridgeCommand(const uint8_t* data, size_t size);
-  void onFrame(const can::CanFrame& frame, int64_t now_ns);
+  void onFrame(const can::CanFrame& frame, int64_t received_ns, int64_t now_ns);
   bool refuseWhileArmed(const std::string& action, int64_t now_ns);
   void finishBringUp(int64_t now_ns);
   bool send(const can::CanFrame& frame, int64_t now_ns) { return link_.send(frame, now_ns); }
@@ -118,6 +120,7 @@ class BridgeNode {
   LoopClock clock_;
   Publisher<arm::joint_state_t> state_publisher_;
   Publisher<arm::bridge_status_t> status_publisher_;
+  DriveTorqueSender drive_torque_;
 
   AxisSupervisor axes_;
   OwnHold own_hold_;

@@ -98,6 +98,7 @@ void BridgeNode::publishStatus(int64_t now_ns) {
   s.bus_load = link_.load(now_ns);
   s.bitrate_bps = config_.can.bitrate_bps;
   s.states_published = states_published_;
+  s.torque_reports = drive_torque_.published();
   gate_.report(s);
   s.command_session = sessionName();
   drops_.report(s);

@@ -9,4 +9,5 @@ arm_add_gtest(arm_can_tests
           bridge_faults_test.cpp bridge_interface_test.cpp bridge_safety_test.cpp bridge_clock_test.cpp
           can_plant_node_test.cpp mit_mode_test.cpp mit_bridge_test.cpp mit_emulator_test.cpp bridge_impedance_test.cpp impedance_chain_test.cpp own_hold_chain_test.cpp bridge_bring_up_test.cpp bus_load_protocols_test.cpp
           bridge_auth_test.cpp receive_time_test.cpp can_link_test.cpp arming_supervisor_test.cpp
+          odrive_torques_test.cpp drive_torque_chain_test.cpp
   LIBRARIES arm::can arm_bridge_core arm_plant_core)

@@ -5,6 +5,7 @@
 // The test's time is its own number or the clock's: the bridge reads the clock only for its utime stamps.
 #pragma once
 #include <arm/bridge_status_t.hpp>
+#include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 
 #include <optional>
@@ -12,11 +13,23 @@
 #include <utility>
 
 #include "arm_can/make_motor_protocol.hpp"
+#include "arm_lcm/message_conversions.hpp"
 #include "arm_loop/loop_clock.hpp"
 #include "bridge_node.hpp"
 #include "fake_can_bus.hpp"
 
 namespace arm::test {
+
+// The test's controller's ARM_COMMAND: `command`, numbered `seq`, answering state `state_seq`.
+inline arm::joint_command_t commandMessage(int64_t seq, int64_t state_seq, const ActuatorCommand& command) {
+  arm::joint_command_t m;
+  m.utime = 1;
+  m.seq = seq;
+  m.state_seq = state_seq;
+  sizeForTheArm(m);
+  fill(m, command);
+  return m;
+}
 
 // Two endpoints of one fake bus: the bridge's and the drives'. More can join through `network`.
 struct FakeCanPair {

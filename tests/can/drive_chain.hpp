@@ -33,6 +33,11 @@ struct DriveChain {
     chain.bridgeStep(now, answer);
   }
 
+  // The test's controller: ARM_COMMAND `command` answering state `state_seq`, the next seq; false if not sent.
+  bool publishCommand(int64_t state_seq, const ActuatorCommand& command) {
+    return commands.publish(commandMessage(++command_seq, state_seq, command));
+  }
+
   const SystemConfig& config() const { return chain.config; }
   BridgeNode& bridge() { return chain.bridge; }
   const JointState& truth() const { return plant.arm().truth(); }
@@ -42,6 +47,7 @@ struct DriveChain {
   LcmBus plant_lcm;
   CanPlantNode plant;
   Publisher<arm::joint_command_t> commands;
+  int64_t command_seq = 0;
 };
 
 }  // namespace arm::test

@@ -37,13 +37,7 @@ class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
     chain_.tick([this] {
       if (!state_ || state_->seq == answered_) return;  // the newest state, answered at once
       answered_ = state_->seq;
-      arm::joint_command_t m;
-      m.utime = 1;
-      m.seq = ++seq_;
-      m.state_seq = state_->seq;
-      sizeForTheArm(m);
-      fill(m, hold());
-      ASSERT_TRUE(chain_.commands.publish(m));
+      ASSERT_TRUE(chain_.publishCommand(state_->seq, hold()));
     });
   }
 
@@ -52,7 +46,6 @@ class ImpedanceChainTest : public ::testing::TestWithParam<const char*> {
   BridgeNode& bridge_ = chain_.bridge();
   std::optional<arm::joint_state_t>& state_ = chain_.listener.state;
   int64_t answered_ = -1;
-  int64_t seq_ = 0;
   JointVector q_ref_{0.5, -0.8, 0.3};
 };
 
@@ -68,7 +61,7 @@ TEST_P(ImpedanceChainTest, TheDrivesHoldTheReferenceTheControllerSent) {
     EXPECT_NEAR(truth.position_rad[j], q_ref_[j], 5e-3) << GetParam() << ", joint " << j + 1;
     EXPECT_NEAR(truth.velocity_rad_s[j], 0.0, 1e-3) << GetParam() << ", joint " << j + 1;
   }
-  EXPECT_EQ(bridge_.gate().counters().received, seq_);
+  EXPECT_EQ(bridge_.gate().counters().received, chain_.command_seq);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothProtocols, ImpedanceChainTest, ::testing::Values("odrive", "mit"));

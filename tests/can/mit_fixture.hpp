@@ -67,13 +67,7 @@ class MitBridgeTest : public ::testing::Test {
     for (int i = 0; i < ms; ++i) tick();
   }
   void publish(const ActuatorCommand& c, int64_t state_seq) {
-    arm::joint_command_t m;
-    m.utime = 1;
-    m.seq = ++command_seq_;
-    m.state_seq = state_seq;
-    sizeForTheArm(m);
-    fill(m, c);
-    ASSERT_TRUE(command_publisher_.publish(m));
+    ASSERT_TRUE(command_publisher_.publish(commandMessage(++command_seq_, state_seq, c)));
   }
   // The test's controller answers every state with `c` for a few ticks; what the next tick sends motors 1 and 2,
   // decoded with their ranges (a frame that does not decode fails the test with bad_optional_access).

@@ -29,11 +29,6 @@ class OwnHoldChainTest : public ::testing::TestWithParam<const char*> {
     chain_.tick([&] {
       if (silent || !state_ || state_->seq == newest_seen_) return;
       newest_seen_ = state_->seq;
-      arm::joint_command_t m;
-      m.utime = 1;
-      m.seq = ++seq_;
-      m.state_seq = late ? state_->seq - kLateBy : state_->seq;
-      sizeForTheArm(m);
       ActuatorCommand c;
       if (!late) {
         c.position_ref_rad = q_start_;
@@ -41,8 +36,7 @@ class OwnHoldChainTest : public ::testing::TestWithParam<const char*> {
         c.damping_Nm_s_rad = JointVector(4.0, 2.0, 0.2);
         c.torque_Nm = model_->motionBias(q_start_, JointVector::Zero());
       }
-      fill(m, c);
-      ASSERT_TRUE(chain_.commands.publish(m));
+      ASSERT_TRUE(chain_.publishCommand(late ? state_->seq - kLateBy : state_->seq, c));
     });
     if (state_ && state_->reflex_hold && !hold_seen_) {
       hold_seen_ = true;
@@ -82,7 +76,6 @@ class OwnHoldChainTest : public ::testing::TestWithParam<const char*> {
   std::optional<arm::joint_state_t>& state_ = listener_.state;
   std::unique_ptr<DynamicsModel> model_ = makeDynamicsModel(chain_.config().dynamics);
   int64_t newest_seen_ = -1;
-  int64_t seq_ = 0;
   bool hold_seen_ = false;
   JointVector q_at_hold_ = JointVector::Zero();
   JointVector q_start_{0.5, -0.8, 0.3};

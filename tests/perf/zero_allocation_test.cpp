@@ -414,14 +414,17 @@ struct OdriveBridgeLoop {
         controller(config, chain.lcm, chain.clock),
         commands(chain.lcm, channels) {}
 
-  // The drives' millisecond: the frames they were sent, the arm's step, their encoder estimates and heartbeats.
+  // The drives' millisecond: the frames they were sent, the arm's step, their encoder estimates, their torque reports
+  // (Get_Torques, every plant.can.torques_msg_rate_ms: ARM_DRIVE_TORQUE from the bridge) and heartbeats.
   void drivesStep() {
     chain.clock.advance(1'000'000);
     now = chain.clock.monotonicNs();
     can::CanFrame frame;
     while (chain.can.b.receive(frame)) drives.onFrame(frame, now);
-    model.step(plant, drives.update(now));
+    const JointVector torque = drives.update(now);
+    model.step(plant, torque);
     drives.sendEncoderEstimates(plant);
+    drives.sendTorqueReports(torque, 1'000'000);
     if (now >= next_heartbeat) {
       next_heartbeat += 100'000'000;
       drives.sendHeartbeats();
@@ -466,9 +469,11 @@ TEST(ZeroAllocation, BridgeAndDriveEmulatorLoopsAllocateNothingOnceWarm) {
     if (i == 100) sendPoseTarget(bus, channels, 0.3, 0.1, 0.5236);
   }
   ASSERT_EQ(bridge.state(), BridgeState::Armed) << bridge.message();
+  const int64_t reports_before = bridge.torqueReports();
   const int64_t allocations = allocationsOver(tick);
   EXPECT_EQ(allocations, 0) << "heap allocations in " << kCountedTicks << " ticks of the bridge and emulator loops";
   EXPECT_EQ(bridge.state(), BridgeState::Armed) << bridge.message();
+  EXPECT_GE(bridge.torqueReports() - reports_before, kNumJoints * (kCountedTicks / 10 - 1)) << "ARM_DRIVE_TORQUE flowed";
 
   // The error path: a drive reports an axis error (an e-stop), the bridge faults once, and from then on the
   // loop and its status (with the error's text) allocate nothing either.
