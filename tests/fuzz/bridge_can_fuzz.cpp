@@ -4,8 +4,10 @@
 // ManualClock, so that a replay stamps its states as the run that found it did).
 // Every frame goes through the ODrive decoder and describeErrorFrame as in arm-bridge. After each step:
 // every torque frame the bridge sent is finite and within the configured limit, a non-zero torque goes out only
-// while armed, every ARM_STATE it published passes the controller's checks, and its status decodes.
+// while armed, every ARM_STATE it published passes the controller's checks, every ARM_DRIVE_TORQUE armctl's, and its
+// status decodes.
 #include <arm/bridge_status_t.hpp>
+#include <arm/drive_torque_t.hpp>
 #include <arm/joint_command_t.hpp>
 #include <arm/joint_state_t.hpp>
 #include <linux/can.h>
@@ -84,6 +86,7 @@ struct Harness {
   arm::Publisher<arm::joint_command_t> commands{lcm, channels.command};
   arm::joint_state_t state;
   arm::bridge_status_t status;
+  arm::drive_torque_t drive_torque;
   int64_t last_state_seq = -1;
   int64_t statuses = 0;
   int64_t command_seq = 0;
@@ -94,6 +97,9 @@ struct Harness {
       ARM_FUZZ_REQUIRE(!arm::decodeAndCheck(state, d, n));  // what the controller would accept
       last_state_seq = state.seq;
     });
+    lcm.subscribe(channels.drive_torque, [this](const uint8_t* d, size_t n, int64_t) {
+      ARM_FUZZ_REQUIRE(!arm::decodeAndCheck(drive_torque, d, n));  // what armctl identify would accept
+    }, arm::LcmBus::Delivery::Each);
     lcm.subscribe(channels.bridge_status, [this](const uint8_t* d, size_t n, int64_t) {
       ARM_FUZZ_REQUIRE(arm::decodeChecked(status, d, n));  // what armctl would accept
       ++statuses;

@@ -242,6 +242,10 @@ def can_scripts():
           tick() + bytes([4, 1]) + armed)
     write("bridge_can", "link_down", armed + bytes([6, 3]) + command(1.0, 1.0, 1.0) + tick() + tick(255) +
           bytes([6, 2]) + tick() + bytes([4, 1]) + armed)
+    torques = b"".join(frame_to(n, 0x1C, struct.pack("<ff", 0.5 * n, -0.25 * n)) for n in (1, 2, 3))
+    write("bridge_can", "torque_reports", torques + armed + command(1.0, -2.0, 0.5) + feedback + torques + tick() +
+          frame_to(2, 0x1C, struct.pack("<ff", 1.0, math.nan)) + frame_to(3, 0x1C, b"\1\2\3") +
+          frame_to(1, 0x1C, b"", rtr=True) + tick())
     write("bridge_can", "queries", armed + frame_to(1, 0x01, b"", rtr=True) + bytes([0, 0, 0, 0x23, 0, 4]) +
           b"\0" * 8 + tick())
 
