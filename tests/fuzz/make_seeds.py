@@ -111,6 +111,19 @@ def control_messages():
     m.action, m.speed = arm.motion_command_t.STOP, 0.0
     write("lcm_motion_command_t", "stop", m.encode())
 
+    # fingerprint 8, utime 8, state_seq 8, joint 4, torque 8 (at 28), torque_target 8 (at 36), auth
+    t = unsigned(arm.drive_torque_t())
+    t.utime, t.state_seq, t.joint, t.torque, t.torque_target = 1000, 41, 2, -0.75, -0.8
+    good = t.encode()
+    hostile_variants("lcm_drive_torque_t", good)
+    signed_variants("lcm_drive_torque_t", good)
+    write("lcm_drive_torque_t", "nan", good[:28] + struct.pack(">d", NAN) + good[36:])
+    write("lcm_drive_torque_t", "inf_target", good[:36] + struct.pack(">d", -INF) + good[44:])
+    write("lcm_drive_torque_t", "joint_negative", good[:24] + struct.pack(">i", -1) + good[28:])
+    write("lcm_drive_torque_t", "joint_three", good[:24] + struct.pack(">i", 3) + good[28:])
+    t.state_seq, t.joint = -1, 0
+    write("lcm_drive_torque_t", "before_any_state", t.encode())
+
     prog = unsigned(arm.program_t())
     prog.utime, prog.name = 12, "pick and place"
     for kind, target in ((arm.program_move_t.POSE, [0.3, 0.1, 0.5]), (arm.program_move_t.ARC, [0.1, 0.3, 1.5]),
@@ -229,6 +242,10 @@ def can_scripts():
           tick() + bytes([4, 1]) + armed)
     write("bridge_can", "link_down", armed + bytes([6, 3]) + command(1.0, 1.0, 1.0) + tick() + tick(255) +
           bytes([6, 2]) + tick() + bytes([4, 1]) + armed)
+    torques = b"".join(frame_to(n, 0x1C, struct.pack("<ff", 0.5 * n, -0.25 * n)) for n in (1, 2, 3))
+    write("bridge_can", "torque_reports", torques + armed + command(1.0, -2.0, 0.5) + feedback + torques + tick() +
+          frame_to(2, 0x1C, struct.pack("<ff", 1.0, math.nan)) + frame_to(3, 0x1C, b"\1\2\3") +
+          frame_to(1, 0x1C, b"", rtr=True) + tick())
     write("bridge_can", "queries", armed + frame_to(1, 0x01, b"", rtr=True) + bytes([0, 0, 0, 0x23, 0, 4]) +
           b"\0" * 8 + tick())
 
