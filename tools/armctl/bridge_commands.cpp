@@ -91,6 +91,7 @@ void printStatus(const arm::bridge_status_t& s, bool json) {
                                 {"frames_received", s.frames_received}, {"send_failures", s.send_failures},
                                 {"error_frames", s.error_frames}, {"last_error_frame", s.last_error_frame},
                                 {"malformed_frames", s.malformed_frames}, {"states_published", s.states_published},
+                                {"torque_reports", s.torque_reports},
                                 {"commands_received", s.commands_received},
                                 {"commands_unexpressible", s.commands_unexpressible}, {"axes", axes}};
     std::cout << out.dump(2) << "\n";

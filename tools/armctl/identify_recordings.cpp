@@ -7,8 +7,6 @@
 #include <arm/joint_state_t.hpp>
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include "arm_lcm/excitation_conversion.hpp"
 #include "arm_lcm/message_checks.hpp"
 #include "arm_lcm/message_conversions.hpp"
@@ -16,13 +14,6 @@
 #include "log_reader.hpp"
 
 namespace arm::armctl {
-namespace {
-
-bool usableReport(const arm::drive_torque_t& r) {
-  return r.joint >= 0 && r.joint < kNumJoints && std::isfinite(r.torque) && r.utime > 0;
-}
-
-}  // namespace
 
 IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
   LcmLogReader reader(path);
@@ -73,7 +64,7 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
     } else if (event->channel == channels.bridge_status) {
       if (decodeChecked(bridge, event->data, event->size)) log.bridge_protocol = bridge.protocol;
     } else if (event->channel == channels.drive_torque) {
-      if (!decodeFixedSize(report, event->data, event->size) || !usableReport(report)) {
+      if (!decodeChecked(report, event->data, event->size) || check(report)) {
         ++log.malformed;
         continue;
       }
