@@ -21,6 +21,7 @@ add_library(arm_config
   src/config/read_realtime.cpp
   src/config/read_security.cpp
   src/config/validate.cpp
+  src/key_credentials.cpp
   src/process_cli.cpp)
 add_library(arm::config ALIAS arm_config)
 target_include_directories(arm_config PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

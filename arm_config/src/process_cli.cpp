@@ -1,7 +1,9 @@
 #include "arm_config/process_cli.hpp"
 
+#include <cstdlib>
 #include <iostream>
 
+#include "arm_config/key_credentials.hpp"
 #include "arm_loop/logging.hpp"
 
 namespace arm {
@@ -31,6 +33,8 @@ void addCommonOptions(CLI::App& app, CommonOptions& options) {
 SystemConfig resolveConfig(const CommonOptions& options) {
   SystemConfig config = options.config_path.empty() ? parseConfig("", "<defaults>", options.overrides)
                                                     : loadConfigFile(options.config_path, options.overrides);
+  // Under systemd, a key given by LoadCredential= (a unit's drop-in) where the config names none.
+  useKeyCredentials(config.security, std::getenv("CREDENTIALS_DIRECTORY"));
   if (options.lcm_url) config.lcm.url = *options.lcm_url;
   if (options.channel_prefix) {
     checkChannelPrefix(*options.channel_prefix, "--channel-prefix");

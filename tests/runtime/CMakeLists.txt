@@ -6,7 +6,7 @@ arm_add_gtest(arm_runtime_tests
           message_wire_layout_test.cpp message_hostile_bytes_test.cpp message_fuzz_test.cpp
           message_content_checks_test.cpp message_drops_and_order_test.cpp
           lcm_bus_test.cpp command_gate_test.cpp loop_clock_test.cpp deadline_test.cpp latency_test.cpp message_auth_test.cpp
-          loop_watch_test.cpp
+          loop_watch_test.cpp key_credentials_test.cpp
   LIBRARIES arm::loop arm::lcm arm::signing arm::safety arm::config arm_allocation_counter)
 target_compile_definitions(arm_runtime_tests PRIVATE ARM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/arm.toml"
   ARM_PHYSICAL_CONFIG="${PROJECT_SOURCE_DIR}/config/physical-arm.toml"
