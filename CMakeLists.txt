@@ -62,6 +62,9 @@ add_subdirectory(sim)
 add_subdirectory(view)
 add_subdirectory(tools)
 
+# The files beyond the programs that an install holds, and the Debian package (tools/package.sh).
+include(Package)
+
 if(BUILD_TESTING)
   enable_testing()
   add_subdirectory(tests)

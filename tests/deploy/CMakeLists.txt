@@ -17,7 +17,7 @@ add_test(NAME ops.multihost COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.s
 set_tests_properties(ops.multihost PROPERTIES LABELS ops TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 add_test(NAME ops.systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh
-  ${PROJECT_SOURCE_DIR}/deploy/systemd ${CMAKE_BINARY_DIR})
+  ${ARM_UNITS_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(ops.systemd_units PROPERTIES LABELS ops TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # tools/demo.sh redirected to a file keeps the whole run; and the demo of the physical arm (rigid body,
