@@ -38,8 +38,43 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/programs DESTINATION ${ARM_DOC_DI
 install(DIRECTORY ${ARM_LCMTYPES_PYTHON_DIR}/arm DESTINATION lib/python3/dist-packages
   PATTERN __pycache__ EXCLUDE PATTERN "*.pyc" EXCLUDE)
 
-# The Debian package: tools/package.sh gives ARM_PACKAGE_VERSION (the project's version and the commit).
 set(ARM_PACKAGE_VERSION ${PROJECT_VERSION} CACHE STRING "The Debian package's version")
+
+# Manual pages made from each program's --help (help2man), for the package: tools/package.sh turns them on.
+option(ARM_MAN_PAGES "Make and install man pages from the programs' --help (needs help2man)" OFF)
+if(ARM_MAN_PAGES)
+  find_program(HELP2MAN_EXECUTABLE help2man REQUIRED)
+  set(man_pages "")
+  set(what_arm-plant "the simulated arm, or its drives emulated on CAN")
+  set(what_arm-controller "trajectory, inverse kinematics and joint control of the arm")
+  set(what_arm-bridge "the bridge between LCM and the arm's CAN motor drivers")
+  set(what_armctl "the arm operator's command-line tool")
+  set(what_arm-view "a live view of the arm in a browser")
+  set(what_arm-sim "the arm's nodes on a simulated clock, faster than real time")
+  set(what_arm-lcm-spy "lcm-spy with the arm's message types")
+  foreach(program arm-plant arm-controller arm-bridge armctl arm-view arm-sim arm-lcm-spy)
+    if(program STREQUAL "arm-lcm-spy")  # a copy under its installed name, which the page then shows
+      set(executable ${PROJECT_BINARY_DIR}/man/arm-lcm-spy)
+      configure_file(${PROJECT_SOURCE_DIR}/tools/lcm-spy.sh ${executable} COPYONLY)
+      set(depends ${PROJECT_SOURCE_DIR}/tools/lcm-spy.sh)
+    else()
+      set(executable $<TARGET_FILE:${program}>)
+      set(depends ${program})
+    endif()
+    set(page ${PROJECT_BINARY_DIR}/man/${program}.1)
+    add_custom_command(OUTPUT ${page}.gz
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
+      COMMAND ${HELP2MAN_EXECUTABLE} --no-info --no-discard-stderr --name "${what_${program}}"
+              --version-string ${ARM_PACKAGE_VERSION} --output ${page} ${executable}
+      COMMAND gzip -9nf ${page}
+      DEPENDS ${depends} VERBATIM)
+    list(APPEND man_pages ${page}.gz)
+  endforeach()
+  add_custom_target(arm_man_pages ALL DEPENDS ${man_pages})
+  install(FILES ${man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
+
+# The Debian package: tools/package.sh gives ARM_PACKAGE_VERSION (the project's version and the commit).
 set(ARM_PACKAGE_MAINTAINER "lcm-arm maintainers <maintainers@users.noreply.lcmarm.example>")
 set(package_extra ${PROJECT_BINARY_DIR}/deb)
 # conffiles: every file under /etc/lcm-arm, so that dpkg keeps an operator's edits on upgrade.

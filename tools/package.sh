@@ -2,6 +2,7 @@
 # Builds the Debian package of lcm-arm on Debian 12: build/lcm-arm_VERSION_amd64.deb, its path on the last line.
 #   tools/package.sh                 build (Release, in build/package), package, check, lintian
 #   tools/package.sh --check [DEB]   only the checks and lintian, of DEB or the newest build/lcm-arm_*.deb
+#                                    (exit 77 if there is none: ctest -L package skips)
 # The version is the project's (CMakeLists.txt's project VERSION), then +git, the number of commits and the commit:
 # 0.1.0+git812.g4311d35, which grows with every commit on one branch (and .dirty when the tree has changes).
 # ARM_PACKAGE_VERSION=... overrides it (an upgrade test builds a higher one).
@@ -64,9 +65,10 @@ package_version() {
 }
 
 if [ "${1:-}" = --check ]; then
+  deb=${2:-$(ls -t "$root"/build/lcm-arm_*.deb 2>/dev/null | head -n 1 || true)}
+  # 77: ctest's "skipped" (ctest -L package), when no package was built.
+  [ -n "$deb" ] && [ -f "$deb" ] || { echo "package.sh: no package to check: run tools/package.sh first"; exit 77; }
   arm_install_packages dpkg-dev lintian >&2
-  deb=${2:-$(ls -t "$root"/build/lcm-arm_*.deb 2>/dev/null | head -n 1)}
-  [ -n "$deb" ] && [ -f "$deb" ] || die "no package to check: run tools/package.sh first"
   check_package "$deb"
   echo "$deb"
   exit 0
@@ -74,7 +76,8 @@ fi
 [ $# -eq 0 ] || die "unknown argument '$1' (tools/package.sh [--check [DEB]])"
 
 arm_install_deps >&2
-arm_install_packages dpkg-dev lintian >&2  # dpkg-shlibdeps for CPack's Depends, dpkg-buildflags; lintian
+# dpkg-shlibdeps for CPack's Depends, dpkg-buildflags; help2man for the man pages; lintian
+arm_install_packages dpkg-dev help2man lintian >&2
 version=${ARM_PACKAGE_VERSION:-$(package_version)}
 # The changelog's date: the commit's, so that one commit gives one package.
 SOURCE_DATE_EPOCH=$(git -C "$root" log -1 --format=%ct 2>/dev/null || date +%s)
@@ -87,7 +90,7 @@ build="$root/build/package"
 arm_cmake_build "$build" "build/package/ (Release, for /usr)" -S "$root" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_INSTALL_PREFIX=/usr -DBUILD_TESTING=OFF -DBUILD_BENCHMARKS=OFF -DCMAKE_UNITY_BUILD=ON \
   -DCMAKE_CXX_FLAGS="$cxxflags" -DCMAKE_CXX_FLAGS_RELEASE="-DNDEBUG" -DCMAKE_EXE_LINKER_FLAGS="$ldflags" \
-  -DARM_PACKAGE_VERSION="$version" >&2
+  -DARM_MAN_PAGES=ON -DARM_PACKAGE_VERSION="$version" >&2
 [ -f "$build/lcmtypes/arm_lcmtypes/arm_lcmtypes.jar" ] ||
   die "the types jar was not built (a JDK and lcm.jar: default-jdk-headless, liblcm-java); see $build/build.log"
 rm -rf "$build/cpack"

@@ -20,6 +20,11 @@ add_test(NAME ops.systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_unit
   ${ARM_UNITS_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(ops.systemd_units PROPERTIES LABELS ops TIMEOUT 120 SKIP_RETURN_CODE 77)
 
+# The Debian package's files, control fields, units and lintian (tools/package.sh --check), on the newest
+# build/lcm-arm_*.deb: skipped when none was built, since building one is a second, Release build of its own.
+add_test(NAME package.contents COMMAND ${PROJECT_SOURCE_DIR}/tools/package.sh --check)
+set_tests_properties(package.contents PROPERTIES LABELS package TIMEOUT 120 SKIP_RETURN_CODE 77)
+
 # tools/demo.sh redirected to a file keeps the whole run; and the demo of the physical arm (rigid body,
 # computed torque, a tick of actuation delay) reaches every target.
 add_test(NAME ops.demo_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_output_test.sh ${CMAKE_BINARY_DIR})
