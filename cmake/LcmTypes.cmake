@@ -1,14 +1,16 @@
-# lcm_add_types(<target> FILES <a.lcm>...)
+# lcm_add_types(<target> FILES <a.lcm>... [JAR_NAME <name> JAR_VERSION <version>])
 # Runs lcm-gen on the given .lcm files and creates:
 #   <target>        an INTERFACE library whose include path holds the generated C++ headers;
 #   <target>_python the generated Python package (for tests that decode without LCM);
-#   <target>_java   a jar of the types (for lcm-spy), when a JDK and lcm.jar are present.
+#   <target>_java   a jar of the types (for lcm-spy), when a JDK and lcm.jar are present; installed in share/java
+#                   as <target>.jar, or, with JAR_NAME and JAR_VERSION, as Debian's Java policy names a library:
+#                   <name>-<version>.jar and the link <name>.jar to it.
 find_program(LCM_GEN_EXECUTABLE lcm-gen REQUIRED)
 find_package(Java COMPONENTS Development QUIET)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java /usr/local/share/java PATH_SUFFIXES lcm)
 
 function(lcm_add_types target)
-  cmake_parse_arguments(ARG "" "" "FILES" ${ARGN})
+  cmake_parse_arguments(ARG "" "JAR_NAME;JAR_VERSION" "FILES" ${ARGN})
   set(out ${CMAKE_CURRENT_BINARY_DIR}/${target})
   set(hpps "")
   set(pys "")
@@ -48,7 +50,15 @@ function(lcm_add_types target)
       COMMENT "lcm-gen: Java jar of ${target} for lcm-spy"
       VERBATIM)
     add_custom_target(${target}_jar ALL DEPENDS ${jar})
-    install(FILES ${jar} DESTINATION share/java)  # where tools/lcm-spy.sh, installed in bin/, looks
+    # share/java: where tools/lcm-spy.sh, installed in bin/, looks.
+    if(ARG_JAR_NAME)
+      set(versioned ${ARG_JAR_NAME}-${ARG_JAR_VERSION}.jar)
+      file(CREATE_LINK ${versioned} ${out}/${ARG_JAR_NAME}.jar SYMBOLIC)
+      install(FILES ${jar} DESTINATION share/java RENAME ${versioned})
+      install(FILES ${out}/${ARG_JAR_NAME}.jar DESTINATION share/java)
+    else()
+      install(FILES ${jar} DESTINATION share/java)
+    endif()
     set(${target}_JAR ${jar} PARENT_SCOPE)
   else()
     message(STATUS "No JDK or lcm.jar: the Java jar of ${target} (for lcm-spy) is not built")

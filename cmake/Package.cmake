@@ -3,7 +3,7 @@
 #   units    PREFIX/lib/systemd/system (/lib/systemd/system for /usr), generated from deploy/systemd/*.in
 #   configs  SYSCONFDIR/lcm-arm (/etc/lcm-arm for /usr): conffiles in the package
 #   docs     PREFIX/share/doc/lcm-arm, with deploy/*.toml and config/programs/ as examples/
-#   types    PREFIX/share/java/arm_lcmtypes.jar (cmake/LcmTypes.cmake) and PREFIX/lib/python3/dist-packages/arm
+#   types    PREFIX/share/java/lcm-arm-types.jar (cmake/LcmTypes.cmake) and PREFIX/lib/python3/dist-packages/arm
 include(GNUInstallDirs)
 
 if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
@@ -83,16 +83,16 @@ foreach(file IN LISTS config_files)
   get_filename_component(name ${file} NAME)
   string(APPEND conffiles "${ARM_CONFIG_DIR}/${name}\n")
 endforeach()
-file(WRITE ${package_extra}/conffiles "${conffiles}")
+file(CONFIGURE OUTPUT ${package_extra}/conffiles CONTENT "${conffiles}")
 foreach(script postinst prerm postrm)
   configure_file(${PROJECT_SOURCE_DIR}/deploy/debian/${script} ${package_extra}/${script} COPYONLY)
 endforeach()
 # Debian's copyright file and its changelog (a native package's changelog.gz), both in the doc directory.
-string(TIMESTAMP build_date "%a, %d %b %Y %H:%M:%S +0000" UTC)
-file(WRITE ${package_extra}/changelog
-  "lcm-arm (${ARM_PACKAGE_VERSION}) unstable; urgency=medium\n\n"
-  "  * Built by tools/package.sh from lcm-arm ${ARM_PACKAGE_VERSION}.\n\n"
-  " -- ${ARM_PACKAGE_MAINTAINER}  ${build_date}\n")
+# The date is the day's (the commit's under tools/package.sh, which sets SOURCE_DATE_EPOCH), so that a configure
+# rewrites the file, and a build remakes changelog.gz, only when the version or the day changes.
+string(TIMESTAMP build_date "%a, %d %b %Y 00:00:00 +0000" UTC)
+file(CONFIGURE OUTPUT ${package_extra}/changelog CONTENT
+  "lcm-arm (${ARM_PACKAGE_VERSION}) unstable; urgency=medium\n\n  * Built by tools/package.sh from lcm-arm ${ARM_PACKAGE_VERSION}.\n\n -- ${ARM_PACKAGE_MAINTAINER}  ${build_date}\n")
 add_custom_command(OUTPUT ${package_extra}/changelog.gz
   COMMAND gzip -9nf -k ${package_extra}/changelog
   DEPENDS ${package_extra}/changelog VERBATIM)
@@ -105,15 +105,15 @@ set(CPACK_PACKAGE_NAME lcm-arm)
 set(CPACK_PACKAGE_VERSION ${ARM_PACKAGE_VERSION})
 set(CPACK_PACKAGE_CONTACT ${ARM_PACKAGE_MAINTAINER})
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "real-time control of a 3-joint planar arm over LCM and SocketCAN")
-set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION_SUMMARY}
- lcm-arm runs a robot arm from processes that exchange typed LCM messages at
- a fixed rate: arm-plant simulates the arm, arm-controller plans and controls
- it, and arm-bridge drives the real arm's motor drivers over SocketCAN. armctl
- is the operator's tool and arm-view shows the arm in a browser.
- .
- The package holds the programs, systemd unit templates for each arm
- (arm-plant@NAME, arm-controller@NAME, arm-bridge@NAME), the configs in
- /etc/lcm-arm, and the LCM types for Java (lcm-spy) and Python.")
+# The long description, its lines as they are: CPack puts the summary above it and indents every line.
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "lcm-arm runs a robot arm from processes that exchange typed LCM messages at
+a fixed rate: arm-plant simulates the arm, arm-controller plans and controls
+it, and arm-bridge drives the real arm's motor drivers over SocketCAN. armctl
+is the operator's tool and arm-view shows the arm in a browser.
+
+The package holds the programs, systemd unit templates for each arm
+(arm-plant@NAME, arm-controller@NAME, arm-bridge@NAME), the configs in
+/etc/lcm-arm, and the LCM types for Java (lcm-spy) and Python.")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # lcm-arm_VERSION_amd64.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)

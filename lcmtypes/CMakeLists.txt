@@ -13,7 +13,8 @@ set(ARM_LCM_FILES
   program_t.lcm
   excitation_t.lcm
   drive_torque_t.lcm)
-lcm_add_types(arm_lcmtypes FILES ${ARM_LCM_FILES})
+# Installed as share/java/lcm-arm-types-VERSION.jar with the link lcm-arm-types.jar, as Debian names a jar.
+lcm_add_types(arm_lcmtypes FILES ${ARM_LCM_FILES} JAR_NAME lcm-arm-types JAR_VERSION ${PROJECT_VERSION})
 add_library(arm::lcmtypes ALIAS arm_lcmtypes)
 set(ARM_LCMTYPES_PYTHON_DIR ${arm_lcmtypes_PYTHON_DIR} CACHE INTERNAL "")
 set(ARM_LCMTYPES_JAR "${arm_lcmtypes_JAR}" CACHE INTERNAL "")

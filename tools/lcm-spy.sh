@@ -9,7 +9,7 @@
 # LCM_DEFAULT_URL, else LCM's default (udpm://239.255.76.67:7667?ttl=0).
 # Jars: LCM_JAR and JCHART2D_JAR override the search for lcm.jar and jchart2d; ARM_TYPES_JAR or
 # --types-jar overrides ours (default: build/lcmtypes/arm_lcmtypes/arm_lcmtypes.jar, or
-# PREFIX/share/java/arm_lcmtypes.jar when this script is installed in PREFIX/bin).
+# PREFIX/share/java/lcm-arm-types.jar when this script is installed in PREFIX/bin).
 # --dry-run prints the java command line instead of running it; --print-url and --print-classpath print
 # the URL chosen ("" for LCM's default) and the class path.
 set -euo pipefail
@@ -93,7 +93,7 @@ if [ "$java_dir" != /usr/share/java ]; then
 fi
 
 if [ -z "$types_jar" ]; then
-  for c in "$root/build/lcmtypes/arm_lcmtypes/arm_lcmtypes.jar" "$root/share/java/arm_lcmtypes.jar"; do
+  for c in "$root/build/lcmtypes/arm_lcmtypes/arm_lcmtypes.jar" "$root/share/java/lcm-arm-types.jar"; do
     [ -r "$c" ] && { types_jar=$c; break; }
   done
   [ -n "$types_jar" ] || die "arm_lcmtypes.jar not found: build it (tools/deps.sh installs default-jdk-headless; then cmake --build build --target arm_lcmtypes_jar), or pass --types-jar"

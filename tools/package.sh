@@ -23,7 +23,7 @@ check_package() {
   local file
   for file in /usr/bin/arm-plant /usr/bin/arm-controller /usr/bin/arm-bridge /usr/bin/armctl /usr/bin/arm-view \
               /usr/bin/arm-lcm-spy /lib/systemd/system/arm-plant@.service /lib/systemd/system/arm-controller@.service \
-              /lib/systemd/system/arm-bridge@.service /etc/lcm-arm/arm.toml /usr/share/java/arm_lcmtypes.jar \
+              /lib/systemd/system/arm-bridge@.service /etc/lcm-arm/arm.toml /usr/share/java/lcm-arm-types.jar \
               /usr/lib/python3/dist-packages/arm/__init__.py /usr/lib/python3/dist-packages/arm/joint_state_t.py \
               /usr/share/doc/lcm-arm/copyright /usr/share/doc/lcm-arm/changelog.gz /usr/share/doc/lcm-arm/README.md \
               /usr/share/doc/lcm-arm/deploying.md /usr/share/doc/lcm-arm/examples/two-machines.toml; do
@@ -36,20 +36,23 @@ check_package() {
   for file in $(grep '^/etc/lcm-arm/' <<<"$contents" | grep -v '/$'); do
     grep -qxF "$file" <<<"$conffiles" || problems+=("$file is not a conffile")
   done
-  local unit
+  local tree unit
+  tree=$(mktemp -d)
+  dpkg-deb -x "$deb" "$tree"
   for unit in plant controller bridge; do
-    dpkg-deb --fsys-tarfile "$deb" | tar -xO "./lib/systemd/system/arm-$unit@.service" |
-      grep -q "^ExecStart=/usr/bin/arm-$unit --config /etc/lcm-arm/%i.toml " || problems+=("arm-$unit@.service: ExecStart is not /usr/bin/arm-$unit")
+    grep -q "^ExecStart=/usr/bin/arm-$unit --config /etc/lcm-arm/%i.toml " "$tree/lib/systemd/system/arm-$unit@.service" ||
+      problems+=("arm-$unit@.service: ExecStart is not /usr/bin/arm-$unit")
   done
   # arm-lcm-spy finds the types jar beside its own prefix: /usr/bin/../share/java.
-  dpkg-deb --fsys-tarfile "$deb" | tar -xO ./usr/bin/arm-lcm-spy | grep -qF '"$root/share/java/arm_lcmtypes.jar"' ||
-    problems+=("arm-lcm-spy no longer looks for PREFIX/share/java/arm_lcmtypes.jar")
+  grep -qF '"$root/share/java/lcm-arm-types.jar"' "$tree/usr/bin/arm-lcm-spy" ||
+    problems+=("arm-lcm-spy does not look for PREFIX/share/java/lcm-arm-types.jar")
+  rm -rf "$tree"
   if [ ${#problems[@]} -gt 0 ]; then
-    printf 'package.sh: %s: %s\n' "$deb" "${problems[@]}" >&2
+    for file in "${problems[@]}"; do echo "package.sh: $deb: $file" >&2; done
     return 1
   fi
   echo "package.sh: $(wc -l <<<"$contents") entries, $(wc -l <<<"$conffiles") conffiles; $(grep '^ Depends:' <<<"$info")"
-  # Errors fail; each warning left is explained in docs/deploying.md, "The package".
+  # Errors fail; each warning left is explained in docs/deploying.md, "lintian".
   lintian --fail-on error --no-tag-display-limit "$deb" >&2 || die "lintian reports errors on $deb"
 }
 
