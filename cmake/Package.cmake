@@ -6,10 +6,14 @@
 #   types    PREFIX/share/java/lcm-arm-types.jar (cmake/LcmTypes.cmake) and PREFIX/lib/python3/dist-packages/arm
 include(GNUInstallDirs)
 
+# For /usr, Debian's places: /lib/systemd/system (lintian wants the units there) and /etc/lcm-arm. Elsewhere, paths
+# under the prefix (systemd searches /usr/local/lib/systemd/system).
 if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
-  set(default_unit_dir /lib/systemd/system)  # Debian 12's system unit directory (lintian wants it there)
+  set(default_unit_dir /lib/systemd/system)
+  set(ARM_CONFIG_DIR /etc/lcm-arm)
 else()
-  set(default_unit_dir ${CMAKE_INSTALL_PREFIX}/lib/systemd/system)  # systemd searches /usr/local/lib/systemd/system
+  set(default_unit_dir lib/systemd/system)
+  set(ARM_CONFIG_DIR ${CMAKE_INSTALL_SYSCONFDIR}/lcm-arm)
 endif()
 set(ARM_SYSTEMD_UNIT_DIR ${default_unit_dir} CACHE PATH "Where the systemd unit templates are installed")
 
@@ -25,7 +29,6 @@ foreach(process plant controller bridge)
   install(FILES ${ARM_UNITS_DIR}/arm-${process}@.service DESTINATION ${ARM_SYSTEMD_UNIT_DIR})
 endforeach()
 
-set(ARM_CONFIG_DIR ${CMAKE_INSTALL_FULL_SYSCONFDIR}/lcm-arm)
 file(GLOB config_files ${PROJECT_SOURCE_DIR}/config/*.toml)
 install(FILES ${config_files} DESTINATION ${ARM_CONFIG_DIR})
 

@@ -4,7 +4,7 @@
 #   tools/package.sh --check [DEB]   only the checks and lintian, of DEB or the newest build/lcm-arm_*.deb
 #                                    (exit 77 if there is none: ctest -L package skips)
 # The version is the project's (CMakeLists.txt's project VERSION), then +git, the number of commits and the commit:
-# 0.1.0+git812.g4311d35, which grows with every commit on one branch (and .dirty when the tree has changes).
+# 0.1.0+git364.gfad3952, which grows with every commit on one branch (and .dirty when the tree has changes).
 # ARM_PACKAGE_VERSION=... overrides it (an upgrade test builds a higher one).
 # The build is its own directory, build/package, configured for /usr (the units' ExecStart, /etc/lcm-arm) with
 # Debian's build flags and no tests; build/ stays the developers' /usr/local build that the tests run from.

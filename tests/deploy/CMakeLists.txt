@@ -24,6 +24,9 @@ set_tests_properties(ops.systemd_units PROPERTIES LABELS ops TIMEOUT 120 SKIP_RE
 # build/lcm-arm_*.deb: skipped when none was built, since building one is a second, Release build of its own.
 add_test(NAME package.contents COMMAND ${PROJECT_SOURCE_DIR}/tools/package.sh --check)
 set_tests_properties(package.contents PROPERTIES LABELS package TIMEOUT 120 SKIP_RETURN_CODE 77)
+# Its install, upgrade, remove and purge into a directory (dpkg --root), on the same package.
+add_test(NAME package.lifecycle COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_lifecycle_test.sh)
+set_tests_properties(package.lifecycle PROPERTIES LABELS package TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # tools/demo.sh redirected to a file keeps the whole run; and the demo of the physical arm (rigid body,
 # computed torque, a tick of actuation delay) reaches every target.
