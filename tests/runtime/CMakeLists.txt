@@ -1,7 +1,7 @@
 # Tests of arm_config, arm_lcm, arm_loop, arm_signing and arm_safety: the config file, the message checks against lcm-gen's wire format, and the
 # LCM bus over the in-process "memq://" provider (no network).
 arm_add_gtest(arm_runtime_tests
-  SOURCES config_defaults_test.cpp config_every_key_test.cpp config_text_test.cpp config_overrides_test.cpp
+  SOURCES journal_stream_test.cpp config_defaults_test.cpp config_every_key_test.cpp config_text_test.cpp config_overrides_test.cpp
           config_errors_test.cpp config_renamed_keys_test.cpp config_reference_test.cpp
           message_wire_layout_test.cpp message_hostile_bytes_test.cpp message_fuzz_test.cpp
           message_content_checks_test.cpp message_drops_and_order_test.cpp
