@@ -21,11 +21,12 @@ add_test(NAME ops.systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_unit
 set_tests_properties(ops.systemd_units PROPERTIES LABELS ops TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # The Debian package's files, control fields, units and lintian (tools/package.sh --check), on the newest
-# build/lcm-arm_*.deb: skipped when none was built, since building one is a second, Release build of its own.
-add_test(NAME package.contents COMMAND ${PROJECT_SOURCE_DIR}/tools/package.sh --check)
+# build/lcm-arm_*.deb. Building one is a second, Release build of its own, which CI's 25 minutes have no room for:
+# they run in a configuration of their own, after tools/package.sh: ctest -C package -L package.
+add_test(NAME package.contents COMMAND ${PROJECT_SOURCE_DIR}/tools/package.sh --check CONFIGURATIONS package)
 set_tests_properties(package.contents PROPERTIES LABELS package TIMEOUT 120 SKIP_RETURN_CODE 77)
 # Its install, upgrade, remove and purge into a directory (dpkg --root), on the same package.
-add_test(NAME package.lifecycle COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_lifecycle_test.sh)
+add_test(NAME package.lifecycle COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_lifecycle_test.sh CONFIGURATIONS package)
 set_tests_properties(package.lifecycle PROPERTIES LABELS package TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # tools/demo.sh redirected to a file keeps the whole run; and the demo of the physical arm (rigid body,
