@@ -53,6 +53,7 @@ function(lcm_add_types target)
     # share/java: where tools/lcm-spy.sh, installed in bin/, looks.
     if(ARG_JAR_NAME)
       set(versioned ${ARG_JAR_NAME}-${ARG_JAR_VERSION}.jar)
+      file(MAKE_DIRECTORY ${out})  # at configure time, before the jar's rule has made it
       file(CREATE_LINK ${versioned} ${out}/${ARG_JAR_NAME}.jar SYMBOLIC)
       install(FILES ${jar} DESTINATION share/java RENAME ${versioned})
       install(FILES ${out}/${ARG_JAR_NAME}.jar DESTINATION share/java)
