@@ -18,7 +18,8 @@ void setComponent(std::vector<JointVector>& v, int joint, const std::vector<doub
 }
 
 // The torque at each tick's instant, from torques that act `lag` periods after their tick: linear between ticks.
-void alignTorque(std::vector<JointVector>& torque, double lag) {
+// The joints at_ticks are left as they are.
+void alignTorque(std::vector<JointVector>& torque, double lag, const std::array<bool, kNumJoints>& at_ticks) {
   if (lag == 0.0 || torque.size() < 2) return;
   const std::vector<JointVector> recorded = torque;
   const auto last = static_cast<double>(recorded.size() - 1);
@@ -26,7 +27,9 @@ void alignTorque(std::vector<JointVector>& torque, double lag) {
     const double at = std::clamp(static_cast<double>(k) - lag, 0.0, last);
     const auto below = static_cast<size_t>(std::min(std::floor(at), last - 1.0));
     const double s = at - static_cast<double>(below);
-    torque[k] = (1.0 - s) * recorded[below] + s * recorded[below + 1];
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (!at_ticks[static_cast<size_t>(j)]) torque[k][j] = (1.0 - s) * recorded[below][j] + s * recorded[below + 1][j];
+    }
   }
 }
 
@@ -47,7 +50,7 @@ FilteredMotion filterMotion(const Recording& recording, const FilterOptions& opt
     m.w[k] = grid[k].velocity_rad_s;
     m.torque_Nm[k] = grid[k].torque_Nm;
   }
-  alignTorque(m.torque_Nm, options.torque_lag_periods);
+  alignTorque(m.torque_Nm, options.torque_lag_periods, options.torque_at_ticks);
   if (options.enabled) m.filter.emplace(options.cutoff_hz, options.period_s);
   for (int j = 0; j < kNumJoints; ++j) {
     std::vector<double> q = component(m.q, j), w = component(m.w, j), tau = component(m.torque_Nm, j);

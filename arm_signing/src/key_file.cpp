@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "arm_config/config.hpp"
@@ -20,6 +21,16 @@ std::string octal(mode_t mode) {
   return text;
 }
 
+// A credential of systemd's LoadCredential= ($CREDENTIALS_DIRECTORY, a directory only the service can enter). Where
+// its file system has ACLs (tmpfs: systemd 254 on), systemd leaves the file root's at 0400 and grants the service's
+// user read by an ACL, whose mask shows in the group bits: 0440. Only on ramfs (systemd 252) is it chowned at 0400.
+bool inCredentialsDirectory(const std::string& path) {
+  const char* dir = std::getenv("CREDENTIALS_DIRECTORY");
+  if (dir == nullptr || *dir == '\0') return false;
+  const std::string prefix = std::string(dir) + "/";
+  return path.compare(0, prefix.size(), prefix) == 0 && path.find('/', prefix.size()) == std::string::npos;
+}
+
 std::string problemWith(const std::string& path, int fd, AuthKey& key) {
   struct stat info {};
   if (fstat(fd, &info) != 0) return std::string("cannot stat it: ") + std::strerror(errno);
@@ -29,7 +40,8 @@ std::string problemWith(const std::string& path, int fd, AuthKey& key) {
     return "owned by uid " + std::to_string(info.st_uid) + ", not by this process's user (uid " +
            std::to_string(geteuid()) + ") or root";
   }
-  if ((info.st_mode & 077) != 0) {
+  const mode_t forbidden = info.st_uid == 0 && inCredentialsDirectory(path) ? 037 : 077;
+  if ((info.st_mode & forbidden) != 0) {
     return "mode " + octal(info.st_mode) + " lets others read or write it; it must be 0600 or narrower (chmod 600 '" +
            path + "')";
   }

@@ -69,19 +69,51 @@ TEST(ReportedTorque, AReportStampedAtOrBeforeTheOneBeforeItIsSkipped) {
   for (const RecordedTick& t : ticks) EXPECT_NEAR(t.torque_Nm[2], t.t_s - 1.0, 1e-12);
 }
 
-TEST(ReportedTorque, ADriveSilentForMoreThanFiveReportsRefusesTheRun) {
-  Recording ticks = ticksEvery1ms(300);
+TEST(ReportedTorque, FourReportsLostInARowAreInterpolatedOverAndFiveRefuseTheRun) {
   TorqueReports reports;
   reports[0] = reportsOf(0.995, 0.01, 31, 1.0);
-  reports[0].erase(reports[0].begin() + 10, reports[0].begin() + 16);  // 1.095 s to 1.145 s lost: 70 ms between two
-  const ReportedTorqueUse use = useReportedTorque(ticks, reports);
-  EXPECT_EQ(use.problem, "joint 1's drive reported no torque for 0.070 s before t = 1.155 s (it reports every 10.0 ms): "
-                         "reports were lost; record the run again");
-  // Three lost (40 ms between two) are interpolated over.
-  Recording again = ticksEvery1ms(300);
+  reports[0].erase(reports[0].begin() + 10, reports[0].begin() + 14);  // four lost: 50 ms between two
+  Recording four = ticksEvery1ms(300);
+  EXPECT_EQ(useReportedTorque(four, reports).problem, "");
+  for (const RecordedTick& t : four) EXPECT_NEAR(t.torque_Nm[0], t.t_s - 1.0, 1e-12) << t.t_s;
   reports[0] = reportsOf(0.995, 0.01, 31, 1.0);
-  reports[0].erase(reports[0].begin() + 10, reports[0].begin() + 13);
-  EXPECT_EQ(useReportedTorque(again, reports).problem, "");
+  reports[0].erase(reports[0].begin() + 10, reports[0].begin() + 16);  // six lost: 70 ms between 1.085 s and 1.155 s
+  Recording six = ticksEvery1ms(300);
+  EXPECT_EQ(useReportedTorque(six, reports).problem,
+            "joint 1's drive reported no torque for 0.070 s before t = 1.155 s (it reports every 10.0 ms): reports were "
+            "lost; record the run again");
+}
+
+TEST(ReportedTorque, ADriveThatStopsReportingBeforeTheRunEndsOrStartsLateRefusesIt) {
+  TorqueReports reports;
+  reports[1] = reportsOf(0.995, 0.01, 20, 1.0);  // up to 1.185 s of a run that ends at 1.299 s
+  Recording ticks = ticksEvery1ms(300);
+  EXPECT_EQ(useReportedTorque(ticks, reports).problem,
+            "joint 2's drive reported no torque for 0.114 s at the run's end (it reports every 10.0 ms): reports were "
+            "lost; record the run again");
+  reports[1] = reportsOf(1.105, 0.01, 20, 1.0);
+  Recording late = ticksEvery1ms(300);
+  EXPECT_EQ(useReportedTorque(late, reports).problem,
+            "joint 2's drive reported no torque for 0.105 s at the run's start (it reports every 10.0 ms): reports "
+            "were lost; record the run again");
+}
+
+TEST(ReportedTorque, ADriveWhoseReportsAreAllOutsideTheRunLeavesItTheStatesTorque) {
+  TorqueReports reports;
+  reports[0] = reportsOf(0.5, 0.01, 20, 1.0);  // 0.50 s to 0.69 s: an earlier run's
+  Recording ticks = ticksEvery1ms(100);
+  const ReportedTorqueUse use = useReportedTorque(ticks, reports);
+  EXPECT_EQ(use.problem, "");
+  EXPECT_FALSE(use.any());
+  EXPECT_EQ(ticks.size(), 100u);
+}
+
+TEST(ReportedTorque, EachReportIsPlacedWhereItsTorqueActs) {
+  TorqueReports reports;
+  reports[2] = reportsOf(0.9955, 0.01, 22, 1.0);  // stamped 0.5 ms after the instant the torque t - 1 s is at
+  Recording ticks = ticksEvery1ms(200);
+  ASSERT_EQ(useReportedTorque(ticks, reports, -0.0005).problem, "");
+  for (const RecordedTick& t : ticks) EXPECT_NEAR(t.torque_Nm[2], t.t_s - 1.0 + 0.0005, 1e-12) << t.t_s;
 }
 
 TEST(ReportedTorque, ASingleReportIsTooFew) {

@@ -161,14 +161,15 @@ class IdentifyFromLog : public ::testing::Test {
     return (std::filesystem::temp_directory_path() / ("identify_from_log_" + name + ".lcmlog")).string();
   }
   // Writes a log of both runs, the identification one with `faults`, and reads it back.
-  IdentifyLog makeLog(const std::string& name, const RunFaults& faults = {}, const DriveReports& reports = {}) {
+  IdentifyLog makeLog(const std::string& name, const RunFaults& faults = {}, const DriveReports& reports = {},
+                      double report_lag_s = 0.0) {
     const std::string path = logPath(name);
     {
       LogMaker maker(path, config_, reports);
       maker.play(identify_, "identify", faults);
       maker.play(validate_, "validate");
     }
-    IdentifyLog log = readIdentifyLog(path, Channels::withPrefix(""));
+    IdentifyLog log = readIdentifyLog(path, Channels::withPrefix(""), report_lag_s);
     std::filesystem::remove(path);
     return log;
   }
@@ -215,10 +216,11 @@ TEST_F(IdentifyFromLog, EachRunsStatesAreFoundAndTheArmIsIdentified) {
 // a fifth) would make every inertial parameter a quarter too large; its own reports at 100 Hz are what the fit uses.
 TEST_F(IdentifyFromLog, TheDrivesTorqueReportsAreTheTorqueFitted) {
   const DriveReports odrive{.every_ticks = 10, .commanded_share = 0.8};
-  const IdentifyLog log = makeLog("reports", {}, odrive);
-  // Their torque is the one the state before them carries, stamped 0.15 ms later: --torque-lag says so. Left at
-  // -0.5, the smallest inertias (J2, J3) come out 3 % and 6 % off, the validation NRMS still under 0.03 %.
-  filter_.torque_lag_periods = -0.5 - static_cast<double>(kReportAfter_us) * 1e-6 / kPeriod_s;
+  // Their torque is the one the state before them carries (acting half a tick before it), stamped 0.15 ms after it:
+  // --report-lag says so. At 0, the smallest inertias (J2, J3) come out several per cent off, the validation NRMS
+  // still under 0.03 %.
+  const double report_lag_s = -0.5 * kPeriod_s - static_cast<double>(kReportAfter_us) * 1e-6;
+  const IdentifyLog log = makeLog("reports", {}, odrive, report_lag_s);
   EXPECT_EQ(log.torque_reports, 3 * (std::lround(identify_.duration_s() / kPeriod_s) / 10 +
                                      std::lround(validate_.duration_s() / kPeriod_s) / 10));
   const ExcitationRecording& run = *findExcitation(log, "identify");
@@ -232,13 +234,8 @@ TEST_F(IdentifyFromLog, TheDrivesTorqueReportsAreTheTorqueFitted) {
   expectHiddenArm(id, 0.02, "from the drives' reports at 100 Hz");
   const BaseParameters truth = hiddenBase();
 
-  // The same run from the states alone: the commanded torque, a quarter too large throughout.
-  IdentifyLog commanded = log;
-  for (ExcitationRecording& e : commanded.excitations) {
-    e.torque = {};
-    for (RecordedTick& tick : e.ticks) tick.torque_Nm /= 0.8;  // as the states held it (the reports replaced it)
-  }
-  const Identification from_states = identifyLog(commanded);
+  // The same runs with drives that report nothing: the states' torque, the command, a quarter too large throughout.
+  const Identification from_states = identifyLog(makeLog("commanded", {}, {.commanded_share = 0.8}));
   ASSERT_TRUE(from_states.ok()) << from_states.error;
   for (int i = 0; i < kBaseParameters; ++i) {
     if (id.base.relative_std[i] < 1e-3) {  // the well determined ones: the command's error whole
@@ -249,6 +246,7 @@ TEST_F(IdentifyFromLog, TheDrivesTorqueReportsAreTheTorqueFitted) {
 
 TEST_F(IdentifyFromLog, DrivesThatStopReportingTheirTorqueRefuseTheRun) {
   const Identification id = identifyLog(makeLog("silent-drive", {}, {.every_ticks = 10, .report_gap_s = 0.2}));
+  // "no torque for 0.210 s before t = ...": the gap is its 0.2 s and the interval on either side.
   EXPECT_NE(id.error.find("the identify run: joint 1's drive reported no torque for 0.2"), std::string::npos)
       << id.error;
   EXPECT_NE(id.error.find("(it reports every 10.0 ms): reports were lost"), std::string::npos) << id.error;

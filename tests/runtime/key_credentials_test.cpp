@@ -42,6 +42,29 @@ class CredentialsDirectory {
   std::string dir_;
 };
 
+// systemd 254 and later (tmpfs) leave the credential root's and grant the service's user read by an ACL, whose mask
+// shows as group read: 0440. Accepted in the credentials directory only, and never with a write or other bit.
+TEST(KeyCredentials, ARootCredentialReadableThroughItsAclIsAKeyThereAndOnlyThere) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root to own a root file";
+  CredentialsDirectory credentials;
+  const std::string key = credentials.add(kKeyCredential);
+  chmod(key.c_str(), 0440);
+  AuthKey read{};
+  std::string problem;
+  EXPECT_TRUE(readKeyFile(key, read, problem)) << problem;
+  EXPECT_EQ(read[0], 'k');
+  const std::string elsewhere = (std::filesystem::temp_directory_path() / "arm-key-outside-credentials").string();
+  std::filesystem::copy_file(key, elsewhere, std::filesystem::copy_options::overwrite_existing);
+  chmod(elsewhere.c_str(), 0440);
+  EXPECT_FALSE(readKeyFile(elsewhere, read, problem));
+  EXPECT_NE(problem.find("mode 0440 lets others read or write it"), std::string::npos) << problem;
+  std::filesystem::remove(elsewhere);
+  for (const mode_t mode : {0460, 0444, 0442}) {
+    chmod(key.c_str(), mode);
+    EXPECT_FALSE(readKeyFile(key, read, problem)) << std::oct << mode;
+  }
+}
+
 TEST(KeyCredentials, NoDirectoryOrNoFileIsNoCredential) {
   EXPECT_EQ(credentialFile(nullptr, kKeyCredential), "");
   EXPECT_EQ(credentialFile("", kKeyCredential), "");

@@ -36,7 +36,8 @@ wait_bridge armed 60
 # process for up to a few hundred milliseconds now and then (57 ms and more seen): a gap of up to 250 periods is
 # interpolated over here, which costs the fit accuracy but not the path this proves.
 status=0
-armctl --config "$cfg" identify --base-frequency 0.2 --periods 1 --max-gap 250 --silence-timeout 10 \
+# The emulated drives report the torque of the tick that ended, as the plant's states carry it: --report-lag -0.5.
+armctl --config "$cfg" identify --base-frequency 0.2 --periods 1 --max-gap 250 --silence-timeout 10 --report-lag -0.5 \
   --log "$out/identify.lcmlog" --out "$out/identified.toml" --json > "$out/identify.json" 2> "$out/identify.log" ||
   status=$?
 echo "$status" > "$out/identify-status"

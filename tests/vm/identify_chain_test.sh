@@ -43,5 +43,6 @@ echo "drive torque reports: $(tr -d ' \n' < "$out/drive-torques.json" | cut -c1-
 grep -q '^model = "rigid_body"' "$out/identified.toml" || fail "no rigid body in the identified config"
 # The run is in the log: every state the bridge published while the excitations played.
 "$build/tools/armctl" identify --from-log "$out/identify.lcmlog" --config "$root/config/physical-arm.toml" --max-gap 250 \
+  --report-lag -0.5 \
   > "$out/from-log.txt" 2>&1 || fail "identify --from-log of the guest's log: $(tail -n 5 "$out/from-log.txt")"
 echo "PASS: armctl identify through a real vcan0 and the emulated ODrive drives, config written and loaded"

@@ -109,7 +109,8 @@ if move_or_reflex "$out/move.log" move-joints 45 -60 30 --timeout 150; then
 fi
 # Reached: it holds for 2000 states (2 s of the arm's own clock at 1 kHz), the controller still holding. A reflex may
 # also trip while it holds: under load, emulation starves the loops until the commands come too late, and the drives
-# then hold the arm on their own (loop_delay). That is the reflex outcome too, named, and the arm must come to rest.
+# then hold the arm on their own (loop_delay). That reflex is the reflex outcome too, named, and the arm must come to
+# rest; any other reflex while holding (a velocity, an oscillation) stays a failure: the law is unstable.
 if [ "$(cat "$out/outcome.txt")" = reached ]; then
   t1=$(uptime_s)
   armctl --config "$cfg" bridge status --json > "$out/bridge-status-after.json"
@@ -118,7 +119,7 @@ if [ "$(cat "$out/outcome.txt")" = reached ]; then
   cp "$out/watch-2.log" "$out/watch-hold.log"
   wait_states 2000 "$out/watch-hold.log" "while holding"
   log "2000 states later: $(cat "$out/watch-hold.log")"
-  if grep -q '| fault .*reflex ' "$out/watch-hold.log"; then
+  if grep -q '| fault .*reflex loop_delay' "$out/watch-hold.log"; then
     echo reflex > "$out/outcome.txt"
     log "a reflex while holding: $(sed 's/.*| \(reflex [^|]*\)|.*/\1/' "$out/watch-hold.log")"
   fi

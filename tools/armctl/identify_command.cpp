@@ -162,7 +162,8 @@ int identify(const Options& options, const IdentifyOptions& o) {
     log_path = o.log_path.empty() ? utcNow("identify-%Y%m%d-%H%M%S.lcmlog") : o.log_path;
     if (const int code = runOnArm(options, o, identify_plan, validate_plan, log_path); code != 0) return code;
   }
-  const IdentifyLog log = readIdentifyLog(log_path, Channels::withPrefix(config.lcm.channel_prefix));
+  const IdentifyLog log = readIdentifyLog(log_path, Channels::withPrefix(config.lcm.channel_prefix),
+                                          o.report_lag_periods * config.loop.period_s());
   const ExcitationRecording* identify_run = findExcitation(log, kIdentifyRun);
   const ExcitationRecording* validate_run = findExcitation(log, kValidateRun);
   if (identify_run == nullptr || validate_run == nullptr) {
@@ -176,7 +177,9 @@ int identify(const Options& options, const IdentifyOptions& o) {
   filter.cutoff_hz = o.cutoff_hz;
   filter.torque_lag_periods = o.torque_lag_periods;
   Identification id = identifyArm(*identify_run, *validate_run, config.dynamics.rigid_body, filter, o.max_gap_periods);
-  id.torque_commanded = !id.torque.any() && log.bridge_protocol == "odrive";
+  for (int j = 0; j < kNumJoints; ++j) {
+    id.torque_commanded[static_cast<size_t>(j)] = !id.torque.reported[static_cast<size_t>(j)] && log.bridge_protocol == "odrive";
+  }
   if (!id.ok()) {
     std::cout << "not identified: " << id.error << "\nno config written\n";
     return kExitNotIdentified;
@@ -215,6 +218,10 @@ void addIdentifyCommand(CLI::App& app, IdentifyOptions& o) {
   c->add_option("--torque-lag", o.torque_lag_periods, "Where a state's torque acts, in periods from it (default -0.5: "
                  "the tick that ended at the state, as arm-plant and arm-bridge publish it; 0: sampled with the state)")
       ->check(CLI::Range(-2.0, 2.0));
+  c->add_option("--report-lag", o.report_lag_periods, "Where a drive's torque report (ARM_DRIVE_TORQUE) acts, in "
+                 "periods from its arrival (default 0: a real drive's estimate, sampled as it is sent; -0.5: arm-plant's "
+                 "emulated drives, whose reports hold the torque of the tick that ended)")
+      ->check(CLI::Range(-20.0, 20.0));
   c->add_option("--seed", o.seed, "Of the excitation's search (default 1)");
   c->add_option("--max-gap", o.max_gap_periods, "States lost for up to this many periods are interpolated over; a "
                  "longer gap refuses the run (default 10)")

@@ -33,6 +33,7 @@ struct IdentifyOptions {
   // Where a state's torque acts, in periods from the state: arm-plant and arm-bridge publish the torque of the tick
   // that ended at the state, which acts half a tick before it.
   double torque_lag_periods = -0.5;
+  double report_lag_periods = 0.0;  // of the drives' torque reports
   std::uint64_t seed = 1;
   double silence_timeout_s = 5.0;  // no state for this long: the arm is gone
   double max_gap_periods = 10.0;   // states lost for longer than this refuse the run

@@ -80,8 +80,10 @@ Identification identifyArm(const ExcitationRecording& identify, const Excitation
   result.torque = identify.torque;
   result.ticks = static_cast<int>(identify.ticks.size());
   result.duration_s = identify.ticks.back().t_s - identify.ticks.front().t_s;
+  FilterOptions aligned = filter;
+  aligned.torque_at_ticks = identify.torque.reported;  // the reports were placed where they act
   const DynamicsRegressor regressor(prior);
-  const FilteredMotion motion = filterMotion(identify.ticks, filter);
+  const FilteredMotion motion = filterMotion(identify.ticks, aligned);
   const RegressionData data = stackRegression(motion, regressor, filter.decimation);
   if (!data.regressor.allFinite() || !data.torque_Nm.allFinite()) {
     result.error = "the filtered recording is not finite: check --cutoff and the recorded values";
@@ -100,7 +102,7 @@ Identification identifyArm(const ExcitationRecording& identify, const Excitation
     result.error = "the physically consistent fit: " + result.consistent.reason;
     return result;
   }
-  result.validation = validateTorque(result.consistent.params, validate.ticks, filter);
+  result.validation = validateTorque(result.consistent.params, validate.ticks, aligned);
   if (result.validation.samples() < kMinValidationTicks || !result.validation.nrms.allFinite()) {
     result.error = fmt::format("the validation run leaves {} ticks once the filter's {} s at each end are dropped: "
                                "it needs {}; play a longer one (a lower --base-frequency) or raise --cutoff",

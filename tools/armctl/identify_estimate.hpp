@@ -20,7 +20,7 @@ struct Identification {
   double duration_s = 0.0;  // of the identification run
   int ticks = 0;            // recorded in it
   ReportedTorqueUse torque;      // which joints' torque came from their drive's reports (both runs alike)
-  bool torque_commanded = false;  // the others': the bridge's command, since its drives report none (ODrive)
+  std::array<bool, kNumJoints> torque_commanded{};  // the bridge's command: an ODrive drive that reports none
   bool ok() const { return error.empty(); }
 };
 

@@ -15,7 +15,7 @@
 
 namespace arm::armctl {
 
-IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
+IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels, double report_lag_s) {
   LcmLogReader reader(path);
   IdentifyLog log;
   arm::joint_state_t state;
@@ -100,7 +100,7 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels) {
       tick.torque_Nm = toJointVector(state.torque);
     }
   }
-  for (ExcitationRecording& e : log.excitations) e.torque = useReportedTorque(e.ticks, reports);
+  for (ExcitationRecording& e : log.excitations) e.torque = useReportedTorque(e.ticks, reports, report_lag_s);
   return log;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace arm::armctl {
@@ -38,27 +39,36 @@ std::string newtons(const JointVector& v) { return fmt::format("{:.4g}, {:.4g}, 
 // "state" (the states' own torque: the plant's, or drives that report it with each state, as MIT drives do).
 std::vector<std::string> torqueSources(const Identification& id) {
   std::vector<std::string> sources;
-  for (int j = 0; j < kNumJoints; ++j) {
-    sources.emplace_back(id.torque.reported[static_cast<size_t>(j)] ? "drive_reports"
-                         : id.torque_commanded                      ? "commanded"
-                                                                    : "state");
+  for (size_t j = 0; j < kNumJoints; ++j) {
+    sources.emplace_back(id.torque.reported[j] ? "drive_reports" : id.torque_commanded[j] ? "commanded" : "state");
   }
   return sources;
 }
 
 std::string torqueSourceInWords(const Identification& id) {
-  if (id.torque_commanded) {
-    return "torque: the bridge's command, since its ODrive drives report none (set axis.config.can."
-           "torques_msg_rate_ms = 10 on each): a drive's torque-constant error goes into the fit unseen";
+  const std::vector<std::string> sources = torqueSources(id);
+  if (std::all_of(sources.begin(), sources.end(), [](const std::string& s) { return s == "state"; })) {
+    return "torque: the states' own (measured with each state)";
   }
-  if (!id.torque.any()) return "torque: the states' own (measured with each state)";
-  std::string text = "torque: the drives' own reports (";
-  for (int j = 0; j < kNumJoints; ++j) {
-    const auto i = static_cast<size_t>(j);
+  std::string text = "torque: ";
+  bool commanded = false;
+  for (size_t j = 0; j < kNumJoints; ++j) {
     text += fmt::format("{}joint {} ", j == 0 ? "" : ", ", j + 1);
-    text += id.torque.reported[i] ? fmt::format("at {:.0f} Hz", id.torque.rate_hz[i]) : std::string("from the states");
+    if (id.torque.reported[j]) {
+      text += fmt::format("its drive's reports at {:.0f} Hz", id.torque.rate_hz[j]);
+    } else if (id.torque_commanded[j]) {
+      text += "the bridge's command (its ODrive drive reports none)";
+      commanded = true;
+    } else {
+      text += "the states'";
+    }
   }
-  return text + fmt::format("), {} ticks outside them cut", id.torque.cut_ticks);
+  if (id.torque.cut_ticks > 0) text += fmt::format("; {} ticks at the ends outside the reports cut", id.torque.cut_ticks);
+  if (commanded) {
+    text += "; set axis.config.can.torques_msg_rate_ms = 10 on each drive: with the command, a drive's torque-constant "
+            "error goes into the fit unseen";
+  }
+  return text;
 }
 
 }  // namespace
@@ -94,6 +104,8 @@ nlohmann::json identificationJson(const Identification& id, const std::string& s
           {"validation_samples", id.validation.samples()},
           {"torque_source", torqueSources(id)},
           {"torque_report_rate_hz", {id.torque.rate_hz[0], id.torque.rate_hz[1], id.torque.rate_hz[2]}},
+          {"torque_ticks_cut", id.torque.cut_ticks},
+          {"torque_reports_out_of_order", id.torque.reports_out_of_order},
           {"bound_constraints", boundsInWords(id)},
           {"not_excited", names(id.base.not_excited)},
           {"poorly_determined", names(id.base.poorly_determined)}};

@@ -2,7 +2,8 @@
 // Keys handed to a systemd unit by LoadCredential= (docs/deploying.md, "Keys"). systemd copies each credential into
 // a directory only the service's user can read and names it in $CREDENTIALS_DIRECTORY; the process then finds its
 // key there with no --set. The file is read as any key file is (arm_signing/key_file.hpp): systemd gives it mode 0400
-// and the service's user, which those checks accept.
+// and the service's user (ramfs, systemd 252), or leaves it root's with an ACL for that user, 0440 (tmpfs, systemd
+// 254 on); the key reader accepts both there, and only there.
 #include <string>
 
 #include "arm_config/config.hpp"

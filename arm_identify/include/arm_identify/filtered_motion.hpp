@@ -3,6 +3,7 @@
 // and q'' the derivative of the filtered q'. q'' comes from q' rather than from q twice: the encoder's
 // quantisation (1.5 mrad at 4096 counts) differentiated twice at 1 kHz is 1e3 times worse than the velocity's
 // noise differentiated once, and the drives measure q' themselves.
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -25,6 +26,9 @@ struct FilterOptions {
   // current), 0.5 for one held over the tick after it (a zero-order hold): the state halfway through that tick is
   // the one it accelerates. Left uncorrected, half a tick biases the viscous friction by dg/dq dt / 2 (5 % here).
   double torque_lag_periods = 0.0;
+  // Joints whose torque is already at its tick's instant (the drives' reports, placed by useReportedTorque): the lag
+  // above is the states' torque's, not theirs.
+  std::array<bool, kNumJoints> torque_at_ticks{};
 };
 
 struct FilteredMotion {

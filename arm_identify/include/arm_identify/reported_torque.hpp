@@ -11,26 +11,28 @@
 namespace arm {
 
 struct TorqueReport {
-  double t_s = 0.0;  // on the states' clock
+  double t_s = 0.0;  // its stamp, on the states' clock
   double torque_Nm = 0.0;
 };
 using TorqueReports = std::array<std::vector<TorqueReport>, kNumJoints>;  // per joint, in the order they came
 
-// A report or four lost is interpolated over; a longer silence of a joint's drive refuses the run.
-inline constexpr double kMaxReportGapIntervals = 5.0;
+// Up to this many reports lost in a row are interpolated over; a longer silence of a drive refuses the run.
+inline constexpr int kMaxLostReports = 4;
 
 struct ReportedTorqueUse {
-  std::array<bool, kNumJoints> reported{};   // joints whose torque is their drive's reports
+  std::array<bool, kNumJoints> reported{};   // joints whose torque in this run is their drive's reports
   std::array<double, kNumJoints> rate_hz{};  // their median report rate
-  int cut_ticks = 0;                         // ticks outside the reports' time span, dropped
+  int cut_ticks = 0;                         // ticks at the run's ends outside the reports, dropped
   int reports_out_of_order = 0;              // stamped at or before the report before them: skipped
   std::string problem;                       // why the reports cannot be used, or ""
   bool any() const { return reported[0] || reported[1] || reported[2]; }
 };
 
-// Each joint that has reports gets, at every tick, their linear interpolation at the tick's time; the others keep
-// the states' torque. The ticks before the first or after the last report of any reporting joint are cut.
-ReportedTorqueUse useReportedTorque(Recording& ticks, const TorqueReports& reports,
-                                    double max_gap_intervals = kMaxReportGapIntervals);
+// Each joint with reports inside the run gets, at every tick, their linear interpolation at the tick's time, each
+// report placed at its stamp plus `lag_s` (where the torque it carries acts: 0 for a drive's estimate sampled as it
+// is sent); the others keep the states' torque. Every reporting drive must cover the run to within a silence of
+// kMaxLostReports; the few ticks at its ends outside the reports are cut.
+ReportedTorqueUse useReportedTorque(Recording& ticks, const TorqueReports& reports, double lag_s = 0.0,
+                                    int max_lost_reports = kMaxLostReports);
 
 }  // namespace arm
