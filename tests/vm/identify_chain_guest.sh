@@ -27,7 +27,11 @@ torque_dump=$!
 start plant arm-plant --config "$cfg" $slow $bridge_patience --can vcan0 \
   --set 'plant.initial_position_rad=[-1.5707963267948966, 0.0, 0.0]' --set plant.payload_kg=0.1
 start bridge arm-bridge --config "$cfg" $slow $bridge_patience --can vcan0
-start controller arm-controller --config "$cfg" $slow_controller $bridge_patience
+# As docs/model.md tells a user identifying an arm unlike its config: the collision reflex's thresholds above the
+# model's error for the run (the unknown 0.1 kg and emulation's delays read as up to 2 N m on joint 1, the physical
+# arm's threshold).
+start controller arm-controller --config "$cfg" $slow_controller $bridge_patience \
+  --set 'controller.reflexes.collision_threshold_Nm=[6.0, 3.0, 0.3]' --set 'controller.reflexes.contact_threshold_Nm=[4.0, 2.0, 0.2]'
 wait_bridge idle 60
 wait_until 60 "the controller takes a state" took_state
 armctl --config "$cfg" bridge arm > "$out/arm.log" 2>&1 || fail "armctl bridge arm: $(cat "$out/arm.log")"
