@@ -16,7 +16,7 @@ usage: run-in-systemd-vm.sh [--timeout SECONDS] [--file HOSTPATH:GUESTPATH]... [
 Boots Debian's kernel in qemu with a small initramfs (busybox, the virtio, 9p and overlay modules) that mounts
 this host's root read-only over virtio-9p, puts a tmpfs overlay over it (writes stay in the guest) and hands
 over to /lib/systemd/systemd. Units that are slow or of no use in a VM are masked (tools/vm/systemd-guest/
-masked-units: gettys, timers, timesyncd, logind, postgresql, ...); lo gets multicast and a 224.0.0.0/4 route,
+masked-units: gettys, timers, udev, dbus, logind, postgresql, ...; and most generators); lo gets multicast and a 224.0.0.0/4 route,
 so that LCM's UDP multicast works on loopback. Once multi-user.target is reached, lcm-arm-vm-test.service runs
 SCRIPT as /test.sh (by its #! line), reports its exit status and powers off.
 
@@ -153,6 +153,10 @@ add_file "$stage" "$guest/lcm-arm-vm-lo.service" /etc/systemd/system/lcm-arm-vm-
 ln -s ../lcm-arm-vm-test.service "$units/multi-user.target.wants/"
 ln -s ../lcm-arm-vm-lo.service "$units/sysinit.target.wants/"
 grep -v '^#' "$guest/masked-units" | while read -r u; do [ -n "$u" ] && ln -sf /dev/null "$units/$u"; done
+mkdir -p "$stage/etc/systemd/system-generators"
+grep -v '^#' "$guest/masked-generators" | while read -r g; do
+  [ -n "$g" ] && ln -sf /dev/null "$stage/etc/systemd/system-generators/$g"
+done
 # Volatile journal: nothing to flush to /var, nothing left in the overlay's memory but the run's own.
 printf '[Journal]\nStorage=volatile\n' > "$stage/etc/systemd/journald.conf.d/vm.conf"
 : > "$stage/etc/fstab"  # the host's fstab names the host's disks
@@ -200,7 +204,7 @@ results=$tmp/results.raw
 qemu_cmd=(qemu-system-x86_64 -nodefaults -no-user-config -display none -machine pc "${accel[@]}"
   -m "$mem" -smp "$smp" -no-reboot
   -kernel "$boot_kernel" -initrd "$tmp/initrd.cpio.gz"
-  -append "console=ttyS0 quiet panic=-1 $fast_boot ${ARM_VM_APPEND:-}"
+  -append "console=ttyS0 quiet panic=-1 $fast_boot systemd.unit=multi-user.target ${ARM_VM_APPEND:-}"
   -serial "file:$console" -serial "file:$results"
   -fsdev "local,id=hostroot,path=/,security_model=none,readonly=on,multidevs=remap"
   -device "virtio-9p-pci,fsdev=hostroot,mount_tag=hostroot")

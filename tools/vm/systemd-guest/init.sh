@@ -33,6 +33,9 @@ mount -t overlay overlay -o lowerdir=/lower,upperdir=/upper/data,workdir=/upper/
 mount -t tmpfs -o mode=1777,nosuid,nodev tmpfs /newroot/tmp || fail "mount /tmp"
 mount -t tmpfs -o mode=755,nosuid,nodev tmpfs /newroot/run || fail "mount /run"
 cp -a /stage/. /newroot/ || fail "copy /stage into the root"
+# The host is a docker container: its /.dockerenv would make systemd run as in a container (no udev, no
+# modules, ...). Removing it in the overlay leaves a whiteout: the host's file stays.
+rm -f /newroot/.dockerenv /newroot/run/.containerenv
 mkdir -p /newroot/out
 if [ -e /etc/vm/want-out ]; then
   mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000 out /newroot/out || fail "mount /out (9p tag out)"
