@@ -5,6 +5,7 @@
 # and their rotation, the real-time policy, the chain through arm-bridge@arm1 and the emulated drives on vcan0,
 # stop, and upgrade, remove and purge. Each check is a line of /out/checks.txt; package_test.sh reads it on the host.
 # The package is the one file in /var/cache/lcm-arm-test/ (package_test.sh puts it there).
+# shellcheck disable=SC2317  # the functions run through check and wait_for
 set -u
 out=/out
 mkdir -p "$out"
@@ -48,7 +49,8 @@ check "arm-plant@arm1 is enabled" test "$(systemctl is-enabled arm-plant@arm1)" 
 check "both run" wait_for 60 systemctl is-active -q arm-plant@arm1 arm-controller@arm1
 check "the controller takes states" wait_for 90 watch_shows "| idle "
 check "armctl move-joints reaches the target through the units" move_joints move.log 30 -45 20
-check "armctl move reaches a pose through the units" arm move 0.25 0.15 30 --timeout 120 >> "$out/move.log" 2>&1
+move_pose() { arm move "$@" --timeout 120 >> "$out/move.log" 2>&1; }
+check "armctl move reaches a pose through the units" move_pose 0.25 0.15 30
 
 log "8. the real-time settings are in effect: the loop's and LCM's threads SCHED_FIFO at 80, the others not"
 thread_policies() {  # thread_policies PID: "comm policy priority" of each thread, from chrt and /proc
@@ -63,6 +65,7 @@ for unit in arm-plant@arm1 arm-controller@arm1; do
   check "$unit: $program (the loop) SCHED_FIFO 80" grep -qx "$program SCHED_FIFO 80 " "$out/threads-$program.txt"
   check "$unit: lcm-recv SCHED_FIFO 80" grep -qx "lcm-recv SCHED_FIFO 80 " "$out/threads-$program.txt"
   check "$unit: log-writer SCHED_OTHER" grep -qx "log-writer SCHED_OTHER 0 " "$out/threads-$program.txt"
+  # shellcheck disable=SC2016  # awk's own $1 and $2
   check "$unit: memory locked (VmLck)" awk '$1 == "VmLck:" && $2 > 0 { ok = 1 } END { exit !ok }' \
     "/proc/$(main_pid "$unit")/status"
 done
@@ -77,6 +80,19 @@ check "a new controller process" wait_for 30 \
   bash -c "[ \"\$(systemctl show -P MainPID arm-controller@arm1)\" != $before_kill ] && systemctl is-active -q arm-controller@arm1"
 check "the restarted controller holds the arm where it is (idle)" wait_for 90 watch_shows "| idle "
 cp "$out/watch-last.txt" "$out/watch-after-restart.txt"
+# Bumpless: a simulated second (1000 states) after the restart, the arm is where the killed controller left it. (In
+# lockstep the plant does not step while no controller answers it.)
+seq_of() { sed -n 's/^state seq *\([0-9]*\).*/\1/p' "$1"; }
+q_of() { sed -n 's/.* q ( *\([-0-9.]*\), *\([-0-9.]*\), *\([-0-9.]*\)) deg.*/\1 \2 \3/p' "$1"; }
+restart_seq=$(seq_of "$out/watch-after-restart.txt")
+a_second_later() { watch_line > "$out/watch-settled.txt"; [ "$(seq_of "$out/watch-settled.txt")" -ge $((restart_seq + 1000)) ]; }
+bumpless() {
+  wait_for 120 a_second_later || return 1
+  awk -v a="$(q_of "$out/watch-before-kill.txt")" -v b="$(q_of "$out/watch-settled.txt")" 'BEGIN {
+    n = split(a, p); m = split(b, q); if (n != 3 || m != 3) exit 1
+    for (i = 1; i <= 3; i++) { d = p[i] - q[i]; if (d < 0) d = -d; if (d > 0.5) exit 1 } }'
+}
+check "bumpless: a second after the restart the joints are within 0.5 deg of where they were" bumpless
 check "a move after the restart" move_joints move-after-restart.log -20 30 10
 
 log "5. the journal holds the processes' lines at their levels"
@@ -113,7 +129,10 @@ for bad in mode owner; do
   check "key with the wrong $bad: the status names the file" status_says "arm-controller@bad$bad" "/etc/lcm-arm/keys/bad$bad.key"
 done
 
+# shellcheck source=tests/systemd/package_guest_keys.sh
 . /usr/local/lib/lcm-arm-test/package_guest_keys.sh
+# shellcheck source=tests/systemd/package_guest_can.sh
 . /usr/local/lib/lcm-arm-test/package_guest_can.sh
+# shellcheck source=tests/systemd/package_guest_lifecycle.sh
 . /usr/local/lib/lcm-arm-test/package_guest_lifecycle.sh
 finish

@@ -2,9 +2,13 @@
 # controller and the plant emulating the drives on vcan0, a move through CAN; then `systemctl stop` ends each unit
 # within its TimeoutStopSec with exit 0.
 # shellcheck shell=bash disable=SC2154  # guest_lib.sh's and package_guest.sh's
-stopped_cleanly() {  # stopped_cleanly UNIT: systemctl stop returned; the process exited 0, not killed at the timeout
-  systemctl stop "$1" && prop_is "$1" ActiveState inactive && prop_is "$1" Result success &&
-    prop_is "$1" ExecMainStatus 0 && prop_is "$1" ExecMainCode 1  # CLD_EXITED: it exited, no signal ended it
+# stopped_cleanly UNIT: systemctl stop returned; the process exited 0 (ExecMainCode 1 is CLD_EXITED: no signal ended
+# it, not even the SIGTERM that systemd takes as clean), and was not killed at TimeoutStopSec (Result=timeout). The
+# unit must be enabled: systemd unloads a unit nothing refers to once it stops, and then shows its defaults.
+stopped_cleanly() {
+  systemctl stop "$1" || return 1
+  systemctl show -p ActiveState -p Result -p ExecMainCode -p ExecMainStatus "$1" > "$out/stopped-$1.txt"
+  [ "$(sort "$out/stopped-$1.txt" | tr '\n' ' ')" = "ActiveState=inactive ExecMainCode=1 ExecMainStatus=0 Result=success " ]
 }
 log "7. systemctl stop: each process exits 0 within its TimeoutStopSec"
 check "stop arm-controller@arm1: exit 0" stopped_cleanly arm-controller@arm1
@@ -21,13 +25,17 @@ printf '[Service]\nEnvironment="ARM_ARGS=%s"\n' "--set bridge.encoder_timeout_ms
   > /etc/systemd/system/arm-bridge@arm1.service.d/args.conf
 key_dropin arm-bridge@arm1 arm-key /etc/lcm-arm/keys/arm1.key
 systemctl daemon-reload
-check "start arm-plant@arm1 (on vcan0) and arm-bridge@arm1" systemctl start arm-plant@arm1 arm-bridge@arm1
-check "both run" wait_for 60 systemctl is-active -q arm-plant@arm1 arm-bridge@arm1
+check "enable arm-bridge@arm1" systemctl enable arm-bridge@arm1
+check "start arm-plant@arm1 (on vcan0), arm-bridge@arm1, arm-controller@arm1" \
+  systemctl start arm-plant@arm1 arm-bridge@arm1 arm-controller@arm1
+check "the three run" wait_for 60 systemctl is-active -q arm-plant@arm1 arm-bridge@arm1 arm-controller@arm1
 bridge_state_is() { arm bridge status --json 2>/dev/null | tee "$out/bridge-status.json" | grep -q "\"state\": \"$1\""; }
 arm bridge arm > "$out/bridge-arm.log" 2>&1
 check "armctl bridge arm: the bridge is armed" wait_for 60 bridge_state_is armed
-systemctl start arm-controller@arm1
-check "the controller takes the bridge's states" wait_for 90 watch_shows "| idle "
+# Armed, the arm may have fallen before the controller took it: a reflex holds it, recovered once it rests (as in
+# tests/vm/can_chain_guest.sh).
+recovered() { arm recover > "$out/recover.log" 2>&1; }
+check "the controller takes the arm (armctl recover)" wait_for 90 recovered
 # The lecture's law is proven for no delay and the bridge adds a tick: reached, or a reflex stops the arm, named
 # (as in tests/vm/can_chain_guest.sh); armctl exits 4 for a reflex.
 can_move() {
@@ -38,7 +46,10 @@ can_move() {
   return 1
 }
 check "a move through CAN: reached, or a reflex named" can_move
-check "the bridge's journal shows frames on vcan0" journal_has arm-bridge@arm1 "vcan0"
 for unit in arm-controller@arm1 arm-bridge@arm1 arm-plant@arm1; do
   check "stop $unit: exit 0" stopped_cleanly "$unit"
 done
+frames_both_ways() {  # the bridge's summary at its stop: frames sent and received on vcan0
+  journalctl -b -u arm-bridge@arm1 --no-pager -o cat | grep -q 'stopping; [1-9][0-9]* frames sent, [1-9][0-9]* received'
+}
+check "the bridge sent and received frames on vcan0" frames_both_ways

@@ -1,7 +1,7 @@
 # package_guest_keys.sh: step 6 of package_guest.sh (sourced): the key handed to the units by LoadCredential= is
 # used (a signed move works, an unsigned sender is refused), and a rotation under systemd: as the credential is
 # copied at each start, the units take a new key file by a restart, one at a time (docs/deploying.md, "Keys").
-# shellcheck shell=bash disable=SC2154  # guest_lib.sh's and package_guest.sh's
+# shellcheck shell=bash disable=SC2154,SC2034  # guest_lib.sh's and package_guest.sh's (armctl_key is arm()'s)
 log "6. a key by LoadCredential=: signed moves work, unsigned ones are refused; the key rotated under systemd"
 key_dropin() {  # key_dropin UNIT CREDENTIAL FILE: the drop-in that hands FILE to UNIT as CREDENTIAL
   mkdir -p "/etc/systemd/system/$1.service.d"
@@ -18,7 +18,11 @@ restart_one_by_one() {  # restart_one_by_one WHAT: each keyed unit in turn, each
   wait_for 90 watch_shows "| idle " || { fail "$1: the controller is not idle: $(cat "$out/watch-last.txt")"; return 1; }
 }
 use_key() { armctl_key=(--set "security.key_file=\"$1\""); }  # armctl signs with this key file
-key_ids() { sed -n 's/.*| [a-z]* .*, signed, key \([0-9a-f]*\)\( (also accepts \([0-9a-f]*\))\)\{0,1\}.*/\1 \3/p' "$out/watch-last.txt"; }
+# key_ids: "SIGNING ACCEPTED" as the statuses in the last watch line show them; one line when they all agree.
+key_ids() {
+  grep -o 'signed, key [0-9a-f]*\( (also accepts [0-9a-f]*)\)\{0,1\}' "$out/watch-last.txt" |
+    sed 's/signed, key \([0-9a-f]*\)\( (also accepts \([0-9a-f]*\))\)\{0,1\}/\1 \3/' | sort -u
+}
 
 for unit in "${keyed_units[@]}"; do key_dropin "$unit" arm-key /etc/lcm-arm/keys/arm1.key; done
 use_key /etc/lcm-arm/keys/arm1.key

@@ -29,10 +29,10 @@ problems=()
 grep -q '^FAIL' "$checks" && problems+=("$(grep -c '^FAIL' "$checks") checks failed")
 # Each step of the issue's list has its checks (a scenario that stopped early has not).
 for step in "installed: dpkg" "vcan0 is up" "armctl move-joints reaches" "SCHED_FIFO 80" "zero torque" \
-            "NRestarts=1" "PRIORITY 4" "broken config: failed" "missing config: the status names the file" \
+            "NRestarts=1" "bumpless" "PRIORITY 4" "broken config: failed" "missing config: the status names the file" \
             "key with the wrong mode" "key with the wrong owner" "a signed move works" "an unsigned move is refused" \
             "rotation 3: a move signed with the old key is refused" "stop arm-plant@arm1: exit 0" \
-            "a move through CAN" "stop arm-bridge@arm1: exit 0" "upgrade: the edited conffile kept" \
+            "a move through CAN" "stop arm-bridge@arm1: exit 0" "frames on vcan0" "upgrade: the edited conffile kept" \
             "remove: the configs kept" "purge: the shipped configs gone"; do
   grep -qF -- "$step" "$checks" || problems+=("no check of: $step")
 done
