@@ -8,7 +8,6 @@ add_library(arm_loop
   src/realtime.cpp
   src/thread_roles.cpp
   src/logging.cpp
-  src/journal_stream.cpp
   src/latency_report.cpp)
 add_library(arm::loop ALIAS arm_loop)
 target_include_directories(arm_loop PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -6,27 +6,20 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include <unistd.h>
-
-#include <cstdlib>
 #include <stdexcept>
 
-#include "arm_loop/journal_stream.hpp"
 #include "arm_loop/thread_roles.hpp"
 
 namespace arm {
 namespace {
 
-// Under systemd the lines carry their priority into the journal (journal_stream.hpp).
-std::unique_ptr<spdlog::formatter> formatter() {
-  return makeLogFormatter(isJournalStream(std::getenv("JOURNAL_STREAM"), STDERR_FILENO));
-}
+constexpr const char* kPattern = "%Y-%m-%d %H:%M:%S.%e %n %^%l%$: %v";
 
 }  // namespace
 
 void setupStartupLogging(const std::string& process_name) {
   auto logger = std::make_shared<spdlog::logger>(process_name, std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
-  logger->set_formatter(formatter());
+  logger->set_pattern(kPattern);
   spdlog::set_default_logger(logger);
 }
 
@@ -46,7 +39,7 @@ void setupLogging(const std::string& process_name, const std::string& level) {
   // Logs go to stderr, so stdout stays clean for a tool's output.
   spdlog::drop(process_name);  // the start-up logger of the same name
   auto logger = spdlog::create_async_nb<spdlog::sinks::stderr_color_sink_mt>(process_name);
-  logger->set_formatter(formatter());
+  logger->set_pattern(kPattern);
   logger->set_level(parsed);
   logger->flush_on(spdlog::level::warn);
   spdlog::set_default_logger(logger);

@@ -16,5 +16,3 @@ target_include_directories(arm_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/arm_c
 
 # The status and operator messages' checked decode.
 arm_add_gtest(arm_status_checks_tests SOURCES status_checks_test.cpp LIBRARIES arm::lcm arm_allocation_counter)
-# The log's priorities in the systemd journal (arm_loop/journal_stream.hpp).
-arm_add_gtest(arm_journal_stream_tests SOURCES journal_stream_test.cpp LIBRARIES arm::loop)
