@@ -33,7 +33,7 @@ check "vcan0 is up" ip link show vcan0 up
 log "2. arm-plant@arm1 and arm-controller@arm1 enabled and started; armctl moves the arm through them"
 cp /etc/lcm-arm/arm.toml "$cfg"
 # Plant-only flags go in a drop-in: ARM_ARGS of /etc/lcm-arm/arm1.env reaches all three units of the arm, and
-# arm-controller refuses --lockstep and --can (exit 2). In lockstep, as in the VM tests of tests/vm: emulation
+# arm-controller refuses --lockstep and --can (exit 2), so ARM_ARGS="--can vcan0" there stops the controller. In lockstep, as in the VM tests of tests/vm: emulation
 # cannot hold 1 kHz; and its stalls get ten times the command watchdog, which is meant for real hardware.
 plant_args() {
   mkdir -p /etc/systemd/system/arm-plant@arm1.service.d

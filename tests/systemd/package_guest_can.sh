@@ -23,7 +23,7 @@ printf '[Service]\nEnvironment="ARM_ARGS=%s"\n' "--set bridge.encoder_timeout_ms
 --set bridge.heartbeat_timeout_ms=1500 --set bridge.command_timeout_ms=200 --set bridge.idle_timeout_ms=1000 \
 --set controller.reflexes.loop_delay_window_ticks=1000 --set controller.reflexes.loop_delay_late_states=999" \
   > /etc/systemd/system/arm-bridge@arm1.service.d/args.conf
-key_dropin arm-bridge@arm1 arm-key /etc/lcm-arm/keys/arm1.key
+key_conf arm-bridge@arm1 "arm-key:$arm_key"
 systemctl daemon-reload
 check "enable arm-bridge@arm1" systemctl enable arm-bridge@arm1
 check "start arm-plant@arm1 (on vcan0), arm-bridge@arm1, arm-controller@arm1" \
