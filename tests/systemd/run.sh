@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # run.sh BUILD_DIR: the test under a real systemd (issue 32), by hand: the package, then package_test.sh, whose
-# evidence lands in BUILD_DIR/systemd-package.out. 5 to 12 minutes under software emulation, so not in CI: ctest
+# evidence lands in BUILD_DIR/systemd-package.out. 5 to 14 minutes under software emulation, so not in CI: ctest
 # registers it in a configuration of its own, run by `ctest -C systemd -L systemd` (docs/testing.md).
 # The package: $ARM_SYSTEMD_DEB if set, else the one tools/package.sh builds (the path on its last line).
 set -euo pipefail
