@@ -49,13 +49,16 @@ logged() {
 }
 
 # ExecStart as systemd would run it for instance "test", with this checkout's config in place of
-# /etc/lcm-arm/test.toml and ARM_ARGS giving a private LCM URL.
+# /etc/lcm-arm/test.toml, ARM_ARGS giving a private LCM URL and the process's own ARM_PLANT_ARGS (or ...) unset.
 for p in plant controller; do
   line=$(sed -n 's/^ExecStart=//p' "$units/arm-$p@.service")
   line=${line//\/usr\/local\/bin\/arm-$p/$build/$p/arm-$p}
   line=${line//\/etc\/lcm-arm\/%i.toml/$root/config/arm.toml}
   ARM_ARGS="--lcm-url udpm://239.255.76.67:$port?ttl=0"
   line=${line//\$ARM_ARGS/$ARM_ARGS}
+  process_args="\$ARM_$(echo "$p" | tr a-z A-Z)_ARGS"  # this process's own variable, unset here: nothing
+  [[ "$line" == *"$process_args"* ]] || fail "arm-$p@.service's ExecStart lacks $process_args"
+  line=${line//$process_args/}
   read -r -a cmd <<<"$line"
   "${cmd[@]}" >"$work/$p.log" 2>&1 &
   pid=$!
