@@ -52,6 +52,20 @@ def frame_torques(path, nodes):
     return estimates
 
 
+def same(a, b):
+    return abs(a - b) <= 1e-9 * max(1.0, abs(b))
+
+
+def anchor(frames, reports, window=20):
+    """Where the logged reports start among the frames: the first place where `window` of them follow one another
+    (the drives report the same value for long, at rest, so the first report alone does not place them)."""
+    n = min(window, len(reports))
+    for k in range(len(frames) - n + 1):
+        if all(same(frames[k + i], reports[i]) for i in range(n)):
+            return k
+    return 0
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("candump")
@@ -81,11 +95,11 @@ def main():
         # The joint's torque from the motor's: torque times the gear ratio, in the joint's sense. Its float32 value
         # times the ratio in double, as the bridge computes it.
         joint_side = [e * ratios[j] * directions[j] for e in frames[node]]
-        k = 0
+        k = anchor(joint_side, logged[j])
         matched = skipped = 0
         for torque in logged[j]:
             start = k
-            while k < len(joint_side) and abs(joint_side[k] - torque) > 1e-9 * max(1.0, abs(torque)):
+            while k < len(joint_side) and not same(joint_side[k], torque):
                 k += 1
             if k == len(joint_side):
                 problems.append(f"joint {j + 1}: the report {torque!r} is no Get_Torques frame of node {node} after "
