@@ -2,8 +2,10 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 #include "arm_config/key_credentials.hpp"
+#include "arm_loop/journal_stream.hpp"
 #include "arm_loop/logging.hpp"
 
 namespace arm {
@@ -52,6 +54,18 @@ SystemConfig resolveConfig(const CommonOptions& options) {
   return config;
 }
 
+namespace {
+
+// What stops a process, on stderr: each line into the journal as an error (journal_stream.hpp), as its log lines
+// are at their levels, when stderr is the journal.
+void printFatal(const std::string& text) {
+  const bool to_journal = isJournalStream(std::getenv("JOURNAL_STREAM"), 2);
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) std::cerr << (to_journal ? "<3>" : "") << line << "\n";
+}
+
+}  // namespace
+
 int runProcess(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   try {
     app.parse(argc, argv);
@@ -60,23 +74,26 @@ int runProcess(CLI::App& app, int argc, char** argv, const std::function<int()>&
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    std::ostringstream why;
+    app.exit(e, std::cout, why);
+    printFatal(why.str());
     return kExitUsage;
   }
   setupStartupLogging(app.get_name());
+  const auto fatal = [&app](const std::exception& e) { printFatal(app.get_name() + ": " + e.what()); };
   try {
     return body();
   } catch (const RealtimeError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    fatal(e);
     return kExitUsage;
   } catch (const ConfigError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    fatal(e);
     return kExitUsage;
   } catch (const std::invalid_argument& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    fatal(e);
     return kExitUsage;
   } catch (const std::exception& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    fatal(e);
     return 1;
   }
 }

@@ -70,4 +70,20 @@ for p in plant controller; do
   [ "$status" -eq 0 ] || { cat "$work/$p.log"; fail "arm-$p exited $status on SIGTERM, expected 0"; }
   echo "arm-$p from its ExecStart line: started, and exited 0 on SIGTERM"
 done
+
+# Under a unit stderr is the journal, which JOURNAL_STREAM names (device:inode): what stops a process (here a missing
+# config, refused by the command line) is filed as an error, <3> on each line, as its log lines are at their levels.
+# A file stands in for the journal's stream.
+journal="$work/journal-stream"
+: >"$journal"
+status=0
+JOURNAL_STREAM=$(stat -c '%d:%i' "$journal") "$build/controller/arm-controller" --config "$work/missing.toml" \
+  >/dev/null 2>>"$journal" || status=$?
+[ "$status" -eq 2 ] || fail "arm-controller with a missing config exited $status, expected 2"
+grep -q '^<3>--config: File does not exist: .*missing.toml' "$journal" || fail "not filed as an error in the journal: $(cat "$journal")"
+: >"$journal.other"
+JOURNAL_STREAM=$(stat -c '%d:%i' "$journal") "$build/controller/arm-controller" --config "$work/missing.toml" \
+  >/dev/null 2>>"$journal.other" || true
+grep -q '^--config: File does not exist' "$journal.other" || fail "a stderr that is not the journal got a priority: $(cat "$journal.other")"
+echo "a fatal error into the journal: $(head -c 60 "$journal")"
 echo "PASS"
