@@ -255,6 +255,16 @@ done
 stopped=1
 kill "$killer" 2>/dev/null || true
 wait "$killer" 2>/dev/null || true
+# A process stopped before it opened its FIFO (one that failed at once, the others stopped at its heels) leaves its
+# prefixer waiting to open the reading end, for ever: an empty writer lets it through to the end of its input.
+# Opened non-blocking, the writer fails at once where no prefixer waits; poked until each prefixer has ended.
+for i in "${!processes[@]}"; do
+  for _ in $(seq 50); do
+    kill -0 "${prefixers[$i]}" 2>/dev/null || break
+    dd if=/dev/null of="$run_dir/${processes[$i]}" oflag=nonblock conv=notrunc status=none 2>/dev/null || true
+    sleep 0.1
+  done
+done
 wait "${prefixers[@]}" 2>/dev/null || true
 if [ "$failed" = 0 ]; then say "all stopped cleanly"; exit 0; fi
 exit 1
