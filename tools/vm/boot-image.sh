@@ -97,3 +97,43 @@ extract_vmlinux() {  # extract_vmlinux BZIMAGE OUT: the uncompressed ELF kernel,
     return 1
   fi
 }
+
+# run_qemu TIMEOUT CONSOLE QUIET LOG COMMAND...: runs qemu's COMMAND (its output to LOG) until it ends or TIMEOUT s
+# pass, whichever comes first (then it is killed), showing CONSOLE as it grows unless QUIET is 1. Sets qemu_rc,
+# timed_out, start_ns and end_ns; qemu_pid, tail_pid and timer_pid are set while it runs, for the caller's cleanup.
+run_qemu() {
+  local timeout=$1 console=$2 quiet=$3 log=$4 ended=""
+  shift 4
+  local pdeath=()  # qemu dies with this script, even when it is killed
+  if command -v setpriv >/dev/null 2>&1 && setpriv --pdeathsig KILL true 2>/dev/null; then
+    pdeath=(setpriv --pdeathsig KILL)
+  fi
+  start_ns=$(date +%s%N)
+  "${pdeath[@]}" "$@" </dev/null >"$log" 2>&1 &
+  qemu_pid=$!
+  if [ "$quiet" = 0 ]; then
+    tail -n +1 -s 0.1 --pid="$qemu_pid" -f "$console" &
+    tail_pid=$!
+  fi
+  sleep "$timeout" &  # the timer: it ends at the timeout
+  timer_pid=$!
+  timed_out=0
+  qemu_rc=0
+  wait -n -p ended "$qemu_pid" "$timer_pid" || qemu_rc=$?
+  if [ "$ended" = "$qemu_pid" ]; then
+    kill "$timer_pid" 2>/dev/null || true
+    wait "$timer_pid" 2>/dev/null || true
+  else
+    timed_out=1
+    qemu_rc=0
+    kill -KILL "$qemu_pid" 2>/dev/null || true
+    wait "$qemu_pid" 2>/dev/null || qemu_rc=$?
+  fi
+  timer_pid=""
+  qemu_pid=""
+  end_ns=$(date +%s%N)
+  if [ -n "$tail_pid" ]; then
+    wait "$tail_pid" 2>/dev/null || true
+    tail_pid=""
+  fi
+}

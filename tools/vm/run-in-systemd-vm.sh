@@ -213,40 +213,8 @@ if [ -n "$out_dir" ]; then
   qemu_cmd+=(-fsdev "local,id=out,path=$(cd "$out_dir" && pwd),security_model=none"
     -device "virtio-9p-pci,fsdev=out,mount_tag=out")
 fi
-pdeath=()  # if this script is killed without its trap (SIGKILL from a test runner), the kernel kills qemu too
-if command -v setpriv >/dev/null 2>&1 && setpriv --pdeathsig KILL true 2>/dev/null; then
-  pdeath=(setpriv --pdeathsig KILL)
-fi
-
-start_ns=$(date +%s%N)
-"${pdeath[@]}" "${qemu_cmd[@]}" </dev/null >"$tmp/qemu.log" 2>&1 &
-qemu_pid=$!
-if [ "$quiet" = 0 ]; then
-  tail -n +1 -s 0.1 --pid="$qemu_pid" -f "$console" &
-  tail_pid=$!
-fi
-sleep "$timeout_s" &
-timer_pid=$!
-timed_out=0
-qemu_rc=0
-ended=""
-wait -n -p ended "$qemu_pid" "$timer_pid" || qemu_rc=$?
-if [ "$ended" = "$qemu_pid" ]; then
-  kill "$timer_pid" 2>/dev/null || true
-  wait "$timer_pid" 2>/dev/null || true
-else
-  timed_out=1
-  qemu_rc=0
-  kill -KILL "$qemu_pid" 2>/dev/null || true
-  wait "$qemu_pid" 2>/dev/null || qemu_rc=$?
-fi
-timer_pid=""
-qemu_pid=""
-end_ns=$(date +%s%N)
-if [ -n "$tail_pid" ]; then
-  wait "$tail_pid" 2>/dev/null || true
-  tail_pid=""
-fi
+# Until it ends or the --timeout; killed with this script even without its trap (SIGKILL from a test runner).
+run_qemu "$timeout_s" "$console" "$quiet" "$tmp/qemu.log" "${qemu_cmd[@]}"
 
 # ---------------------------------------------------------------------------------------------- results
 tr -d '\r' < "$results" > "$tmp/results.txt"

@@ -307,42 +307,8 @@ if [ -n "$out_dir" ]; then
   truncate -s 4G "$tmp/out.img"
   qemu_cmd+=(-drive "file=$tmp/out.img,format=raw,if=virtio,cache=unsafe")
 fi
-# If this script is killed without running its trap (SIGKILL from a test runner), the kernel kills qemu too.
-pdeath=()
-if command -v setpriv >/dev/null 2>&1 && setpriv --pdeathsig KILL true 2>/dev/null; then
-  pdeath=(setpriv --pdeathsig KILL)
-fi
-
-start_ns=$(date +%s%N)
-"${pdeath[@]}" "${qemu_cmd[@]}" </dev/null >"$tmp/qemu.log" 2>&1 &
-qemu_pid=$!
-if [ "$quiet" = 0 ]; then
-  tail -n +1 -s 0.1 --pid="$qemu_pid" -f "$console" &
-  tail_pid=$!
-fi
-# Wait for qemu to end, or for the --timeout: whichever comes first (the timer is a sleep that ends then).
-sleep "$timeout_s" &
-timer_pid=$!
-timed_out=0
-qemu_rc=0
-ended=""
-wait -n -p ended "$qemu_pid" "$timer_pid" || qemu_rc=$?
-if [ "$ended" = "$qemu_pid" ]; then
-  kill "$timer_pid" 2>/dev/null || true
-  wait "$timer_pid" 2>/dev/null || true
-else
-  timed_out=1
-  qemu_rc=0
-  kill -KILL "$qemu_pid" 2>/dev/null || true
-  wait "$qemu_pid" 2>/dev/null || qemu_rc=$?
-fi
-timer_pid=""
-qemu_pid=""
-end_ns=$(date +%s%N)
-if [ -n "$tail_pid" ]; then
-  wait "$tail_pid" 2>/dev/null || true
-  tail_pid=""
-fi
+# Until it ends or the --timeout; killed with this script even without its trap (SIGKILL from a test runner).
+run_qemu "$timeout_s" "$console" "$quiet" "$tmp/qemu.log" "${qemu_cmd[@]}"
 
 # ---------------------------------------------------------------------------------------------- results
 tr -d '\r' < "$results" > "$tmp/results.txt"
