@@ -41,7 +41,7 @@ std::string silence(int joint, double silent_s, const char* where, double interv
 
 }  // namespace
 
-ReportedTorqueUse useReportedTorque(Recording& ticks, const TorqueReports& reports, double lag_s,
+ReportedTorqueUse useReportedTorque(Recording& ticks, const TorqueReports& reports, double lag_s, double max_gap_s,
                                     int max_lost_reports) {
   ReportedTorqueUse use;
   if (ticks.empty()) return use;
@@ -64,7 +64,7 @@ ReportedTorqueUse useReportedTorque(Recording& ticks, const TorqueReports& repor
     const double interval_s = medianInterval(r);
     use.rate_hz[i] = 1.0 / interval_s;
     // max_lost_reports missing in a row span max_lost_reports + 1 intervals; half of one more for the stamps' jitter.
-    limit_s[i] = (max_lost_reports + 1.5) * interval_s;
+    limit_s[i] = std::max((max_lost_reports + 1.5) * interval_s, max_gap_s);
     if (r.front().t_s > start_s + limit_s[i]) {
       use.problem = silence(j, r.front().t_s - start_s, "at the run's start", interval_s);
       return use;

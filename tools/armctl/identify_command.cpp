@@ -163,7 +163,8 @@ int identify(const Options& options, const IdentifyOptions& o) {
     if (const int code = runOnArm(options, o, identify_plan, validate_plan, log_path); code != 0) return code;
   }
   const IdentifyLog log = readIdentifyLog(log_path, Channels::withPrefix(config.lcm.channel_prefix),
-                                          o.report_lag_periods * config.loop.period_s());
+                                          o.report_lag_periods * config.loop.period_s(),
+                                          o.max_gap_periods * config.loop.period_s());
   const ExcitationRecording* identify_run = findExcitation(log, kIdentifyRun);
   const ExcitationRecording* validate_run = findExcitation(log, kValidateRun);
   if (identify_run == nullptr || validate_run == nullptr) {
@@ -223,8 +224,9 @@ void addIdentifyCommand(CLI::App& app, IdentifyOptions& o) {
                  "emulated drives, whose reports hold the torque of the tick that ended)")
       ->check(CLI::Range(-20.0, 20.0));
   c->add_option("--seed", o.seed, "Of the excitation's search (default 1)");
-  c->add_option("--max-gap", o.max_gap_periods, "States lost for up to this many periods are interpolated over; a "
-                 "longer gap refuses the run (default 10)")
+  c->add_option("--max-gap", o.max_gap_periods, "States lost for up to this many periods are interpolated over, and "
+                 "so are the drives' torque reports (always four lost in a row); a longer gap refuses the run "
+                 "(default 10)")
       ->check(CLI::Range(1.0, 1000.0));
   c->add_option("--silence-timeout", o.silence_timeout_s, "No state for this long ends the run [s] (default 5)")
       ->check(CLI::PositiveNumber);

@@ -15,7 +15,8 @@
 
 namespace arm::armctl {
 
-IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels, double report_lag_s) {
+IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels, double report_lag_s,
+                            double max_gap_s) {
   LcmLogReader reader(path);
   IdentifyLog log;
   arm::joint_state_t state;
@@ -100,7 +101,7 @@ IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels, d
       tick.torque_Nm = toJointVector(state.torque);
     }
   }
-  for (ExcitationRecording& e : log.excitations) e.torque = useReportedTorque(e.ticks, reports, report_lag_s);
+  for (ExcitationRecording& e : log.excitations) e.torque = useReportedTorque(e.ticks, reports, report_lag_s, max_gap_s);
   return log;
 }
 

@@ -35,9 +35,11 @@ struct IdentifyLog {
   std::string bridge_protocol;      // the drives' protocol, when a bridge's status is in the log ("odrive", "mit")
 };
 
-// report_lag_s: where a drive's torque report acts, after its stamp (useReportedTorque). Throws std::runtime_error
-// when the file cannot be opened.
-IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels, double report_lag_s = 0.0);
+// report_lag_s: where a drive's torque report acts, after its stamp; max_gap_s: the longest silence of a drive's
+// reports interpolated over, if longer than a few reports (useReportedTorque). Throws std::runtime_error when the
+// file cannot be opened.
+IdentifyLog readIdentifyLog(const std::string& path, const Channels& channels, double report_lag_s = 0.0,
+                            double max_gap_s = 0.0);
 
 // The last recording of that name, or null.
 const ExcitationRecording* findExcitation(const IdentifyLog& log, const std::string& name);

@@ -16,7 +16,8 @@ struct TorqueReport {
 };
 using TorqueReports = std::array<std::vector<TorqueReport>, kNumJoints>;  // per joint, in the order they came
 
-// Up to this many reports lost in a row are interpolated over; a longer silence of a drive refuses the run.
+// Up to this many reports lost in a row are interpolated over; a longer silence of a drive refuses the run, unless
+// it is within the gap the user lets the states have (max_gap_s below, armctl identify --max-gap).
 inline constexpr int kMaxLostReports = 4;
 
 struct ReportedTorqueUse {
@@ -31,8 +32,9 @@ struct ReportedTorqueUse {
 // Each joint with reports inside the run gets, at every tick, their linear interpolation at the tick's time, each
 // report placed at its stamp plus `lag_s` (where the torque it carries acts: 0 for a drive's estimate sampled as it
 // is sent); the others keep the states' torque. Every reporting drive must cover the run to within a silence of
-// kMaxLostReports; the few ticks at its ends outside the reports are cut.
+// max_lost_reports reports, or of max_gap_s if that is longer: the same tolerance for lost torques as for lost
+// states. The few ticks at its ends outside the reports are cut.
 ReportedTorqueUse useReportedTorque(Recording& ticks, const TorqueReports& reports, double lag_s = 0.0,
-                                    int max_lost_reports = kMaxLostReports);
+                                    double max_gap_s = 0.0, int max_lost_reports = kMaxLostReports);
 
 }  // namespace arm
