@@ -52,12 +52,33 @@ std::string problemWith(const std::string& path, int fd, AuthKey& key) {
   return "";
 }
 
+// Why open() failed. Permission denied is what a key of the wrong owner or mode, or in a folder it cannot enter,
+// gives a process that is not root (a unit's DynamicUser above all): the file's owner and mode, where stat() can
+// still read them, say which, and the hint how such a key is given.
+std::string cannotOpen(const std::string& path, int error) {
+  std::string problem = std::string("cannot open it: ") + std::strerror(error);
+  if (error != EACCES) return problem;
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0) {
+    problem += " (owned by uid " + std::to_string(info.st_uid) + " at mode " + octal(info.st_mode) +
+               ", and this process runs as uid " + std::to_string(geteuid()) + ")";
+  } else {
+    problem += " (this process, uid " + std::to_string(geteuid()) + ", cannot enter its folder)";
+  }
+  if (std::getenv("INVOCATION_ID") != nullptr) {  // started by systemd
+    problem += "; under systemd give the key through LoadCredential= instead (docs/deploying.md, \"Keys\")";
+  } else {
+    problem += "; the key must be this user's, at mode 0600 (chown, then chmod 600 '" + path + "')";
+  }
+  return problem;
+}
+
 }  // namespace
 
 bool readKeyFile(const std::string& path, AuthKey& key, std::string& problem) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
   if (fd < 0) {
-    problem = std::string("cannot open it: ") + std::strerror(errno);
+    problem = cannotOpen(path, errno);
   } else {
     problem = problemWith(path, fd, key);
     ::close(fd);

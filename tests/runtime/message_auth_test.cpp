@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -46,6 +47,7 @@ class KeyFolder {
     return path;
   }
   std::string path(const std::string& name) const { return folder_ + "/" + name; }
+  const std::string& folder() const { return folder_; }
 
  private:
   std::string folder_;
@@ -117,6 +119,60 @@ TEST(KeyFile, RefusesAFileOwnedBySomeoneElse) {
   const std::string problem = errorOf(path);
   EXPECT_NE(problem.find("owned by uid " + std::to_string(other) + ", not by this process's user"), std::string::npos)
       << problem;
+}
+
+// readKeyFile's problem with `path`, as a process of uid and gid 65534 (nobody) sees it, with or without systemd's
+// INVOCATION_ID: run in a child, whose user is dropped before it reads.
+std::string problemAsNobody(const std::string& path, bool under_systemd) {
+  int fds[2];
+  if (pipe(fds) != 0) return "pipe failed";
+  const pid_t child = fork();
+  if (child == 0) {
+    close(fds[0]);
+    if (under_systemd) {
+      setenv("INVOCATION_ID", "0123456789abcdef0123456789abcdef", 1);
+    } else {
+      unsetenv("INVOCATION_ID");
+    }
+    if (setgid(65534) != 0 || setuid(65534) != 0) _exit(3);
+    AuthKey key{};
+    std::string problem;
+    const bool read = readKeyFile(path, key, problem);
+    const std::string said = read ? "read it" : problem;
+    _exit(write(fds[1], said.data(), said.size()) == static_cast<ssize_t>(said.size()) ? 0 : 4);
+  }
+  close(fds[1]);
+  std::string said;
+  char buffer[512];
+  for (ssize_t n; (n = read(fds[0], buffer, sizeof buffer)) > 0;) said.append(buffer, static_cast<size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? said : "the child failed: " + std::to_string(status);
+}
+
+// A key the process cannot even open (root's 0600 file, named by --set to a unit's DynamicUser): the error says whose
+// file it is, at what mode, and how such a key is given.
+TEST(KeyFile, AKeyThisUserCannotOpenIsNamedWithItsOwnerModeAndTheWayToGiveIt) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root to read as another user";
+  KeyFolder keys;
+  const std::string path = keys.write("roots.key", 1);
+  ASSERT_EQ(chmod(keys.folder().c_str(), 0711), 0);  // the folder lets anyone reach the file, not list it
+  const std::string by_hand = problemAsNobody(path, false);
+  EXPECT_EQ(by_hand, "security key file '" + path + "': cannot open it: Permission denied (owned by uid 0 at mode "
+                     "0600, and this process runs as uid 65534); the key must be this user's, at mode 0600 (chown, "
+                     "then chmod 600 '" + path + "')");
+  const std::string under_systemd = problemAsNobody(path, true);
+  EXPECT_NE(under_systemd.find("(owned by uid 0 at mode 0600, and this process runs as uid 65534); under systemd give "
+                               "the key through LoadCredential= instead (docs/deploying.md, \"Keys\")"),
+            std::string::npos)
+      << under_systemd;
+  ASSERT_EQ(chmod(keys.folder().c_str(), 0700), 0);  // root's keys folder, as docs/deploying.md makes it
+  const std::string hidden = problemAsNobody(path, true);
+  EXPECT_NE(hidden.find("cannot open it: Permission denied (this process, uid 65534, cannot enter its folder); under "
+                        "systemd give the key through LoadCredential="),
+            std::string::npos)
+      << hidden;
 }
 
 // Every signed type ends in auth_t, so the seal's 48 bytes are the encoding's last: a field added after auth would

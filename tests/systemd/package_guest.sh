@@ -127,6 +127,9 @@ for bad in mode owner; do
   systemctl start "arm-controller@bad$bad"
   check "key with the wrong $bad: failed with exit 2, not restarted" wait_for 60 unit_failed_for_good "arm-controller@bad$bad"
   check "key with the wrong $bad: the status names the file" status_says "arm-controller@bad$bad" "/etc/lcm-arm/keys/bad$bad.key"
+  # The DynamicUser cannot enter root's keys folder: the status says how a unit gets a key.
+  check "key with the wrong $bad: the status points to LoadCredential" status_says "arm-controller@bad$bad" \
+    "give the key through LoadCredential="
 done
 
 # shellcheck source=tests/systemd/package_guest_keys.sh
