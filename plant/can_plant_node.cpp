@@ -21,7 +21,7 @@ std::unique_ptr<EmulatedDrives> makeDrives(const SystemConfig& config, can::CanB
   if (config.can.protocol == "mit") {
     return std::make_unique<MitEmulator>(config.plant.can, config.can, can, config.plant.torque_limit_Nm);
   }
-  return std::make_unique<OdriveEmulator>(config.plant.can, config.can, can);
+  return std::make_unique<OdriveEmulator>(config.plant.can, config.can, can, config.limits.velocity_max_rad_s);
 }
 
 }  // namespace
@@ -67,7 +67,7 @@ void CanPlantNode::step(int64_t now_ns) {
   // The drives' torques act from this tick on, after the configured actuation delay.
   arm_.command(drives_->actuation(now_ns), arm_.tick());
   arm_.step();
-  drives_->stepped();
+  drives_->stepped(arm_.measured());
   ++ticks_;
   // Encoder estimates at their own rate (every step in lockstep).
   encoder_credit_ += options_.lockstep ? 1.0 : config_.plant.can.encoder_rate_hz * config_.loop.period_s();

@@ -32,7 +32,8 @@ class EmulatedDrives {
   virtual bool commandRoundComplete() const = 0;
   // Lockstep: whether the plant waits for rounds at all (MIT drives are polled every tick, even when resting).
   virtual bool stepsOnRounds() const = 0;
-  virtual void stepped() = 0;  // the plant stepped: a new round starts
+  // The plant stepped, to `measured`: a new round starts, and a drive watching its own speed sees it.
+  virtual void stepped(const JointState& measured) = 0;
   virtual int armedAxes() const = 0;
 
   virtual void silence(int joint) = 0;

@@ -118,7 +118,7 @@ bool MitEmulator::commandRoundComplete() const {
   return any;
 }
 
-void MitEmulator::stepped() {
+void MitEmulator::stepped(const JointState&) {
   for (MitAxis& a : axes_) a.command_since_step = false;
 }
 

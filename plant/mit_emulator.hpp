@@ -49,7 +49,7 @@ class MitEmulator final : public EmulatedDrives {
   void sendAnswers(const JointState& measured) override;
   bool commandRoundComplete() const override;
   bool stepsOnRounds() const override { return true; }
-  void stepped() override;
+  void stepped(const JointState& measured) override;
   int armedAxes() const override;
 
   void silence(int joint) override { axes_[static_cast<size_t>(joint)].silent = true; }

@@ -9,11 +9,18 @@ namespace arm {
 
 namespace odrive = can::odrive;
 
-OdriveEmulator::OdriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can)
+OdriveEmulator::OdriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can,
+                               const JointVector& joint_velocity_limit_rad_s)
     : can_(can),
       watchdog_ns_(msToNs(drives.watchdog_timeout_ms)),
       torques_period_ns_(msToNs(drives.torques_msg_rate_ms)) {
-  for (int i = 0; i < kNumJoints; ++i) axes_[static_cast<size_t>(i)].mapping = can::axisMapping(can_config, i);
+  for (int i = 0; i < kNumJoints; ++i) {
+    EmulatedAxis& axis = axes_[static_cast<size_t>(i)];
+    axis.mapping = can::axisMapping(can_config, i);
+    const double vel_limit_turns_s =
+        std::abs(can::motorVelocity(axis.mapping, drives.vel_limit_share * joint_velocity_limit_rad_s[i]));
+    axis.overspeed_turns_s = drives.vel_limit_tolerance * vel_limit_turns_s;
+  }
 }
 
 void OdriveEmulator::send(const can::CanFrame& frame) {
@@ -124,6 +131,16 @@ ActuatorCommand OdriveEmulator::actuation(int64_t now_ns) {
     }
   }
   return out;
+}
+
+void OdriveEmulator::stepped(const JointState& measured) {
+  for (int i = 0; i < kNumJoints; ++i) {
+    EmulatedAxis& axis = axes_[static_cast<size_t>(i)];
+    if (axis.state != odrive::AxisState::ClosedLoopControl || axis.silent || axis.overspeed_turns_s <= 0.0) continue;
+    if (std::abs(can::motorVelocity(axis.mapping, measured.velocity_rad_s[i])) > axis.overspeed_turns_s) {
+      disarm(axis, odrive::error::kVelocityLimitViolation);
+    }
+  }
 }
 
 int OdriveEmulator::armedAxes() const {

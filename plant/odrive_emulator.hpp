@@ -5,7 +5,10 @@
 // position control its cascade vel_gain (pos_gain (input_pos - pos) + vel_ff - vel) + torque_ff, closed by the
 // plant at its substeps (the gains start at 0 here, where a real ODrive has its configured ones). Every axis, armed or
 // not, sends Get_Torques at plant.can.torques_msg_rate_ms of the plant's ticks (and on request): the torque the arm
-// got over the tick, and the input torque of its mode.
+// got over the tick, and the input torque of its mode. An axis in closed loop faster than vel_limit_tolerance times its
+// vel_limit disarms with VELOCITY_LIMIT_VIOLATION, checked on the measured state after each step (a real ODrive
+// checks its own estimate at 8 kHz); the torque-mode clamp (enable_torque_mode_vel_limit) is off, as
+// docs/can-bridge.md sets the drives.
 #include <array>
 #include <cstdint>
 
@@ -33,13 +36,16 @@ struct EmulatedAxis {
   bool silent = false;           // test aid: the driver stops sending and listening
   bool torque_since_estimate = false;  // lockstep: a torque arrived since the last encoder estimate
   double torque_estimate_Nm = 0.0;  // motor side: what the arm got over the plant's last step (Get_Torques)
+  double overspeed_turns_s = 0.0;   // vel_limit x vel_limit_tolerance at the motor; 0: no overspeed error
 };
 
 class OdriveEmulator final : public EmulatedDrives {
  public:
   static constexpr int64_t kCalibration_ns = 2'000'000'000;  // a real one takes 10-20 s; the emulator's is shorter
-  // The drives' own settings ([plant.can]) and the joints' mapping to motors ([can]).
-  OdriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can);
+  // The drives' own settings ([plant.can]), the joints' mapping to motors ([can]), and the joints' speed limits
+  // (arm.joint_velocity_limit_rad_s) their vel_limit follows.
+  OdriveEmulator(const DriveEmulatorConfig& drives, const CanConfig& can_config, can::CanBus& can,
+                 const JointVector& joint_velocity_limit_rad_s);
 
   // Handles one frame from the bus.
   const char* protocolName() const override { return "ODrive"; }
@@ -58,7 +64,7 @@ class OdriveEmulator final : public EmulatedDrives {
   int describeAxis(int joint, char* out, size_t room) const override;
   bool commandRoundComplete() const override { return torqueRoundComplete(); }
   bool stepsOnRounds() const override { return armedAxes() > 0; }
-  void stepped() override {}
+  void stepped(const JointState& measured) override;
   // Lockstep: every axis in closed loop has received a torque since the last encoder estimates, the
   // newest of them for the last such axis (the bridge sends a round in joint order, so a stray frame
   // cannot shift the rounds), and at least one axis is in closed loop.

@@ -24,6 +24,12 @@ void readDriveEmulator(TableReader emulator, DriveEmulatorConfig& out) {
   emulator.number("encoder_rate_hz", out.encoder_rate_hz, kPositive);
   emulator.number("watchdog_timeout_ms", out.watchdog_timeout_ms, kPositive);
   emulator.integer("torques_msg_rate_ms", out.torques_msg_rate_ms, 0, kMaxTorquesMsgRate_ms);
+  emulator.number("vel_limit_share", out.vel_limit_share, kPositive);
+  emulator.number("vel_limit_tolerance", out.vel_limit_tolerance, kNonNegative);
+  if (out.vel_limit_tolerance != 0.0 && out.vel_limit_tolerance < 1.0) {
+    throw ConfigError("config key '" + emulator.name("vel_limit_tolerance") + "': " +
+                      std::to_string(out.vel_limit_tolerance) + "; expected 0 (off) or at least 1");
+  }
   emulator.number("mit_timeout_ms", out.mit_timeout_ms, kNonNegative);
   emulator.integer("mit_reply_dlc", out.mit_reply_dlc, 6, 8);
   if (out.mit_reply_dlc == 7) {

@@ -16,6 +16,11 @@ struct DriveEmulatorConfig {
   // ODrive's axis.config.can.torques_msg_rate_ms: Get_Torques every this many ms of the plant's ticks; 0: off (a real
   // ODrive's default). 10 here: the emulator stands in for drives set up for identification.
   int torques_msg_rate_ms = 10;
+  // ODrive's controller.config.vel_limit, set as docs/can-bridge.md sets it: this multiple of the arm's joint speed
+  // limit (arm.joint_velocity_limit_rad_s), at the motor. An armed axis turning faster than vel_limit_tolerance times
+  // vel_limit disarms with VELOCITY_LIMIT_VIOLATION (ODrive's enable_overspeed_error, 1.2 as shipped); 0: off.
+  double vel_limit_share = 1.5;
+  double vel_limit_tolerance = 1.2;
   double mit_timeout_ms = 0.0;  // MIT drives: no command for this long zeroes kp, kd and torque; 0: off (as shipped)
   int mit_reply_dlc = 8;        // 8: newer CubeMars firmware (temperature and error bytes); 6: the Katz firmware
 };

@@ -52,6 +52,8 @@ std::string problemWith(const std::string& path, int fd, AuthKey& key) {
   return "";
 }
 
+bool startedBySystemd() { return std::getenv("INVOCATION_ID") != nullptr; }
+
 // Why open() failed. Permission denied is what a key of the wrong owner or mode, or in a folder it cannot enter,
 // gives a process that is not root (a unit's DynamicUser above all): the file's owner and mode, where stat() can
 // still read them, say which, and the hint how such a key is given.
@@ -65,11 +67,7 @@ std::string cannotOpen(const std::string& path, int error) {
   } else {
     problem += " (this process, uid " + std::to_string(geteuid()) + ", cannot enter its folder)";
   }
-  if (std::getenv("INVOCATION_ID") != nullptr) {  // started by systemd
-    problem += "; under systemd give the key through LoadCredential= instead (docs/deploying.md, \"Keys\")";
-  } else {
-    problem += "; the key must be this user's, at mode 0600 (chown, then chmod 600 '" + path + "')";
-  }
+  if (!startedBySystemd()) problem += "; the key must be this user's, at mode 0600 (chown, then chmod 600 '" + path + "')";
   return problem;
 }
 
@@ -86,6 +84,10 @@ bool readKeyFile(const std::string& path, AuthKey& key, std::string& problem) {
   if (problem.empty()) return true;
   sodium_memzero(key.data(), key.size());
   problem = "security key file '" + path + "': " + problem;
+  // A unit's own user (DynamicUser) reads no key of root's, whatever its mode: systemd hands it over.
+  if (startedBySystemd() && !inCredentialsDirectory(path)) {
+    problem += "; under systemd give the key through LoadCredential= instead (docs/deploying.md, \"Keys\")";
+  }
   return false;
 }
 

@@ -24,6 +24,21 @@ TEST_F(BridgeTest, AnAxisErrorInAHeartbeatFaultsWithTheDecodedReason) {
   EXPECT_TRUE(contains(s.message, "DRV_FAULT")) << s.message;
 }
 
+// The drive's own backstop (docs/can-bridge.md, "The drives' speed limit"): pushed past 1.8 times the arm's 4 rad/s,
+// the emulated ODrive disarms itself, and the bridge stops every axis naming the error.
+TEST_F(BridgeTest, ADriveFasterThanItsVelocityLimitDisarmsItselfAndTheBridgeFaultsNamingIt) {
+  armWithEmulator();
+  command_ = JointVector{0.0, 0.0, 0.0};
+  run(10);
+  ASSERT_EQ(bridge_.state(), BridgeState::Armed);
+  plant_.velocity_rad_s[0] = 7.5;  // struck, or falling: above 7.2 rad/s
+  for (int i = 0; i < 150 && bridge_.state() == BridgeState::Armed; ++i) tick();
+  EXPECT_EQ(bridge_.state(), BridgeState::Fault);
+  EXPECT_TRUE(contains(bridge_.message(), "node 1 (joint 1) reports axis error VELOCITY_LIMIT_VIOLATION"))
+      << bridge_.message();
+  EXPECT_EQ(drives_.axis(0).state, AxisState::Idle);
+}
+
 TEST_F(BridgeTest, AnErrorStatusAnswerAlsoFaults) {
   armWithEmulator();
   // Node 3 answers a Get_Error: active errors MOTOR_OVER_TEMP (0x2000), disarm reason 0.

@@ -70,7 +70,7 @@ class BridgeTest : public ::testing::Test {
   explicit BridgeTest(const std::string& toml = "", bool emulate = true)
       : chain_(parseConfig(toml, "bridge_test.toml")),
         other_host_(network_.addEndpoint("another host")),
-        drives_(config_.plant.can, config_.can, drive_can_),
+        drives_(config_.plant.can, config_.can, drive_can_, config_.limits.velocity_max_rad_s),
         model_(config_.dynamics.seed),
         command_publisher_(lcm_, channels_.command),
         bridge_command_publisher_(lcm_, channels_.bridge_command),
@@ -85,6 +85,7 @@ class BridgeTest : public ::testing::Test {
     while (drive_can_.receive(frame)) drives_.onFrame(frame, now_);
     const JointVector torque = drives_.update(now_);
     model_.step(plant_, torque);
+    drives_.stepped(plant_);
     drives_.sendEncoderEstimates(plant_);
     heartbeat_sent_ = false;
     if (now_ >= next_heartbeat_ns_) {

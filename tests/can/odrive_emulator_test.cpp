@@ -31,7 +31,7 @@ class DriveEmulatorTest : public ::testing::Test {
       : config_(parseConfig(toml, "odrive_emulator_test.toml")),
         host_(network_.addEndpoint("host")),
         drive_can_(network_.addEndpoint("drives")),
-        drives_(config_.plant.can, config_.can, drive_can_) {}
+        drives_(config_.plant.can, config_.can, drive_can_, config_.limits.velocity_max_rad_s) {}
 
   // The host sends a frame; the emulator handles everything waiting at time now_.
   void hostSends(const CanFrame& frame) {
@@ -271,6 +271,43 @@ TEST_F(DriveEmulatorMappingTest, AppliedTorqueIsTheJointSideOfTheMotorTorque) {
   EXPECT_DOUBLE_EQ(torque[0], -5.0);
   EXPECT_EQ(torque[1], 0.0);
   EXPECT_DOUBLE_EQ(torque[2], -12.0);
+}
+
+// vel_limit is 1.5 times the arm's 4 rad/s at the motor (gear 10: 9.55 turn/s), the overspeed error 1.2 times that:
+// 7.2 rad/s at the joint, whichever way it turns and whatever the direction of its motor.
+TEST_F(DriveEmulatorMappingTest, AnAxisInClosedLoopPastItsVelocityLimitDisarmsWithVelocityLimitViolation) {
+  ASSERT_EQ(config_.limits.velocity_max_rad_s[0], 4.0);
+  armTorqueMode(1);
+  armTorqueMode(2);
+  hostSends(odrive::encodeSetInputTorque(1, 0.5f));
+  JointState state;
+  state.velocity_rad_s = {-7.19, 7.19, 100.0};  // joint 3's axis is IDLE: its controller, and the check, do not run
+  drives_.stepped(state);
+  EXPECT_EQ(drives_.axis(0).state, AxisState::ClosedLoopControl);
+  EXPECT_EQ(drives_.axis(1).state, AxisState::ClosedLoopControl);
+  EXPECT_EQ(drives_.axis(2).errors, 0u);
+  state.velocity_rad_s = {-7.21, 7.19, 0.0};
+  drives_.stepped(state);
+  EXPECT_EQ(drives_.axis(0).state, AxisState::Idle);
+  EXPECT_EQ(drives_.axis(0).errors, odrive::error::kVelocityLimitViolation);
+  EXPECT_EQ(drives_.update(now_)[0], 0.0) << "disarmed: no torque";
+  EXPECT_EQ(drives_.axis(1).state, AxisState::ClosedLoopControl);
+  EXPECT_EQ(odrive::describeErrors(heartbeatOf(1)->axis_error), "VELOCITY_LIMIT_VIOLATION");
+  hostSends(odrive::encodeSetAxisState(1, AxisState::ClosedLoopControl));
+  EXPECT_EQ(drives_.axis(0).state, AxisState::Idle) << "latched until the host clears it";
+}
+
+class DriveEmulatorNoOverspeedTest : public DriveEmulatorTest {
+ protected:
+  DriveEmulatorNoOverspeedTest() : DriveEmulatorTest("[plant.can]\nvel_limit_tolerance = 0.0\n") {}
+};
+
+TEST_F(DriveEmulatorNoOverspeedTest, ToleranceZeroTurnsTheOverspeedErrorOff) {
+  armTorqueMode(1);
+  JointState state;
+  state.velocity_rad_s = {1000.0, 0.0, 0.0};
+  drives_.stepped(state);
+  EXPECT_EQ(drives_.axis(0).state, AxisState::ClosedLoopControl);
 }
 
 TEST_F(DriveEmulatorTest, ASilencedAxisSendsNothingAndHearsNothing) {

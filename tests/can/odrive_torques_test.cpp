@@ -64,7 +64,7 @@ class OdriveTorquesEmulatorTest : public ::testing::Test {
                             "odrive_torques_test.toml")),
         host_(network_.addEndpoint("host")),
         drive_can_(network_.addEndpoint("drives")),
-        drives_(config_.plant.can, config_.can, drive_can_) {}
+        drives_(config_.plant.can, config_.can, drive_can_, config_.limits.velocity_max_rad_s) {}
 
   void hostSends(const CanFrame& frame) {
     ASSERT_TRUE(host_.send(frame));

@@ -409,7 +409,7 @@ struct OdriveBridgeLoop {
   explicit OdriveBridgeLoop(int port)
       : config(configOn(port)),
         chain(config, config.lcm.url),
-        drives(config.plant.can, config.can, chain.can.b),
+        drives(config.plant.can, config.can, chain.can.b, config.limits.velocity_max_rad_s),
         model(config.dynamics.seed),
         controller(config, chain.lcm, chain.clock),
         commands(chain.lcm, channels) {}

@@ -154,6 +154,8 @@ TEST(ConfigErrors, NameTheKeyAndTheValue) {
       {"[plant.can]\ntorques_msg_rate_ms = -10", {"'plant.can.torques_msg_rate_ms'", "-10"}},
       {"[plant.can]\ntorques_msg_rate_ms = 86400000", {"'plant.can.torques_msg_rate_ms'", "86400000"}},
       {"[plant.can]\ntorques_msg_rate_ms = 2.5", {"'plant.can.torques_msg_rate_ms'", "2.5"}},
+      {"[plant.can]\nvel_limit_share = 0.0", {"'plant.can.vel_limit_share'"}},
+      {"[plant.can]\nvel_limit_tolerance = 0.5", {"'plant.can.vel_limit_tolerance'", "expected 0 (off) or at least 1"}},
       {"[realtime]\nenabled = 1", {"'realtime.enabled'", "true or false", "1"}},
       {"[realtime]\nenabled = \"yes\"", {"'realtime.enabled'", "\"yes\""}},
       {"[realtime]\nmode = \"fast\"", {"'realtime.mode'", "one of \"auto\" \"on\" \"off\"", "\"fast\""}},

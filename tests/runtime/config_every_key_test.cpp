@@ -60,6 +60,8 @@ heartbeat_rate_hz = 5.0
 encoder_rate_hz = 500.0
 watchdog_timeout_ms = 200.0
 torques_msg_rate_ms = 20
+vel_limit_share = 2.0
+vel_limit_tolerance = 1.5
 [plant.obstacle]
 enabled = true
 point_m = [0.25, -0.1]
@@ -202,6 +204,8 @@ bridge_cpu = 0
   EXPECT_EQ(c.plant.can.encoder_rate_hz, 500.0);
   EXPECT_EQ(c.plant.can.watchdog_timeout_ms, 200.0);
   EXPECT_EQ(c.plant.can.torques_msg_rate_ms, 20);
+  EXPECT_EQ(c.plant.can.vel_limit_share, 2.0);
+  EXPECT_EQ(c.plant.can.vel_limit_tolerance, 1.5);
 
   EXPECT_EQ(c.controller.law, ControlLaw::ComputedTorque);
   EXPECT_EQ(c.controller.worst_case_delay_ticks, 3);

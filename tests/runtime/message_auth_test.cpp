@@ -175,6 +175,20 @@ TEST(KeyFile, AKeyThisUserCannotOpenIsNamedWithItsOwnerModeAndTheWayToGiveIt) {
       << hidden;
 }
 
+// Under systemd, a key file named by the config with any problem (here the mode) also says how a unit gets its key.
+TEST(KeyFile, UnderSystemdAKeyFilesProblemSaysHowAUnitGetsItsKey) {
+  KeyFolder keys;
+  const std::string path = keys.write("open.key", 1, 0644);
+  ASSERT_EQ(setenv("INVOCATION_ID", "0123456789abcdef0123456789abcdef", 1), 0);
+  const std::string problem = errorOf(path);
+  unsetenv("INVOCATION_ID");
+  EXPECT_NE(problem.find("mode 0644 lets others read or write it; it must be 0600 or narrower (chmod 600 '" + path +
+                         "'); under systemd give the key through LoadCredential= instead"),
+            std::string::npos)
+      << problem;
+  EXPECT_EQ(errorOf(path).find("LoadCredential"), std::string::npos) << "by hand, no systemd hint";
+}
+
 // Every signed type ends in auth_t, so the seal's 48 bytes are the encoding's last: a field added after auth would
 // put the MAC in the middle of the message.
 template <class Message>
