@@ -30,6 +30,12 @@ void readDriveEmulator(TableReader emulator, DriveEmulatorConfig& out) {
     throw ConfigError("config key '" + emulator.name("vel_limit_tolerance") + "': " +
                       std::to_string(out.vel_limit_tolerance) + "; expected 0 (off) or at least 1");
   }
+  if (out.vel_limit_tolerance != 0.0 && !(out.vel_limit_share * out.vel_limit_tolerance > 1.0)) {
+    throw ConfigError("config keys '" + emulator.name("vel_limit_share") + "' x '" + emulator.name("vel_limit_tolerance") +
+                      "': " + std::to_string(out.vel_limit_share * out.vel_limit_tolerance) +
+                      "; the drives' overspeed error must lie above arm.joint_velocity_limit_rad_s (a product above 1), "
+                      "or the drives trip before the controller's joint_velocity reflex");
+  }
   emulator.number("mit_timeout_ms", out.mit_timeout_ms, kNonNegative);
   emulator.integer("mit_reply_dlc", out.mit_reply_dlc, 6, 8);
   if (out.mit_reply_dlc == 7) {

@@ -18,7 +18,9 @@ struct DriveEmulatorConfig {
   int torques_msg_rate_ms = 10;
   // ODrive's controller.config.vel_limit, set as docs/can-bridge.md sets it: this multiple of the arm's joint speed
   // limit (arm.joint_velocity_limit_rad_s), at the motor. An armed axis turning faster than vel_limit_tolerance times
-  // vel_limit disarms with VELOCITY_LIMIT_VIOLATION (ODrive's enable_overspeed_error, 1.2 as shipped); 0: off.
+  // vel_limit disarms with VELOCITY_LIMIT_VIOLATION (ODrive's overspeed error; its vel_limit_tolerance ships at 1.2);
+  // 0: off (enable_overspeed_error = False). Their product must exceed 1: the drives back up the controller's
+  // joint_velocity reflex, and must not trip before it.
   double vel_limit_share = 1.5;
   double vel_limit_tolerance = 1.2;
   double mit_timeout_ms = 0.0;  // MIT drives: no command for this long zeroes kp, kd and torque; 0: off (as shipped)

@@ -95,6 +95,7 @@ ReportedTorqueUse useReportedTorque(Recording& ticks, const TorqueReports& repor
         use.problem = silence(j, b.t_s - a.t_s, where, 1.0 / use.rate_hz[i]);
         return use;
       }
+      use.longest_silence_s[i] = std::max(use.longest_silence_s[i], b.t_s - a.t_s);
       const double w = (tick.t_s - a.t_s) / (b.t_s - a.t_s);
       tick.torque_Nm[j] = a.torque_Nm + w * (b.torque_Nm - a.torque_Nm);
     }

@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "arm_config/config.hpp"
+#include "arm_loop/journal_stream.hpp"
 
 namespace arm {
 namespace {
@@ -31,43 +32,56 @@ bool inCredentialsDirectory(const std::string& path) {
   return path.compare(0, prefix.size(), prefix) == 0 && path.find('/', prefix.size()) == std::string::npos;
 }
 
-std::string problemWith(const std::string& path, int fd, AuthKey& key) {
+// What is wrong with a key file, and whether it is who may read it (its owner, its mode, or a folder on the way):
+// under systemd such a key is handed over by LoadCredential=, not fixed on the file.
+struct KeyProblem {
+  std::string text;  // "" when the key was read
+  bool access = false;
+};
+
+KeyProblem problemWith(const std::string& path, int fd, AuthKey& key) {
   struct stat info {};
-  if (fstat(fd, &info) != 0) return std::string("cannot stat it: ") + std::strerror(errno);
-  if (!S_ISREG(info.st_mode)) return "not a regular file";
+  if (fstat(fd, &info) != 0) return {std::string("cannot stat it: ") + std::strerror(errno)};
+  if (!S_ISREG(info.st_mode)) return {"not a regular file"};
   // Someone else's file is someone else's key, even at mode 0600: root reads it, and whoever owns it signs.
   if (info.st_uid != geteuid() && info.st_uid != 0) {
-    return "owned by uid " + std::to_string(info.st_uid) + ", not by this process's user (uid " +
-           std::to_string(geteuid()) + ") or root";
+    return {"owned by uid " + std::to_string(info.st_uid) + ", not by this process's user (uid " +
+                std::to_string(geteuid()) + ") or root",
+            true};
   }
   const mode_t forbidden = info.st_uid == 0 && inCredentialsDirectory(path) ? 037 : 077;
   if ((info.st_mode & forbidden) != 0) {
-    return "mode " + octal(info.st_mode) + " lets others read or write it; it must be 0600 or narrower (chmod 600 '" +
-           path + "')";
+    return {"mode " + octal(info.st_mode) + " lets others read or write it; it must be 0600 or narrower (chmod 600 '" +
+                path + "')",
+            true};
   }
   if (info.st_size != static_cast<off_t>(key.size())) {
-    return std::to_string(info.st_size) + " bytes; a key is exactly 32 bytes (armctl keygen FILE makes one)";
+    return {std::to_string(info.st_size) + " bytes; a key is exactly 32 bytes (armctl keygen FILE makes one)"};
   }
-  if (::read(fd, key.data(), key.size()) != static_cast<ssize_t>(key.size())) return "could not read its 32 bytes";
-  return "";
+  if (::read(fd, key.data(), key.size()) != static_cast<ssize_t>(key.size())) return {"could not read its 32 bytes"};
+  return {};
 }
 
-bool startedBySystemd() { return std::getenv("INVOCATION_ID") != nullptr; }
+// A service of systemd's: its stderr is the journal stream systemd made for it (INVOCATION_ID alone is also set in
+// the shells of some desktops' terminals).
+bool runsAsAService() { return isJournalStream(std::getenv("JOURNAL_STREAM"), STDERR_FILENO); }
 
 // Why open() failed. Permission denied is what a key of the wrong owner or mode, or in a folder it cannot enter,
 // gives a process that is not root (a unit's DynamicUser above all): the file's owner and mode, where stat() can
-// still read them, say which, and the hint how such a key is given.
-std::string cannotOpen(const std::string& path, int error) {
-  std::string problem = std::string("cannot open it: ") + std::strerror(error);
-  if (error != EACCES) return problem;
+// still read them, say which.
+KeyProblem cannotOpen(const std::string& path, int error) {
+  KeyProblem problem{std::string("cannot open it: ") + std::strerror(error), error == EACCES};
+  if (!problem.access) return problem;
+  const std::string uid = std::to_string(geteuid());
   struct stat info {};
   if (::stat(path.c_str(), &info) == 0) {
-    problem += " (owned by uid " + std::to_string(info.st_uid) + " at mode " + octal(info.st_mode) +
-               ", and this process runs as uid " + std::to_string(geteuid()) + ")";
+    problem.text += " (owned by uid " + std::to_string(info.st_uid) + " at mode " + octal(info.st_mode) +
+                    ", and this process runs as uid " + uid + "); the key must be this user's, at mode 0600 (chown, "
+                    "then chmod 600 '" + path + "')";
   } else {
-    problem += " (this process, uid " + std::to_string(geteuid()) + ", cannot enter its folder)";
+    problem.text += " (this process, uid " + uid + ", cannot enter a folder on its path); every folder up to the key "
+                    "must let uid " + uid + " in";
   }
-  if (!startedBySystemd()) problem += "; the key must be this user's, at mode 0600 (chown, then chmod 600 '" + path + "')";
   return problem;
 }
 
@@ -75,18 +89,19 @@ std::string cannotOpen(const std::string& path, int error) {
 
 bool readKeyFile(const std::string& path, AuthKey& key, std::string& problem) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  KeyProblem found;
   if (fd < 0) {
-    problem = cannotOpen(path, errno);
+    found = cannotOpen(path, errno);
   } else {
-    problem = problemWith(path, fd, key);
+    found = problemWith(path, fd, key);
     ::close(fd);
   }
-  if (problem.empty()) return true;
+  if (found.text.empty()) return true;
   sodium_memzero(key.data(), key.size());
-  problem = "security key file '" + path + "': " + problem;
-  // A unit's own user (DynamicUser) reads no key of root's, whatever its mode: systemd hands it over.
-  if (startedBySystemd() && !inCredentialsDirectory(path)) {
-    problem += "; under systemd give the key through LoadCredential= instead (docs/deploying.md, \"Keys\")";
+  problem = "security key file '" + path + "': " + found.text;
+  // A unit's own user (DynamicUser) reads no key of root's: systemd hands it over.
+  if (found.access && runsAsAService() && !inCredentialsDirectory(path)) {
+    problem += "; as a systemd service, give the key through LoadCredential= instead (docs/deploying.md, \"Keys\")";
   }
   return false;
 }

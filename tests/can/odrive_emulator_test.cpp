@@ -277,6 +277,8 @@ TEST_F(DriveEmulatorMappingTest, AppliedTorqueIsTheJointSideOfTheMotorTorque) {
 // 7.2 rad/s at the joint, whichever way it turns and whatever the direction of its motor.
 TEST_F(DriveEmulatorMappingTest, AnAxisInClosedLoopPastItsVelocityLimitDisarmsWithVelocityLimitViolation) {
   ASSERT_EQ(config_.limits.velocity_max_rad_s[0], 4.0);
+  EXPECT_NEAR(drives_.axis(0).overspeed_turns_s, 1.2 * 1.5 * 4.0 * 10.0 / (2.0 * kPi), 1e-12) << "11.459 turn/s";
+  EXPECT_NEAR(drives_.axis(1).overspeed_turns_s, 1.2 * 1.5 * 4.0 / (2.0 * kPi), 1e-12) << "direct drive";
   armTorqueMode(1);
   armTorqueMode(2);
   hostSends(odrive::encodeSetInputTorque(1, 0.5f));
@@ -302,7 +304,7 @@ class DriveEmulatorNoOverspeedTest : public DriveEmulatorTest {
   DriveEmulatorNoOverspeedTest() : DriveEmulatorTest("[plant.can]\nvel_limit_tolerance = 0.0\n") {}
 };
 
-TEST_F(DriveEmulatorNoOverspeedTest, ToleranceZeroTurnsTheOverspeedErrorOff) {
+TEST_F(DriveEmulatorNoOverspeedTest, AVelocityLimitToleranceOfZeroTurnsTheOverspeedErrorOff) {
   armTorqueMode(1);
   JointState state;
   state.velocity_rad_s = {1000.0, 0.0, 0.0};

@@ -89,7 +89,9 @@ TEST(ReportedTorque, ALongerSilenceIsInterpolatedOverWithinTheGapAllowedTheState
   reports[0] = reportsOf(0.995, 0.01, 31, 1.0);
   reports[0].erase(reports[0].begin() + 10, reports[0].begin() + 16);  // 70 ms between 1.085 s and 1.155 s
   Recording ticks = ticksEvery1ms(300);
-  ASSERT_EQ(useReportedTorque(ticks, reports, 0.0, 0.075).problem, "");
+  const ReportedTorqueUse use = useReportedTorque(ticks, reports, 0.0, 0.075);
+  ASSERT_EQ(use.problem, "");
+  EXPECT_NEAR(use.longest_silence_s[0], 0.070, 1e-9) << "said in the report";
   for (const RecordedTick& t : ticks) EXPECT_NEAR(t.torque_Nm[0], t.t_s - 1.0, 1e-12) << t.t_s;
   Recording shorter = ticksEvery1ms(300);
   EXPECT_NE(useReportedTorque(shorter, reports, 0.0, 0.065).problem, "") << "65 ms do not cover a 70 ms silence";

@@ -156,6 +156,7 @@ TEST(ConfigErrors, NameTheKeyAndTheValue) {
       {"[plant.can]\ntorques_msg_rate_ms = 2.5", {"'plant.can.torques_msg_rate_ms'", "2.5"}},
       {"[plant.can]\nvel_limit_share = 0.0", {"'plant.can.vel_limit_share'"}},
       {"[plant.can]\nvel_limit_tolerance = 0.5", {"'plant.can.vel_limit_tolerance'", "expected 0 (off) or at least 1"}},
+      {"[plant.can]\nvel_limit_share = 0.8", {"'plant.can.vel_limit_share' x 'plant.can.vel_limit_tolerance'", "0.96"}},
       {"[realtime]\nenabled = 1", {"'realtime.enabled'", "true or false", "1"}},
       {"[realtime]\nenabled = \"yes\"", {"'realtime.enabled'", "\"yes\""}},
       {"[realtime]\nmode = \"fast\"", {"'realtime.mode'", "one of \"auto\" \"on\" \"off\"", "\"fast\""}},

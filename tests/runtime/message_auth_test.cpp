@@ -10,15 +10,18 @@
 #include <arm/motion_command_t.hpp>
 #include <arm/pose_target_t.hpp>
 #include <arm/program_t.hpp>
+#include <grp.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,7 +50,6 @@ class KeyFolder {
     return path;
   }
   std::string path(const std::string& name) const { return folder_ + "/" + name; }
-  const std::string& folder() const { return folder_; }
 
  private:
   std::string folder_;
@@ -121,20 +123,57 @@ TEST(KeyFile, RefusesAFileOwnedBySomeoneElse) {
       << problem;
 }
 
-// readKeyFile's problem with `path`, as a process of uid and gid 65534 (nobody) sees it, with or without systemd's
-// INVOCATION_ID: run in a child, whose user is dropped before it reads.
-std::string problemAsNobody(const std::string& path, bool under_systemd) {
+// This process's environment variable `name` set (or unset, with nullptr) for the guard's span, then as it was: the
+// runner may be a service of systemd's itself.
+class EnvironmentVariable {
+ public:
+  EnvironmentVariable(const char* name, const char* value) : name_(name) {
+    if (const char* before = std::getenv(name)) before_ = before;
+    if (value != nullptr) {
+      setenv(name, value, 1);
+    } else {
+      unsetenv(name);
+    }
+  }
+  ~EnvironmentVariable() {
+    if (before_) {
+      setenv(name_, before_->c_str(), 1);
+    } else {
+      unsetenv(name_);
+    }
+  }
+  EnvironmentVariable(const EnvironmentVariable&) = delete;
+  EnvironmentVariable& operator=(const EnvironmentVariable&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> before_;
+};
+
+// JOURNAL_STREAM naming this process's stderr, as systemd sets it for a service whose output goes to the journal.
+std::string journalStreamOfStderr() {
+  struct stat st {};
+  if (fstat(STDERR_FILENO, &st) != 0) return "";
+  return std::to_string(static_cast<uintmax_t>(st.st_dev)) + ":" + std::to_string(static_cast<uintmax_t>(st.st_ino));
+}
+
+constexpr int kCannotDropRoot = 3;  // the child's exit status when it could not become nobody
+
+// readKeyFile's problem with `path`, as a process of uid and gid 65534 (nobody) sees it, run as a service of
+// systemd's or by hand: in a child, whose user is dropped before it reads. "" when the child could not drop root.
+std::string problemAsNobody(const std::string& path, bool as_service) {
   int fds[2];
   if (pipe(fds) != 0) return "pipe failed";
+  const std::string stream = journalStreamOfStderr();
   const pid_t child = fork();
   if (child == 0) {
     close(fds[0]);
-    if (under_systemd) {
-      setenv("INVOCATION_ID", "0123456789abcdef0123456789abcdef", 1);
+    if (as_service) {
+      setenv("JOURNAL_STREAM", stream.c_str(), 1);
     } else {
-      unsetenv("INVOCATION_ID");
+      unsetenv("JOURNAL_STREAM");
     }
-    if (setgid(65534) != 0 || setuid(65534) != 0) _exit(3);
+    if (setgroups(0, nullptr) != 0 || setgid(65534) != 0 || setuid(65534) != 0) _exit(kCannotDropRoot);
     AuthKey key{};
     std::string problem;
     const bool read = readKeyFile(path, key, problem);
@@ -148,45 +187,64 @@ std::string problemAsNobody(const std::string& path, bool under_systemd) {
   close(fds[0]);
   int status = 0;
   waitpid(child, &status, 0);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kCannotDropRoot) return "";
   return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? said : "the child failed: " + std::to_string(status);
 }
 
 // A key the process cannot even open (root's 0600 file, named by --set to a unit's DynamicUser): the error says whose
-// file it is, at what mode, and how such a key is given.
+// file it is, at what mode, and how such a key is given, by hand or as a service.
 TEST(KeyFile, AKeyThisUserCannotOpenIsNamedWithItsOwnerModeAndTheWayToGiveIt) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root to read as another user";
-  KeyFolder keys;
-  const std::string path = keys.write("roots.key", 1);
-  ASSERT_EQ(chmod(keys.folder().c_str(), 0711), 0);  // the folder lets anyone reach the file, not list it
+  // In /tmp, whatever TMPDIR says: nobody must be able to reach the folder.
+  std::string pattern = "/tmp/arm-key-owner-test.XXXXXX";
+  ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+  const std::string folder = pattern, path = folder + "/roots.key";
+  std::ofstream(path, std::ios::binary) << std::string(32, 'k');
+  ASSERT_EQ(chmod(path.c_str(), 0600), 0);
+  ASSERT_EQ(chmod(folder.c_str(), 0711), 0);  // the folder lets anyone reach the file, not list it
   const std::string by_hand = problemAsNobody(path, false);
+  if (by_hand.empty()) {
+    std::filesystem::remove_all(folder);
+    GTEST_SKIP() << "cannot become uid 65534 here";
+  }
   EXPECT_EQ(by_hand, "security key file '" + path + "': cannot open it: Permission denied (owned by uid 0 at mode "
                      "0600, and this process runs as uid 65534); the key must be this user's, at mode 0600 (chown, "
                      "then chmod 600 '" + path + "')");
-  const std::string under_systemd = problemAsNobody(path, true);
-  EXPECT_NE(under_systemd.find("(owned by uid 0 at mode 0600, and this process runs as uid 65534); under systemd give "
-                               "the key through LoadCredential= instead (docs/deploying.md, \"Keys\")"),
+  const std::string as_service = problemAsNobody(path, true);
+  EXPECT_NE(as_service.find("(owned by uid 0 at mode 0600, and this process runs as uid 65534)"), std::string::npos)
+      << as_service;
+  EXPECT_NE(as_service.find("; as a systemd service, give the key through LoadCredential= instead (docs/deploying.md, "
+                            "\"Keys\")"),
             std::string::npos)
-      << under_systemd;
-  ASSERT_EQ(chmod(keys.folder().c_str(), 0700), 0);  // root's keys folder, as docs/deploying.md makes it
-  const std::string hidden = problemAsNobody(path, true);
-  EXPECT_NE(hidden.find("cannot open it: Permission denied (this process, uid 65534, cannot enter its folder); under "
-                        "systemd give the key through LoadCredential="),
+      << as_service;
+  ASSERT_EQ(chmod(folder.c_str(), 0700), 0);  // root's keys folder, as docs/deploying.md makes it
+  const std::string hidden = problemAsNobody(path, false);
+  EXPECT_NE(hidden.find("cannot open it: Permission denied (this process, uid 65534, cannot enter a folder on its "
+                        "path); every folder up to the key must let uid 65534 in"),
             std::string::npos)
       << hidden;
+  std::filesystem::remove_all(folder);
 }
 
-// Under systemd, a key file named by the config with any problem (here the mode) also says how a unit gets its key.
-TEST(KeyFile, UnderSystemdAKeyFilesProblemSaysHowAUnitGetsItsKey) {
+// As a service, a key file's problem of who may read it (here the mode) also says how a unit gets its key; one of
+// another kind (its size) does not, and neither does a process run by hand.
+TEST(KeyFile, AsAServiceAKeyFileOthersMayReadSaysHowAUnitGetsItsKey) {
   KeyFolder keys;
-  const std::string path = keys.write("open.key", 1, 0644);
-  ASSERT_EQ(setenv("INVOCATION_ID", "0123456789abcdef0123456789abcdef", 1), 0);
-  const std::string problem = errorOf(path);
-  unsetenv("INVOCATION_ID");
-  EXPECT_NE(problem.find("mode 0644 lets others read or write it; it must be 0600 or narrower (chmod 600 '" + path +
-                         "'); under systemd give the key through LoadCredential= instead"),
-            std::string::npos)
-      << problem;
-  EXPECT_EQ(errorOf(path).find("LoadCredential"), std::string::npos) << "by hand, no systemd hint";
+  const std::string open = keys.write("open.key", 1, 0644), short_key = keys.write("short.key", 1, 0600, 31);
+  const std::string hint = "; as a systemd service, give the key through LoadCredential= instead";
+  {
+    const EnvironmentVariable service("JOURNAL_STREAM", journalStreamOfStderr().c_str());
+    const std::string problem = errorOf(open);
+    EXPECT_NE(problem.find("mode 0644 lets others read or write it; it must be 0600 or narrower (chmod 600 '" + open +
+                           "')" + hint),
+              std::string::npos)
+        << problem;
+    EXPECT_EQ(errorOf(short_key).find("LoadCredential"), std::string::npos) << "its size is not systemd's to fix";
+  }
+  {
+    const EnvironmentVariable by_hand("JOURNAL_STREAM", nullptr);
+    EXPECT_EQ(errorOf(open).find("LoadCredential"), std::string::npos) << "by hand, no systemd hint";
+  }
 }
 
 // Every signed type ends in auth_t, so the seal's 48 bytes are the encoding's last: a field added after auth would

@@ -225,7 +225,7 @@ void addIdentifyCommand(CLI::App& app, IdentifyOptions& o) {
       ->check(CLI::Range(-20.0, 20.0));
   c->add_option("--seed", o.seed, "Of the excitation's search (default 1)");
   c->add_option("--max-gap", o.max_gap_periods, "States lost for up to this many periods are interpolated over, and "
-                 "so are the drives' torque reports (always four lost in a row); a longer gap refuses the run "
+                 "so are the drives' torque reports (at least four lost in a row); a longer gap refuses the run "
                  "(default 10)")
       ->check(CLI::Range(1.0, 1000.0));
   c->add_option("--silence-timeout", o.silence_timeout_s, "No state for this long ends the run [s] (default 5)")

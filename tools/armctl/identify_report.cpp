@@ -55,7 +55,8 @@ std::string torqueSourceInWords(const Identification& id) {
   for (size_t j = 0; j < kNumJoints; ++j) {
     text += fmt::format("{}joint {} ", j == 0 ? "" : ", ", j + 1);
     if (id.torque.reported[j]) {
-      text += fmt::format("its drive's reports at {:.0f} Hz", id.torque.rate_hz[j]);
+      text += fmt::format("its drive's reports at {:.0f} Hz, at most {:.0f} ms apart", id.torque.rate_hz[j],
+                          id.torque.longest_silence_s[j] * 1e3);
     } else if (id.torque_commanded[j]) {
       text += "the bridge's command (its ODrive drive reports none)";
       commanded = true;
@@ -104,6 +105,8 @@ nlohmann::json identificationJson(const Identification& id, const std::string& s
           {"validation_samples", id.validation.samples()},
           {"torque_source", torqueSources(id)},
           {"torque_report_rate_hz", {id.torque.rate_hz[0], id.torque.rate_hz[1], id.torque.rate_hz[2]}},
+          {"torque_longest_silence_s",
+           {id.torque.longest_silence_s[0], id.torque.longest_silence_s[1], id.torque.longest_silence_s[2]}},
           {"torque_ticks_cut", id.torque.cut_ticks},
           {"torque_reports_out_of_order", id.torque.reports_out_of_order},
           {"bound_constraints", boundsInWords(id)},

@@ -23,6 +23,7 @@ inline constexpr int kMaxLostReports = 4;
 struct ReportedTorqueUse {
   std::array<bool, kNumJoints> reported{};   // joints whose torque in this run is their drive's reports
   std::array<double, kNumJoints> rate_hz{};  // their median report rate
+  std::array<double, kNumJoints> longest_silence_s{};  // the longest time between two reports interpolated over
   int cut_ticks = 0;                         // ticks at the run's ends outside the reports, dropped
   int reports_out_of_order = 0;              // stamped at or before the report before them: skipped
   std::string problem;                       // why the reports cannot be used, or ""
@@ -33,7 +34,7 @@ struct ReportedTorqueUse {
 // report placed at its stamp plus `lag_s` (where the torque it carries acts: 0 for a drive's estimate sampled as it
 // is sent); the others keep the states' torque. Every reporting drive must cover the run to within a silence of
 // max_lost_reports reports, or of max_gap_s if that is longer: the same tolerance for lost torques as for lost
-// states. The few ticks at its ends outside the reports are cut.
+// states. The ticks at its ends outside the reports (up to that silence) are cut, and counted.
 ReportedTorqueUse useReportedTorque(Recording& ticks, const TorqueReports& reports, double lag_s = 0.0,
                                     double max_gap_s = 0.0, int max_lost_reports = kMaxLostReports);
 
