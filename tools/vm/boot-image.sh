@@ -98,6 +98,44 @@ extract_vmlinux() {  # extract_vmlinux BZIMAGE OUT: the uncompressed ELF kernel,
   fi
 }
 
+# make_vm_workspace NAME: a temporary directory for one run, in $tmp, removed with everything the run started (qemu,
+# its console's reader, its timer) when the script exits or is interrupted; first it removes those of earlier runs
+# that were killed with SIGKILL, whose trap could not run. The caller defines note().
+make_vm_workspace() {
+  local d p
+  for d in "${TMPDIR:-/tmp}/$1".*; do
+    p=""
+    if [ -f "$d/pid" ]; then read -r p < "$d/pid" 2>/dev/null || true; fi
+    if [ -n "$p" ] && [ ! -d "/proc/$p" ]; then rm -rf "$d" 2>/dev/null || true; fi
+  done
+  tmp=$(mktemp -d "${TMPDIR:-/tmp}/$1.XXXXXX")
+  echo $$ > "$tmp/pid"
+  qemu_pid=""
+  tail_pid=""
+  timer_pid=""
+  trap remove_vm_workspace EXIT
+  trap 'note "interrupted"; exit 130' INT
+  trap 'note "terminated"; exit 143' TERM
+  trap 'note "hangup"; exit 129' HUP
+}
+
+# shellcheck disable=SC2317  # runs from the trap
+remove_vm_workspace() {
+  local rc=$? p
+  trap - EXIT INT TERM HUP
+  if [ -n "$qemu_pid" ]; then
+    kill -KILL "$qemu_pid" 2>/dev/null || true
+    wait "$qemu_pid" 2>/dev/null || true
+  fi
+  for p in "$tail_pid" "$timer_pid"; do
+    [ -n "$p" ] || continue
+    kill "$p" 2>/dev/null || true
+    wait "$p" 2>/dev/null || true
+  done
+  rm -rf "$tmp"
+  exit "$rc"
+}
+
 # run_qemu TIMEOUT CONSOLE QUIET LOG COMMAND...: runs qemu's COMMAND (its output to LOG) until it ends or TIMEOUT s
 # pass, whichever comes first (then it is killed), showing CONSOLE as it grows unless QUIET is 1. Sets qemu_rc,
 # timed_out, start_ns and end_ns; qemu_pid, tail_pid and timer_pid are set while it runs, for the caller's cleanup.

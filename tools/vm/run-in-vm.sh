@@ -115,41 +115,9 @@ moddir=/lib/modules/$kver
 [ -r "$moddir/modules.dep" ] || die "$moddir/modules.dep is missing; is the kernel's module package installed?"
 
 # ---------------------------------------------------------------------------------------------- temp dir, cleanup
-# Sweep the temporary directories of runs that were killed with SIGKILL (their trap could not run).
-for d in "${TMPDIR:-/tmp}"/run-in-vm.*; do
-  p=""
-  if [ -f "$d/pid" ]; then read -r p < "$d/pid" 2>/dev/null || true; fi
-  if [ -n "$p" ] && [ ! -d "/proc/$p" ]; then rm -rf "$d" 2>/dev/null || true; fi
-done
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/run-in-vm.XXXXXX")
-echo $$ > "$tmp/pid"
-qemu_pid=""
-tail_pid=""
-timer_pid=""
-# shellcheck disable=SC2317  # cleanup runs from the trap
-cleanup() {
-  local rc=$?
-  trap - EXIT INT TERM HUP
-  if [ -n "$qemu_pid" ]; then
-    kill -KILL "$qemu_pid" 2>/dev/null || true
-    wait "$qemu_pid" 2>/dev/null || true
-  fi
-  for p in "$tail_pid" "$timer_pid"; do
-    [ -n "$p" ] || continue
-    kill "$p" 2>/dev/null || true
-    wait "$p" 2>/dev/null || true
-  done
-  rm -rf "$tmp"
-  exit "$rc"
-}
-trap cleanup EXIT
-trap 'note "interrupted"; exit 130' INT
-trap 'note "terminated"; exit 143' TERM
-trap 'note "hangup"; exit 129' HUP
-
-# ---------------------------------------------------------------------------------------------- helpers
 # shellcheck source=tools/vm/boot-image.sh
 source "$here/boot-image.sh"
+make_vm_workspace run-in-vm
 
 # ---------------------------------------------------------------------------------------------- base initramfs
 # busybox, bash, ip, can-utils, the CAN modules, /etc and /init (guest-init.sh). It depends only on the host's
