@@ -26,6 +26,14 @@ std::vector<TorqueReport> reportsOf(double first_s, double interval_s, int count
   return r;
 }
 
+// 100 Hz reports from 0.995 s to 1.295 s, of a torque t - 1 N m, with `lost` of them missing after 1.085 s: a silence
+// of (lost + 1) x 10 ms before the next.
+std::vector<TorqueReport> reportsWithLost(int lost) {
+  std::vector<TorqueReport> r = reportsOf(0.995, 0.01, 31, 1.0);
+  r.erase(r.begin() + 10, r.begin() + 10 + lost);
+  return r;
+}
+
 TEST(ReportedTorque, EachTickGetsTheReportsInterpolatedAtItsTimeAndTheTicksOutsideThemAreCut) {
   Recording ticks = ticksEvery1ms(200);  // 1.000 s to 1.199 s
   TorqueReports reports;
@@ -71,13 +79,11 @@ TEST(ReportedTorque, AReportStampedAtOrBeforeTheOneBeforeItIsSkipped) {
 
 TEST(ReportedTorque, FourReportsLostInARowAreInterpolatedOverAndFiveRefuseTheRun) {
   TorqueReports reports;
-  reports[0] = reportsOf(0.995, 0.01, 31, 1.0);
-  reports[0].erase(reports[0].begin() + 10, reports[0].begin() + 14);  // four lost: 50 ms between two
+  reports[0] = reportsWithLost(4);  // 50 ms between two
   Recording four = ticksEvery1ms(300);
   EXPECT_EQ(useReportedTorque(four, reports).problem, "");
   for (const RecordedTick& t : four) EXPECT_NEAR(t.torque_Nm[0], t.t_s - 1.0, 1e-12) << t.t_s;
-  reports[0] = reportsOf(0.995, 0.01, 31, 1.0);
-  reports[0].erase(reports[0].begin() + 10, reports[0].begin() + 16);  // six lost: 70 ms between 1.085 s and 1.155 s
+  reports[0] = reportsWithLost(6);  // 70 ms between 1.085 s and 1.155 s
   Recording six = ticksEvery1ms(300);
   EXPECT_EQ(useReportedTorque(six, reports).problem,
             "joint 1's drive reported no torque for 0.070 s before t = 1.155 s (it reports every 10.0 ms): reports were "
@@ -86,8 +92,7 @@ TEST(ReportedTorque, FourReportsLostInARowAreInterpolatedOverAndFiveRefuseTheRun
 
 TEST(ReportedTorque, ALongerSilenceIsInterpolatedOverWithinTheGapAllowedTheStates) {
   TorqueReports reports;
-  reports[0] = reportsOf(0.995, 0.01, 31, 1.0);
-  reports[0].erase(reports[0].begin() + 10, reports[0].begin() + 16);  // 70 ms between 1.085 s and 1.155 s
+  reports[0] = reportsWithLost(6);  // 70 ms between 1.085 s and 1.155 s
   Recording ticks = ticksEvery1ms(300);
   const ReportedTorqueUse use = useReportedTorque(ticks, reports, 0.0, 0.075);
   ASSERT_EQ(use.problem, "");
