@@ -212,6 +212,24 @@ TEST_F(Operator, CtrlCOnArmctlRunStopsTheProgram) {
   expectStaysPut();
 }
 
+// armctl watch --count 1 is a snapshot that scripts read: its line waits for the plant's status, even when that
+// comes slower than the line's interval (here 4 Hz against 50 ms), instead of reading as if no plant ran.
+TEST_F(Operator, ArmctlWatchsFirstLineWaitsForThePlantsStatus) {
+  arm_ = std::make_unique<ArmSystem>("operator-watch", 7928);
+  arm_->startPlant(/*lockstep=*/true, {"--set", "plant.status_rate_hz = 4"});
+  arm_->startController();
+  ASSERT_TRUE(arm_->waitFor([&] { return arm_->listener().hasStatus() && arm_->listener().hasPlantStatus(); }))
+      << arm_->diagnostics();
+  for (int i = 0; i < 3; ++i) {
+    const RunResult r = run({"watch", "--count", "1", "--interval", "0.05"}, "watch-" + std::to_string(i));
+    ASSERT_EQ(r.exit_status, 0) << r.output;
+    EXPECT_NE(r.output.find("state seq"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("| plant active"), std::string::npos) << r.output;
+    // No bridge runs here: the line still comes, without it.
+    EXPECT_EQ(r.output.find("| bridge"), std::string::npos) << r.output;
+  }
+}
+
 TEST(OperatorWithoutController, ArmctlStopSaysNobodyAnswered) {
   ArmSystem arm("operator-none", 7911);
   const RunResult r = runCommand({ARM_ARMCTL_BIN, "stop", "--timeout", "0.5", "--lcm-url", arm.url()},

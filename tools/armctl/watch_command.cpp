@@ -1,6 +1,7 @@
 // armctl watch: one line of live state and status at a time, until Ctrl-C or --count lines.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "arm_loop/clock.hpp"
@@ -28,19 +29,31 @@ std::string authText(const Status& s, bool separate = true) {
   return text;
 }
 
+// The first line waits for every process's status, up to this long: a line printed before the plant's and the
+// bridge's statuses (10 Hz by default) arrive would read as if they were not running. Ten of their periods, so a
+// stall of a loaded machine does not cut it short; a process that is not running costs this once.
+constexpr int64_t kFirstLineWaitNs = 1'000'000'000;
+
+bool heardFromAll(const ArmListener& listener) {
+  return listener.hasState() && listener.hasStatus() && listener.hasPlantStatus() && listener.hasBridgeStatus();
+}
+
 }  // namespace
 
 int watch(const Options& options) {
   ArmSession session(options, ArmSession::CtrlC::Catch);  // with a key, only genuine states are shown
   ArmListener& listener = session.listener;
   const auto interval = static_cast<int64_t>(options.interval_s * 1e9);
-  int64_t next = monotonicNs() + interval;
+  const int64_t start = monotonicNs();
+  int64_t next = start + interval;
   int printed = 0;
   while (options.count == 0 || printed < options.count) {
     if (session.signals().consume() != 0) break;
     listener.spinOnce(20);
-    if (monotonicNs() < next) continue;
-    next += interval;
+    const int64_t now = monotonicNs();
+    if (now < next) continue;
+    if (printed == 0 && !heardFromAll(listener) && now < start + interval + kFirstLineWaitNs) continue;
+    next = std::max(next, now) + interval;  // a late line restarts the cadence instead of a burst
     std::string line;
     if (listener.hasState()) {
       const auto& st = listener.state();
