@@ -213,8 +213,9 @@ TEST_F(Operator, CtrlCOnArmctlRunStopsTheProgram) {
 }
 
 // armctl watch --count 1 is a snapshot that scripts read: its line waits for the plant's status, even when that
-// comes slower than the line's interval (here 4 Hz against 50 ms), instead of reading as if no plant ran.
-TEST_F(Operator, ArmctlWatchsFirstLineWaitsForThePlantsStatus) {
+// comes slower than the line's interval (here 4 Hz against 50 ms), instead of reading as if no plant ran. Then the
+// lines follow at the interval.
+TEST_F(Operator, ArmctlWatchFirstLineWaitsForThePlantsStatus) {
   arm_ = std::make_unique<ArmSystem>("operator-watch", 7928);
   arm_->startPlant(/*lockstep=*/true, {"--set", "plant.status_rate_hz = 4"});
   arm_->startController();
@@ -228,6 +229,16 @@ TEST_F(Operator, ArmctlWatchsFirstLineWaitsForThePlantsStatus) {
     // No bridge runs here: the line still comes, without it.
     EXPECT_EQ(r.output.find("| bridge"), std::string::npos) << r.output;
   }
+  const RunResult lines = run({"watch", "--count", "3", "--interval", "0.05"}, "watch-lines");
+  ASSERT_EQ(lines.exit_status, 0) << lines.output;
+  size_t count = 0;
+  for (size_t at = lines.output.find("state seq"); at != std::string::npos; at = lines.output.find("state seq", at + 1)) {
+    ++count;
+  }
+  EXPECT_EQ(count, 3u) << lines.output;
+  const RunResult zero = run({"watch", "--count", "1", "--interval", "0"}, "watch-zero");
+  EXPECT_EQ(zero.exit_status, 2) << zero.output;
+  EXPECT_NE(zero.output.find("--interval"), std::string::npos) << zero.output;
 }
 
 TEST(OperatorWithoutController, ArmctlStopSaysNobodyAnswered) {

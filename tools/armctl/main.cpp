@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
 
   auto* watch = app.add_subcommand("watch", "Print live state and status, a line at a time");
   watch->add_option("--count", o.count, "Stop after this many lines (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
-  watch->add_option("--interval", o.interval_s, "Seconds between lines")->check(CLI::PositiveNumber);
+  watch->add_option("--interval", o.interval_s, "Seconds between lines (0.01 to 3600)")->check(CLI::Range(0.01, 3600.0));
 
   auto* doctor = app.add_subcommand("doctor", "Check this machine before a run (multicast route, buffers, an LCM "
                                     "self test, CAN, real-time limits); exit 1 if anything fails");

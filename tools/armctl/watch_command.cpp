@@ -1,7 +1,6 @@
 // armctl watch: one line of live state and status at a time, until Ctrl-C or --count lines.
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <iostream>
 
 #include "arm_loop/clock.hpp"
@@ -29,14 +28,30 @@ std::string authText(const Status& s, bool separate = true) {
   return text;
 }
 
-// The first line waits for every process's status, up to this long: a line printed before the plant's and the
-// bridge's statuses (10 Hz by default) arrive would read as if they were not running. Ten of their periods, so a
-// stall of a loaded machine does not cut it short; a process that is not running costs this once.
-constexpr int64_t kFirstLineWaitNs = 1'000'000'000;
+// A snapshot (--count 1) read before the statuses arrive would read as if their processes were not running. So the
+// first line waits for the state, the controller's status and a status of the plant or the bridge (one of them
+// publishes the state), for at most a second past the interval; then for the other of the two (both are there on
+// emulated drives, one of them otherwise), for three of their 10 Hz periods after the first came.
+constexpr int64_t kFirstLineLongestWaitNs = 1'000'000'000;
+constexpr int64_t kSecondPeerWaitNs = 300'000'000;
 
-bool heardFromAll(const ArmListener& listener) {
-  return listener.hasState() && listener.hasStatus() && listener.hasPlantStatus() && listener.hasBridgeStatus();
-}
+class FirstLine {
+ public:
+  explicit FirstLine(int64_t due_ns) : due_ns_(due_ns) {}
+  bool ready(const ArmListener& listener, int64_t now_ns) {
+    const bool plant = listener.hasPlantStatus();
+    const bool bridge = listener.hasBridgeStatus();
+    if (first_peer_ns_ == 0 && (plant || bridge)) first_peer_ns_ = now_ns;
+    if (now_ns < due_ns_) return false;
+    if (now_ns >= due_ns_ + kFirstLineLongestWaitNs) return true;
+    if (!listener.hasState() || !listener.hasStatus() || first_peer_ns_ == 0) return false;
+    return (plant && bridge) || now_ns >= first_peer_ns_ + kSecondPeerWaitNs;
+  }
+
+ private:
+  int64_t due_ns_;
+  int64_t first_peer_ns_ = 0;  // when the plant's or the bridge's status was first heard
+};
 
 }  // namespace
 
@@ -44,16 +59,21 @@ int watch(const Options& options) {
   ArmSession session(options, ArmSession::CtrlC::Catch);  // with a key, only genuine states are shown
   ArmListener& listener = session.listener;
   const auto interval = static_cast<int64_t>(options.interval_s * 1e9);
-  const int64_t start = monotonicNs();
-  int64_t next = start + interval;
+  FirstLine first_line(monotonicNs() + interval);
+  int64_t next = 0;
   int printed = 0;
   while (options.count == 0 || printed < options.count) {
     if (session.signals().consume() != 0) break;
     listener.spinOnce(20);
     const int64_t now = monotonicNs();
-    if (now < next) continue;
-    if (printed == 0 && !heardFromAll(listener) && now < start + interval + kFirstLineWaitNs) continue;
-    next = std::max(next, now) + interval;  // a late line restarts the cadence instead of a burst
+    if (printed == 0) {
+      if (!first_line.ready(listener, now)) continue;
+      next = now + interval;
+    } else {
+      if (now < next) continue;
+      next += interval;
+      if (next <= now) next += ((now - next) / interval + 1) * interval;  // lines missed are skipped, not bunched
+    }
     std::string line;
     if (listener.hasState()) {
       const auto& st = listener.state();
