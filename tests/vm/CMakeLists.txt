@@ -86,3 +86,8 @@ arm_add_vm_test(vm.can_receive_stamps SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/can_sta
 # armctl identify through the bridge and the emulated ODrive drives over a real vcan0 (identify_chain_test.sh): a
 # short identification runs to its end and writes a config that loads. About 3 minutes under emulation.
 arm_add_vm_host_test(vm.identify_chain identify_chain_test.sh 900 ${CMAKE_BINARY_DIR})
+# The VM tests' own checker of the drives' torque reports (check_drive_torques.py), on this machine, with a capture
+# and a log it writes: it must pass what the drives sent and fail what they did not.
+add_test(NAME ops.check_drive_torques COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_drive_torques_test.py
+  ${CMAKE_BINARY_DIR}/lcmtypes/arm_lcmtypes/python)
+set_tests_properties(ops.check_drive_torques PROPERTIES LABELS ops TIMEOUT 120)

@@ -57,13 +57,49 @@ def same(a, b):
 
 
 def anchor(frames, reports, window=20):
-    """Where the logged reports start among the frames: the first place where `window` of them follow one another
-    (the drives report the same value for long, at rest, so the first report alone does not place them)."""
+    """(report, frame): a report and the frame it is, to match the others from. The run starts at rest, and at rest
+    the drives report the same value for long (hanging, 1e-16 N m of rounding, all the same to `same`), so its first
+    reports alone would match wherever the arm rested as it does. The anchor is the first `window` reports that all
+    move (each differs from the one before), placed where `window` frames follow one another with their values; a
+    report lost inside them moves on to the next such run. A log that never moves is placed by its first reports."""
     n = min(window, len(reports))
-    for k in range(len(frames) - n + 1):
-        if all(same(frames[k + i], reports[i]) for i in range(n)):
-            return k
-    return 0
+
+    def placed(first):
+        return next((k for k in range(len(frames) - n + 1)
+                     if all(same(frames[k + i], reports[first + i]) for i in range(n))), None)
+
+    for first in range(len(reports) - n + 1):
+        if all(not same(reports[first + m], reports[first + m - 1]) for m in range(1, n)):
+            k = placed(first)
+            if k is not None:
+                return first, k
+    return 0, placed(0) or 0
+
+
+def match_in_order(frames, reports):
+    """Finds each report among the frames in order, from the first frame on and then from the frame after the last
+    match: (matched, frames skipped, the report that no frame matched or None)."""
+    matched = skipped = 0
+    k = 0
+    for torque in reports:
+        start = k
+        while k < len(frames) and not same(frames[k], torque):
+            k += 1
+        if k == len(frames):
+            return matched, skipped, torque
+        skipped += k - start
+        matched += 1
+        k += 1
+    return matched, skipped, None
+
+
+def match_around_anchor(frames, reports):
+    """The reports from the anchor on, forward from its frame; those before it, backward from there."""
+    first, k = anchor(frames, reports)
+    after = match_in_order(frames[k:], reports[first:])
+    before = match_in_order(frames[:k][::-1], reports[:first][::-1])
+    missing = after[2] if after[2] is not None else before[2]
+    return after[0] + before[0], after[1] + before[1], missing
 
 
 def main():
@@ -95,19 +131,10 @@ def main():
         # The joint's torque from the motor's: torque times the gear ratio, in the joint's sense. Its float32 value
         # times the ratio in double, as the bridge computes it.
         joint_side = [e * ratios[j] * directions[j] for e in frames[node]]
-        k = anchor(joint_side, logged[j])
-        matched = skipped = 0
-        for torque in logged[j]:
-            start = k
-            while k < len(joint_side) and not same(joint_side[k], torque):
-                k += 1
-            if k == len(joint_side):
-                problems.append(f"joint {j + 1}: the report {torque!r} is no Get_Torques frame of node {node} after "
-                                f"the {start}th")
-                break
-            skipped += k - start if matched else 0
-            matched += 1
-            k += 1
+        matched, skipped, missing = match_around_anchor(joint_side, logged[j])
+        if missing is not None:
+            problems.append(f"joint {j + 1}: the report {missing!r} is no Get_Torques frame of node {node} in its "
+                            f"place")
         summary["matched"].append(matched)
         summary["frames_skipped"].append(skipped)
         if not logged[j]:

@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""check_drive_torques.py on a capture and a log written here: it passes what the drives sent, with a report lost, a
+run whose log starts at rest after the arm rested just so for minutes (as while the excitation was planned, in a slow
+VM), and one that starts hanging, where the torque is rounding (as vm.identify_chain's did); it fails a wrong gear
+ratio, a report no frame carries, and reports with frames missing between them.
+
+usage: check_drive_torques_test.py TYPES_DIR"""
+import json
+import math
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CHECK = os.path.join(HERE, "check_drive_torques.py")
+NODES = (1, 2, 3)
+RATIO = 9.0
+
+
+def f32(x):
+    return struct.unpack("<f", struct.pack("<f", x))[0]
+
+
+def frames_of(values):
+    """Motor-side Torque_Estimate per tick, each as the float32 the frame carries."""
+    return [f32(v / RATIO) for v in values]
+
+
+def write_candump(path, per_tick):
+    """per_tick[t][j]: node j+1's motor-side estimate at report t, 10 ms apart."""
+    with open(path, "w") as f:
+        for t, estimates in enumerate(per_tick):
+            stamp = 1000.0 + 0.01 * t
+            for j, e in enumerate(estimates):
+                can_id = (NODES[j] << 5) | 0x01C
+                data = struct.pack("<ff", 0.0, e).hex().upper()
+                f.write(f"({int(stamp)}.{int(round((stamp % 1) * 1e6)):06d}) vcan0 {can_id:03X}#{data}\n")
+
+
+def write_lcm_log(path, reports, drive_torque_t):
+    """reports: (joint, joint-side torque) in order, as ARM_DRIVE_TORQUE events."""
+    with open(path, "wb") as f:
+        for n, (joint, torque) in enumerate(reports):
+            m = drive_torque_t()
+            m.utime = n
+            m.state_seq = n
+            m.joint = joint
+            m.torque = torque
+            m.torque_target = torque
+            m.auth.mac = bytes(32)  # unsigned, as lcm-gen's Python leaves a str there
+            data = m.encode()
+            channel = b"ARM_DRIVE_TORQUE"
+            f.write(struct.pack(">IqqII", 0xEDA1DA01, n, n, len(channel), len(data)) + channel + data)
+
+
+def run_check(folder, per_tick, logged_ticks, drive_torque_t, ratio=RATIO, alter=None):
+    candump = os.path.join(folder, "torques.candump")
+    lcmlog = os.path.join(folder, "identify.lcmlog")
+    write_candump(candump, per_tick)
+    reports = []
+    for t in logged_ticks:
+        for j in range(3):
+            torque = per_tick[t][j] * RATIO
+            reports.append((j, alter(t, j, torque) if alter else torque))
+    write_lcm_log(lcmlog, reports, drive_torque_t)
+    ratios = ",".join(str(ratio) for _ in NODES)
+    r = subprocess.run([sys.executable, CHECK, candump, lcmlog, sys.argv[1], "--ratios", ratios],
+                       capture_output=True, text=True)
+    return r.returncode, json.loads(r.stdout)
+
+
+def main():
+    sys.path.insert(0, sys.argv[1])
+    from arm import drive_torque_t  # noqa: E402  (the generated types of this build)
+
+    # A long rest at the start pose (gravity held: the same value each report), the log's own rest at that same pose
+    # and value, then the excitation.
+    rest = [frames_of((1.25, 0.5, 0.02))] * 12000
+    moving = [frames_of((1.25 + 0.3 * math.sin(0.05 * t), 0.5 + 0.2 * math.cos(0.07 * t),
+                         0.02 + 0.01 * math.sin(0.11 * t))) for t in range(2000)]
+    per_tick = rest + moving + rest[:100]
+    logged = list(range(12000 - 30, len(per_tick)))
+    failures = []
+    with tempfile.TemporaryDirectory() as folder:
+        status, summary = run_check(folder, per_tick, logged, drive_torque_t)
+        if status != 0 or summary["frames_skipped"] != [0, 0, 0] or summary["matched"] != [len(logged)] * 3:
+            failures.append(f"a log that starts at rest after a long rest just so: {summary}")
+
+        lost = [t for t in logged if t != 12500]
+        status, summary = run_check(folder, per_tick, lost, drive_torque_t)
+        if status != 0 or summary["frames_skipped"] != [1, 1, 1]:
+            failures.append(f"one report lost: {summary}")
+
+        status, summary = run_check(folder, per_tick, logged, drive_torque_t, ratio=8.0)
+        if status == 0:
+            failures.append(f"a wrong gear ratio passed: {summary}")
+
+        status, summary = run_check(folder, per_tick, logged, drive_torque_t,
+                                    alter=lambda t, j, v: v + 0.001 if t == 12600 and j == 1 else v)
+        if status == 0:
+            failures.append(f"a report no frame carries passed: {summary}")
+
+        # Hanging before it was armed, the drives sent 0; armed and hanging, 1e-16 N m of rounding, which `same` cannot
+        # tell from 0; and the first report of the motion was lost.
+        hanging = [frames_of((2e-16 * (1 + 1e-6 * t), 9e-18, -5e-19)) for t in range(30)]
+        per_tick_hanging = [frames_of((0.0, 0.0, 0.0))] * 12000 + hanging + moving
+        logged_hanging = [t for t in range(12000, len(per_tick_hanging)) if t != 12030]
+        status, summary = run_check(folder, per_tick_hanging, logged_hanging, drive_torque_t)
+        if status != 0 or summary["frames_skipped"] != [1, 1, 1]:
+            failures.append(f"a log that starts hanging, with the motion's first report lost: {summary}")
+
+        gap = [t for t in logged if not 12400 <= t < 12500]
+        status, summary = run_check(folder, per_tick, gap, drive_torque_t)
+        if status == 0:
+            failures.append(f"100 frames missing between two reports passed: {summary}")
+    for f in failures:
+        print("FAIL:", f)
+    if not failures:
+        print("PASS: check_drive_torques.py passes the drives' reports and fails what they did not send")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
