@@ -8,6 +8,7 @@ usage: check_drive_torques.py CANDUMP LCMLOG TYPES_DIR [--nodes 1,2,3] [--ratios
        [--channel ARM_DRIVE_TORQUE]
 Prints a JSON summary; exit status 0 when every report matches a frame, 1 otherwise."""
 import argparse
+import collections
 import json
 import re
 import struct
@@ -56,29 +57,36 @@ def same(a, b):
     return abs(a - b) <= 1e-9 * max(1.0, abs(b))
 
 
-def anchor(frames, reports, window=20):
-    """(report, frame): a report and the frame it is, to match the others from. The run starts at rest, and at rest
-    the drives report the same value for long (hanging, 1e-16 N m of rounding, all the same to `same`), so its first
-    reports alone would match wherever the arm rested as it does. The anchor is the first `window` reports that all
-    move (each differs from the one before), placed where `window` frames follow one another with their values; a
-    report lost inside them moves on to the next such run. A log that never moves is placed by its first reports."""
-    n = min(window, len(reports))
+Match = collections.namedtuple("Match", "matched skipped missing")  # missing: a report no frame matched, or None
 
-    def placed(first):
-        return next((k for k in range(len(frames) - n + 1)
-                     if all(same(frames[k + i], reports[first + i]) for i in range(n))), None)
+
+def anchor(frames, reports, window=20):
+    """(report index, frame index) to match the others from, or None. The run starts at rest, where the drives report
+    the same value for long (hanging, 1e-16 N m of rounding, all the same to `same`), so its first reports alone
+    would match wherever the arm rested as it does. The anchor is the first `window` reports that move (most of them
+    differ from the one before) and follow one another in exactly one place among the frames. A lost report inside
+    them, or a window found twice, moves it on to the next window. The places are looked up by exact value (the
+    bridge's torque is the frame's times the ratio, as here), so a log that matches nowhere costs one pass."""
+    n = min(window, len(reports))
+    at = collections.defaultdict(list)
+    for k, value in enumerate(frames):
+        at[value].append(k)
+
+    def follows(first, k):
+        return k + n <= len(frames) and all(same(frames[k + i], reports[first + i]) for i in range(n))
 
     for first in range(len(reports) - n + 1):
-        if all(not same(reports[first + m], reports[first + m - 1]) for m in range(1, n)):
-            k = placed(first)
-            if k is not None:
-                return first, k
-    return 0, placed(0) or 0
+        if sum(not same(reports[first + m], reports[first + m - 1]) for m in range(1, n)) <= n // 2:
+            continue
+        places = [k for k in at.get(reports[first], ()) if follows(first, k)]
+        if len(places) == 1:
+            return first, places[0]
+    # Nothing moves, or no value is exact: the first reports, where they first follow one another.
+    return next(((0, k) for k in range(len(frames) - n + 1) if follows(0, k)), None)
 
 
 def match_in_order(frames, reports):
-    """Finds each report among the frames in order, from the first frame on and then from the frame after the last
-    match: (matched, frames skipped, the report that no frame matched or None)."""
+    """Each report among the frames in order, from the first frame on and then from the frame after the last match."""
     matched = skipped = 0
     k = 0
     for torque in reports:
@@ -86,20 +94,24 @@ def match_in_order(frames, reports):
         while k < len(frames) and not same(frames[k], torque):
             k += 1
         if k == len(frames):
-            return matched, skipped, torque
+            return Match(matched, skipped, torque)
         skipped += k - start
         matched += 1
         k += 1
-    return matched, skipped, None
+    return Match(matched, skipped, None)
 
 
 def match_around_anchor(frames, reports):
-    """The reports from the anchor on, forward from its frame; those before it, backward from there."""
-    first, k = anchor(frames, reports)
+    """The reports from the anchor on, forward from its frame; those before it, backward from there. None when the
+    log cannot be placed among the frames at all."""
+    placed = anchor(frames, reports)
+    if placed is None:
+        return None, None
+    first, k = placed
     after = match_in_order(frames[k:], reports[first:])
     before = match_in_order(frames[:k][::-1], reports[:first][::-1])
-    missing = after[2] if after[2] is not None else before[2]
-    return after[0] + before[0], after[1] + before[1], missing
+    missing = after.missing if after.missing is not None else before.missing
+    return placed, Match(after.matched + before.matched, after.skipped + before.skipped, missing)
 
 
 def main():
@@ -126,15 +138,21 @@ def main():
             logged[r.joint].append(r.torque)
     problems = []
     summary = {"frames": {str(n): len(frames[n]) for n in nodes}, "reports": [len(r) for r in logged],
-               "matched": [], "frames_skipped": []}
+               "anchor": [], "matched": [], "frames_skipped": []}
     for j, node in enumerate(nodes):
         # The joint's torque from the motor's: torque times the gear ratio, in the joint's sense. Its float32 value
         # times the ratio in double, as the bridge computes it.
         joint_side = [e * ratios[j] * directions[j] for e in frames[node]]
-        matched, skipped, missing = match_around_anchor(joint_side, logged[j])
-        if missing is not None:
-            problems.append(f"joint {j + 1}: the report {missing!r} is no Get_Torques frame of node {node} in its "
-                            f"place")
+        placed, match = match_around_anchor(joint_side, logged[j])
+        summary["anchor"].append(placed)
+        if placed is None:
+            problems.append(f"joint {j + 1}: its reports follow one another nowhere among node {node}'s Get_Torques "
+                            f"frames")
+            match = Match(0, 0, None)
+        elif match.missing is not None:
+            problems.append(f"joint {j + 1}: the report {match.missing!r} is no Get_Torques frame of node {node} in "
+                            f"its place (the log placed with its report {placed[0]} at frame {placed[1]})")
+        matched, skipped = match.matched, match.skipped
         summary["matched"].append(matched)
         summary["frames_skipped"].append(skipped)
         if not logged[j]:

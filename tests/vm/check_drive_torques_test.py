@@ -82,43 +82,48 @@ def main():
                          0.02 + 0.01 * math.sin(0.11 * t))) for t in range(2000)]
     per_tick = rest + moving + rest[:100]
     logged = list(range(12000 - 30, len(per_tick)))
+    # Hanging before it was armed, the drives sent 0; armed and hanging, 1e-16 N m of rounding, which `same` cannot
+    # tell from 0.
+    hanging = [frames_of((2e-16 * (1 + 1e-6 * t), 9e-18, -5e-19)) for t in range(30)]
+    per_tick_hanging = [frames_of((0.0, 0.0, 0.0))] * 12000 + hanging + moving
+    logged_hanging = list(range(12000, len(per_tick_hanging)))
+    # A stall of emulation: the drive sends one value twice, every tenth report of the motion.
+    per_tick_repeats = rest + [moving[t - t % 10 // 9] for t in range(len(moving))]
+    logged_repeats = list(range(12000 - 30, len(per_tick_repeats)))
+    no_frame = "is no Get_Torques frame of node 2"
+
+    # (what, frames per tick, the ticks logged, run_check's options, the frames skipped when it must pass, or the
+    # words of its problem when it must fail)
+    cases = [
+        ("a log that starts at rest after a long rest just so", per_tick, logged, {}, 0),
+        ("one report lost", per_tick, [t for t in logged if t != 12500], {}, 1),
+        ("a log that starts hanging, with the motion's first report lost", per_tick_hanging,
+         [t for t in logged_hanging if t != 12030], {}, 1),
+        ("a report lost five into the motion, before the anchor", per_tick_hanging,
+         [t for t in logged_hanging if t != 12035], {}, 1),
+        ("a value the drive sent twice, every tenth report", per_tick_repeats, logged_repeats, {}, 0),
+        ("a log that never moves", rest, list(range(5000, 6000)), {}, 0),
+        ("a wrong gear ratio", per_tick, logged, {"ratio": 8.0}, "follow one another nowhere"),
+        ("a report no frame carries", per_tick, logged, {"alter": lambda t, j, v: v + 0.001 if t == 12600 and j == 1
+                                                         else v}, no_frame),
+        ("100 frames missing between two reports", per_tick, [t for t in logged if not 12400 <= t < 12500], {},
+         "100 Get_Torques frames of node 1 between the logged reports have no report"),
+    ]
     failures = []
     with tempfile.TemporaryDirectory() as folder:
-        status, summary = run_check(folder, per_tick, logged, drive_torque_t)
-        if status != 0 or summary["frames_skipped"] != [0, 0, 0] or summary["matched"] != [len(logged)] * 3:
-            failures.append(f"a log that starts at rest after a long rest just so: {summary}")
-
-        lost = [t for t in logged if t != 12500]
-        status, summary = run_check(folder, per_tick, lost, drive_torque_t)
-        if status != 0 or summary["frames_skipped"] != [1, 1, 1]:
-            failures.append(f"one report lost: {summary}")
-
-        status, summary = run_check(folder, per_tick, logged, drive_torque_t, ratio=8.0)
-        if status == 0:
-            failures.append(f"a wrong gear ratio passed: {summary}")
-
-        status, summary = run_check(folder, per_tick, logged, drive_torque_t,
-                                    alter=lambda t, j, v: v + 0.001 if t == 12600 and j == 1 else v)
-        if status == 0:
-            failures.append(f"a report no frame carries passed: {summary}")
-
-        # Hanging before it was armed, the drives sent 0; armed and hanging, 1e-16 N m of rounding, which `same` cannot
-        # tell from 0; and the first report of the motion was lost.
-        hanging = [frames_of((2e-16 * (1 + 1e-6 * t), 9e-18, -5e-19)) for t in range(30)]
-        per_tick_hanging = [frames_of((0.0, 0.0, 0.0))] * 12000 + hanging + moving
-        logged_hanging = [t for t in range(12000, len(per_tick_hanging)) if t != 12030]
-        status, summary = run_check(folder, per_tick_hanging, logged_hanging, drive_torque_t)
-        if status != 0 or summary["frames_skipped"] != [1, 1, 1]:
-            failures.append(f"a log that starts hanging, with the motion's first report lost: {summary}")
-
-        gap = [t for t in logged if not 12400 <= t < 12500]
-        status, summary = run_check(folder, per_tick, gap, drive_torque_t)
-        if status == 0:
-            failures.append(f"100 frames missing between two reports passed: {summary}")
+        for what, frames, ticks, options, expected in cases:
+            status, summary = run_check(folder, frames, ticks, drive_torque_t, **options)
+            if isinstance(expected, int):
+                ok = status == 0 and summary["frames_skipped"] == [expected] * 3 and summary["matched"] == [len(ticks)] * 3
+            else:
+                ok = status != 0 and any(expected in p for p in summary["problems"])
+            if not ok:
+                failures.append(f"{what}: {summary}")
     for f in failures:
         print("FAIL:", f)
     if not failures:
-        print("PASS: check_drive_torques.py passes the drives' reports and fails what they did not send")
+        print(f"PASS: check_drive_torques.py, {len(cases)} cases: it passes the drives' reports and fails what they "
+              f"did not send")
     return 1 if failures else 0
 
 
