@@ -28,23 +28,27 @@ def frames_of(values):
     return [f32(v / RATIO) for v in values]
 
 
+def stamp_us(t):
+    """When the frames of report t came: 10 ms apart."""
+    return 1_000_000_000 + 10_000 * t
+
+
 def write_candump(path, per_tick):
-    """per_tick[t][j]: node j+1's motor-side estimate at report t, 10 ms apart."""
+    """per_tick[t][j]: node j+1's motor-side estimate at report t."""
     with open(path, "w") as f:
         for t, estimates in enumerate(per_tick):
-            stamp = 1000.0 + 0.01 * t
             for j, e in enumerate(estimates):
                 can_id = (NODES[j] << 5) | 0x01C
                 data = struct.pack("<ff", 0.0, e).hex().upper()
-                f.write(f"({int(stamp)}.{int(round((stamp % 1) * 1e6)):06d}) vcan0 {can_id:03X}#{data}\n")
+                f.write(f"({stamp_us(t) // 1_000_000}.{stamp_us(t) % 1_000_000:06d}) vcan0 {can_id:03X}#{data}\n")
 
 
 def write_lcm_log(path, reports, drive_torque_t):
-    """reports: (joint, joint-side torque) in order, as ARM_DRIVE_TORQUE events."""
+    """reports: (utime, joint, joint-side torque) in order, as ARM_DRIVE_TORQUE events."""
     with open(path, "wb") as f:
-        for n, (joint, torque) in enumerate(reports):
+        for n, (utime, joint, torque) in enumerate(reports):
             m = drive_torque_t()
-            m.utime = n
+            m.utime = utime
             m.state_seq = n
             m.joint = joint
             m.torque = torque
@@ -55,7 +59,8 @@ def write_lcm_log(path, reports, drive_torque_t):
             f.write(struct.pack(">IqqII", 0xEDA1DA01, n, n, len(channel), len(data)) + channel + data)
 
 
-def run_check(folder, per_tick, logged_ticks, drive_torque_t, ratio=RATIO, alter=None):
+def run_check(folder, per_tick, logged_ticks, drive_torque_t, ratio=RATIO, alter=None, late_us=None):
+    """late_us(t): how long after its frames the bridge stamped report t (60 us unless given)."""
     candump = os.path.join(folder, "torques.candump")
     lcmlog = os.path.join(folder, "identify.lcmlog")
     write_candump(candump, per_tick)
@@ -63,7 +68,8 @@ def run_check(folder, per_tick, logged_ticks, drive_torque_t, ratio=RATIO, alter
     for t in logged_ticks:
         for j in range(3):
             torque = per_tick[t][j] * RATIO
-            reports.append((j, alter(t, j, torque) if alter else torque))
+            utime = stamp_us(t) + (late_us(t) if late_us else 60)
+            reports.append((utime, j, alter(t, j, torque) if alter else torque))
     write_lcm_log(lcmlog, reports, drive_torque_t)
     ratios = ",".join(str(ratio) for _ in NODES)
     r = subprocess.run([sys.executable, CHECK, candump, lcmlog, sys.argv[1], "--ratios", ratios],
@@ -106,15 +112,19 @@ def main():
         ("a wrong gear ratio", per_tick, logged, {"ratio": 8.0}, "follow one another nowhere"),
         ("a report no frame carries", per_tick, logged, {"alter": lambda t, j, v: v + 0.001 if t == 12600 and j == 1
                                                          else v}, no_frame),
+        ("a recorder that lost 20 in a row", per_tick, [t for t in logged if not 12400 <= t < 12420], {}, 20),
         ("100 frames missing between two reports", per_tick, [t for t in logged if not 12400 <= t < 12500], {},
-         "100 Get_Torques frames of node 1 between the logged reports have no report"),
+         "100 Get_Torques frames of node 1 in a row have no report"),
+        ("a report stamped 30 ms after its frame", per_tick, logged,
+         {"late_us": lambda t: 30_000 if t == 12700 else 60}, "1 reports are stamped more than 20 ms from the frame"),
     ]
     failures = []
     with tempfile.TemporaryDirectory() as folder:
         for what, frames, ticks, options, expected in cases:
             status, summary = run_check(folder, frames, ticks, drive_torque_t, **options)
             if isinstance(expected, int):
-                ok = status == 0 and summary["frames_skipped"] == [expected] * 3 and summary["matched"] == [len(ticks)] * 3
+                ok = (status == 0 and summary["frames_skipped"] == [expected] * 3
+                      and summary["matched"] == [len(ticks)] * 3)
             else:
                 ok = status != 0 and any(expected in p for p in summary["problems"])
             if not ok:

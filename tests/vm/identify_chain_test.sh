@@ -33,9 +33,11 @@ print("identify through CAN: %d ticks over %.1f s, condition number %.0f, valida
          ", ".join("%.3g" % v for v in r["validation_rms_Nm"]),
          ", ".join("%.0f" % v for v in r["torque_report_rate_hz"])))
 PY
-# Independently of the C++ codecs: each torque report in the log is a Get_Torques frame of its node on the bus.
+# Independently of the C++ codecs: each torque report in the log is a Get_Torques frame of its node on the bus, by
+# value and by time. Reports the recorder lost in a stall: at most 25 in a row (250 ms at 100 Hz, the --max-gap
+# identify was given).
 python3 "$here/check_drive_torques.py" "$out/torques.candump" "$out/identify.lcmlog" \
-  "$build/lcmtypes/arm_lcmtypes/python" > "$out/drive-torques.json" ||
+  "$build/lcmtypes/arm_lcmtypes/python" --max-lost 25 > "$out/drive-torques.json" ||
   fail "the recorded torque reports against the bus: $(cat "$out/drive-torques.json")"
 echo "drive torque reports: $(tr -d ' \n' < "$out/drive-torques.json" | cut -c1-200)"
 "$build/tools/armctl" --config "$out/identified.toml" fk 0 0 0 > "$out/fk.txt" 2>&1 ||
