@@ -62,60 +62,30 @@ def same(a, b):
     return abs(a - b) <= 1e-9 * max(1.0, abs(b))
 
 
-# at: the frame each report matched, in the reports' order; missing: a report no frame matched, or None.
+# at: the frame each report matched, in the reports' order; missing: (index, torque) of a report no frame matched.
 Match = collections.namedtuple("Match", "at missing")
 
 
-def anchor(frames, reports, near_first, window=20):
-    """(report index, frame index) to match the others from, or None. The run starts at rest, where the drives report
-    the same value for long (hanging, 1e-16 N m of rounding, all the same to `same`), so its first reports alone
-    would match wherever the arm rested as it does. The anchor is the first `window` reports that move (most of them
-    differ from the one before) and follow one another in exactly one place among the frames. A lost report inside
-    them, or a window found twice, moves it on to the next window. The places are looked up by exact value (the
-    bridge's torque is the frame's times the ratio, as here), so a log that matches nowhere costs one pass. A log
-    that never moves is placed by its first report, at the first frame near_first(k) takes (stamped near it)."""
-    n = min(window, len(reports))
-    at = collections.defaultdict(list)
-    for k, value in enumerate(frames):
-        at[value].append(k)
-
-    def follows(first, k):
-        return k + n <= len(frames) and all(same(frames[k + i], reports[first + i]) for i in range(n))
-
-    for first in range(len(reports) - n + 1):
-        if sum(not same(reports[first + m], reports[first + m - 1]) for m in range(1, n)) <= n // 2:
-            continue
-        places = [k for k in at.get(reports[first], ()) if follows(first, k)]
-        if len(places) == 1:
-            return first, places[0]
-    return next(((0, k) for k in range(len(frames) - n + 1) if near_first(k) and follows(0, k)), None)
-
-
-def match_in_order(frames, reports):
-    """Each report among the frames in order, from the first frame on and then from the frame after the last match."""
+def match_reports(frames, stamps, reports, utimes, max_offset_us):
+    """Each report is the frame after the last one matched that has its value and is stamped nearest its own stamp,
+    within max_offset_us. At rest the drives send the same value for long (hanging, 1e-16 N m of rounding, all the
+    same to `same`), so the value alone does not tell those frames apart; the time does."""
     at = []
     k = 0
-    for torque in reports:
-        while k < len(frames) and not same(frames[k], torque):
+    for i, (torque, utime) in enumerate(zip(reports, utimes)):
+        while k < len(frames) and stamps[k] < utime - max_offset_us:
             k += 1
-        if k == len(frames):
-            return Match(at, torque)
-        at.append(k)
-        k += 1
+        best = None
+        m = k
+        while m < len(frames) and stamps[m] <= utime + max_offset_us:
+            if same(frames[m], torque) and (best is None or abs(stamps[m] - utime) < abs(stamps[best] - utime)):
+                best = m
+            m += 1
+        if best is None:
+            return Match(at, (i, torque))
+        at.append(best)
+        k = best + 1
     return Match(at, None)
-
-
-def match_around_anchor(frames, reports, near_first):
-    """The reports from the anchor on, forward from its frame; those before it, backward from there. None when the
-    log cannot be placed among the frames at all."""
-    placed = anchor(frames, reports, near_first)
-    if placed is None:
-        return None, None
-    first, k = placed
-    after = match_in_order(frames[k:], reports[first:])
-    before = match_in_order(frames[:k][::-1], reports[:first][::-1])
-    at = [k - 1 - i for i in reversed(before.at)] + [k + i for i in after.at]
-    return placed, Match(at, after.missing if after.missing is not None else before.missing)
 
 
 def lost_runs(at):
@@ -145,50 +115,37 @@ def main():
     frames, stamps = frame_torques(a.candump, set(nodes))
     logged = [[] for _ in nodes]
     logged_utimes = [[] for _ in nodes]
+    problems = []
     for channel, data in lcm_log_events(a.lcmlog):
         if channel == a.channel:
             r = drive_torque_t.decode(data)
+            if not 0 <= r.joint < len(nodes):
+                problems.append(f"a report for joint index {r.joint}, beyond the {len(nodes)} nodes given")
+                continue
             logged[r.joint].append(r.torque)
             logged_utimes[r.joint].append(r.utime)
-    problems = []
     summary = {"frames": {str(n): len(frames[n]) for n in nodes}, "reports": [len(r) for r in logged],
-               "anchor": [], "matched": [], "frames_skipped": [], "most_lost_in_a_row": [], "offset_us": []}
+               "matched": [], "frames_skipped": [], "most_lost_in_a_row": [], "offset_us": []}
     for j, node in enumerate(nodes):
         # The joint's torque from the motor's: torque times the gear ratio, in the joint's sense. Its float32 value
         # times the ratio in double, as the bridge computes it.
         joint_side = [e * ratios[j] * directions[j] for e in frames[node]]
         if not logged[j]:
             problems.append(f"joint {j + 1}: no report in the log")
-            for key in ("anchor", "matched", "frames_skipped", "most_lost_in_a_row", "offset_us"):
+            for key in ("matched", "frames_skipped", "most_lost_in_a_row", "offset_us"):
                 summary[key].append(None)
             continue
-        max_offset_us = a.max_offset_ms * 1000
-
-        def near_first(k):
-            return abs(logged_utimes[j][0] - stamps[node][k]) <= max_offset_us
-
-        placed, match = match_around_anchor(joint_side, logged[j], near_first)
-        summary["anchor"].append(placed)
-        if placed is None:
-            problems.append(f"joint {j + 1}: its reports follow one another nowhere among node {node}'s Get_Torques "
-                            f"frames")
-            match = Match([], None)
-        elif match.missing is not None:
-            problems.append(f"joint {j + 1}: the report {match.missing!r} is no Get_Torques frame of node {node} in "
-                            f"its place (the log placed with its report {placed[0]} at frame {placed[1]})")
+        match = match_reports(joint_side, stamps[node], logged[j], logged_utimes[j], a.max_offset_ms * 1000)
+        if match.missing is not None:
+            i, torque = match.missing
+            problems.append(f"joint {j + 1}: its report {i} ({torque!r} N m) is no Get_Torques frame of node {node} "
+                            f"stamped within {a.max_offset_ms:g} ms of it, after the frame of the report before")
         skipped, most_in_a_row = lost_runs(match.at)
         summary["matched"].append(len(match.at))
         summary["frames_skipped"].append(skipped)
         summary["most_lost_in_a_row"].append(most_in_a_row)
-        # Every report matched (none missing): the i-th matched frame is the i-th report's.
-        offsets = [] if match.missing is not None else [logged_utimes[j][i] - stamps[node][k]
-                                                        for i, k in enumerate(match.at)]
+        offsets = [logged_utimes[j][i] - stamps[node][k] for i, k in enumerate(match.at)]
         summary["offset_us"].append([min(offsets), max(offsets)] if offsets else None)
-        # A report is its frame by value and by time: the same value at another time is another frame.
-        far = [o for o in offsets if abs(o) > max_offset_us]
-        if far:
-            problems.append(f"joint {j + 1}: {len(far)} reports are stamped more than {a.max_offset_ms:g} ms from the "
-                            f"frame they match (up to {max(far, key=abs) / 1000:.1f} ms)")
         if most_in_a_row > a.max_lost:
             problems.append(f"joint {j + 1}: {most_in_a_row} Get_Torques frames of node {node} in a row have no report "
                             f"(at most {a.max_lost})")

@@ -105,18 +105,23 @@ def main():
         ("one report lost", per_tick, [t for t in logged if t != 12500], {}, 1),
         ("a log that starts hanging, with the motion's first report lost", per_tick_hanging,
          [t for t in logged_hanging if t != 12030], {}, 1),
-        ("a report lost five into the motion, before the anchor", per_tick_hanging,
-         [t for t in logged_hanging if t != 12035], {}, 1),
+        ("a report lost five into the motion", per_tick_hanging, [t for t in logged_hanging if t != 12035], {}, 1),
+        ("three lost in a row while hanging", per_tick_hanging,
+         [t for t in logged_hanging if not 12005 <= t < 12008], {}, 3),
+        ("three lost in a row at rest after the motion", per_tick,
+         [t for t in logged if not 14010 <= t < 14013], {}, 3),
+        ("three lost in a row in a log that never moves", rest,
+         [t for t in range(5000, 6000) if not 5500 <= t < 5503], {}, 3),
         ("a value the drive sent twice, every tenth report", per_tick_repeats, logged_repeats, {}, 0),
         ("a log that never moves", rest, list(range(5000, 6000)), {}, 0),
-        ("a wrong gear ratio", per_tick, logged, {"ratio": 8.0}, "follow one another nowhere"),
+        ("a wrong gear ratio", per_tick, logged, {"ratio": 8.0}, "is no Get_Torques frame of node 1 stamped within"),
         ("a report no frame carries", per_tick, logged, {"alter": lambda t, j, v: v + 0.001 if t == 12600 and j == 1
                                                          else v}, no_frame),
         ("a recorder that lost 20 in a row", per_tick, [t for t in logged if not 12400 <= t < 12420], {}, 20),
         ("100 frames missing between two reports", per_tick, [t for t in logged if not 12400 <= t < 12500], {},
          "100 Get_Torques frames of node 1 in a row have no report"),
         ("a report stamped 30 ms after its frame", per_tick, logged,
-         {"late_us": lambda t: 30_000 if t == 12700 else 60}, "1 reports are stamped more than 20 ms from the frame"),
+         {"late_us": lambda t: 30_000 if t == 12700 else 60}, "is no Get_Torques frame of node 1 stamped within 20 ms"),
     ]
     failures = []
     with tempfile.TemporaryDirectory() as folder:
