@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""check_drive_torques.py on a capture and a log written here: it passes what the drives sent, with a report lost, a
-run whose log starts at rest after the arm rested just so for minutes (as while the excitation was planned, in a slow
-VM), and one that starts hanging, where the torque is rounding (as vm.identify_chain's did); it fails a wrong gear
-ratio, a report no frame carries, and reports with frames missing between them.
+"""check_drive_torques.py on a capture and a log written here: it passes what the drives sent, with reports lost in
+the motion and at rest, a log that starts at rest after the arm rested just so for minutes (as while the excitation
+was planned, in a slow VM), and one that starts hanging, where the torque is rounding (as vm.identify_chain's did);
+it fails a wrong gear ratio, a report no frame carries, one stamped far from its frame, and more frames in a row
+without a report than identify interpolates over.
 
 usage: check_drive_torques_test.py TYPES_DIR"""
 import json
